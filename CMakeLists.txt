@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(shallowbox VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Vibrated shallow granular mixtures: impact maps, lattice model, event-driven simulator")
+
+# Release by default; "Sanitize" = AddressSanitizer + UndefinedBehaviorSanitizer with
+# internal assertions on (tools/bootstrap.sh test runs the fast tests in it).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+set(CMAKE_CXX_FLAGS_SANITIZE
+    "-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+    CACHE STRING "Flags of the Sanitize build type" FORCE)
+set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "" FORCE)
+set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "" FORCE)
+
+option(SHALLOWBOX_WERROR "Treat warnings as errors" ON)
+add_library(shallowbox_warnings INTERFACE)
+target_compile_options(shallowbox_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
+  -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+  $<$<BOOL:${SHALLOWBOX_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GSL REQUIRED)
+
+enable_testing()
+add_subdirectory(src/shallowbox)
+add_subdirectory(tools)
+add_subdirectory(tests)
+add_subdirectory(bench)

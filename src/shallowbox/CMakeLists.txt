@@ -1,0 +1,3 @@
+# One target per module, in dependency order (a module links only the ones above it).
+add_subdirectory(core)
+# maps, lattice, edmd, analysis, calibration: added by their issues (#3-#7).

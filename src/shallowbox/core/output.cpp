@@ -1,0 +1,36 @@
+#include "shallowbox/core/output.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+
+namespace shallowbox {
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
+  auto fail = [&](const std::string& what) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(path.string() + ": " + what);
+  };
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) fail("cannot create file");
+  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
+                       std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  if (std::fclose(f) != 0 || !written) fail("write failed (disk full?)");
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot rename into place: " + ec.message());
+}
+
+std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene) {
+  std::filesystem::create_directories(directory);
+  const auto path = directory / "scene.toml";
+  write_file_atomically(path, to_toml(scene));
+  return path;
+}
+
+}  // namespace shallowbox

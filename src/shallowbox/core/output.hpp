@@ -1,0 +1,19 @@
+#pragma once
+// Writing results so that nothing is ever half-written: every file is written to a
+// temporary beside its destination, flushed, then renamed over it (rename is atomic on
+// POSIX file systems).  A run killed mid-write leaves the previous file or none.
+
+#include <filesystem>
+#include <string_view>
+
+#include "shallowbox/core/scene.hpp"
+
+namespace shallowbox {
+
+// Throws std::runtime_error naming the path on any failure (and leaves no temporary).
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+// The resolved scene beside a command's results: DIR/scene.toml.
+std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene);
+
+}  // namespace shallowbox

@@ -1,0 +1,219 @@
+#include "shallowbox/core/scene.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace shallowbox {
+
+BowlShape BoxSettings::bowl() const {
+  BowlShape b{0.5 * length_x, 0.5 * length_y, 0.0};
+  if (bottom == BottomShape::bowl) {
+    const double half_side = 0.5 * std::min(length_x, length_y);
+    b.curvature = bowl_drop * height / (half_side * half_side);
+  }
+  return b;
+}
+
+double DriveSettings::peak_acceleration_over_g() const {
+  const double peak = waveform == WaveformKind::sine ? amplitude : 8.0 * amplitude / (pi * pi);
+  return gravity ? peak * frequency * frequency : HUGE_VAL;
+}
+
+int Scene::species_index(std::string_view name) const {
+  for (std::size_t i = 0; i < species.size(); ++i)
+    if (species[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+ContactCoefficients Scene::pair_coefficients(int i, int j) const {
+  const std::string_view a = species[i].name, b = species[j].name;
+  for (const auto& o : pair_overrides)
+    if ((o.first == a && o.second == b) || (o.first == b && o.second == a)) return o.coefficients;
+  const ContactCoefficients& ci = species[i].coefficients;
+  const ContactCoefficients& cj = species[j].coefficients;
+  if (i == j) return ci;
+  auto mix = [&](double x, double y) {
+    return mixing == MixingRule::arithmetic ? 0.5 * (x + y) : std::sqrt(x * y);
+  };
+  ContactCoefficients c;
+  c.normal_restitution = mix(ci.normal_restitution, cj.normal_restitution);
+  c.static_friction = mix(ci.static_friction, cj.static_friction);
+  c.dynamic_friction = mix(ci.dynamic_friction, cj.dynamic_friction);
+  // beta0 may be negative, so it is always mixed arithmetically.
+  c.tangential_restitution = 0.5 * (ci.tangential_restitution + cj.tangential_restitution);
+  return c;
+}
+
+long Scene::grain_count() const {
+  long n = 0;
+  for (const auto& s : species) n += s.count;
+  return n;
+}
+
+double Scene::packing_fraction() const {
+  return static_cast<double>(grain_count()) * pi / (4.0 * box.length_x * box.length_y);
+}
+
+long max_grains_that_fit(const BoxSettings& box) {
+  const double h = box.gap();
+  const double d2 = 1.0 - h * h;  // squared least horizontal distance of two centres
+  const double d = std::sqrt(d2);
+  // Centres range over the box (periodic) or over the box less R at each wall; discs of
+  // diameter d about them lie in that region widened by d/2 on every side.
+  const double wx = box.boundaries == HorizontalBoundary::periodic ? box.length_x : box.length_x - 1.0 + d;
+  const double wy = box.boundaries == HorizontalBoundary::periodic ? box.length_y : box.length_y - 1.0 + d;
+  return static_cast<long>(std::floor(2.0 / std::sqrt(3.0) * wx * wy / d2));
+}
+
+namespace {
+
+std::string num(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
+  return s;
+}
+
+std::string toml_string(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+class Writer {
+ public:
+  void header(std::string_view h) { os_ << "\n" << h << "\n"; }
+  void comment(std::string_view c) { os_ << "# " << c << "\n"; }
+  void key(std::string_view k, const std::string& v, std::string_view note = {}) {
+    std::string line = std::string(k) + " = " + v;
+    if (!note.empty()) line.append(std::max<std::size_t>(1, 34 - std::min<std::size_t>(line.size(), 33)), ' ') += "# " + std::string(note);
+    os_ << line << "\n";
+  }
+  void coefficients(const ContactCoefficients& c) {
+    key("restitution", num(c.normal_restitution), "alpha, normal restitution");
+    key("tangential_restitution", num(c.tangential_restitution), "beta0 in [-1, 1]");
+    key("static_friction", num(c.static_friction), "mu_s");
+    key("dynamic_friction", num(c.dynamic_friction), "mu_d <= mu_s");
+  }
+  std::string str() const { return os_.str(); }
+
+ private:
+  std::ostringstream os_;
+};
+
+}  // namespace
+
+std::string to_toml(const Scene& s) {
+  Writer w;
+  w.comment("shallowbox resolved scene: every default filled in. Lengths in sigma, masses in m_L,");
+  w.comment("times in 1/omega (T = 2 pi), velocities in sigma*omega. Replay any run from this file.");
+  if (!s.description.empty()) w.key("description", toml_string(s.description));
+
+  const BoxSettings& b = s.box;
+  w.header("[box]");
+  w.key("height", num(b.height), "L_z/sigma, in (1, 2)");
+  w.key("length_x", num(b.length_x), "L_x/sigma");
+  w.key("length_y", num(b.length_y), "L_y/sigma");
+  w.key("boundaries", toml_string(b.boundaries == HorizontalBoundary::periodic ? "periodic" : "walls"),
+        "\"periodic\" | \"walls\"");
+  w.key("bottom", toml_string(b.bottom == BottomShape::flat ? "flat" : "bowl"), "\"flat\" | \"bowl\"");
+  if (b.bottom == BottomShape::bowl) {
+    w.key("bowl_drop", num(b.bowl_drop), "gap at a side wall is smaller by this * L_z");
+    w.comment("derived: bottom contact surface Z(t) + 1/2 + c r^2 with c = " + num(b.bowl().curvature) + " /sigma");
+  }
+  w.comment("derived: gap h = L_z - sigma = " + num(b.gap()) + "; at most " +
+            std::to_string(max_grains_that_fit(b)) + " grains fit");
+
+  const DriveSettings& d = s.drive;
+  w.header("[drive]");
+  w.key("waveform", toml_string(to_string(d.waveform)), "\"sine\" | \"biparabolic\"");
+  w.key("amplitude", num(d.amplitude), "A/sigma");
+  w.key("frequency", num(d.frequency), "omega sqrt(sigma/g)");
+  w.key("gravity", d.gravity ? "true" : "false");
+  if (d.gravity)
+    w.comment("derived: g = " + num(d.gravity_acceleration()) + " sigma omega^2; peak acceleration " +
+              num(d.peak_acceleration_over_g()) + " g");
+
+  for (const Species& sp : s.species) {
+    w.header("[[species]]");
+    w.key("name", toml_string(sp.name));
+    w.key("mass", num(sp.mass), "m/m_L");
+    w.key("count", std::to_string(sp.count));
+    w.coefficients(sp.coefficients);
+  }
+
+  w.header("[pairs]");
+  w.key("mixing", toml_string(s.mixing == MixingRule::arithmetic ? "arithmetic" : "geometric"),
+        "unlike pairs without an override");
+  w.comment("derived: pair coefficients (alpha, beta0, mu_s, mu_d)");
+  for (std::size_t i = 0; i < s.species.size(); ++i)
+    for (std::size_t j = i; j < s.species.size(); ++j) {
+      const ContactCoefficients c = s.pair_coefficients(static_cast<int>(i), static_cast<int>(j));
+      w.comment("  " + s.species[i].name + "-" + s.species[j].name + ": " + num(c.normal_restitution) + ", " +
+                num(c.tangential_restitution) + ", " + num(c.static_friction) + ", " + num(c.dynamic_friction));
+    }
+  for (const PairOverride& o : s.pair_overrides) {
+    w.header("[[pairs.override]]");
+    // (appended piecewise: g++ 12 -O3 flags "[" + string with a false -Wrestrict)
+    std::string names = toml_string(o.first);
+    names.insert(0, 1, '[').append(", ").append(toml_string(o.second)).append("]");
+    w.key("species", names);
+    w.coefficients(o.coefficients);
+  }
+
+  const CollapseSettings& c = s.collapse;
+  w.header("[collapse]");
+  switch (c.model) {
+    case CollapseModel::none: w.key("model", toml_string("none"), "\"none\" | \"tc\" | \"restitution_cutoff\""); break;
+    case CollapseModel::tc:
+      w.key("model", toml_string("tc"));
+      w.key("tc_time", num(c.tc_time), "1/omega");
+      break;
+    case CollapseModel::restitution_cutoff:
+      w.key("model", toml_string("restitution_cutoff"));
+      w.key("cutoff_velocity", num(c.cutoff_velocity), "sigma*omega");
+      break;
+  }
+  w.comment("derived: " + std::to_string(s.grain_count()) + " grains, packing fraction " +
+            num(s.packing_fraction()));
+
+  if (s.maps) {
+    w.header("[maps]");
+    w.key("tolerance", num(s.maps->tolerance));
+    w.key("max_iterations", std::to_string(s.maps->max_iterations));
+    w.key("phase_samples", std::to_string(s.maps->phase_samples));
+  }
+  if (s.lattice) {
+    w.header("[lattice]");
+    w.key("seed", std::to_string(s.lattice->seed));
+    w.key("periods", std::to_string(s.lattice->periods), "T");
+  }
+  if (s.simulation) {
+    w.header("[simulation]");
+    w.key("seed", std::to_string(s.simulation->seed));
+    w.key("periods", std::to_string(s.simulation->periods), "T");
+    w.key("snapshot_every", std::to_string(s.simulation->snapshot_every), "T");
+    w.key("checkpoint_every", std::to_string(s.simulation->checkpoint_every), "T");
+  }
+  if (s.analysis) {
+    w.header("[analysis]");
+    w.key("burst_threshold", num(s.analysis->burst_threshold), "x baseline E_Hh");
+    w.key("burst_hysteresis", num(s.analysis->burst_hysteresis), "x baseline E_Hh");
+    w.key("welch_segment", std::to_string(s.analysis->welch_segment), "T");
+  }
+  return w.str();
+}
+
+}  // namespace shallowbox

@@ -1,0 +1,163 @@
+#pragma once
+// Scene: the one description of a vibrated shallow box that every tier reads
+// (physics.md; format in docs/scenes.md).  A Scene is a model in Pinocchio's sense:
+// parameters only, never modified by the algorithms that read it.
+//
+// Units: lengths in sigma, masses in m_L, times in 1/omega (drive_period = 2 pi), and the
+// drive frequency as the dimensionless w = omega sqrt(sigma/g).
+//
+// Invariants after load_scene / parse_scene (all checked there, with file:line messages):
+//   1 < box.height < 2;  box lengths > 1;  a bowl only with side walls, with its drop
+//   leaving a positive gap in the corners;  amplitude > 0;  frequency > 0 when gravity is
+//   on;  at least one species, names unique;  mass > 0;  count >= 0;  0 < alpha <= 1;
+//   -1 <= beta0 <= 1;  0 <= mu_d <= mu_s;  all grains fit in the box.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shallowbox/core/collision.hpp"
+#include "shallowbox/core/contact_time.hpp"
+#include "shallowbox/core/waveform.hpp"
+
+namespace shallowbox {
+
+enum class HorizontalBoundary { periodic, walls };
+enum class BottomShape { flat, bowl };
+enum class MixingRule { arithmetic, geometric };
+enum class CollapseModel { none, tc, restitution_cutoff };
+
+struct BoxSettings {
+  double height = 0.0;    // L_z / sigma
+  double length_x = 0.0;  // L_x / sigma
+  double length_y = 0.0;  // L_y / sigma
+  HorizontalBoundary boundaries = HorizontalBoundary::walls;
+  BottomShape bottom = BottomShape::flat;
+  // Bowl only: the centre's gap at the middle of the nearest side wall is smaller than at
+  // the box centre by bowl_drop * L_z [assumed shape, physics.md].  0 for a flat bottom.
+  double bowl_drop = 0.0;
+
+  double gap() const { return height - 1.0; }  // h = L_z - sigma, travel of a centre
+  BowlShape bowl() const;                      // curvature 0 for a flat bottom
+  bool operator==(const BoxSettings&) const = default;
+};
+
+struct DriveSettings {
+  WaveformKind waveform = WaveformKind::sine;
+  double amplitude = 0.0;  // A / sigma
+  double frequency = 0.0;  // omega sqrt(sigma/g); 0 when gravity is off and none was given
+  bool gravity = true;
+
+  double gravity_acceleration() const {  // g in sigma omega^2
+    return gravity ? gravity_from_frequency(frequency) : 0.0;
+  }
+  // Peak plate acceleration over g (Gamma); +inf without gravity.
+  double peak_acceleration_over_g() const;
+  Waveform waveform_function() const { return make_waveform(waveform, amplitude); }
+  bool operator==(const DriveSettings&) const = default;
+};
+
+struct Species {
+  std::string name;
+  double mass = 1.0;  // m / m_L
+  long count = 0;
+  ContactCoefficients coefficients;  // used for its own pairs and for walls
+  bool operator==(const Species&) const = default;
+};
+
+struct PairOverride {
+  std::string first, second;  // species names
+  ContactCoefficients coefficients;
+  bool operator==(const PairOverride&) const = default;
+};
+
+struct CollapseSettings {
+  CollapseModel model = CollapseModel::none;
+  double tc_time = 0.0;          // TC model: elastic if either grain collided < t_c ago (1/omega)
+  double cutoff_velocity = 0.0;  // cutoff: elastic below this relative normal speed (sigma omega)
+  bool operator==(const CollapseSettings&) const = default;
+};
+
+// Per-tier sections: a scene includes one only when it uses that tier.  Each tier's issue
+// extends its section; keys here are the ones defined so far (docs/scenes.md).
+struct MapsSettings {
+  double tolerance = 1e-12;  // Newton tolerance on |P(x) - x|
+  int max_iterations = 50;
+  int phase_samples = 64;  // starting phases scanned for fixed points
+  bool operator==(const MapsSettings&) const = default;
+};
+struct LatticeSettings {
+  std::uint64_t seed = 1;
+  long periods = 10000;
+  bool operator==(const LatticeSettings&) const = default;
+};
+struct SimulationSettings {
+  std::uint64_t seed = 1;
+  long periods = 1000;
+  long snapshot_every = 100;    // periods
+  long checkpoint_every = 100;  // periods
+  bool operator==(const SimulationSettings&) const = default;
+};
+struct AnalysisSettings {
+  double burst_threshold = 5.0;   // E_Hh above this many times its baseline starts a burst
+  double burst_hysteresis = 2.0;  // ... and below this many times ends it
+  long welch_segment = 4096;      // periods per Welch segment
+  bool operator==(const AnalysisSettings&) const = default;
+};
+
+struct Scene {
+  std::string description;
+  BoxSettings box;
+  DriveSettings drive;
+  std::vector<Species> species;
+  MixingRule mixing = MixingRule::arithmetic;
+  std::vector<PairOverride> pair_overrides;
+  CollapseSettings collapse;
+  std::optional<MapsSettings> maps;
+  std::optional<LatticeSettings> lattice;
+  std::optional<SimulationSettings> simulation;
+  std::optional<AnalysisSettings> analysis;
+
+  // Index of the species called `name`, or -1.
+  int species_index(std::string_view name) const;
+  // Coefficients of an i-j grain contact: an explicit override, else the mixing rule.
+  ContactCoefficients pair_coefficients(int i, int j) const;
+  // Coefficients of a grain of species i against any wall (its own, as in the paper).
+  const ContactCoefficients& wall_coefficients(int i) const { return species[i].coefficients; }
+  long grain_count() const;
+  double packing_fraction() const;  // N pi sigma^2 / (4 L_x L_y), as the paper defines rho
+  bool operator==(const Scene&) const = default;
+};
+
+// Bad input: every problem found, one message per line, each "where: key = value:
+// expected ..." with where = file:line (or "file: --set k=v" for an override).
+class SceneError : public std::runtime_error {
+ public:
+  explicit SceneError(std::vector<std::string> messages);
+  const std::vector<std::string>& messages() const { return messages_; }
+
+ private:
+  std::vector<std::string> messages_;
+};
+
+// Load and validate; `overrides` are "key=value" assignments (e.g. "drive.amplitude=0.06",
+// "species.heavy.count=100"), applied before validation so they are checked like the file.
+// Throws SceneError on any bad input.
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+Scene parse_scene(std::string_view toml_text, std::string_view source_name,
+                  const std::vector<std::string>& overrides = {});
+
+// The fully resolved scene as TOML: every default filled in, derived quantities as
+// comments.  parse_scene(to_toml(s)) == s.
+std::string to_toml(const Scene& scene);
+
+// Largest number of grains the box can hold: in projection two centres are at least
+// sqrt(sigma^2 - h^2) apart, and discs of that diameter pack at most hexagonally.  A
+// necessary condition, used to reject impossible scenes.
+long max_grains_that_fit(const BoxSettings& box);
+
+}  // namespace shallowbox

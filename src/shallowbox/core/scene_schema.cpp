@@ -1,0 +1,608 @@
+// Reading and validating scene files (TOML, via toml++).  Every accepted key is read here,
+// once; everything that is not read is an unknown key.  Errors are collected, not thrown
+// one by one, so a user sees every problem of a file at once.
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "shallowbox/core/scene.hpp"
+
+namespace shallowbox {
+
+SceneError::SceneError(std::vector<std::string> messages)
+    : std::runtime_error([&] {
+        std::string all;
+        for (const auto& m : messages) all += (all.empty() ? "" : "\n") + m;
+        return all;
+      }()),
+      messages_(std::move(messages)) {}
+
+namespace {
+
+// An allowed interval, with the words used in messages.
+struct Bound {
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+  bool lo_open = true, hi_open = true;
+  bool contains(double x) const {
+    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+  std::string describe(const std::string& key) const;
+};
+
+std::string number_text(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
+std::string Bound::describe(const std::string& key) const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi)
+    return number_text(lo) + (lo_open ? " < " : " <= ") + key + (hi_open ? " < " : " <= ") +
+           number_text(hi);
+  if (has_lo) return key + (lo_open ? " > " : " >= ") + number_text(lo);
+  if (has_hi) return key + (hi_open ? " < " : " <= ") + number_text(hi);
+  return "a finite " + key;
+}
+
+Bound greater_than(double lo) { return {lo, HUGE_VAL, true, true}; }
+Bound at_least(double lo) { return {lo, HUGE_VAL, false, true}; }
+Bound open_interval(double lo, double hi) { return {lo, hi, true, true}; }
+Bound closed_interval(double lo, double hi) { return {lo, hi, false, false}; }
+Bound left_open(double lo, double hi) { return {lo, hi, true, false}; }
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+class Errors {
+ public:
+  explicit Errors(std::string source) : source_(std::move(source)) {}
+
+  // "file:line" for a file node, "file: --set k=v" for a node that came from an override.
+  std::string where(const toml::source_region& region) const {
+    const std::string path = region.path ? *region.path : std::string();
+    if (path.rfind("--set", 0) == 0) return source_ + ": " + path;
+    if (path.empty()) return source_;
+    return path + ":" + std::to_string(region.begin.line);
+  }
+  static std::string value_text(const toml::node& node) {
+    std::ostringstream os;
+    if (node.is_table()) os << "{...}";
+    else if (node.is_array()) os << "[...]";
+    else node.visit([&](const auto& v) { os << v; });
+    return os.str();
+  }
+  void bad_value(const toml::node& node, const std::string& key, const std::string& expected) {
+    add(where(node.source()) + ": " + key + " = " + value_text(node) + ": expected " + expected);
+  }
+  void missing(const toml::source_region& table, const std::string& key,
+               const std::string& expected) {
+    add(where(table) + ": " + key + " is missing: expected " + expected);
+  }
+  void add(std::string message) { messages_.push_back(std::move(message)); }
+  bool empty() const { return messages_.empty(); }
+  std::vector<std::string> take() { return std::move(messages_); }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<std::string> messages_;
+};
+
+// Reads the keys of one TOML table; remembers which it read, so `finish` can report the
+// rest as unknown.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string prefix, Errors& errors)
+      : table_(table), prefix_(std::move(prefix)), errors_(errors) {}
+
+  std::string key_path(std::string_view key) const { return prefix_ + "." + std::string(key); }
+  const toml::node* find(std::string_view key) {
+    known_.emplace(key);
+    return table_.get(key);
+  }
+  bool has(std::string_view key) const { return table_.contains(key); }
+
+  // A number (TOML float or integer) in `bound`; `fallback` when absent (nullopt: required).
+  double number(std::string_view key, std::optional<double> fallback, const Bound& bound,
+                std::string_view meaning) {
+    const std::string path = key_path(key);
+    const std::string expected =
+        bound.describe(path) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
+    const toml::node* node = find(key);
+    if (!node) {
+      if (!fallback) errors_.missing(table_.source(), path, expected);
+      return fallback.value_or(0.0);
+    }
+    std::optional<double> x;
+    if (auto f = node->as_floating_point()) x = f->get();
+    else if (auto i = node->as_integer()) x = static_cast<double>(i->get());
+    if (!x) {
+      errors_.bad_value(*node, path, "a number: " + expected);
+      return fallback.value_or(0.0);
+    }
+    if (!std::isfinite(*x)) {
+      errors_.bad_value(*node, path, "a finite number: " + expected);
+      return fallback.value_or(0.0);
+    }
+    if (!bound.contains(*x)) errors_.bad_value(*node, path, expected);
+    return *x;
+  }
+
+  long integer(std::string_view key, std::optional<long> fallback, long min_value,
+               std::string_view meaning) {
+    const std::string path = key_path(key);
+    const std::string expected = "an integer " + path + " >= " + std::to_string(min_value) +
+                                 (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
+    const toml::node* node = find(key);
+    if (!node) {
+      if (!fallback) errors_.missing(table_.source(), path, expected);
+      return fallback.value_or(min_value);
+    }
+    auto i = node->as_integer();
+    if (!i) {
+      errors_.bad_value(*node, path, expected);
+      return fallback.value_or(min_value);
+    }
+    if (i->get() < min_value) errors_.bad_value(*node, path, expected);
+    return static_cast<long>(i->get());
+  }
+
+  bool boolean(std::string_view key, bool fallback) {
+    const toml::node* node = find(key);
+    if (!node) return fallback;
+    auto b = node->as_boolean();
+    if (!b) {
+      errors_.bad_value(*node, key_path(key), "true or false");
+      return fallback;
+    }
+    return b->get();
+  }
+
+  std::optional<std::string> string(std::string_view key, std::string_view meaning) {
+    const toml::node* node = find(key);
+    if (!node) return std::nullopt;
+    auto s = node->as_string();
+    if (!s) {
+      errors_.bad_value(*node, key_path(key), "a string (" + std::string(meaning) + ")");
+      return std::nullopt;
+    }
+    return s->get();
+  }
+
+  // One of `choices` (index into it); `fallback` index when absent (-1: required).
+  int choice(std::string_view key, const std::vector<std::string_view>& choices, int fallback) {
+    std::string list;
+    for (auto c : choices) list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+    const std::string path = key_path(key);
+    const toml::node* node = find(key);
+    if (!node) {
+      if (fallback < 0) errors_.missing(table_.source(), path, "one of " + list);
+      return std::max(fallback, 0);
+    }
+    auto s = node->as_string();
+    if (s) {
+      const auto it = std::find(choices.begin(), choices.end(), s->get());
+      if (it != choices.end()) return static_cast<int>(it - choices.begin());
+    }
+    errors_.bad_value(*node, path, "one of " + list);
+    return std::max(fallback, 0);
+  }
+
+  // Report every key of the table that no reader asked for.
+  void finish() {
+    for (const auto& [key, node] : table_) {
+      if (known_.count(std::string(key.str()))) continue;
+      std::string hint;
+      std::size_t best = 3;
+      for (const auto& k : known_) {
+        const std::size_t d = edit_distance(key.str(), k);
+        if (d < best) best = d, hint = k;
+      }
+      std::string allowed;
+      for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+      errors_.bad_value(node, key_path(key.str()),
+                        "no such key" + (hint.empty() ? "" : " (did you mean " + hint + "?)") +
+                            "; keys allowed here: " + allowed);
+    }
+  }
+
+  const toml::table& table() const { return table_; }
+  const std::string& prefix() const { return prefix_; }
+  Errors& errors() { return errors_; }
+
+ private:
+  const toml::table& table_;
+  std::string prefix_;
+  Errors& errors_;
+  std::set<std::string> known_;
+};
+
+// The table `key` of `root` (reporting a wrong type), or nullptr when absent.
+const toml::table* section(TableReader& root, std::string_view key) {
+  const toml::node* node = root.find(key);
+  if (!node) return nullptr;
+  if (!node->is_table()) {
+    root.errors().bad_value(*node, std::string(key), "a table [" + std::string(key) + "]");
+    return nullptr;
+  }
+  return node->as_table();
+}
+
+constexpr const char* shallow_box_meaning =
+    "L_z/sigma: a shallow box holds one layer of grains, sigma < L_z < 2 sigma";
+
+BoxSettings read_box(const toml::table& t, Errors& errors) {
+  TableReader r(t, "box", errors);
+  BoxSettings box;
+  box.height = r.number("height", std::nullopt, open_interval(1.0, 2.0), shallow_box_meaning);
+  box.length_x = r.number("length_x", std::nullopt, greater_than(1.0), "L_x/sigma");
+  box.length_y = r.number("length_y", box.length_x, greater_than(1.0), "L_y/sigma");
+  box.boundaries = static_cast<HorizontalBoundary>(r.choice("boundaries", {"periodic", "walls"}, 1));
+  box.bottom = static_cast<BottomShape>(r.choice("bottom", {"flat", "bowl"}, 0));
+  if (box.bottom == BottomShape::bowl) {
+    const double h = box.gap();
+    // The corners, at sqrt(2) times the wall distance, get twice the drop: keep their gap > 0.
+    const double max_drop = (h > 0.0 ? h : 0.0) / (2.0 * box.height);
+    box.bowl_drop = r.number("bowl_drop", 0.01, left_open(0.0, max_drop),
+                             "fraction of L_z by which the bowl narrows the gap at a side wall; "
+                             "the corners must keep a gap > 0");
+    if (box.boundaries == HorizontalBoundary::periodic) {
+      const toml::node* b = t.get("bottom");
+      errors.bad_value(*b, "box.bottom",
+                       "\"flat\" with box.boundaries = \"periodic\" (a bowl bottom needs side walls)");
+    }
+  } else if (const toml::node* d = r.find("bowl_drop")) {
+    errors.bad_value(*d, "box.bowl_drop", "no bowl_drop unless box.bottom = \"bowl\"");
+  }
+  r.finish();
+  return box;
+}
+
+DriveSettings read_drive(const toml::table& t, Errors& errors) {
+  TableReader r(t, "drive", errors);
+  DriveSettings d;
+  d.waveform = static_cast<WaveformKind>(r.choice("waveform", {"sine", "biparabolic"}, -1));
+  d.amplitude = r.number("amplitude", std::nullopt, greater_than(0.0), "A/sigma");
+  d.gravity = r.boolean("gravity", true);
+  d.frequency = r.number("frequency", d.gravity ? std::nullopt : std::optional<double>(0.0),
+                         d.gravity ? greater_than(0.0) : at_least(0.0),
+                         "omega sqrt(sigma/g); required when drive.gravity = true");
+  r.finish();
+  return d;
+}
+
+// alpha, beta0, mu_s, mu_d from a table; `base` gives the fallbacks (nullopt: required).
+ContactCoefficients read_coefficients(TableReader& r, const std::optional<ContactCoefficients>& base) {
+  ContactCoefficients c;
+  auto fb = [&](double ContactCoefficients::*field, std::optional<double> dflt) {
+    return base ? std::optional<double>((*base).*field) : dflt;
+  };
+  c.normal_restitution = r.number("restitution", fb(&ContactCoefficients::normal_restitution, std::nullopt),
+                                  left_open(0.0, 1.0), "normal restitution alpha");
+  c.static_friction = r.number("static_friction", fb(&ContactCoefficients::static_friction, 0.0),
+                               at_least(0.0), "mu_s");
+  c.dynamic_friction = r.number("dynamic_friction", base ? base->dynamic_friction : c.static_friction,
+                                at_least(0.0), "mu_d <= mu_s");
+  // beta0 matters only with friction; then it must be stated, since no value is neutral.
+  const bool rough = c.static_friction > 0.0 || c.dynamic_friction > 0.0;
+  c.tangential_restitution =
+      r.number("tangential_restitution",
+               fb(&ContactCoefficients::tangential_restitution,
+                  rough ? std::nullopt : std::optional<double>(-1.0)),
+               closed_interval(-1.0, 1.0),
+               "tangential restitution beta0; required when friction is > 0");
+  if (c.dynamic_friction > c.static_friction) {
+    const toml::node* node = r.table().get("dynamic_friction");
+    const std::string key = r.key_path("dynamic_friction");
+    const std::string expected = key + " <= static_friction (= " + number_text(c.static_friction) + ")";
+    if (node) r.errors().bad_value(*node, key, expected);
+    else r.errors().add(r.errors().where(r.table().source()) + ": " + r.key_path("static_friction") +
+                        " = " + number_text(c.static_friction) + ": expected >= dynamic_friction (= " +
+                        number_text(c.dynamic_friction) + ")");
+  }
+  return c;
+}
+
+std::vector<Species> read_species(const toml::node& node, Errors& errors) {
+  std::vector<Species> out;
+  const toml::array* arr = node.as_array();
+  if (!arr || !arr->is_array_of_tables() || arr->empty()) {
+    errors.bad_value(node, "species", "one or more [[species]] tables");
+    return out;
+  }
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    const toml::table& t = *(*arr)[k].as_table();
+    std::string label = "species[" + std::to_string(k) + "]";
+    if (auto n = t.get_as<std::string>("name"); n && !n->get().empty()) label = "species." + n->get();
+    TableReader r(t, label, errors);
+    Species s;
+    const toml::node* name_node = r.find("name");
+    if (!name_node) errors.missing(t.source(), label + ".name", "a species name, e.g. \"heavy\"");
+    else if (auto n = name_node->as_string(); !n || n->get().empty() ||
+                                              n->get().find_first_of(". \t\"=") != std::string::npos)
+      errors.bad_value(*name_node, label + ".name",
+                       "a non-empty string without '.', '=', quotes or blanks");
+    else {
+      s.name = n->get();
+      if (!names.insert(s.name).second)
+        errors.bad_value(*name_node, label + ".name", "a name no other species has");
+    }
+    s.mass = r.number("mass", std::nullopt, greater_than(0.0), "m/m_L");
+    s.count = r.integer("count", std::nullopt, 0, "number of grains");
+    s.coefficients = read_coefficients(r, std::nullopt);
+    r.finish();
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void read_pairs(const toml::table& t, const std::vector<Species>& species, Scene& scene,
+                Errors& errors) {
+  TableReader r(t, "pairs", errors);
+  scene.mixing = static_cast<MixingRule>(r.choice("mixing", {"arithmetic", "geometric"}, 0));
+  if (const toml::node* node = r.find("override")) {
+    const toml::array* arr = node->as_array();
+    if (!arr || !arr->is_array_of_tables()) {
+      errors.bad_value(*node, "pairs.override", "[[pairs.override]] tables");
+    } else {
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        const toml::table& o = *(*arr)[k].as_table();
+        TableReader orr(o, "pairs.override[" + std::to_string(k) + "]", errors);
+        PairOverride p;
+        const toml::node* names = orr.find("species");
+        const toml::array* pair = names ? names->as_array() : nullptr;
+        std::optional<ContactCoefficients> base;
+        if (!names) {
+          errors.missing(o.source(), orr.key_path("species"), "two species names, e.g. [\"light\", \"heavy\"]");
+        } else if (!pair || pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string()) {
+          errors.bad_value(*names, orr.key_path("species"), "two species names, e.g. [\"light\", \"heavy\"]");
+        } else {
+          p.first = *(*pair)[0].value<std::string>();
+          p.second = *(*pair)[1].value<std::string>();
+          const int i = scene.species_index(p.first), j = scene.species_index(p.second);
+          if (i < 0 || j < 0) {
+            std::string known;
+            for (const auto& s : species) known += (known.empty() ? "" : ", ") + s.name;
+            errors.bad_value(*names, orr.key_path("species"), "names of declared species (" + known + ")");
+          } else {
+            Scene mixed_only = scene;
+            mixed_only.pair_overrides.clear();
+            base = mixed_only.pair_coefficients(i, j);
+          }
+        }
+        p.coefficients = read_coefficients(orr, base ? base : std::optional<ContactCoefficients>(ContactCoefficients{}));
+        orr.finish();
+        scene.pair_overrides.push_back(std::move(p));
+      }
+    }
+  }
+  r.finish();
+}
+
+CollapseSettings read_collapse(const toml::table& t, Errors& errors) {
+  TableReader r(t, "collapse", errors);
+  CollapseSettings c;
+  c.model = static_cast<CollapseModel>(r.choice("model", {"none", "tc", "restitution_cutoff"}, 0));
+  auto only_with = [&](std::string_view key, std::string_view model) {
+    if (const toml::node* n = r.find(key))
+      errors.bad_value(*n, r.key_path(key), "no " + std::string(key) + " unless collapse.model = \"" +
+                                                std::string(model) + "\"");
+  };
+  if (c.model == CollapseModel::tc)
+    c.tc_time = r.number("tc_time", 1e-5, greater_than(0.0),
+                         "t_c in 1/omega: a collision is elastic if either grain collided less than t_c ago");
+  else only_with("tc_time", "tc");
+  if (c.model == CollapseModel::restitution_cutoff)
+    c.cutoff_velocity = r.number("cutoff_velocity", 1e-5, greater_than(0.0),
+                                 "sigma*omega: collisions slower than this (normal) are elastic");
+  else only_with("cutoff_velocity", "restitution_cutoff");
+  r.finish();
+  return c;
+}
+
+MapsSettings read_maps(const toml::table& t, Errors& errors) {
+  TableReader r(t, "maps", errors);
+  MapsSettings m;
+  m.tolerance = r.number("tolerance", m.tolerance, open_interval(0.0, 1.0), "Newton tolerance on |P(x) - x|");
+  m.max_iterations = static_cast<int>(r.integer("max_iterations", m.max_iterations, 1, "Newton iterations"));
+  m.phase_samples = static_cast<int>(r.integer("phase_samples", m.phase_samples, 1, "starting phases scanned"));
+  r.finish();
+  return m;
+}
+
+std::uint64_t read_seed(TableReader& r, std::uint64_t fallback) {
+  return static_cast<std::uint64_t>(r.integer("seed", static_cast<long>(fallback), 0, "random seed"));
+}
+
+LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
+  TableReader r(t, "lattice", errors);
+  LatticeSettings l;
+  l.seed = read_seed(r, l.seed);
+  l.periods = r.integer("periods", l.periods, 1, "drive periods T to run");
+  r.finish();
+  return l;
+}
+
+SimulationSettings read_simulation(const toml::table& t, Errors& errors) {
+  TableReader r(t, "simulation", errors);
+  SimulationSettings s;
+  s.seed = read_seed(r, s.seed);
+  s.periods = r.integer("periods", s.periods, 1, "drive periods T to run");
+  s.snapshot_every = r.integer("snapshot_every", s.snapshot_every, 1, "periods between snapshots");
+  s.checkpoint_every = r.integer("checkpoint_every", s.checkpoint_every, 1, "periods between checkpoints");
+  r.finish();
+  return s;
+}
+
+AnalysisSettings read_analysis(const toml::table& t, Errors& errors) {
+  TableReader r(t, "analysis", errors);
+  AnalysisSettings a;
+  a.burst_threshold = r.number("burst_threshold", a.burst_threshold, greater_than(1.0),
+                               "E_Hh over its baseline that starts a burst");
+  a.burst_hysteresis = r.number("burst_hysteresis", a.burst_hysteresis, greater_than(0.0),
+                                "E_Hh over its baseline that ends a burst; <= burst_threshold");
+  if (a.burst_hysteresis > a.burst_threshold)
+    if (const toml::node* n = t.get("burst_hysteresis"))
+      errors.bad_value(*n, "analysis.burst_hysteresis", "<= analysis.burst_threshold");
+  a.welch_segment = r.integer("welch_segment", a.welch_segment, 8, "periods per Welch segment");
+  r.finish();
+  return a;
+}
+
+// Apply one "key=value" override onto the parsed document.  The assignment is parsed as a
+// TOML document itself (dotted keys), so its values keep a source that names the --set.
+void merge_override(toml::table& into, toml::table&& from, const std::string& prefix,
+                    const std::string& assignment, Errors& errors);
+
+void apply_override(toml::table& root, const std::string& assignment, Errors& errors) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    errors.add(errors.source() + ": --set " + assignment + ": expected key=value, e.g. drive.amplitude=0.06");
+    return;
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  const std::string origin = "--set " + assignment;
+  toml::table parsed;
+  try {
+    parsed = toml::parse(key + " = " + value, origin);
+  } catch (const toml::parse_error&) {
+    // Not a TOML value: take it as a bare string (box.boundaries=walls).
+    std::string quoted;
+    for (char ch : value) {
+      if (ch == '"' || ch == '\\') quoted += '\\';
+      quoted += ch;
+    }
+    try {
+      parsed = toml::parse(key + " = \"" + quoted + "\"", origin);
+    } catch (const toml::parse_error& e) {
+      errors.add(errors.source() + ": " + origin + ": expected key=value with a dotted key (" +
+                 std::string(e.description()) + ")");
+      return;
+    }
+  }
+  merge_override(root, std::move(parsed), "", assignment, errors);
+}
+
+void merge_override(toml::table& into, toml::table&& from, const std::string& prefix,
+                    const std::string& assignment, Errors& errors) {
+  for (auto&& [k, node] : from) {
+    const std::string key(k.str());
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    toml::node* existing = into.get(key);
+    if (existing && existing->is_array_of_tables() && node.is_table()) {
+      // species.NAME.key: the element of the array of tables whose name is NAME.
+      for (auto&& [name, sub] : *node.as_table()) {
+        toml::table* target = nullptr;
+        for (auto& element : *existing->as_array())
+          if (auto n = element.as_table()->get_as<std::string>("name"); n && n->get() == name.str())
+            target = element.as_table();
+        if (!target || !sub.is_table()) {
+          errors.add(errors.source() + ": --set " + assignment + ": " + path + "." +
+                     std::string(name.str()) + ": expected " + path + ".NAME.KEY with NAME a declared " + key);
+          continue;
+        }
+        merge_override(*target, std::move(*sub.as_table()), path + "." + std::string(name.str()),
+                       assignment, errors);
+      }
+    } else if (existing && existing->is_table() && node.is_table()) {
+      merge_override(*existing->as_table(), std::move(*node.as_table()), path, assignment, errors);
+    } else if (existing && (existing->is_table() || existing->is_array()) ) {
+      errors.add(errors.source() + ": --set " + assignment + ": " + path +
+                 " is a section of the scene: expected a key inside it, e.g. " + path + ".KEY=VALUE");
+    } else {
+      // New key or new value: move it in so it keeps its --set source.
+      node.visit([&](auto&& v) { into.insert_or_assign(key, std::move(v)); });
+    }
+  }
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view toml_text, std::string_view source_name,
+                  const std::vector<std::string>& overrides) {
+  Errors errors{std::string(source_name)};
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& s = e.source();
+    throw SceneError({std::string(source_name) + ":" + std::to_string(s.begin.line) + ":" +
+                      std::to_string(s.begin.column) + ": not valid TOML: " +
+                      std::string(e.description())});
+  }
+  for (const auto& o : overrides) apply_override(doc, o, errors);
+  if (!errors.empty()) throw SceneError(errors.take());
+
+  Scene scene;
+  TableReader root(doc, "", errors);
+  auto top = [&](std::string_view key) -> const toml::table* { return section(root, key); };
+  if (auto d = root.string("description", "what the scene is")) scene.description = *d;
+  const toml::source_region whole = doc.source();
+  if (auto t = top("box")) scene.box = read_box(*t, errors);
+  else errors.missing(whole, "[box]", "a [box] section with height, length_x, ...");
+  if (auto t = top("drive")) scene.drive = read_drive(*t, errors);
+  else errors.missing(whole, "[drive]", "a [drive] section with waveform, amplitude, frequency");
+  if (const toml::node* s = root.find("species")) scene.species = read_species(*s, errors);
+  else errors.missing(whole, "[[species]]", "one or more [[species]] tables");
+  if (auto t = top("pairs")) read_pairs(*t, scene.species, scene, errors);
+  if (auto t = top("collapse")) scene.collapse = read_collapse(*t, errors);
+  if (auto t = top("maps")) scene.maps = read_maps(*t, errors);
+  if (auto t = top("lattice")) scene.lattice = read_lattice(*t, errors);
+  if (auto t = top("simulation")) scene.simulation = read_simulation(*t, errors);
+  if (auto t = top("analysis")) scene.analysis = read_analysis(*t, errors);
+  // Top-level keys have no section prefix.
+  for (const auto& [key, node] : doc) {
+    static const std::set<std::string, std::less<>> top_keys{
+        "description", "box", "drive", "species", "pairs", "collapse",
+        "maps", "lattice", "simulation", "analysis"};
+    if (!top_keys.count(key.str()))
+      errors.bad_value(node, std::string(key.str()),
+                       "a top-level section: box, drive, species, pairs, collapse, maps, lattice, "
+                       "simulation, analysis (or description)");
+  }
+
+  // Cross-section checks, once every section read cleanly.
+  if (errors.empty() && !scene.species.empty()) {
+    const long n = scene.grain_count();
+    const long fit = max_grains_that_fit(scene.box);
+    if (n > fit) {
+      const toml::node* box = doc.get("box");
+      errors.add(errors.where(box ? box->source() : whole) + ": species counts total = " +
+                 std::to_string(n) + ": expected at most " + std::to_string(fit) +
+                 " grains, the most that fit in this box (projected centres at least sqrt(1 - h^2) "
+                 "apart, hexagonal packing)");
+    }
+  }
+  if (!errors.empty()) throw SceneError(errors.take());
+  return scene;
+}
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError({path.string() + ": cannot open scene file"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path.string(), overrides);
+}
+
+}  // namespace shallowbox

@@ -1,0 +1,35 @@
+#pragma once
+// What every shallowbox subcommand shares: the scene argument with its --set overrides,
+// and the exit-status convention (0 ok, 1 run-time failure, 2 bad input).
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "shallowbox/core/scene.hpp"
+
+namespace shallowbox::cli {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failure = 1;
+inline constexpr int exit_bad_input = 2;
+
+// A bad-input condition found by a command itself (not by the scene loader): printed and
+// turned into exit status 2 by main.
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SceneArguments {
+  std::string path;
+  std::vector<std::string> overrides;
+  // Adds SCENE (positional, required) and --set key=value (repeatable) to `command`.
+  void add_to(CLI::App& command);
+  Scene load() const;  // throws SceneError
+};
+
+// Each command registers itself with a callback that returns the exit status.
+using CommandRunner = std::function<int()>;
+void register_check(CLI::App& app, CommandRunner& run);
+
+}  // namespace shallowbox::cli

@@ -1,0 +1,44 @@
+// shallowbox: command-line front end.  Each subcommand lives in tools/commands/ and
+// registers itself here; main owns the exit-status convention.
+#include <iostream>
+
+#include "cli_common.hpp"
+
+int main(int argc, char** argv) {
+  using namespace shallowbox::cli;
+  CLI::App app{
+      "shallowbox " SHALLOWBOX_VERSION
+      ": vibrated shallow granular mixtures (Rivas et al., PRL 106, 088001, 2011).\n"
+      "Tiers: impact maps (fixed points), lattice chain-reaction model, event-driven simulator.\n"
+      "Units everywhere: length sigma, mass m_L, time 1/omega (period T = 2 pi), energy\n"
+      "m_L (sigma omega)^2. Scenes are TOML files; see models/README.md and docs/scenes.md.",
+      "shallowbox"};
+  app.set_version_flag("--version", SHALLOWBOX_VERSION);
+  app.require_subcommand(1);
+  CommandRunner run;
+  register_check(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "shallowbox: " << e.what() << "\n(run 'shallowbox --help' or 'shallowbox COMMAND --help')\n";
+    return exit_bad_input;
+  }
+  try {
+    return run ? run() : exit_ok;
+  } catch (const shallowbox::SceneError& e) {
+    std::cerr << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const BadInput& e) {
+    std::cerr << "shallowbox: " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "shallowbox: error: " << e.what() << "\n";
+    return exit_failure;
+  }
+}
