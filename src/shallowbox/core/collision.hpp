@@ -15,6 +15,7 @@
 // when mu_d = mu_s: otherwise |J_t| drops by (mu_s - mu_d)(1 + alpha) mu |g_n| there.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 
 namespace shallowbox {
 

@@ -1,5 +1,7 @@
 #include "shallowbox/core/scene.hpp"
 
+#include "shallowbox/core/toml_format.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -69,28 +71,8 @@ long max_grains_that_fit(const BoxSettings& box) {
 
 namespace {
 
-std::string num(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  std::string s(buf, r.ptr);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
-  return s;
-}
-
-std::string toml_string(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else out += c;
-  }
-  return out + "\"";
-}
+using detail::toml_string;
+std::string num(double x) { return detail::toml_float(x); }
 
 class Writer {
  public:
@@ -129,10 +111,9 @@ std::string to_toml(const Scene& s) {
   w.key("boundaries", toml_string(b.boundaries == HorizontalBoundary::periodic ? "periodic" : "walls"),
         "\"periodic\" | \"walls\"");
   w.key("bottom", toml_string(b.bottom == BottomShape::flat ? "flat" : "bowl"), "\"flat\" | \"bowl\"");
-  if (b.bottom == BottomShape::bowl) {
-    w.key("bowl_drop", num(b.bowl_drop), "gap at a side wall is smaller by this * L_z");
+  w.key("bowl_drop", num(b.bowl_drop), "used when bottom = \"bowl\": gap at a side wall smaller by this * L_z");
+  if (b.bottom == BottomShape::bowl)
     w.comment("derived: bottom contact surface Z(t) + 1/2 + c r^2 with c = " + num(b.bowl().curvature) + " /sigma");
-  }
   w.comment("derived: gap h = L_z - sigma = " + num(b.gap()) + "; at most " +
             std::to_string(max_grains_that_fit(b)) + " grains fit");
 
@@ -175,17 +156,10 @@ std::string to_toml(const Scene& s) {
 
   const CollapseSettings& c = s.collapse;
   w.header("[collapse]");
-  switch (c.model) {
-    case CollapseModel::none: w.key("model", toml_string("none"), "\"none\" | \"tc\" | \"restitution_cutoff\""); break;
-    case CollapseModel::tc:
-      w.key("model", toml_string("tc"));
-      w.key("tc_time", num(c.tc_time), "1/omega");
-      break;
-    case CollapseModel::restitution_cutoff:
-      w.key("model", toml_string("restitution_cutoff"));
-      w.key("cutoff_velocity", num(c.cutoff_velocity), "sigma*omega");
-      break;
-  }
+  const char* model = c.model == CollapseModel::none ? "none" : c.model == CollapseModel::tc ? "tc" : "restitution_cutoff";
+  w.key("model", toml_string(model), "\"none\" | \"tc\" | \"restitution_cutoff\"");
+  w.key("tc_time", num(c.tc_time), "used when model = \"tc\", 1/omega");
+  w.key("cutoff_velocity", num(c.cutoff_velocity), "used when model = \"restitution_cutoff\", sigma*omega");
   w.comment("derived: " + std::to_string(s.grain_count()) + " grains, packing fraction " +
             num(s.packing_fraction()));
 

@@ -37,9 +37,10 @@ struct BoxSettings {
   double length_y = 0.0;  // L_y / sigma
   HorizontalBoundary boundaries = HorizontalBoundary::walls;
   BottomShape bottom = BottomShape::flat;
-  // Bowl only: the centre's gap at the middle of the nearest side wall is smaller than at
-  // the box centre by bowl_drop * L_z [assumed shape, physics.md].  0 for a flat bottom.
-  double bowl_drop = 0.0;
+  // Used with a bowl bottom: the centre's gap at the middle of the nearest side wall is
+  // smaller than at the box centre by bowl_drop * L_z [assumed shape, physics.md].  Kept
+  // (and validated) with a flat bottom too, so that the bottom can be switched by --set.
+  double bowl_drop = 0.01;
 
   double gap() const { return height - 1.0; }  // h = L_z - sigma, travel of a centre
   BowlShape bowl() const;                      // curvature 0 for a flat bottom
@@ -77,8 +78,9 @@ struct PairOverride {
 
 struct CollapseSettings {
   CollapseModel model = CollapseModel::none;
-  double tc_time = 0.0;          // TC model: elastic if either grain collided < t_c ago (1/omega)
-  double cutoff_velocity = 0.0;  // cutoff: elastic below this relative normal speed (sigma omega)
+  // Both parameters are kept whatever the model, so that the model can be switched by --set.
+  double tc_time = 1e-5;         // TC model: elastic if either grain collided < t_c ago (1/omega)
+  double cutoff_velocity = 1e-5;  // cutoff: elastic below this relative normal speed (sigma omega)
   bool operator==(const CollapseSettings&) const = default;
 };
 

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "shallowbox/core/scene.hpp"
+#include "shallowbox/core/toml_format.hpp"
 
 namespace shallowbox {
 
@@ -34,11 +35,7 @@ struct Bound {
   std::string describe(const std::string& key) const;
 };
 
-std::string number_text(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
+std::string number_text(double x) { return detail::shortest_number(x); }
 
 std::string Bound::describe(const std::string& key) const {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
@@ -82,11 +79,16 @@ class Errors {
     if (path.empty()) return source_;
     return path + ":" + std::to_string(region.begin.line);
   }
+  // The value as a user would write it: numbers in shortest form, strings double-quoted.
   static std::string value_text(const toml::node& node) {
-    std::ostringstream os;
-    if (node.is_table()) os << "{...}";
-    else if (node.is_array()) os << "[...]";
-    else node.visit([&](const auto& v) { os << v; });
+    if (node.is_table()) return "{...}";
+    if (node.is_array()) return "[...]";
+    if (auto s = node.as_string()) return detail::toml_string(s->get());
+    if (auto f = node.as_floating_point()) return detail::toml_float(f->get());
+    if (auto i = node.as_integer()) return std::to_string(i->get());
+    if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
+    std::ostringstream os;  // dates and times
+    node.visit([&](const auto& v) { os << v; });
     return os.str();
   }
   void bad_value(const toml::node& node, const std::string& key, const std::string& expected) {
@@ -257,20 +259,17 @@ BoxSettings read_box(const toml::table& t, Errors& errors) {
   box.length_y = r.number("length_y", box.length_x, greater_than(1.0), "L_y/sigma");
   box.boundaries = static_cast<HorizontalBoundary>(r.choice("boundaries", {"periodic", "walls"}, 1));
   box.bottom = static_cast<BottomShape>(r.choice("bottom", {"flat", "bowl"}, 0));
-  if (box.bottom == BottomShape::bowl) {
-    const double h = box.gap();
-    // The corners, at sqrt(2) times the wall distance, get twice the drop: keep their gap > 0.
-    const double max_drop = (h > 0.0 ? h : 0.0) / (2.0 * box.height);
-    box.bowl_drop = r.number("bowl_drop", 0.01, left_open(0.0, max_drop),
-                             "fraction of L_z by which the bowl narrows the gap at a side wall; "
-                             "the corners must keep a gap > 0");
-    if (box.boundaries == HorizontalBoundary::periodic) {
-      const toml::node* b = t.get("bottom");
-      errors.bad_value(*b, "box.bottom",
-                       "\"flat\" with box.boundaries = \"periodic\" (a bowl bottom needs side walls)");
-    }
-  } else if (const toml::node* d = r.find("bowl_drop")) {
-    errors.bad_value(*d, "box.bowl_drop", "no bowl_drop unless box.bottom = \"bowl\"");
+  // bowl_drop is read whatever the bottom, so that --set box.bottom=flat|bowl toggles it.
+  const double h = box.gap();
+  // The corners, at sqrt(2) times the wall distance, get twice the drop: keep their gap > 0.
+  const double max_drop = (h > 0.0 ? h : 0.0) / (2.0 * box.height);
+  box.bowl_drop = r.number("bowl_drop", 0.01, left_open(0.0, max_drop),
+                           "fraction of L_z by which a bowl bottom narrows the gap at the middle "
+                           "of a side wall; the corners must keep a gap > 0");
+  if (box.bottom == BottomShape::bowl && box.boundaries == HorizontalBoundary::periodic) {
+    const toml::node* b = t.get("bottom");
+    errors.bad_value(*b, "box.bottom",
+                     "\"flat\" with box.boundaries = \"periodic\" (a bowl bottom needs side walls)");
   }
   r.finish();
   return box;
@@ -402,19 +401,13 @@ CollapseSettings read_collapse(const toml::table& t, Errors& errors) {
   TableReader r(t, "collapse", errors);
   CollapseSettings c;
   c.model = static_cast<CollapseModel>(r.choice("model", {"none", "tc", "restitution_cutoff"}, 0));
-  auto only_with = [&](std::string_view key, std::string_view model) {
-    if (const toml::node* n = r.find(key))
-      errors.bad_value(*n, r.key_path(key), "no " + std::string(key) + " unless collapse.model = \"" +
-                                                std::string(model) + "\"");
-  };
-  if (c.model == CollapseModel::tc)
-    c.tc_time = r.number("tc_time", 1e-5, greater_than(0.0),
-                         "t_c in 1/omega: a collision is elastic if either grain collided less than t_c ago");
-  else only_with("tc_time", "tc");
-  if (c.model == CollapseModel::restitution_cutoff)
-    c.cutoff_velocity = r.number("cutoff_velocity", 1e-5, greater_than(0.0),
-                                 "sigma*omega: collisions slower than this (normal) are elastic");
-  else only_with("cutoff_velocity", "restitution_cutoff");
+  // Both parameters are read whatever the model, so --set collapse.model=... toggles it.
+  c.tc_time = r.number("tc_time", 1e-5, greater_than(0.0),
+                       "t_c in 1/omega: with model = \"tc\", a collision is elastic if either grain "
+                       "collided less than t_c ago");
+  c.cutoff_velocity = r.number("cutoff_velocity", 1e-5, greater_than(0.0),
+                               "sigma*omega: with model = \"restitution_cutoff\", collisions slower "
+                               "than this (normal) are elastic");
   r.finish();
   return c;
 }

@@ -1,0 +1,308 @@
+#include "shallowbox/core/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "shallowbox/core/output.hpp"
+
+using namespace shallowbox;
+
+namespace {
+
+const std::string models = SHALLOWBOX_MODELS_DIR;
+
+// A small valid scene; tests edit one line of it.
+const std::string minimal = R"(description = "test"
+[box]
+height = 1.78
+length_x = 20.0
+boundaries = "walls"
+bottom = "flat"
+
+[drive]
+waveform = "biparabolic"
+amplitude = 0.062
+frequency = 11.0
+
+[[species]]
+name = "light"
+mass = 1.0
+count = 10
+restitution = 0.97
+tangential_restitution = 0.97
+static_friction = 0.1
+dynamic_friction = 0.05
+
+[[species]]
+name = "heavy"
+mass = 7.8
+count = 5
+restitution = 0.94
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The messages of a scene that must be rejected (empty if it was accepted).
+std::string rejection(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scene(text, "test.toml", overrides);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_REJECTED_WITH(text, fragment)                                        \
+  do {                                                                              \
+    const std::string msg_ = rejection(text);                                       \
+    EXPECT_NE(msg_.find(fragment), std::string::npos) << "message was: " << msg_;   \
+  } while (false)
+
+}  // namespace
+
+TEST(Scene, BundledScenesMatchThePapersTable) {
+  const Scene s1 = load_scene(models + "/S1.toml");
+  EXPECT_EQ(s1.box.boundaries, HorizontalBoundary::periodic);
+  EXPECT_EQ(s1.box.bottom, BottomShape::flat);
+  EXPECT_DOUBLE_EQ(s1.box.height, 1.82);
+  EXPECT_DOUBLE_EQ(s1.box.length_x, 40.0);
+  EXPECT_DOUBLE_EQ(s1.drive.amplitude, 0.15);
+  EXPECT_DOUBLE_EQ(s1.drive.frequency, 7.0);
+  const int L = s1.species_index("light"), H = s1.species_index("heavy");
+  ASSERT_GE(L, 0);
+  ASSERT_GE(H, 0);
+  EXPECT_DOUBLE_EQ(s1.species[H].mass / s1.species[L].mass, 10.0);
+  EXPECT_EQ(s1.species[L].count, 1000);
+  EXPECT_EQ(s1.species[H].count, 500);
+  EXPECT_NEAR(s1.packing_fraction(), 0.736, 5e-4);  // the paper's rho for S1
+
+  for (const char* name : {"/S2_A0.055.toml", "/S2_A0.062.toml"}) {
+    const Scene s2 = load_scene(models + name);
+    EXPECT_EQ(s2.box.boundaries, HorizontalBoundary::walls);
+    EXPECT_EQ(s2.box.bottom, BottomShape::bowl);
+    EXPECT_DOUBLE_EQ(s2.box.bowl_drop, 0.01);
+    EXPECT_DOUBLE_EQ(s2.box.height, 1.78);
+    const int l = s2.species_index("light"), h = s2.species_index("heavy");
+    EXPECT_DOUBLE_EQ(s2.species[h].mass, 7.8);
+    EXPECT_EQ(s2.species[l].count, 291);
+    EXPECT_EQ(s2.species[h].count, 170);
+    EXPECT_DOUBLE_EQ(s2.species[l].coefficients.normal_restitution, 0.97);
+    EXPECT_DOUBLE_EQ(s2.species[h].coefficients.normal_restitution, 0.94);
+    EXPECT_DOUBLE_EQ(s2.drive.frequency, 11.0);
+    // The bowl: the centre's gap at the middle of a side wall is 1% of L_z smaller.
+    const BowlShape b = s2.box.bowl();
+    EXPECT_NEAR(b.curvature * 16.5 * 16.5, 0.01 * 1.78, 1e-15);
+    // Mixing rule: the L-H pair takes the arithmetic mean.
+    EXPECT_DOUBLE_EQ(s2.pair_coefficients(l, h).normal_restitution, 0.955);
+  }
+  EXPECT_DOUBLE_EQ(load_scene(models + "/S2_A0.055.toml").drive.amplitude, 0.055);
+  EXPECT_DOUBLE_EQ(load_scene(models + "/S2_A0.062.toml").drive.amplitude, 0.062);
+}
+
+TEST(Scene, ResolvedSceneReloadsToTheSameScene) {
+  for (const char* name : {"/S1.toml", "/S2_A0.055.toml", "/S2_A0.062.toml"}) {
+    const Scene s = load_scene(models + name);
+    const std::string resolved = to_toml(s);
+    const Scene again = parse_scene(resolved, "resolved.toml");
+    EXPECT_EQ(again, s) << name << "\n" << resolved;
+    EXPECT_EQ(to_toml(again), resolved);
+  }
+  // Every optional part present, awkward numbers included.
+  const std::string full = minimal + R"(
+[pairs]
+mixing = "geometric"
+[[pairs.override]]
+species = ["heavy", "light"]
+restitution = 0.3333333333333333
+[collapse]
+model = "restitution_cutoff"
+cutoff_velocity = 1e-7
+[maps]
+tolerance = 1e-13
+[lattice]
+seed = 12345678901
+[simulation]
+periods = 7
+[analysis]
+burst_threshold = 3.5
+)";
+  const Scene s = parse_scene(full, "full.toml");
+  ASSERT_TRUE(s.maps && s.lattice && s.simulation && s.analysis);
+  ASSERT_EQ(s.pair_overrides.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.pair_coefficients(0, 1).normal_restitution, 0.3333333333333333);
+  // Unset override keys come from the mixing rule (geometric mean of the frictions).
+  EXPECT_DOUBLE_EQ(s.pair_coefficients(0, 1).static_friction, 0.0);
+  EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
+}
+
+TEST(Scene, SectionsATierDoesNotUseStayOut) {
+  const Scene s = parse_scene(minimal, "m.toml");
+  EXPECT_FALSE(s.maps || s.lattice || s.simulation || s.analysis);
+  const std::string text = to_toml(s);
+  for (const char* section : {"[maps]", "[lattice]", "[simulation]", "[analysis]"})
+    EXPECT_EQ(text.find(section), std::string::npos) << section;
+  // Frictionless species get the neutral tangential coefficient.
+  EXPECT_TRUE(s.species[1].coefficients.smooth());
+}
+
+TEST(Scene, OverridesAreAppliedAndValidatedLikeTheFile) {
+  const Scene s = parse_scene(minimal, "m.toml",
+                              {"drive.amplitude=0.07", "species.heavy.count=6", "box.boundaries=periodic",
+                               "simulation.seed=42", "drive.waveform=sine"});
+  EXPECT_DOUBLE_EQ(s.drive.amplitude, 0.07);
+  EXPECT_EQ(s.species[1].count, 6);
+  EXPECT_EQ(s.box.boundaries, HorizontalBoundary::periodic);
+  EXPECT_EQ(s.drive.waveform, WaveformKind::sine);
+  ASSERT_TRUE(s.simulation);
+  EXPECT_EQ(s.simulation->seed, 42u);
+
+  EXPECT_EQ(rejection(minimal, {"drive.amplitude=-1"}),
+            "test.toml: --set drive.amplitude=-1: drive.amplitude = -1: expected drive.amplitude > 0 (A/sigma)");
+  EXPECT_NE(rejection(minimal, {"species.medium.count=3"}).find("NAME a declared species"), std::string::npos);
+  EXPECT_NE(rejection(minimal, {"drive.amplitude"}).find("expected key=value"), std::string::npos);
+  EXPECT_NE(rejection(minimal, {"drive=3"}).find("is a section of the scene"), std::string::npos);
+  EXPECT_NE(rejection(minimal, {"drive.amplitud=0.1"}).find("did you mean amplitude?"), std::string::npos);
+  // The S2 bowl can be switched off for a with/without comparison.
+  EXPECT_EQ(load_scene(models + "/S2_A0.062.toml", {"box.bottom=flat"}).box.bottom, BottomShape::flat);
+}
+
+// One test per class of bad input; each checks location, key, value and expectation.
+TEST(SceneBadInput, UnknownKeysAreRejectedWithASuggestion) {
+  EXPECT_REJECTED_WITH(replace(minimal, "height = 1.78", "heigth = 1.78"),
+                       "test.toml:3: box.heigth = 1.78: expected no such key (did you mean height?)");
+  EXPECT_REJECTED_WITH(minimal + "[drvie]\nx = 1\n", "drvie = {...}: expected a top-level section");
+}
+
+TEST(SceneBadInput, WrongTypesAreRejected) {
+  EXPECT_REJECTED_WITH(replace(minimal, "amplitude = 0.062", "amplitude = \"big\""),
+                       "test.toml:10: drive.amplitude = \"big\": expected a number: drive.amplitude > 0");
+  EXPECT_REJECTED_WITH(replace(minimal, "count = 10", "count = 10.5"),
+                       "test.toml:16: species.light.count = 10.5: expected an integer species.light.count >= 0");
+  EXPECT_REJECTED_WITH("drive = 3\n" + replace(minimal, "[drive]", "[drivex]"),
+                       "test.toml:1: drive = 3: expected a table [drive]");
+}
+
+TEST(SceneBadInput, MissingRequiredKeysAreNamed) {
+  EXPECT_REJECTED_WITH(replace(minimal, "height = 1.78\n", ""),
+                       "test.toml:2: box.height is missing: expected 1 < box.height < 2");
+  EXPECT_REJECTED_WITH(replace(minimal, "mass = 7.8\n", ""), "species.heavy.mass is missing");
+  EXPECT_REJECTED_WITH(replace(minimal, "waveform = \"biparabolic\"\n", ""),
+                       "drive.waveform is missing: expected one of \"sine\", \"biparabolic\"");
+  EXPECT_REJECTED_WITH(replace(minimal, "frequency = 11.0\n", ""), "drive.frequency is missing");
+  // ... but without gravity the frequency is not needed.
+  EXPECT_EQ(rejection(replace(minimal, "frequency = 11.0\n", "gravity = false\n")), "");
+  EXPECT_REJECTED_WITH(replace(minimal, "tangential_restitution = 0.97\n", ""),
+                       "species.light.tangential_restitution is missing: expected -1 <= "
+                       "species.light.tangential_restitution <= 1 (tangential restitution beta0; required when "
+                       "friction is > 0)");
+}
+
+TEST(SceneBadInput, ShallowBoxHeightMustLieBetweenOneAndTwoDiameters) {
+  EXPECT_REJECTED_WITH(replace(minimal, "height = 1.78", "height = 2.0"),
+                       "test.toml:3: box.height = 2.0: expected 1 < box.height < 2 (L_z/sigma");
+  EXPECT_REJECTED_WITH(replace(minimal, "height = 1.78", "height = 1"), "box.height = 1: expected 1 < box.height < 2");
+}
+
+TEST(SceneBadInput, OutOfRangeAndNonFiniteNumbersAreRejected) {
+  EXPECT_REJECTED_WITH(replace(minimal, "amplitude = 0.062", "amplitude = -0.1"),
+                       "test.toml:10: drive.amplitude = -0.1: expected drive.amplitude > 0 (A/sigma)");
+  EXPECT_REJECTED_WITH(replace(minimal, "restitution = 0.94", "restitution = 0.0"),
+                       "species.heavy.restitution = 0.0: expected 0 < species.heavy.restitution <= 1");
+  EXPECT_REJECTED_WITH(replace(minimal, "restitution = 0.94", "restitution = 1.01"),
+                       "species.heavy.restitution = 1.01: expected 0 < species.heavy.restitution <= 1");
+  EXPECT_REJECTED_WITH(replace(minimal, "tangential_restitution = 0.97", "tangential_restitution = 1.5"),
+                       "expected -1 <= species.light.tangential_restitution <= 1");
+  EXPECT_REJECTED_WITH(replace(minimal, "frequency = 11.0", "frequency = nan"),
+                       "drive.frequency = nan: expected a finite number");
+  EXPECT_REJECTED_WITH(replace(minimal, "length_x = 20.0", "length_x = inf"), "box.length_x = inf: expected a finite number");
+  EXPECT_REJECTED_WITH(replace(minimal, "mass = 7.8", "mass = 0"), "species.heavy.mass = 0: expected species.heavy.mass > 0");
+}
+
+TEST(SceneBadInput, NegativeCountsAreRejected) {
+  EXPECT_REJECTED_WITH(replace(minimal, "count = 5", "count = -3"),
+                       "test.toml:25: species.heavy.count = -3: expected an integer species.heavy.count >= 0");
+}
+
+TEST(SceneBadInput, DynamicFrictionAboveStaticIsRejected) {
+  EXPECT_REJECTED_WITH(replace(minimal, "dynamic_friction = 0.05", "dynamic_friction = 0.2"),
+                       "test.toml:20: species.light.dynamic_friction = 0.2: expected "
+                       "species.light.dynamic_friction <= static_friction (= 0.1)");
+}
+
+TEST(SceneBadInput, MoreGrainsThanFitAreRejected) {
+  EXPECT_REJECTED_WITH(replace(minimal, "count = 10", "count = 100000"),
+                       "test.toml:2: species counts total = 100005: expected at most");
+  // The bound is about the projected packing: a near-2-sigma box holds far more than a
+  // near-1-sigma one.
+  BoxSettings b;
+  b.length_x = b.length_y = 20.0;
+  b.height = 1.01;
+  const long thin = max_grains_that_fit(b);
+  b.height = 1.99;
+  EXPECT_GT(max_grains_that_fit(b), 5 * thin);
+}
+
+TEST(SceneBadInput, SpeciesMustBeNamedUniquely) {
+  EXPECT_REJECTED_WITH(replace(minimal, "name = \"heavy\"", "name = \"light\""),
+                       "test.toml:23: species.light.name = \"light\": expected a name no other species has");
+  EXPECT_REJECTED_WITH(replace(minimal, "name = \"heavy\"", "name = \"he avy\""), "expected a non-empty string");
+}
+
+TEST(SceneBadInput, ImpossibleGeometriesAreRejected) {
+  EXPECT_REJECTED_WITH(replace(replace(minimal, "bottom = \"flat\"", "bottom = \"bowl\""), "\"walls\"", "\"periodic\""),
+                       "box.bottom = \"bowl\": expected \"flat\" with box.boundaries = \"periodic\"");
+  EXPECT_REJECTED_WITH(replace(minimal, "bottom = \"flat\"", "bottom = \"bowl\"\nbowl_drop = 0.3"),
+                       "box.bowl_drop = 0.3: expected 0 < box.bowl_drop <= 0.219");
+  EXPECT_REJECTED_WITH(replace(minimal, "boundaries = \"walls\"", "boundaries = \"open\""),
+                       "box.boundaries = \"open\": expected one of \"periodic\", \"walls\"");
+}
+
+TEST(SceneBadInput, PairOverridesMustNameDeclaredSpecies) {
+  EXPECT_REJECTED_WITH(minimal + "[pairs]\n[[pairs.override]]\nspecies = [\"light\", \"steel\"]\nrestitution = 0.9\n",
+                       "pairs.override[0].species = [...]: expected names of declared species (light, heavy)");
+}
+
+TEST(SceneBadInput, TomlSyntaxErrorsGiveLineAndColumn) {
+  EXPECT_REJECTED_WITH(replace(minimal, "amplitude = 0.062", "amplitude = = 0.062"), "test.toml:10:");
+  EXPECT_REJECTED_WITH(replace(minimal, "amplitude = 0.062", "amplitude = = 0.062"), "not valid TOML");
+}
+
+TEST(SceneBadInput, EveryProblemOfAFileIsReportedAtOnce) {
+  std::string bad = replace(replace(minimal, "height = 1.78", "height = 3"), "amplitude = 0.062", "amplitude = 0");
+  try {
+    parse_scene(bad, "test.toml");
+    FAIL() << "accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.messages().size(), 2u) << e.what();
+  }
+}
+
+TEST(SceneBadInput, UnreadableFileIsNamed) {
+  try {
+    load_scene("/nonexistent/scene.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/scene.toml: cannot open scene file");
+  }
+}
+
+TEST(ResolvedSceneFile, IsWrittenAtomicallyBesideTheResults) {
+  const auto dir = std::filesystem::temp_directory_path() / "shallowbox_scene_test";
+  std::filesystem::remove_all(dir);
+  const Scene s = parse_scene(minimal, "m.toml");
+  const auto path = write_resolved_scene(dir / "run", s);
+  EXPECT_EQ(load_scene(path), s);
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "run"))
+    EXPECT_EQ(entry.path().filename(), "scene.toml") << "left a temporary behind";
+  EXPECT_THROW(write_file_atomically(dir / "no" / "such" / "dir" / "x", "y"), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
