@@ -1,1 +1,4 @@
-
+# Benchmarks (Google Benchmark); results and the commands that made them: docs/PERFORMANCE.md.
+find_package(benchmark REQUIRED)
+add_executable(bench_contact_time contact_time_bench.cpp)
+target_link_libraries(bench_contact_time PRIVATE shallowbox::core benchmark::benchmark shallowbox_warnings)

@@ -17,6 +17,20 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   CommandRunner run;
   register_check(app, run);
+  if (argc > 1 && argv[1][0] != '-') {  // name an unknown command instead of "subcommand required"
+    const std::string name = argv[1];
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->get_name() == name;
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "shallowbox: unknown command '" << name << "'; commands: " << names
+                << " (run 'shallowbox --help')\n";
+      return exit_bad_input;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

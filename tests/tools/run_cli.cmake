@@ -1,0 +1,20 @@
+# Runs the shallowbox executable once and checks its exit status and output.
+#   -DEXE=... -DARGS="a|b|c" -DRC=expected-status
+#   [-DSTDOUT=regex] [-DSTDERR=regex] [-DNO_STDOUT=1]  [-DOUT_FILE=path: stdout copied there]
+string(REPLACE "|" ";" ARGS "${ARGS}")
+execute_process(COMMAND ${EXE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc STREQUAL RC)
+  message(FATAL_ERROR "exit status ${rc}, expected ${RC}\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
+  message(FATAL_ERROR "stdout does not match '${STDOUT}':\n${out}")
+endif()
+if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
+  message(FATAL_ERROR "stderr does not match '${STDERR}':\n${err}")
+endif()
+if(NO_STDOUT AND NOT out STREQUAL "")
+  message(FATAL_ERROR "expected nothing on stdout for bad input, got:\n${out}")
+endif()
+if(DEFINED OUT_FILE)
+  file(WRITE ${OUT_FILE} "${out}")
+endif()
