@@ -2,6 +2,9 @@
 add_executable(shallowbox
   shallowbox.cpp
   cli_common.cpp
-  commands/check.cpp)
-target_link_libraries(shallowbox PRIVATE shallowbox::core CLI11::CLI11 shallowbox_warnings)
+  commands/check.cpp
+  commands/fixed_point.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps CLI11::CLI11 nlohmann_json::nlohmann_json
+                      shallowbox_warnings)
 target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}")

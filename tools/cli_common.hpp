@@ -31,5 +31,6 @@ struct SceneArguments {
 // Each command registers itself with a callback that returns the exit status.
 using CommandRunner = std::function<int()>;
 void register_check(CLI::App& app, CommandRunner& run);
+void register_fixed_point(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

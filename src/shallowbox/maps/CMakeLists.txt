@@ -1,0 +1,8 @@
+add_library(shallowbox_maps
+  single_grain.cpp
+  impact_map.cpp
+  closed_form.cpp
+  stability.cpp
+  periodic_orbit.cpp)
+add_library(shallowbox::maps ALIAS shallowbox_maps)
+target_link_libraries(shallowbox_maps PUBLIC shallowbox::core PRIVATE shallowbox_warnings)

@@ -1,0 +1,81 @@
+#include "shallowbox/maps/single_grain.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace shallowbox::maps {
+
+SingleGrainModel single_grain_model(const Scene& scene, int species, bool gravity) {
+  SingleGrainModel m;
+  m.waveform = scene.drive.waveform;
+  m.amplitude = scene.drive.amplitude;
+  m.gravity = gravity ? scene.drive.gravity_acceleration() : 0.0;
+  m.box_height = scene.box.height;
+  m.mass = scene.species[species].mass;
+  m.wall = scene.wall_coefficients(species);
+  return m;
+}
+
+std::vector<std::string> model_parameter_keys(const Scene& scene, int species) {
+  const std::string s = "species." + scene.species[species].name + ".";
+  return {"drive.amplitude", "drive.frequency", "box.height", s + "restitution", s + "tangential_restitution",
+          s + "static_friction", s + "dynamic_friction", s + "mass"};
+}
+
+ModelParameter::ModelParameter(std::string_view key, const Scene& scene, int species) : key_(key) {
+  const std::string s = "species." + scene.species[species].name + ".";
+  if (key == "drive.amplitude") kind_ = Kind::amplitude;
+  else if (key == "drive.frequency") kind_ = Kind::frequency;
+  else if (key == "box.height") kind_ = Kind::height;
+  else if (key == s + "restitution") kind_ = Kind::restitution;
+  else if (key == s + "tangential_restitution") kind_ = Kind::tangential_restitution;
+  else if (key == s + "static_friction") kind_ = Kind::static_friction;
+  else if (key == s + "dynamic_friction") kind_ = Kind::dynamic_friction;
+  else if (key == s + "mass") kind_ = Kind::mass;
+  else {
+    std::string keys;
+    for (const auto& k : model_parameter_keys(scene, species)) keys += (keys.empty() ? "" : ", ") + k;
+    throw std::invalid_argument("--param " + std::string(key) + ": expected a parameter of the single-grain model: " + keys);
+  }
+}
+
+double ModelParameter::get(const SingleGrainModel& m) const {
+  switch (kind_) {
+    case Kind::amplitude: return m.amplitude;
+    case Kind::frequency: return m.gravity > 0.0 ? 1.0 / std::sqrt(m.gravity) : HUGE_VAL;
+    case Kind::height: return m.box_height;
+    case Kind::restitution: return m.wall.normal_restitution;
+    case Kind::tangential_restitution: return m.wall.tangential_restitution;
+    case Kind::static_friction: return m.wall.static_friction;
+    case Kind::dynamic_friction: return m.wall.dynamic_friction;
+    case Kind::mass: return m.mass;
+  }
+  return 0.0;
+}
+
+void ModelParameter::set(SingleGrainModel& m, double v) const {
+  switch (kind_) {
+    case Kind::amplitude: m.amplitude = v; break;
+    case Kind::frequency: m.gravity = 1.0 / (v * v); break;
+    case Kind::height: m.box_height = v; break;
+    case Kind::restitution: m.wall.normal_restitution = v; break;
+    case Kind::tangential_restitution: m.wall.tangential_restitution = v; break;
+    case Kind::static_friction: m.wall.static_friction = v; break;
+    case Kind::dynamic_friction: m.wall.dynamic_friction = v; break;
+    case Kind::mass: m.mass = v; break;
+  }
+}
+
+bool ModelParameter::allowed(double v) const {
+  if (!std::isfinite(v)) return false;
+  switch (kind_) {
+    case Kind::amplitude: case Kind::frequency: case Kind::mass: return v > 0.0;
+    case Kind::height: return v > 1.0 && v < 2.0;
+    case Kind::restitution: return v > 0.0 && v <= 1.0;
+    case Kind::tangential_restitution: return v >= -1.0 && v <= 1.0;
+    case Kind::static_friction: case Kind::dynamic_friction: return v >= 0.0;
+  }
+  return false;
+}
+
+}  // namespace shallowbox::maps

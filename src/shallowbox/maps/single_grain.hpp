@@ -1,0 +1,62 @@
+#pragma once
+// The single-grain model of the maps tier: one sphere between the flat bottom and lid of
+// the box, which moves as Z(t) (physics.md, "The single-grain fixed point").
+//
+// The grain's centre moves between the plates' contact surfaces Z(t) + 1/2 (bottom) and
+// Z(t) + L_z - 1/2 (lid), in free flight under gravity g between impacts; each impact is
+// core's collision law against a flat wall (vertically: v' - Zdot = -alpha (v - Zdot)).
+// The bowl's curvature is neglected here (c r^2 ~ 1e-2 sigma at the walls of S2, and the
+// fixed point lives where heavy grains gather, at the centre, where the bowl is flat).
+//
+// Units: sigma, m_L, 1/omega; a drive period is 2 pi.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shallowbox/core/collision.hpp"
+#include "shallowbox/core/scene.hpp"
+#include "shallowbox/core/waveform.hpp"
+
+namespace shallowbox::maps {
+
+struct SingleGrainModel {
+  WaveformKind waveform = WaveformKind::sine;
+  double amplitude = 0.0;   // A/sigma
+  double gravity = 0.0;     // g in sigma omega^2 (0: no gravity)
+  double box_height = 1.5;  // L_z/sigma
+  double mass = 1.0;        // m/m_L (energies only)
+  ContactCoefficients wall; // the species' coefficients against the plates
+
+  double gap() const { return box_height - 1.0; }
+  Waveform drive() const { return make_waveform(waveform, amplitude); }
+};
+
+// The model for species `species` of a scene; `gravity` false drops gravity whatever the
+// scene says (the paper's zero-gravity approximation).
+SingleGrainModel single_grain_model(const Scene& scene, int species, bool gravity);
+
+// A scene key the maps tier can vary (continuation, scans), with its current value.
+// Keys: drive.amplitude, drive.frequency (omega sqrt(sigma/g); needs gravity), box.height,
+// and species.NAME.{restitution, tangential_restitution, static_friction,
+// dynamic_friction, mass} for the model's species.
+class ModelParameter {
+ public:
+  // Throws std::invalid_argument naming the key and the allowed ones.
+  ModelParameter(std::string_view key, const Scene& scene, int species);
+  double get(const SingleGrainModel& m) const;
+  void set(SingleGrainModel& m, double value) const;
+  // Whether a value is physically allowed (the same ranges as the scene loader).
+  bool allowed(double value) const;
+  const std::string& key() const { return key_; }
+
+ private:
+  enum class Kind { amplitude, frequency, height, restitution, tangential_restitution, static_friction,
+                    dynamic_friction, mass };
+  Kind kind_;
+  std::string key_;
+};
+
+std::vector<std::string> model_parameter_keys(const Scene& scene, int species);
+
+}  // namespace shallowbox::maps

@@ -1,0 +1,142 @@
+// shallowbox fixed-point SCENE --species NAME: every periodic orbit of one grain.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "../cli_common.hpp"
+#include "shallowbox/maps/closed_form.hpp"
+#include "shallowbox/maps/periodic_orbit.hpp"
+
+namespace shallowbox::cli {
+
+namespace {
+
+nlohmann::json complex_list(const std::array<std::complex<double>, 2>& z) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : z) out.push_back({c.real(), c.imag()});
+  return out;
+}
+
+nlohmann::json eigenvector_list(const Eigen::Matrix2cd& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int k = 0; k < 2; ++k)
+    out.push_back({{v(0, k).real(), v(0, k).imag()}, {v(1, k).real(), v(1, k).imag()}});
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json orbit_json(const maps::PeriodicOrbit& o) {
+  nlohmann::json impacts = nlohmann::json::array();
+  for (std::size_t k = 0; k < o.impacts.size(); ++k)
+    impacts.push_back({{"plate", std::string(1, maps::plate_letter(o.impacts[k].plate))},
+                       {"phase", maps::wrap_phase(o.impacts[k].time)},
+                       {"time", o.impacts[k].time},
+                       {"velocity_after", o.impacts[k].velocity}});
+  return {{"sequence", o.sequence},
+          {"period", o.period},
+          {"bottom_impact_phase", o.bottom_impact_phase()},
+          {"bottom_impact_velocity", o.impacts[0].velocity},
+          {"vertical_energy", o.vertical_energy},
+          {"multipliers", complex_list(o.vertical.multipliers)},
+          {"eigenvectors", eigenvector_list(o.vertical.eigenvectors)},
+          {"transverse_multipliers", complex_list(o.transverse.multipliers)},
+          {"transverse_eigenvectors", eigenvector_list(o.transverse.eigenvectors)},
+          {"stable", o.stable()},
+          {"classification", maps::to_string(o.vertical.type)},
+          {"transverse_classification", maps::to_string(o.transverse.type)},
+          {"stick_radius", std::isfinite(o.stick_radius) ? nlohmann::json(o.stick_radius) : nlohmann::json(nullptr)},
+          {"impacts", impacts}};
+}
+
+int species_or_throw(const Scene& scene, const std::string& name) {
+  const int i = scene.species_index(name);
+  if (i >= 0) return i;
+  std::string names;
+  for (const auto& s : scene.species) names += (names.empty() ? "" : ", ") + s.name;
+  throw BadInput("--species " + name + ": expected a species of the scene (" + names + ")");
+}
+
+maps::OrbitOptions orbit_options(const Scene& scene) {
+  maps::OrbitOptions o;
+  const MapsSettings settings = scene.maps.value_or(MapsSettings{});
+  o.tolerance = settings.tolerance;
+  o.max_iterations = settings.max_iterations;
+  o.phase_samples = settings.phase_samples;
+  return o;
+}
+
+void register_fixed_point(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "fixed-point",
+      "Find every periodic orbit of one grain of a species between the moving plates (the\n"
+      "single-grain impact map, flat plates): by default the period-1 orbits, i.e. the\n"
+      "fixed points; --period N for N drive periods. Each orbit: impact sequence (b = bottom,\n"
+      "t = lid), bottom impact phase (rad, plate phase in (-pi, pi]), velocity just after it\n"
+      "(sigma omega), time-averaged vertical kinetic energy (m_L (sigma omega)^2), vertical\n"
+      "and transverse (horizontal/spin) multipliers, eigenvectors, classification. Prints to\n"
+      "standard output (a table, or JSON with --json); writes no file.");
+  struct Args {
+    SceneArguments scene;
+    std::string species;
+    bool no_gravity = false;
+    int period = 1;
+    std::vector<std::string> sequences;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_option("--species", a->species, "Species name in the scene (e.g. heavy)")->required();
+  cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity (the paper's approximation; adds the closed form)");
+  cmd->add_option("--period", a->period, "Drive periods of the orbits sought (default 1)")->check(CLI::Range(1, 16));
+  cmd->add_option("--sequence", a->sequences,
+                  "Only these impact sequences (e.g. bt, bbt); default: all with up to 2N impacts")
+      ->take_all();
+  cmd->add_flag("--json", a->json, "Print one JSON object {\"fixed_points\": [...]}");
+  cmd->callback([&run, a] {
+    run = [a] {
+      for (const auto& s : a->sequences)
+        if (s.empty() || s[0] != 'b' || s.find_first_not_of("bt") != std::string::npos)
+          throw BadInput("--sequence " + s + ": expected letters b (bottom) and t (lid), starting with b");
+      const Scene scene = a->scene.load();
+      const int sp = species_or_throw(scene, a->species);
+      const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
+      const auto orbits = maps::find_periodic_orbits(model, a->period, orbit_options(scene), a->sequences);
+      if (a->json) {
+        nlohmann::json out = {{"scene", a->scene.path}, {"species", a->species}, {"gravity", model.gravity > 0.0},
+                              {"units", {{"phase", "rad"}, {"velocity", "sigma omega"}, {"energy", "m_L (sigma omega)^2"},
+                                         {"time", "1/omega"}}}};
+        out["fixed_points"] = nlohmann::json::array();
+        for (const auto& o : orbits) out["fixed_points"].push_back(orbit_json(o));
+        if (model.gravity == 0.0 && a->period == 1) {
+          nlohmann::json cf = nlohmann::json::array();
+          for (const auto& c : maps::zero_gravity_fixed_points(model))
+            cf.push_back({{"bottom_impact_phase", c.bottom_impact_phase}, {"speed", c.speed}, {"vertical_energy", c.vertical_energy}});
+          out["closed_form"] = cf;
+        }
+        std::cout << out.dump(2) << "\n";
+        return exit_ok;
+      }
+      std::printf("# %s, species %s (m = %g m_L), %s, %s drive, period %d: %zu orbit(s)\n", a->scene.path.c_str(),
+                  a->species.c_str(), model.mass, model.gravity > 0.0 ? "gravity" : "no gravity",
+                  std::string(to_string(model.waveform)).c_str(), a->period, orbits.size());
+      std::printf("%-8s %12s %12s %12s  %-26s %-13s %-26s %s\n", "sequence", "phase_rad", "v_after", "E_v", "multipliers",
+                  "class", "transverse |mult|", "stable");
+      for (const auto& o : orbits) {
+        char mult[64], trans[64];
+        std::snprintf(mult, sizeof mult, "%.4g%+.4gi, %.4g%+.4gi", o.vertical.multipliers[0].real(),
+                      o.vertical.multipliers[0].imag(), o.vertical.multipliers[1].real(), o.vertical.multipliers[1].imag());
+        std::snprintf(trans, sizeof trans, "%.4g, %.4g", std::abs(o.transverse.multipliers[0]),
+                      std::abs(o.transverse.multipliers[1]));
+        std::printf("%-8s %12.8f %12.8f %12.8f  %-26s %-13s %-26s %s\n", o.sequence.c_str(), o.bottom_impact_phase(),
+                    o.impacts[0].velocity, o.vertical_energy, mult, maps::to_string(o.vertical.type).c_str(), trans,
+                    o.stable() ? "yes" : "no");
+      }
+      if (orbits.empty()) std::printf("# no periodic orbit of period %d found\n", a->period);
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli
