@@ -14,4 +14,5 @@ function(shallowbox_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(maps)
 add_subdirectory(tools)

@@ -289,3 +289,19 @@ TEST(FirstPlateContact, FreeGrainWithoutGravityNeverMeetsAPlateMovingAwayFaster)
   EXPECT_EQ(r.status, ContactStatus::no_contact);
   EXPECT_LE(r.iterations, 2);
 }
+
+TEST(FirstPlateContact, TerminatesForTimesFarFromTheOrigin) {
+  // At t ~ 1e17 consecutive half periods round to the same double; the solver must still
+  // return (callers are told to keep times local, but a bad Newton step may not).
+  const BiparabolicDrive bip(0.1);
+  const SineDrive sine(0.1);
+  for (double t0 : {1e12, 1e17, 1e300}) {
+    const PlateGap gap = bottom_gap(t0, 0.8, 0.3, 0.01);
+    const ContactResult a = first_plate_contact(bip, gap, t0 + 100.0);
+    const ContactResult b = first_plate_contact(sine, gap, t0 + 100.0);
+    EXPECT_LE(a.iterations, 1000);
+    EXPECT_LE(b.iterations, 2000);
+  }
+  const PlateGap nan_gap = bottom_gap(NAN, 0.8, 0.3, 0.01);
+  EXPECT_EQ(first_plate_contact(bip, nan_gap, 10.0).status, ContactStatus::no_contact);
+}

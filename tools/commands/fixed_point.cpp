@@ -112,7 +112,13 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
         if (model.gravity == 0.0 && a->period == 1) {
           nlohmann::json cf = nlohmann::json::array();
           for (const auto& c : maps::zero_gravity_fixed_points(model))
-            cf.push_back({{"bottom_impact_phase", c.bottom_impact_phase}, {"speed", c.speed}, {"vertical_energy", c.vertical_energy}});
+          {
+            // The closed form knows nothing of the plates' paths between impacts: check it on the map.
+            const maps::PeriodicOrbit check = maps::evaluate_orbit(model, "bt", 1, {c.bottom_impact_phase, c.speed, maps::Plate::bottom});
+            cf.push_back({{"bottom_impact_phase", c.bottom_impact_phase}, {"speed", c.speed},
+                          {"vertical_energy", c.vertical_energy}, {"valid", check.status == maps::OrbitStatus::converged},
+                          {"status", check.message}});
+          }
           out["closed_form"] = cf;
         }
         std::cout << out.dump(2) << "\n";

@@ -29,6 +29,7 @@
 // Times are in 1/omega and should be kept local (within a few periods of 0): callers that
 // run long count whole periods separately.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -120,10 +121,14 @@ ContactResult first_plate_contact(const Drive& drive, const PlateGap& gap, doubl
   const double tol = options.gap_tolerance;
   if constexpr (Drive::piecewise_quadratic) {
     // Half period by half period: f is the quadratic fa + fpa w + h w^2 in w = t - a.
-    long k = Drive::half_period_index(gap.t0);
+    // Loop over half-period indices, not times: that terminates whatever t0 is (at huge t,
+    // k pi + pi may round to k pi).
+    if (!(t_end >= gap.t0)) return result;  // also rejects NaN
+    const long last = Drive::half_period_index(t_end);
     double a = gap.t0;
-    while (a <= t_end) {
+    for (long k = Drive::half_period_index(gap.t0); k <= last; ++k) {
       const DriveParabola piece = drive.half_period(k);
+      a = std::max(a, piece.start);
       const double b = std::min(piece.start + half_drive_period, t_end);
       const double h = gap.p2 + gap.drive_sign * piece.c2;
       const double fa = gap.value(drive, a);
@@ -140,8 +145,6 @@ ContactResult first_plate_contact(const Drive& drive, const PlateGap& gap, doubl
         result.time = a + w;
         return result;
       }
-      ++k;
-      a = piece.start + half_drive_period;
     }
     result.status = ContactStatus::no_contact;
     return result;

@@ -129,7 +129,8 @@ void complete(const SingleGrainModel& m, const Evaluation& e, const OrbitOptions
     o.message = "valid periodic orbit";
   } else {
     o.status = OrbitStatus::not_converged;
-    o.message = "residual " + std::to_string(o.residual);
+    o.message = "not an orbit of the map: residual " + std::to_string(o.residual) +
+                " (the flights do not close after " + std::to_string(o.period) + " period(s))";
   }
 }
 
@@ -188,6 +189,8 @@ PeriodicOrbit find_periodic_orbit(const SingleGrainModel& m, std::string_view se
     bool improved = false;
     for (double lambda = 1.0; lambda > 1e-6; lambda *= 0.5) {
       const ImpactPoint trial{x.time - lambda * step(0), x.velocity - lambda * step(1), Plate::bottom};
+      // A step that throws the impact time periods away is no Newton step of this orbit.
+      if (!(std::abs(trial.time - guess.time) < 4.0 * drive_period * period) || !std::isfinite(trial.velocity)) continue;
       Evaluation et = evaluate(m, seq, period, trial, opt.flight);
       if (et.ok && et.residual.norm() < e.residual.norm()) {
         x = trial;
