@@ -3,6 +3,7 @@ add_library(shallowbox_maps
   impact_map.cpp
   closed_form.cpp
   stability.cpp
-  periodic_orbit.cpp)
+  periodic_orbit.cpp
+  continuation.cpp)
 add_library(shallowbox::maps ALIAS shallowbox_maps)
 target_link_libraries(shallowbox_maps PUBLIC shallowbox::core PRIVATE shallowbox_warnings)

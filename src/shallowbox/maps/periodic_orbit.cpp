@@ -134,6 +134,17 @@ void complete(const SingleGrainModel& m, const Evaluation& e, const OrbitOptions
   }
 }
 
+}  // namespace
+
+std::optional<OrbitResidual> orbit_residual(const SingleGrainModel& m, std::string_view seq, int period,
+                                            const ImpactPoint& start, const FlightOptions& fo) {
+  const Evaluation e = evaluate(m, seq, period, start, fo);
+  if (!e.ok) return std::nullopt;
+  return OrbitResidual{e.residual, e.monodromy};
+}
+
+namespace {
+
 OrbitStatus status_of(FlightStatus f) {
   return f == FlightStatus::grazing ? OrbitStatus::grazing : OrbitStatus::no_impact;
 }

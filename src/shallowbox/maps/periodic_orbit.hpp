@@ -71,6 +71,15 @@ PeriodicOrbit find_periodic_orbit(const SingleGrainModel& model, std::string_vie
 PeriodicOrbit evaluate_orbit(const SingleGrainModel& model, std::string_view sequence, int period,
                              const ImpactPoint& start, const OrbitOptions& options = {});
 
+// The residual P_seq(t0, v0) - (t0 + 2 pi n, v0) and monodromy alone, without validation or
+// stability: what a Newton corrector needs.  nullopt when a flight fails.
+struct OrbitResidual {
+  Eigen::Vector2d residual = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d monodromy = Eigen::Matrix2d::Identity();
+};
+std::optional<OrbitResidual> orbit_residual(const SingleGrainModel& model, std::string_view sequence, int period,
+                                            const ImpactPoint& start, const FlightOptions& options = {});
+
 // Sequences of m <= max_impacts plates starting with 'b', one per orbit family (the least
 // rotation that starts with 'b').
 std::vector<std::string> canonical_sequences(int max_impacts);

@@ -1,0 +1,486 @@
+#include "shallowbox/maps/continuation.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "shallowbox/maps/closed_form.hpp"
+
+namespace shallowbox::maps {
+
+std::string to_string(SpecialPointType t) {
+  switch (t) {
+    case SpecialPointType::fold: return "fold";
+    case SpecialPointType::flip: return "flip";
+    case SpecialPointType::neimark_sacker: return "neimark_sacker";
+    case SpecialPointType::branch_point: return "branch_point";
+    case SpecialPointType::grazing: return "grazing";
+    case SpecialPointType::border_collision: return "border_collision";
+    case SpecialPointType::stick_slip: return "stick_slip";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+std::optional<MatrixXd> jacobian_of(const CurveEngine& e, const VectorXd& y) {
+  if (e.jacobian) return e.jacobian(y);
+  const auto f0 = e.residual(y);
+  if (!f0) return std::nullopt;
+  MatrixXd J(f0->size(), y.size());
+  for (int k = 0; k < y.size(); ++k) {
+    const double h = 1e-7 * std::max(1.0, std::abs(y(k)));
+    VectorXd yp = y, ym = y;
+    yp(k) += h;
+    ym(k) -= h;
+    const auto fp = e.residual(yp), fm = e.residual(ym);
+    if (!fp || !fm) return std::nullopt;
+    J.col(k) = (*fp - *fm) / (2.0 * h);
+  }
+  return J;
+}
+
+// Unit null vector of the n x (n+1) matrix J, oriented along `previous`.
+VectorXd tangent_of(const MatrixXd& J, const VectorXd& previous) {
+  MatrixXd A(J.rows() + 1, J.cols());
+  A.topRows(J.rows()) = J;
+  A.bottomRows(1) = previous.transpose();
+  VectorXd rhs = VectorXd::Zero(J.rows() + 1);
+  rhs(J.rows()) = 1.0;
+  VectorXd t = A.fullPivLu().solve(rhs);
+  if (!t.allFinite() || t.norm() == 0.0) {  // fall back on the SVD null vector
+    Eigen::JacobiSVD<MatrixXd> svd(J, Eigen::ComputeFullV);
+    t = svd.matrixV().col(J.cols() - 1);
+  }
+  t.normalize();
+  if (t.dot(previous) < 0.0) t = -t;
+  return t;
+}
+
+// Newton on [F(y); tangent . (y - y_pred)] = 0.
+std::optional<VectorXd> correct(const CurveEngine& e, const VectorXd& y_pred, const VectorXd& tangent,
+                                const ContinuationOptions& o, int* iterations = nullptr) {
+  VectorXd y = y_pred;
+  for (int it = 0; it <= o.max_corrector_iterations; ++it) {
+    const auto f = e.residual(y);
+    if (!f || !f->allFinite()) return std::nullopt;
+    if (f->norm() <= o.tolerance * (1.0 + y.norm())) {
+      if (iterations) *iterations = it;
+      return y;
+    }
+    if (it == o.max_corrector_iterations) break;
+    const auto J = jacobian_of(e, y);
+    if (!J) return std::nullopt;
+    MatrixXd A(J->rows() + 1, J->cols());
+    A.topRows(J->rows()) = *J;
+    A.bottomRows(1) = tangent.transpose();
+    VectorXd r(J->rows() + 1);
+    r.head(J->rows()) = *f;
+    r(J->rows()) = tangent.dot(y - y_pred);
+    const VectorXd dy = A.fullPivLu().solve(r);
+    if (!dy.allFinite()) return std::nullopt;
+    y -= dy;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<CurveStep> continue_curve(const CurveEngine& engine, const VectorXd& y0, double direction,
+                                      const std::function<bool(const CurveStep&)>& accept,
+                                      const ContinuationOptions& o, std::string& stop_reason) {
+  std::vector<CurveStep> steps;
+  const auto J0 = jacobian_of(engine, y0);
+  if (!J0) {
+    stop_reason = "no Jacobian at the start";
+    return steps;
+  }
+  VectorXd guide = VectorXd::Zero(y0.size());
+  guide(y0.size() - 1) = direction >= 0.0 ? 1.0 : -1.0;
+  CurveStep current{y0, tangent_of(*J0, guide), 0.0};
+  steps.push_back(current);
+  if (!accept(current)) {
+    stop_reason = "stopped at the start";
+    return steps;
+  }
+  double h = o.initial_step;
+  while (static_cast<int>(steps.size()) < o.max_points) {
+    int iterations = 0;
+    const auto y = correct(engine, current.y + h * current.tangent, current.tangent, o, &iterations);
+    if (!y) {
+      h *= 0.5;
+      if (h < o.min_step) {
+        stop_reason = "corrector failed at the minimum step (the branch may end: grazing or no impact)";
+        return steps;
+      }
+      continue;
+    }
+    const auto J = jacobian_of(engine, *y);
+    if (!J) {
+      stop_reason = "no Jacobian on the branch";
+      return steps;
+    }
+    CurveStep next{*y, tangent_of(*J, current.tangent), current.arclength + (*y - current.y).norm()};
+    steps.push_back(next);
+    if (!accept(next)) return steps;
+    current = next;
+    if (iterations <= 3) h = std::min(o.max_step, 1.5 * h);
+  }
+  stop_reason = "max_points reached";
+  return steps;
+}
+
+namespace {
+
+// The orbit problem in y = (t0, v0, p).
+struct OrbitProblem {
+  SingleGrainModel model;
+  const ModelParameter* param;
+  std::string sequence;
+  int period;
+  ContinuationOptions options;
+
+  SingleGrainModel at(double p) const {
+    SingleGrainModel m = model;
+    param->set(m, p);
+    return m;
+  }
+  std::optional<OrbitResidual> residual(const VectorXd& y) const {
+    if (!param->allowed(y(2))) return std::nullopt;
+    return orbit_residual(at(y(2)), sequence, period, {y(0), y(1), Plate::bottom}, options.orbit.flight);
+  }
+  CurveEngine engine() const {
+    CurveEngine e;
+    e.residual = [this](const VectorXd& y) -> std::optional<VectorXd> {
+      const auto r = residual(y);
+      if (!r) return std::nullopt;
+      return VectorXd(r->residual);
+    };
+    e.jacobian = [this](const VectorXd& y) -> std::optional<MatrixXd> {
+      const auto r = residual(y);
+      if (!r) return std::nullopt;
+      const double h = options.parameter_fd_step * std::max(1e-3, std::abs(y(2)));
+      VectorXd yp = y, ym = y;
+      yp(2) += h;
+      ym(2) -= h;
+      const auto rp = residual(yp), rm = residual(ym);
+      MatrixXd J(2, 3);
+      J.leftCols(2) = r->monodromy - Eigen::Matrix2d::Identity();
+      if (rp && rm) J.col(2) = (rp->residual - rm->residual) / (2.0 * h);
+      else if (rp) J.col(2) = (rp->residual - r->residual) / h;  // one-sided at the range's edge
+      else if (rm) J.col(2) = (r->residual - rm->residual) / h;
+      else return std::nullopt;
+      return J;
+    };
+    return e;
+  }
+  // The orbit at a corrected point, judged converged at the corrector's tolerance.
+  PeriodicOrbit orbit(const VectorXd& y) const {
+    OrbitOptions o = options.orbit;
+    o.tolerance = std::max(o.tolerance, 10.0 * options.tolerance);
+    return evaluate_orbit(at(y(2)), sequence, period, {y(0), y(1), Plate::bottom}, o);
+  }
+};
+
+// Test functions of one point (NaN: not defined there).
+struct Tests {
+  double fold = nan_value, flip = nan_value, neimark_sacker = nan_value, branch_point = nan_value;
+  bool valid = false;
+  std::vector<long> half_periods;  // biparabolic: half period index of each impact
+  double stick_radius = nan_value;
+};
+
+Tests tests_at(const OrbitProblem& pb, const CurveEngine& e, const CurveStep& s, const PeriodicOrbit& o) {
+  Tests t;
+  t.fold = s.tangent(2);
+  const Eigen::Matrix2d& M = o.monodromy;
+  t.flip = (M + Eigen::Matrix2d::Identity()).determinant();
+  const double tr = M.trace(), det = M.determinant();
+  if (tr * tr < 4.0 * det) t.neimark_sacker = det - 1.0;
+  if (const auto J = jacobian_of(e, s.y)) {
+    Eigen::Matrix3d A;
+    A.topRows(2) = *J;
+    A.row(2) = s.tangent.transpose();
+    t.branch_point = A.determinant();
+  }
+  t.valid = o.status == OrbitStatus::converged;  // no plate crossed, no grazing impact
+  if (pb.model.waveform == WaveformKind::biparabolic)
+    for (const auto& p : o.impacts) t.half_periods.push_back(BiparabolicDrive::half_period_index(p.time));
+  t.stick_radius = std::isfinite(o.stick_radius) ? o.stick_radius : nan_value;
+  return t;
+}
+
+bool sign_change(double a, double b) { return std::isfinite(a) && std::isfinite(b) && (a < 0.0) != (b < 0.0); }
+
+}  // namespace
+
+Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param, const PeriodicOrbit& start, double to,
+                      const ContinuationOptions& options) {
+  Branch branch;
+  branch.sequence = start.sequence;
+  branch.period = start.period;
+  if (start.status != OrbitStatus::converged || start.impacts.empty()) {
+    branch.stop_reason = "the starting orbit is not a converged orbit";
+    return branch;
+  }
+  OrbitProblem pb{model, &param, start.sequence, start.period, options};
+  const CurveEngine engine = pb.engine();
+  const double p0 = param.get(model);
+  const VectorXd y0 = Eigen::Vector3d(start.impacts[0].time, start.impacts[0].velocity, p0);
+
+  std::optional<CurveStep> prev;
+  std::optional<Tests> prev_tests;
+  auto add_point = [&](const CurveStep& s, const PeriodicOrbit& o) {
+    branch.points.push_back({s.y(2), o, s.arclength, -1});
+  };
+  auto add_special = [&](SpecialPointType type, const CurveStep& s, const PeriodicOrbit& o) {
+    branch.special_points.push_back({type, s.y(2), o, s.tangent});
+    branch.points.push_back({s.y(2), o, s.arclength, static_cast<int>(branch.special_points.size()) - 1});
+  };
+  // The point at arclength fraction `frac` of the step prev -> next, corrected onto the branch.
+  auto point_between = [&](const CurveStep& a, double step, double frac) -> std::optional<CurveStep> {
+    const auto y = correct(engine, a.y + frac * step * a.tangent, a.tangent, options);
+    if (!y) return std::nullopt;
+    const auto J = jacobian_of(engine, *y);
+    if (!J) return std::nullopt;
+    return CurveStep{*y, tangent_of(*J, a.tangent), a.arclength + frac * step};
+  };
+  // Bisection on the step for the sign change of `f` (or a change of a discrete quantity).
+  auto locate = [&](const CurveStep& a, const CurveStep& b, const std::function<double(const CurveStep&)>& f)
+      -> std::optional<CurveStep> {
+    const double step = a.tangent.dot(b.y - a.y);
+    double lo = 0.0, hi = 1.0;
+    const bool neg_lo = f(a) < 0.0;
+    std::optional<CurveStep> best = b;
+    for (int it = 0; it < 200 && (hi - lo) * std::abs(step) > options.location_tolerance; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const auto m = point_between(a, step, mid);
+      if (!m) break;
+      const double v = f(*m);
+      if (!std::isfinite(v)) break;
+      if ((v < 0.0) == neg_lo) lo = mid;
+      else {
+        hi = mid;
+        best = m;
+      }
+    }
+    return best;
+  };
+  auto orbit_of = [&](const CurveStep& s) { return pb.orbit(s.y); };
+
+  bool done = false;
+  auto accept = [&](const CurveStep& s) -> bool {
+    PeriodicOrbit o = orbit_of(s);
+    const Tests t = tests_at(pb, engine, s, o);
+    if (!prev) {
+      add_point(s, o);
+      prev = s;
+      prev_tests = t;
+      return true;
+    }
+    const CurveStep& a = *prev;
+    const Tests& ta = *prev_tests;
+    // Leaving the range [p0, to] at either end (the branch may turn at a fold and come
+    // back): finish exactly at that end and stop.
+    const double lo = std::min(p0, to), hi = std::max(p0, to);
+    const double end_value = s.y(2) > hi ? hi : lo;
+    const bool passed = (s.y(2) > hi || s.y(2) < lo) && a.y(2) != s.y(2);
+    // Smooth bifurcations, in the order they occur along the step.
+    struct Found { SpecialPointType type; CurveStep at; };
+    std::vector<Found> found;
+    auto check = [&](SpecialPointType type, double va, double vb, const std::function<double(const CurveStep&)>& f) {
+      if (sign_change(va, vb))
+        if (auto p = locate(a, s, f)) found.push_back({type, *p});
+    };
+    check(SpecialPointType::fold, ta.fold, t.fold, [](const CurveStep& c) { return c.tangent(2); });
+    check(SpecialPointType::flip, ta.flip, t.flip, [&](const CurveStep& c) {
+      const auto r = pb.residual(c.y);
+      return r ? (r->monodromy + Eigen::Matrix2d::Identity()).determinant() : nan_value;
+    });
+    check(SpecialPointType::neimark_sacker, ta.neimark_sacker, t.neimark_sacker, [&](const CurveStep& c) {
+      const auto r = pb.residual(c.y);
+      return r ? r->monodromy.determinant() - 1.0 : nan_value;
+    });
+    check(SpecialPointType::branch_point, ta.branch_point, t.branch_point, [&](const CurveStep& c) {
+      const auto J = jacobian_of(engine, c.y);
+      if (!J) return nan_value;
+      Eigen::Matrix3d A;
+      A.topRows(2) = *J;
+      A.row(2) = c.tangent.transpose();
+      return A.determinant();
+    });
+    if (ta.half_periods != t.half_periods && !ta.half_periods.empty() && ta.half_periods.size() == t.half_periods.size()) {
+      // Located on the impact whose half period changed: distance to that switch.
+      std::size_t k = 0;
+      while (ta.half_periods[k] == t.half_periods[k]) ++k;
+      const double sw = static_cast<double>(std::max(ta.half_periods[k], t.half_periods[k])) * pi;
+      auto dist = [&, k, sw](const CurveStep& c) {
+        const PeriodicOrbit oc = orbit_of(c);
+        return k < oc.impacts.size() ? oc.impacts[k].time - sw : nan_value;
+      };
+      if (auto p = locate(a, s, dist)) found.push_back({SpecialPointType::border_collision, *p});
+    }
+    if (std::isfinite(ta.stick_radius) && ta.stick_radius > 0.0 && std::isfinite(t.stick_radius) && t.stick_radius <= 0.0)
+      found.push_back({SpecialPointType::stick_slip, s});
+    std::sort(found.begin(), found.end(), [](const Found& x, const Found& y) { return x.at.arclength < y.at.arclength; });
+    // Grazing (the orbit stops being valid) ends the branch at the located point.
+    std::optional<CurveStep> graze;
+    if (ta.valid && !t.valid) {
+      graze = locate(a, s, [&](const CurveStep& c) { return orbit_of(c).status == OrbitStatus::converged ? -1.0 : 1.0; });
+    }
+    for (const Found& f : found) {
+      if (graze && f.at.arclength > graze->arclength) break;
+      if (passed && (f.at.y(2) - end_value) * (a.y(2) - end_value) < 0.0) break;
+      add_special(f.type, f.at, orbit_of(f.at));
+    }
+    if (graze) {
+      // The last valid point before the graze: step back onto the valid side.
+      add_special(SpecialPointType::grazing, *graze, orbit_of(*graze));
+      branch.stop_reason = "grazing: the orbit stops being valid";
+      done = true;
+      return false;
+    }
+    if (passed) {
+      const auto end = locate(a, s, [&](const CurveStep& c) { return c.y(2) - end_value; });
+      if (end) add_point(*end, orbit_of(*end));
+      branch.stop_reason = "reached the end of the range";
+      done = true;
+      return false;
+    }
+    add_point(s, o);
+    prev = s;
+    prev_tests = t;
+    return true;
+  };
+  std::string reason;
+  continue_curve(engine, y0, to >= p0 ? 1.0 : -1.0, accept, options, reason);
+  if (!done) branch.stop_reason = reason;
+  return branch;
+}
+
+std::optional<Branch> switch_at_flip(const SingleGrainModel& model, const ModelParameter& param, const SpecialPoint& flip,
+                                     double to, const ContinuationOptions& options) {
+  const PeriodicOrbit& o = flip.orbit;
+  if (o.impacts.empty()) return std::nullopt;
+  int k = std::abs(o.vertical.multipliers[0] + 1.0) < std::abs(o.vertical.multipliers[1] + 1.0) ? 0 : 1;
+  const Eigen::Vector2d e = o.vertical.eigenvectors.col(k).real().normalized();
+  const std::string doubled = o.sequence + o.sequence;
+  for (double side : {1.0, -1.0})
+    for (double dp : {1e-4, 1e-3}) {
+      SingleGrainModel m = model;
+      const double p = flip.param + side * dp * std::max(1e-2, std::abs(flip.param));
+      if (!param.allowed(p)) continue;
+      param.set(m, p);
+      for (double eps : {1e-3, 3e-3, 1e-2, 3e-2})
+        for (double sign : {1.0, -1.0}) {
+          const ImpactPoint guess{o.impacts[0].time + sign * eps * e(0), o.impacts[0].velocity + sign * eps * e(1),
+                                  Plate::bottom};
+          PeriodicOrbit d = find_periodic_orbit(m, doubled, 2 * o.period, guess, options.orbit);
+          if (d.status != OrbitStatus::converged) continue;
+          // Not the period-n orbit again: its second bottom impact differs from its first.
+          const ImpactPoint& half = d.impacts[o.sequence.size()];
+          if (std::abs(wrap_phase(half.time - d.impacts[0].time)) < 1e-6 && std::abs(half.velocity - d.impacts[0].velocity) < 1e-6)
+            continue;
+          return continue_orbit(m, param, d, to, options);
+        }
+    }
+  return std::nullopt;
+}
+
+std::optional<Branch> switch_at_branch_point(const SingleGrainModel& model, const ModelParameter& param,
+                                             const SpecialPoint& bp, double to, const ContinuationOptions& options) {
+  if (bp.orbit.impacts.empty()) return std::nullopt;
+  OrbitProblem pb{model, &param, bp.orbit.sequence, bp.orbit.period, options};
+  const CurveEngine engine = pb.engine();
+  const VectorXd y = Eigen::Vector3d(bp.orbit.impacts[0].time, bp.orbit.impacts[0].velocity, bp.param);
+  const auto J = jacobian_of(engine, y);
+  if (!J) return std::nullopt;
+  Eigen::JacobiSVD<MatrixXd> svd(*J, Eigen::ComputeFullV);
+  // The null space is spanned by V's last two columns; take the direction orthogonal to
+  // the branch we came along.
+  VectorXd d = svd.matrixV().col(1);
+  const VectorXd d2 = svd.matrixV().col(2);
+  if (std::abs(d2.dot(bp.tangent)) < std::abs(d.dot(bp.tangent))) d = d2;
+  d -= d.dot(bp.tangent) * bp.tangent;
+  if (d.norm() < 1e-12) return std::nullopt;
+  d.normalize();
+  if ((to - bp.param) * d(2) < 0.0) d = -d;
+  for (double h : {1e-3, 3e-3, 1e-2}) {
+    const auto y1 = correct(engine, y + h * d, d, options);
+    if (!y1) continue;
+    SingleGrainModel m = model;
+    param.set(m, (*y1)(2));
+    PeriodicOrbit start = pb.orbit(*y1);
+    if (start.status != OrbitStatus::converged) continue;
+    return continue_orbit(m, param, start, to, options);
+  }
+  return std::nullopt;
+}
+
+Curve continue_special_point(const SingleGrainModel& model, const ModelParameter& param, const ModelParameter& param2,
+                             const SpecialPoint& point, double p2_from, double p2_to, const ContinuationOptions& options) {
+  Curve curve;
+  curve.type = point.type;
+  if (point.type != SpecialPointType::fold && point.type != SpecialPointType::flip) {
+    curve.stop_reason = "only fold and flip points are continued in two parameters";
+    return curve;
+  }
+  const double sign = point.type == SpecialPointType::fold ? -1.0 : 1.0;  // det(M - I) or det(M + I)
+  const std::string seq = point.orbit.sequence;
+  const int period = point.orbit.period;
+  auto model_at = [&](double p1, double p2) {
+    SingleGrainModel m = model;
+    param.set(m, p1);
+    param2.set(m, p2);
+    return m;
+  };
+  CurveEngine e;
+  e.residual = [&](const VectorXd& y) -> std::optional<VectorXd> {
+    if (!param.allowed(y(2)) || !param2.allowed(y(3))) return std::nullopt;
+    const auto r = orbit_residual(model_at(y(2), y(3)), seq, period, {y(0), y(1), Plate::bottom}, options.orbit.flight);
+    if (!r) return std::nullopt;
+    VectorXd f(3);
+    f.head(2) = r->residual;
+    f(2) = (r->monodromy + sign * Eigen::Matrix2d::Identity()).determinant();
+    return f;
+  };
+  const double p2_start = param2.get(model);
+  VectorXd y0(4);
+  y0 << point.orbit.impacts[0].time, point.orbit.impacts[0].velocity, point.param, p2_start;
+  // Refine the start onto the augmented system (the located point solves it to the location tolerance).
+  if (auto y = correct(e, y0, Eigen::Vector4d(0, 0, 0, 1), options)) y0 = *y;
+  const double lo = std::min(p2_from, p2_to), hi = std::max(p2_from, p2_to);
+  auto accept = [&](const CurveStep& s) {
+    if (s.y(3) < lo || s.y(3) > hi) {
+      curve.stop_reason = "reached the end of the second parameter's range";
+      return false;
+    }
+    const PeriodicOrbit o = evaluate_orbit(model_at(s.y(2), s.y(3)), seq, period, {s.y(0), s.y(1), Plate::bottom}, options.orbit);
+    if (o.status != OrbitStatus::converged) {
+      curve.stop_reason = "the orbit stops being valid (" + o.message + ")";
+      return false;
+    }
+    curve.points.push_back({s.y(2), s.y(3), o});
+    return true;
+  };
+  std::string reason;
+  for (double direction : {1.0, -1.0}) {  // both ways from the start, so the curve spans the range
+    if ((direction > 0 && p2_start >= hi) || (direction < 0 && p2_start <= lo)) continue;
+    std::vector<CurvePoint> before = std::move(curve.points);
+    curve.points.clear();
+    continue_curve(e, y0, direction, accept, options, reason);
+    if (direction < 0) {
+      std::reverse(curve.points.begin(), curve.points.end());
+      curve.points.insert(curve.points.end(), before.begin() + (before.empty() ? 0 : 1), before.end());
+    }
+  }
+  if (curve.stop_reason.empty()) curve.stop_reason = reason;
+  return curve;
+}
+
+}  // namespace shallowbox::maps
