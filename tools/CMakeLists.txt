@@ -3,7 +3,8 @@ add_executable(shallowbox
   shallowbox.cpp
   cli_common.cpp
   commands/check.cpp
-  commands/fixed_point.cpp)
+  commands/fixed_point.cpp
+  commands/continue.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps CLI11::CLI11 nlohmann_json::nlohmann_json
                       shallowbox_warnings)

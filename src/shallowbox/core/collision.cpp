@@ -32,11 +32,12 @@ CollisionImpulse collision_impulse(const ContactCoefficients& c, double reduced_
   const Vec3 gt = contact_velocity - gn * normal;
   const double gt_norm = gt.norm();
   const double stick_factor = (2.0 / 7.0) * (1.0 + c.tangential_restitution);
-  if (stick_factor * gt_norm <= c.static_friction * (1.0 + alpha) * std::abs(gn)) {
+  if (stick_factor * gt_norm <= c.static_friction * (1.0 + alpha) * std::abs(gn) || gt_norm == 0.0) {
+    // (No slip means no sliding direction: an impact without slip sticks, even where an
+    // out-of-range mu_s < 0 would fail the test, instead of dividing by zero.)
     out.tangential = -stick_factor * reduced_mass * gt;
     out.sticking = true;
   } else {
-    // gt_norm > 0 here: the stick test fails only for a positive left side.
     out.tangential = -(c.dynamic_friction * (1.0 + alpha) * reduced_mass * std::abs(gn) / gt_norm) * gt;
     out.sticking = false;
   }

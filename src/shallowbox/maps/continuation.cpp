@@ -150,8 +150,12 @@ struct OrbitProblem {
     param->set(m, p);
     return m;
   }
+  // Evaluated a little past the parameter's range too, so that continuation can step over
+  // a range end (mu_s = 0, alpha = 1) and then solve exactly on it.
   std::optional<OrbitResidual> residual(const VectorXd& y) const {
-    if (!param->allowed(y(2))) return std::nullopt;
+    const auto [lo, hi] = param->range();
+    const double margin = 0.05 * (std::isfinite(hi - lo) ? hi - lo : 1.0);
+    if (!(y(2) >= lo - margin && y(2) <= hi + margin)) return std::nullopt;
     return orbit_residual(at(y(2)), sequence, period, {y(0), y(1), Plate::bottom}, options.orbit.flight);
   }
   CurveEngine engine() const {
@@ -287,7 +291,8 @@ Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param
     const Tests& ta = *prev_tests;
     // Leaving the range [p0, to] at either end (the branch may turn at a fold and come
     // back): finish exactly at that end and stop.
-    const double lo = std::min(p0, to), hi = std::max(p0, to);
+    const double lo = std::max(std::min(p0, to), param.range().first);
+    const double hi = std::min(std::max(p0, to), param.range().second);
     const double end_value = s.y(2) > hi ? hi : lo;
     const bool passed = (s.y(2) > hi || s.y(2) < lo) && a.y(2) != s.y(2);
     // Smooth bifurcations, in the order they occur along the step.
@@ -346,8 +351,20 @@ Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param
       return false;
     }
     if (passed) {
-      const auto end = locate(a, s, [&](const CurveStep& c) { return c.y(2) - end_value; });
-      if (end) add_point(*end, orbit_of(*end));
+      // Solve at exactly p = end_value: the corrector with the constraint y(2) = end_value.
+      const double frac = (end_value - a.y(2)) / (s.y(2) - a.y(2));
+      VectorXd guess = a.y + frac * (s.y - a.y);
+      guess(2) = end_value;
+      if (const auto y = correct(engine, guess, Eigen::Vector3d(0.0, 0.0, 1.0), options)) {
+        const auto J = jacobian_of(engine, *y);
+        const CurveStep end{*y, J ? tangent_of(*J, a.tangent) : a.tangent, a.arclength + (*y - a.y).norm()};
+        const PeriodicOrbit oe = orbit_of(end);
+        const Tests te = tests_at(pb, engine, end, oe);
+        if (std::isfinite(ta.stick_radius) && ta.stick_radius > 0.0 && te.stick_radius == 0.0)
+          add_special(SpecialPointType::stick_slip, end, oe);
+        else
+          add_point(end, oe);
+      }
       branch.stop_reason = "reached the end of the range";
       done = true;
       return false;
@@ -460,7 +477,9 @@ Curve continue_special_point(const SingleGrainModel& model, const ModelParameter
       curve.stop_reason = "reached the end of the second parameter's range";
       return false;
     }
-    const PeriodicOrbit o = evaluate_orbit(model_at(s.y(2), s.y(3)), seq, period, {s.y(0), s.y(1), Plate::bottom}, options.orbit);
+    OrbitOptions oo = options.orbit;
+    oo.tolerance = std::max(oo.tolerance, 10.0 * options.tolerance);  // points are corrected to this
+    const PeriodicOrbit o = evaluate_orbit(model_at(s.y(2), s.y(3)), seq, period, {s.y(0), s.y(1), Plate::bottom}, oo);
     if (o.status != OrbitStatus::converged) {
       curve.stop_reason = "the orbit stops being valid (" + o.message + ")";
       return false;

@@ -33,11 +33,12 @@ Eigen::Matrix2d transverse_impact_matrix(const SingleGrainModel& m, Plate plate,
                                          double plate_velocity, double& stick_radius) {
   const ContactCoefficients& c = m.wall;
   const double gn = std::abs(pre_velocity - plate_velocity);
-  if (c.smooth()) {
-    stick_radius = HUGE_VAL;
-    return Eigen::Matrix2d::Identity();
-  }
-  stick_radius = c.static_friction * (1.0 + c.normal_restitution) * gn / ((2.0 / 7.0) * (1.0 + c.tangential_restitution));
+  // The largest slip that still sticks; 0 without static friction, unbounded for beta0 = -1
+  // (no tangential impulse at all).
+  stick_radius = c.tangential_restitution > -1.0
+                     ? c.static_friction * (1.0 + c.normal_restitution) * gn / ((2.0 / 7.0) * (1.0 + c.tangential_restitution))
+                     : HUGE_VAL;
+  if (c.smooth()) return Eigen::Matrix2d::Identity();
   const double eps = 1e-3 * stick_radius / (1.0 + grain_radius);
   const Vec3 normal(0.0, 0.0, plate == Plate::bottom ? 1.0 : -1.0);
   const Vec3 wall(0.0, 0.0, plate_velocity);
@@ -129,8 +130,10 @@ void complete(const SingleGrainModel& m, const Evaluation& e, const OrbitOptions
     o.message = "valid periodic orbit";
   } else {
     o.status = OrbitStatus::not_converged;
-    o.message = "not an orbit of the map: residual " + std::to_string(o.residual) +
-                " (the flights do not close after " + std::to_string(o.period) + " period(s))";
+    std::ostringstream os;
+    os << "not an orbit of the map: residual " << o.residual << " (the flights do not close after " << o.period
+       << " period(s))";
+    o.message = os.str();
   }
 }
 
@@ -212,7 +215,9 @@ PeriodicOrbit find_periodic_orbit(const SingleGrainModel& m, std::string_view se
     }
     if (!improved) {
       o.status = OrbitStatus::not_converged;
-      o.message = "damped Newton stalled at residual " + std::to_string(e.residual.norm());
+      std::ostringstream os;
+      os << "damped Newton stalled at residual " << e.residual.norm();
+      o.message = os.str();
       o.impacts = e.impacts;
       return o;
     }

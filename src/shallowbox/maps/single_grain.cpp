@@ -79,3 +79,18 @@ bool ModelParameter::allowed(double v) const {
 }
 
 }  // namespace shallowbox::maps
+
+namespace shallowbox::maps {
+
+std::pair<double, double> ModelParameter::range() const {
+  switch (kind_) {
+    case Kind::amplitude: case Kind::frequency: case Kind::mass:
+    case Kind::static_friction: case Kind::dynamic_friction: return {0.0, HUGE_VAL};
+    case Kind::height: return {1.0, 2.0};
+    case Kind::restitution: return {0.0, 1.0};
+    case Kind::tangential_restitution: return {-1.0, 1.0};
+  }
+  return {-HUGE_VAL, HUGE_VAL};
+}
+
+}  // namespace shallowbox::maps

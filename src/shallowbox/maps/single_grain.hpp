@@ -11,6 +11,7 @@
 // Units: sigma, m_L, 1/omega; a drive period is 2 pi.
 
 #include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -46,8 +47,10 @@ class ModelParameter {
   ModelParameter(std::string_view key, const Scene& scene, int species);
   double get(const SingleGrainModel& m) const;
   void set(SingleGrainModel& m, double value) const;
-  // Whether a value is physically allowed (the same ranges as the scene loader).
+  // Whether a value is physically allowed (the same ranges as the scene loader), and the
+  // closure of that range.
   bool allowed(double value) const;
+  std::pair<double, double> range() const;
   const std::string& key() const { return key_; }
 
  private:

@@ -1,0 +1,156 @@
+#include "shallowbox/maps/continuation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "shallowbox/maps/closed_form.hpp"
+
+using namespace shallowbox;
+using namespace shallowbox::maps;
+
+namespace {
+
+const std::string models = SHALLOWBOX_MODELS_DIR;
+
+struct S2Heavy {
+  Scene scene;
+  int heavy;
+  SingleGrainModel model;
+};
+
+S2Heavy s2(const std::string& waveform, bool gravity) {
+  S2Heavy s{load_scene(models + "/S2_A0.062.toml", {"drive.waveform=" + waveform}), 0, {}};
+  s.heavy = s.scene.species_index("heavy");
+  s.model = single_grain_model(s.scene, s.heavy, gravity);
+  return s;
+}
+
+const SpecialPoint* first_of(const Branch& b, SpecialPointType t) {
+  for (const auto& s : b.special_points)
+    if (s.type == t) return &s;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Continuation, LocatesTheSineFoldWhereTheClosedFormPutsIt) {
+  const S2Heavy s = s2("sine", false);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const auto orbits = find_periodic_orbits(s.model, 1, {}, {"bt"});
+  ASSERT_EQ(orbits.size(), 2u);
+  const Branch b = continue_orbit(s.model, A, orbits[0], 0.004);
+  const SpecialPoint* fold = first_of(b, SpecialPointType::fold);
+  ASSERT_NE(fold, nullptr) << b.stop_reason;
+  const double expected = zero_gravity_fold_amplitude(WaveformKind::sine, s.model.gap(), s.model.wall.normal_restitution);
+  EXPECT_NEAR(fold->param, expected, 1e-9 * expected);
+  // At a fold one multiplier is +1; the other is det M = alpha^4.
+  const auto& m = fold->orbit.vertical.multipliers;
+  const double near_one = std::min(std::abs(m[0] - 1.0), std::abs(m[1] - 1.0));
+  EXPECT_LT(near_one, 1e-6);
+  // The branch turns at the fold and comes back along the other orbit to A = 0.062.
+  EXPECT_NEAR(b.points.back().param, 0.062, 1e-12);
+  EXPECT_EQ(b.stop_reason, "reached the end of the range");
+}
+
+TEST(Continuation, EveryBranchPointIsAnOrbitAndNoValueIsNaN) {
+  const S2Heavy s = s2("biparabolic", true);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  for (const auto& o : find_periodic_orbits(s.model, 1)) {
+    const Branch b = continue_orbit(s.model, A, o, 0.2);
+    ASSERT_GT(b.points.size(), 3u);
+    for (const auto& p : b.points) {
+      ASSERT_TRUE(std::isfinite(p.param) && std::isfinite(p.orbit.vertical_energy));
+      SingleGrainModel m = s.model;
+      A.set(m, p.param);
+      const auto r = orbit_residual(m, b.sequence, b.period, p.orbit.impacts[0]);
+      ASSERT_TRUE(r.has_value());
+      EXPECT_LT(r->residual.norm(), 1e-9);
+      EXPECT_NEAR(p.orbit.monodromy.determinant(),
+                  std::pow(m.wall.normal_restitution, 2.0 * static_cast<double>(b.sequence.size())), 1e-9);
+    }
+  }
+}
+
+TEST(Continuation, BiparabolicFoldIsABorderCollisionAtKappaHOverFour) {
+  // Without gravity the biparabolic branches meet at the half-period switch: the turning
+  // point is a border collision, at A = kappa h / 4 (closed form).
+  const S2Heavy s = s2("biparabolic", false);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const auto orbits = find_periodic_orbits(s.model, 1, {}, {"bt"});
+  ASSERT_FALSE(orbits.empty());
+  const Branch b = continue_orbit(s.model, A, orbits[0], 0.004);
+  const SpecialPoint* border = first_of(b, SpecialPointType::border_collision);
+  ASSERT_NE(border, nullptr);
+  const double expected = zero_gravity_fold_amplitude(WaveformKind::biparabolic, s.model.gap(), s.model.wall.normal_restitution);
+  EXPECT_NEAR(border->param, expected, 1e-8);
+  // An impact sits on the switch there.
+  double nearest = HUGE_VAL;
+  for (const auto& p : border->orbit.impacts) nearest = std::min(nearest, std::abs(std::remainder(p.time, pi)));
+  EXPECT_LT(nearest, 1e-7);
+}
+
+TEST(Continuation, TwoParameterFoldCurveFollowsTheClosedForm) {
+  const S2Heavy s = s2("sine", false);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const ModelParameter alpha("species.heavy.restitution", s.scene, s.heavy);
+  const Branch b = continue_orbit(s.model, A, find_periodic_orbits(s.model, 1, {}, {"bt"})[0], 0.004);
+  const SpecialPoint* fold = first_of(b, SpecialPointType::fold);
+  ASSERT_NE(fold, nullptr);
+  SingleGrainModel m = s.model;
+  A.set(m, fold->param);
+  const Curve c = continue_special_point(m, A, alpha, *fold, 0.8, 0.99);
+  ASSERT_GT(c.points.size(), 10u) << c.stop_reason;
+  double lo = 1.0, hi = 0.0;
+  for (const auto& p : c.points) {
+    EXPECT_NEAR(p.param, zero_gravity_fold_amplitude(WaveformKind::sine, m.gap(), p.param2), 1e-8);
+    lo = std::min(lo, p.param2);
+    hi = std::max(hi, p.param2);
+  }
+  EXPECT_LT(lo, 0.81);  // spans the range both ways from alpha = 0.94
+  EXPECT_GT(hi, 0.98);
+}
+
+TEST(Continuation, FlipIsLocatedAndBranchSwitchingFindsThePeriodTwoOrbit) {
+  // The single-bounce orbit on the bottom (sequence "b", gravity on; the bouncing ball)
+  // loses stability by a period doubling as the sine drive's amplitude grows.  (With the
+  // biparabolic drive that flip is degenerate: no period-2 branch is born; docs/maps.md.)
+  S2Heavy s = s2("sine", true);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  A.set(s.model, 0.0082);
+  PeriodicOrbit start;
+  for (const auto& o : find_periodic_orbits(s.model, 1, {}, {"b"}))
+    if (o.vertical.stable) start = o;  // (transversally marginal: one bounce conserves spin)
+  ASSERT_EQ(start.status, OrbitStatus::converged);
+  const Branch b = continue_orbit(s.model, A, start, 0.05);
+  const SpecialPoint* flip = first_of(b, SpecialPointType::flip);
+  ASSERT_NE(flip, nullptr) << b.stop_reason;
+  const auto& m = flip->orbit.vertical.multipliers;
+  EXPECT_LT(std::min(std::abs(m[0] + 1.0), std::abs(m[1] + 1.0)), 1e-6);
+  const auto doubled = switch_at_flip(s.model, A, *flip, 0.05);
+  ASSERT_TRUE(doubled.has_value());
+  EXPECT_EQ(doubled->sequence, "bb");
+  EXPECT_EQ(doubled->period, 2);
+  ASSERT_FALSE(doubled->points.empty());
+  // Its two bounces differ: a genuine period-2 orbit, not the period-1 one twice.
+  const auto& o = doubled->points.front().orbit;
+  EXPECT_GT(std::abs(o.impacts[1].velocity - o.impacts[0].velocity), 1e-6);
+  // ... and it flips in turn further on: the start of the period-doubling cascade.
+  const SpecialPoint* second = first_of(*doubled, SpecialPointType::flip);
+  ASSERT_NE(second, nullptr);
+  EXPECT_GT(second->param, flip->param);
+}
+
+TEST(Continuation, StickSlipIsReportedWhereFrictionVanishes) {
+  const S2Heavy s = s2("biparabolic", true);
+  const ModelParameter mu_s("species.heavy.static_friction", s.scene, s.heavy);
+  SingleGrainModel m = s.model;
+  m.wall.dynamic_friction = 0.0;  // keep mu_d <= mu_s all the way down
+  PeriodicOrbit stable;
+  for (const auto& o : find_periodic_orbits(m, 1, {}, {"bt"}))
+    if (o.stable()) stable = o;
+  ASSERT_EQ(stable.status, OrbitStatus::converged);
+  const Branch b = continue_orbit(m, mu_s, stable, 0.0);
+  EXPECT_NE(first_of(b, SpecialPointType::stick_slip), nullptr) << b.stop_reason;
+  EXPECT_NEAR(b.points.back().param, 0.0, 1e-12);
+}

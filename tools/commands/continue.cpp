@@ -1,0 +1,202 @@
+// shallowbox continue SCENE --species NAME --param KEY --from A --to B: orbit branches.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "../cli_common.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/maps/closed_form.hpp"
+#include "shallowbox/maps/continuation.hpp"
+
+namespace shallowbox::cli {
+
+namespace {
+
+nlohmann::json multipliers_json(const maps::Stability& s) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& z : s.multipliers) out.push_back({z.real(), z.imag()});
+  return out;
+}
+
+std::string g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
+
+bool on_branch(const maps::Branch& b, double p, const maps::PeriodicOrbit& o) {
+  for (const auto& pt : b.points)
+    if (std::abs(pt.param - p) < 1e-9 && std::abs(maps::wrap_phase(pt.orbit.impacts[0].time - o.impacts[0].time)) < 1e-6 &&
+        std::abs(pt.orbit.impacts[0].velocity - o.impacts[0].velocity) < 1e-6)
+      return true;
+  return false;
+}
+
+}  // namespace
+
+int species_or_throw(const Scene& scene, const std::string& name);
+maps::OrbitOptions orbit_options(const Scene& scene);
+
+void register_continue(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "continue",
+      "Continue the periodic orbits of one grain in a scene parameter (pseudo-arclength): find\n"
+      "every orbit of the period at KEY = A, follow each branch until KEY leaves [A, B], and\n"
+      "locate folds, flips, Neimark-Sacker and branch points, grazing, border collisions\n"
+      "(biparabolic switch) and stick/slip changes. --out FILE.csv: one row per branch point\n"
+      "(units in the header), special points flagged; FILE.scene.toml beside it; with\n"
+      "--curve-param, fold and flip curves in two parameters go to FILE.curves.csv.\n"
+      "--json prints {\"special_points\": [...], \"branches\": [...]} on standard output.");
+  struct Args {
+    SceneArguments scene;
+    std::string species, param, curve_param;
+    double from = 0.0, to = 0.0, curve_from = 0.0, curve_to = 0.0;
+    bool no_gravity = false, json = false, switch_branches = false;
+    int period = 1;
+    std::vector<std::string> sequences;
+    std::string out;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_option("--species", a->species, "Species name in the scene (e.g. heavy)")->required();
+  cmd->add_option("--param", a->param,
+                  "Scene key to vary: drive.amplitude, drive.frequency, box.height, or\n"
+                  "species.NAME.{restitution, tangential_restitution, static_friction, dynamic_friction, mass}")
+      ->required();
+  cmd->add_option("--from", a->from, "Start value (the orbits are found there)")->required();
+  cmd->add_option("--to", a->to, "End value")->required();
+  cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
+  cmd->add_option("--period", a->period, "Drive periods of the orbits (default 1)")->check(CLI::Range(1, 16));
+  cmd->add_option("--sequence", a->sequences, "Only these impact sequences (e.g. bt)")->take_all();
+  cmd->add_flag("--switch-branches", a->switch_branches,
+                "Also follow the period-doubled branch born at each flip and the second branch at each branch point");
+  cmd->add_option("--curve-param", a->curve_param, "Second parameter: continue every fold and flip in (KEY, KEY2)");
+  cmd->add_option("--curve-from", a->curve_from, "Second parameter's range start");
+  cmd->add_option("--curve-to", a->curve_to, "Second parameter's range end");
+  cmd->add_option("--out", a->out, "CSV file of the branches");
+  cmd->add_flag("--json", a->json, "Print JSON on standard output");
+  cmd->callback([&run, a] {
+    run = [a] {
+      std::vector<std::string> sets = a->scene.overrides;
+      sets.push_back(a->param + "=" + g(a->from));
+      Scene scene = load_scene(a->scene.path, sets);  // --from validated like any key
+      const int sp = species_or_throw(scene, a->species);
+      const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
+      std::optional<maps::ModelParameter> param, param2;
+      try {
+        param.emplace(a->param, scene, sp);
+        if (!a->curve_param.empty()) param2.emplace(a->curve_param, scene, sp);
+      } catch (const std::invalid_argument& e) {
+        throw BadInput(e.what());
+      }
+      if (!param->allowed(a->to)) throw BadInput("--to " + g(a->to) + ": outside the allowed range of " + a->param);
+      if (param2 && (!param2->allowed(a->curve_from) || !param2->allowed(a->curve_to)))
+        throw BadInput("--curve-from/--curve-to: outside the allowed range of " + a->curve_param);
+      if (a->param == "drive.frequency" && model.gravity == 0.0)
+        throw BadInput("--param drive.frequency: the frequency matters only with gravity (drop --no-gravity)");
+
+      maps::ContinuationOptions copt;
+      copt.orbit = orbit_options(scene);
+      const auto starts = maps::find_periodic_orbits(model, a->period, copt.orbit, a->sequences);
+      std::vector<maps::Branch> branches;
+      for (const auto& o : starts) {
+        bool known = false;
+        for (const auto& b : branches) known = known || on_branch(b, a->from, o);
+        if (!known) branches.push_back(maps::continue_orbit(model, *param, o, a->to, copt));
+      }
+      if (a->switch_branches) {
+        const std::size_t primary = branches.size();
+        for (std::size_t k = 0; k < primary; ++k)
+          for (const auto& s : std::vector<maps::SpecialPoint>(branches[k].special_points)) {
+            std::optional<maps::Branch> b;
+            if (s.type == maps::SpecialPointType::flip) b = maps::switch_at_flip(model, *param, s, a->to, copt);
+            if (s.type == maps::SpecialPointType::branch_point) b = maps::switch_at_branch_point(model, *param, s, a->to, copt);
+            if (b) branches.push_back(std::move(*b));
+          }
+      }
+      std::vector<maps::Curve> curves;
+      if (param2)
+        for (const auto& b : branches)
+          for (const auto& s : b.special_points)
+            if (s.type == maps::SpecialPointType::fold || s.type == maps::SpecialPointType::flip) {
+              maps::SingleGrainModel m = model;
+              param->set(m, s.param);
+              curves.push_back(maps::continue_special_point(m, *param, *param2, s, a->curve_from, a->curve_to, copt));
+            }
+
+      if (!a->out.empty()) {
+        std::ostringstream csv;
+        csv << "branch,sequence,period," << a->param
+            << ",bottom_impact_phase[rad],bottom_impact_velocity[sigma*omega],vertical_energy[m_L*(sigma*omega)^2],"
+               "multiplier1_re,multiplier1_im,multiplier2_re,multiplier2_im,transverse_modulus1,transverse_modulus2,"
+               "stable,classification,special\n";
+        for (std::size_t k = 0; k < branches.size(); ++k)
+          for (const auto& p : branches[k].points) {
+            const auto& o = p.orbit;
+            const auto& m = o.vertical.multipliers;
+            csv << k << "," << branches[k].sequence << "," << branches[k].period << "," << g(p.param) << ","
+                << g(o.bottom_impact_phase()) << "," << g(o.impacts[0].velocity) << "," << g(o.vertical_energy) << ","
+                << g(m[0].real()) << "," << g(m[0].imag()) << "," << g(m[1].real()) << "," << g(m[1].imag()) << ","
+                << g(std::abs(o.transverse.multipliers[0])) << "," << g(std::abs(o.transverse.multipliers[1])) << ","
+                << (o.stable() ? 1 : 0) << "," << maps::to_string(o.vertical.type) << ","
+                << (p.special >= 0 ? maps::to_string(branches[k].special_points[p.special].type) : "") << "\n";
+          }
+        const std::filesystem::path out(a->out);
+        write_file_atomically(out, csv.str());
+        if (!curves.empty()) {
+          std::ostringstream cc;
+          cc << "curve,type," << a->param << "," << a->curve_param << ",bottom_impact_phase[rad],vertical_energy[m_L*(sigma*omega)^2]\n";
+          for (std::size_t k = 0; k < curves.size(); ++k)
+            for (const auto& p : curves[k].points)
+              cc << k << "," << maps::to_string(curves[k].type) << "," << g(p.param) << "," << g(p.param2) << ","
+                 << g(p.orbit.bottom_impact_phase()) << "," << g(p.orbit.vertical_energy) << "\n";
+          std::filesystem::path cpath = out;
+          write_file_atomically(cpath.replace_extension(".curves.csv"), cc.str());
+        }
+        Scene resolved = scene;
+        if (!resolved.maps) resolved.maps = MapsSettings{};
+        std::filesystem::path spath = out;
+        write_file_atomically(spath.replace_extension(".scene.toml"), to_toml(resolved));
+      }
+      if (a->json) {
+        nlohmann::json sp_list = nlohmann::json::array(), br = nlohmann::json::array(), cv = nlohmann::json::array();
+        for (std::size_t k = 0; k < branches.size(); ++k) {
+          for (const auto& s : branches[k].special_points)
+            sp_list.push_back({{"type", maps::to_string(s.type)},
+                               {"param", s.param},
+                               {"branch", k},
+                               {"sequence", branches[k].sequence},
+                               {"bottom_impact_phase", s.orbit.bottom_impact_phase()},
+                               {"vertical_energy", s.orbit.vertical_energy},
+                               {"multipliers", multipliers_json(s.orbit.vertical)},
+                               {"transverse_multipliers", multipliers_json(s.orbit.transverse)}});
+          br.push_back({{"sequence", branches[k].sequence}, {"period", branches[k].period},
+                        {"points", branches[k].points.size()}, {"stop_reason", branches[k].stop_reason}});
+        }
+        for (const auto& c : curves) {
+          nlohmann::json pts = nlohmann::json::array();
+          for (const auto& p : c.points) pts.push_back({p.param, p.param2});
+          cv.push_back({{"type", maps::to_string(c.type)}, {"points", pts}, {"stop_reason", c.stop_reason}});
+        }
+        std::cout << nlohmann::json{{"param", a->param}, {"special_points", sp_list}, {"branches", br}, {"curves", cv}}.dump(2)
+                  << "\n";
+      } else {
+        for (std::size_t k = 0; k < branches.size(); ++k) {
+          std::printf("branch %zu (%s, period %d): %zu points; %s\n", k, branches[k].sequence.c_str(), branches[k].period,
+                      branches[k].points.size(), branches[k].stop_reason.c_str());
+          for (const auto& s : branches[k].special_points)
+            std::printf("  %-16s %s = %.12g  E_v = %.6g\n", maps::to_string(s.type).c_str(), a->param.c_str(), s.param,
+                        s.orbit.vertical_energy);
+        }
+        for (const auto& c : curves)
+          std::printf("%s curve: %zu points; %s\n", maps::to_string(c.type).c_str(), c.points.size(), c.stop_reason.c_str());
+        if (branches.empty()) std::printf("no periodic orbit at %s = %s to continue\n", a->param.c_str(), g(a->from).c_str());
+      }
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli
