@@ -4,8 +4,11 @@ add_executable(shallowbox
   cli_common.cpp
   commands/check.cpp
   commands/fixed_point.cpp
-  commands/continue.cpp)
+  commands/continue.cpp
+  commands/scan.cpp)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED)
 target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps CLI11::CLI11 nlohmann_json::nlohmann_json
+                      OpenMP::OpenMP_CXX
                       shallowbox_warnings)
 target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}")

@@ -33,5 +33,6 @@ using CommandRunner = std::function<int()>;
 void register_check(CLI::App& app, CommandRunner& run);
 void register_fixed_point(CLI::App& app, CommandRunner& run);
 void register_continue(CLI::App& app, CommandRunner& run);
+void register_scan(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

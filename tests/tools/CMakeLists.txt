@@ -36,3 +36,42 @@ shallowbox_cli_test(help_explains_units 0 ARGS --help STDOUT "sigma.*m_L.*1/omeg
 shallowbox_cli_test(check_help_says_what_and_where 0 ARGS check --help STDOUT "resolved scene.*Writes no file.*--set")
 shallowbox_cli_test(unknown_command_exits_2 2 ARGS frobnicate STDERR "unknown command .frobnicate.; commands: check")
 shallowbox_cli_test(no_command_exits_2 2 STDERR "subcommand")
+
+# Maps commands.
+shallowbox_cli_test(fixed_point_json_has_the_documented_fields 0
+  ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --no-gravity --json
+  STDOUT "\"fixed_points\".*\"bottom_impact_phase\".*\"bottom_impact_velocity\".*\"classification\": \"stable_focus\".*\"multipliers\".*\"sequence\": \"bt\".*\"stable\": true.*\"transverse_multipliers\".*\"vertical_energy\": 0.32")
+shallowbox_cli_test(fixed_point_unknown_species_exits_2 2 NO_STDOUT
+  ARGS fixed-point ${m}/S2_A0.062.toml --species steel STDERR "--species steel: expected a species of the scene \\(light, heavy\\)")
+shallowbox_cli_test(fixed_point_bad_sequence_exits_2 2 NO_STDOUT
+  ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --sequence tb STDERR "--sequence tb: expected letters b")
+shallowbox_cli_test(fixed_point_bad_override_exits_2 2 NO_STDOUT
+  ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --set species.heavy.restitution=1.2
+  STDERR "species.heavy.restitution = 1.2: expected 0 < species.heavy.restitution <= 1")
+shallowbox_cli_test(continue_json_reports_the_fold 0
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --no-gravity --set drive.waveform=sine --param drive.amplitude
+       --from 0.062 --to 0.004 --sequence bt --json --out ${CMAKE_CURRENT_BINARY_DIR}/branch.csv
+  STDOUT "\"special_points\".*\"param\": 0.0076773278.*\"type\": \"fold\"")
+shallowbox_cli_test(continue_unknown_param_exits_2 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param box.nonsense --from 1 --to 2
+  STDERR "box.nonsense")
+shallowbox_cli_test(continue_bad_from_is_validated_like_the_file 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param box.height --from 2.5 --to 1.5
+  STDERR "box.height = 2.5: expected 1 < box.height < 2")
+set(scan_out ${CMAKE_CURRENT_BINARY_DIR}/scan)
+shallowbox_cli_test(scan_one_thread 0 ARGS scan ${m}/S2_A0.062.toml --species heavy
+  --param drive.amplitude=0.02:0.12:8 --param species.heavy.restitution=0.8:0.98:5 --transient 100 --threads 1 --out ${scan_out}1.csv
+  STDOUT "40 cells")
+shallowbox_cli_test(scan_two_threads 0 ARGS scan ${m}/S2_A0.062.toml --species heavy
+  --param drive.amplitude=0.02:0.12:8 --param species.heavy.restitution=0.8:0.98:5 --transient 100 --threads 2 --out ${scan_out}2.csv
+  STDOUT "40 cells")
+add_test(NAME cli.scan_is_identical_for_any_thread_count
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${scan_out}1.csv ${scan_out}2.csv)
+set_tests_properties(cli.scan_is_identical_for_any_thread_count PROPERTIES LABELS fast
+                     DEPENDS "cli.scan_one_thread;cli.scan_two_threads")
+add_test(NAME cli.scan_writes_the_resolved_scene_beside_its_output
+         COMMAND ${CMAKE_COMMAND} -E cat ${scan_out}1.scene.toml)
+set_tests_properties(cli.scan_writes_the_resolved_scene_beside_its_output PROPERTIES LABELS fast
+                     DEPENDS cli.scan_one_thread PASS_REGULAR_EXPRESSION "\\[maps\\]")
+shallowbox_cli_test(scan_bad_axis_exits_2 2 NO_STDOUT ARGS scan ${m}/S2_A0.062.toml --species heavy
+  --param drive.amplitude=0.1:0.2 --out ${scan_out}_bad.csv STDERR "expected KEY=FROM:TO:COUNT")

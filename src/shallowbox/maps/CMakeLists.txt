@@ -4,6 +4,8 @@ add_library(shallowbox_maps
   closed_form.cpp
   stability.cpp
   periodic_orbit.cpp
-  continuation.cpp)
+  continuation.cpp
+  scan.cpp)
 add_library(shallowbox::maps ALIAS shallowbox_maps)
-target_link_libraries(shallowbox_maps PUBLIC shallowbox::core PRIVATE shallowbox_warnings)
+find_package(OpenMP REQUIRED)
+target_link_libraries(shallowbox_maps PUBLIC shallowbox::core PRIVATE OpenMP::OpenMP_CXX shallowbox_warnings)

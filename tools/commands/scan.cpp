@@ -1,0 +1,147 @@
+// shallowbox scan SCENE --species NAME --param KEY=a:b:n [--param KEY=a:b:n] --out FILE
+#include <cmath>
+#include <cstdio>
+#include <omp.h>
+#include <sstream>
+
+#include "../cli_common.hpp"
+#include "../progress.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/maps/scan.hpp"
+
+namespace shallowbox::cli {
+
+int species_or_throw(const Scene& scene, const std::string& name);
+
+namespace {
+
+maps::ScanAxis parse_axis(const std::string& text) {
+  // KEY=a:b:n
+  const auto eq = text.find('=');
+  maps::ScanAxis a;
+  if (eq != std::string::npos) {
+    a.key = text.substr(0, eq);
+    double from = 0, to = 0;
+    int n = 0;
+    char tail = 0;
+    if (std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &n, &tail) == 3 && n >= 1 && n <= 100000) {
+      a.from = from;
+      a.to = to;
+      a.count = n;
+      return a;
+    }
+  }
+  throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT, e.g. drive.amplitude=0.02:0.2:1000 (1 <= COUNT <= 100000)");
+}
+
+std::string g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+}  // namespace
+
+void register_scan(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "scan",
+      "Brute-force stability diagram of one grain: on a grid of one or two scene parameters,\n"
+      "iterate the impact map from a fixed launch (after a bottom impact at --initial-phase,\n"
+      "--initial-velocity relative to the plate) through a transient, then identify the\n"
+      "attractor: status (periodic, aperiodic, stuck, escaped), period in drive periods T,\n"
+      "impact sequence, time-averaged vertical energy (m_L (sigma omega)^2), bottom impact\n"
+      "phase (rad). With --basins, a grid of launches (phase x relative velocity) at the\n"
+      "scene's parameters instead. Parallel (OpenMP; identical results for any thread count).\n"
+      "Writes FILE (CSV, one row per cell, units in the header) and FILE.scene.toml beside it;\n"
+      "progress and ETA on a terminal.");
+  struct Args {
+    SceneArguments scene;
+    std::string species, out, basins;
+    std::vector<std::string> params;
+    bool no_gravity = false;
+    double initial_phase = 0.0, initial_velocity = 0.3;
+    int threads = 0;
+    maps::AttractorOptions attractor;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_option("--species", a->species, "Species name in the scene (e.g. heavy)")->required();
+  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice); keys as for 'continue'");
+  cmd->add_option("--basins", a->basins,
+                  "Basins instead: NPHASE:VLO:VHI:NVEL launches, relative velocity VLO..VHI (sigma omega)");
+  cmd->add_option("--out", a->out, "Output CSV file")->required();
+  cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
+  cmd->add_option("--initial-phase", a->initial_phase, "Launch phase (rad), default 0");
+  cmd->add_option("--initial-velocity", a->initial_velocity,
+                  "Launch velocity relative to the bottom plate (sigma omega), default 0.3")->check(CLI::PositiveNumber);
+  cmd->add_option("--transient", a->attractor.transient_periods, "Transient in drive periods (default 400)")
+      ->check(CLI::Range(0, 10000000));
+  cmd->add_option("--max-period", a->attractor.max_period, "Longest period sought, in T (default 16)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->callback([&run, a] {
+    run = [a] {
+      const Scene scene = a->scene.load();
+      const int sp = species_or_throw(scene, a->species);
+      const bool gravity = !a->no_gravity && scene.drive.gravity;
+      if (a->threads > 0) omp_set_num_threads(a->threads);
+      if (a->basins.empty() && (a->params.empty() || a->params.size() > 2))
+        throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT (or --basins)");
+      std::vector<maps::ScanAxis> axes;
+      for (const auto& p : a->params) axes.push_back(parse_axis(p));
+      Progress progress("scan");
+      std::vector<maps::Attractor> cells;
+      std::ostringstream csv;
+      std::vector<std::string> first, second;
+      if (!a->basins.empty()) {
+        int np = 0, nv = 0;
+        double lo = 0, hi = 0;
+        char tail = 0;
+        if (std::sscanf(a->basins.c_str(), "%d:%lf:%lf:%d%c", &np, &lo, &hi, &nv, &tail) != 4 || np < 1 || nv < 1 || lo <= 0 || hi < lo)
+          throw BadInput("--basins " + a->basins + ": expected NPHASE:VLO:VHI:NVEL with 0 < VLO <= VHI, e.g. 200:0.01:1:200");
+        const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, gravity);
+        cells = maps::basin_scan(model, np, lo, hi, nv, a->attractor, std::ref(progress));
+        csv << "launch_phase[rad],launch_relative_velocity[sigma*omega],";
+        for (int i = 0; i < np; ++i)
+          for (int j = 0; j < nv; ++j) {
+            first.push_back(g(-pi + 2.0 * pi * (i + 0.5) / np));
+            second.push_back(g(nv == 1 ? lo : lo + (hi - lo) * j / (nv - 1)));
+          }
+      } else {
+        try {
+          cells = maps::stability_scan(scene, sp, gravity, axes[0], axes.size() > 1 ? std::optional(axes[1]) : std::nullopt,
+                                       {a->initial_phase, a->initial_velocity, maps::Plate::bottom}, a->attractor,
+                                       std::ref(progress));
+        } catch (const std::invalid_argument& e) {
+          throw BadInput(e.what());
+        }
+        csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "");
+        const int n2 = axes.size() > 1 ? axes[1].count : 1;
+        for (int i = 0; i < axes[0].count; ++i)
+          for (int j = 0; j < n2; ++j) {
+            first.push_back(g(axes[0].value(i)));
+            if (axes.size() > 1) second.push_back(g(axes[1].value(j)));
+          }
+      }
+      csv << "status,period[T],sequence,vertical_energy[m_L*(sigma*omega)^2],bottom_impact_phase[rad],"
+             "bottom_impact_velocity[sigma*omega]\n";
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        const auto& c = cells[k];
+        csv << first[k] << "," << (second.empty() ? "" : second[k] + ",") << maps::to_string(c.status) << "," << c.period
+            << "," << c.sequence << "," << g(c.vertical_energy) << "," << g(c.bottom_impact_phase) << ","
+            << g(c.bottom_impact_velocity) << "\n";
+      }
+      const std::filesystem::path out(a->out);
+      write_file_atomically(out, csv.str());
+      Scene resolved = scene;
+      if (!resolved.maps) resolved.maps = MapsSettings{};
+      std::filesystem::path spath = out;
+      write_file_atomically(spath.replace_extension(".scene.toml"), to_toml(resolved));
+      long periodic = 0;
+      for (const auto& c : cells) periodic += c.status == maps::AttractorStatus::periodic;
+      std::printf("%zu cells (%ld periodic) written to %s\n", cells.size(), periodic, a->out.c_str());
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli
