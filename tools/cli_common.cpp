@@ -14,4 +14,12 @@ void SceneArguments::add_to(CLI::App& command) {
 
 Scene SceneArguments::load() const { return load_scene(path, overrides); }
 
+int species_or_throw(const Scene& scene, const std::string& name) {
+  const int i = scene.species_index(name);
+  if (i >= 0) return i;
+  std::string names;
+  for (const auto& s : scene.species) names += (names.empty() ? "" : ", ") + s.name;
+  throw BadInput("--species " + name + ": expected a species of the scene (" + names + ")");
+}
+
 }  // namespace shallowbox::cli

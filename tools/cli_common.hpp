@@ -3,6 +3,8 @@
 // and the exit-status convention (0 ok, 1 run-time failure, 2 bad input).
 
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,9 @@ struct SceneArguments {
   void add_to(CLI::App& command);
   Scene load() const;  // throws SceneError
 };
+
+// The index of species `name` in the scene, or BadInput naming the scene's species.
+int species_or_throw(const Scene& scene, const std::string& name);
 
 // Each command registers itself with a callback that returns the exit status.
 using CommandRunner = std::function<int()>;

@@ -117,3 +117,26 @@ TEST(FullImpactMap, VerticalPartIsTheVerticalMapAndNoHorizontalMotionStaysNone) 
     v = f.next;
   }
 }
+
+TEST(ImpactMap, NextBottomImpactComposesTheFlightsInBetween) {
+  const SingleGrainModel m = model(WaveformKind::biparabolic, 0.062, 1.0 / 121.0, 0.94);
+  const ImpactPoint start{0.3, velocity(m.drive(), 0.3) + 0.3, Plate::bottom};
+  const Flight to_bottom = next_bottom_impact(m, start);
+  ASSERT_EQ(to_bottom.status, FlightStatus::ok);
+  EXPECT_EQ(to_bottom.next.plate, Plate::bottom);
+  // The same by hand: flights until the bottom, Jacobians multiplied.
+  ImpactPoint at = start;
+  Eigen::Matrix2d J = Eigen::Matrix2d::Identity();
+  int lid_impacts = 0;
+  do {
+    const Flight f = next_impact(m, at);
+    ASSERT_EQ(f.status, FlightStatus::ok);
+    J = f.jacobian * J;
+    at = f.next;
+    lid_impacts += at.plate == Plate::lid;
+  } while (at.plate != Plate::bottom);
+  EXPECT_GE(lid_impacts, 1);  // this launch reaches the lid first
+  EXPECT_EQ(to_bottom.next.time, at.time);
+  EXPECT_EQ(to_bottom.next.velocity, at.velocity);
+  EXPECT_LE((to_bottom.jacobian - J).norm(), 1e-12 * J.norm());
+}

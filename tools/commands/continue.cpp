@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "../cli_common.hpp"
+#include "maps_common.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/maps/closed_form.hpp"
 #include "shallowbox/maps/continuation.hpp"
@@ -36,8 +37,6 @@ bool on_branch(const maps::Branch& b, double p, const maps::PeriodicOrbit& o) {
 
 }  // namespace
 
-int species_or_throw(const Scene& scene, const std::string& name);
-maps::OrbitOptions orbit_options(const Scene& scene);
 
 void register_continue(CLI::App& app, CommandRunner& run) {
   auto* cmd = app.add_subcommand(

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_common.hpp"
+#include "maps_common.hpp"
 #include "shallowbox/maps/closed_form.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
 
@@ -24,8 +25,6 @@ nlohmann::json eigenvector_list(const Eigen::Matrix2cd& v) {
     out.push_back({{v(0, k).real(), v(0, k).imag()}, {v(1, k).real(), v(1, k).imag()}});
   return out;
 }
-
-}  // namespace
 
 nlohmann::json orbit_json(const maps::PeriodicOrbit& o) {
   nlohmann::json impacts = nlohmann::json::array();
@@ -50,13 +49,7 @@ nlohmann::json orbit_json(const maps::PeriodicOrbit& o) {
           {"impacts", impacts}};
 }
 
-int species_or_throw(const Scene& scene, const std::string& name) {
-  const int i = scene.species_index(name);
-  if (i >= 0) return i;
-  std::string names;
-  for (const auto& s : scene.species) names += (names.empty() ? "" : ", ") + s.name;
-  throw BadInput("--species " + name + ": expected a species of the scene (" + names + ")");
-}
+}  // namespace
 
 maps::OrbitOptions orbit_options(const Scene& scene) {
   maps::OrbitOptions o;

@@ -11,7 +11,6 @@
 
 namespace shallowbox::cli {
 
-int species_or_throw(const Scene& scene, const std::string& name);
 
 namespace {
 

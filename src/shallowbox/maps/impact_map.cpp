@@ -27,9 +27,9 @@ Vec3 plate_normal(Plate p) { return {0.0, 0.0, p == Plate::bottom ? 1.0 : -1.0};
 
 template <class Drive>
 ContactResult contact_with(const Drive& d, const SingleGrainModel& m, Plate p, double t, double z, double v,
-                           const FlightOptions& o) {
+                           double t_end, const FlightOptions& o) {
   const PlateGap gap = p == Plate::bottom ? bottom_gap(t, z, v, m.gravity) : lid_gap(t, z, v, m.gravity, m.box_height);
-  return first_plate_contact(d, gap, t + o.horizon, o.contact);
+  return first_plate_contact(d, gap, t_end, o.contact);
 }
 
 }  // namespace
@@ -54,13 +54,17 @@ Flight next_impact(const Drive& d, const SingleGrainModel& m, const ImpactPoint&
   Plate plate = Plate::bottom;
   if (target) {
     plate = *target;
-    hit = contact_with(d, m, plate, t, z, v, o);
+    hit = contact_with(d, m, plate, t, z, v, t + o.horizon, o);
   } else {
-    const ContactResult b = contact_with(d, m, Plate::bottom, t, z, v, o);
-    const ContactResult l = contact_with(d, m, Plate::lid, t, z, v, o);
-    const bool lid_first = l.status == ContactStatus::contact && (b.status != ContactStatus::contact || l.time < b.time);
-    hit = lid_first ? l : b;
-    plate = lid_first ? Plate::lid : Plate::bottom;
+    // The opposite plate first (usually the next one), then the plate just left, searched
+    // only up to that contact: the same first contact at less cost.
+    const Plate other = from.plate == Plate::bottom ? Plate::lid : Plate::bottom;
+    const ContactResult far = contact_with(d, m, other, t, z, v, t + o.horizon, o);
+    const double limit = far.status == ContactStatus::contact ? far.time : t + o.horizon;
+    const ContactResult near = contact_with(d, m, from.plate, t, z, v, limit, o);
+    const bool back = near.status == ContactStatus::contact && (far.status != ContactStatus::contact || near.time < far.time);
+    hit = back ? near : far;
+    plate = back ? from.plate : other;
   }
   if (hit.status != ContactStatus::contact) {
     f.status = FlightStatus::no_impact;
@@ -104,6 +108,33 @@ template Flight next_impact(const BiparabolicDrive&, const SingleGrainModel&, co
 Flight next_impact(const SingleGrainModel& model, const ImpactPoint& from, std::optional<Plate> target,
                    const FlightOptions& options) {
   return std::visit([&](const auto& d) { return next_impact(d, model, from, target, options); }, model.drive());
+}
+
+Flight next_bottom_impact(const SingleGrainModel& model, const ImpactPoint& from, const FlightOptions& options,
+                          int max_impacts) {
+  Flight total;
+  total.jacobian = Eigen::Matrix2d::Identity();
+  ImpactPoint at = from;
+  for (int k = 0; k < max_impacts; ++k) {
+    const Flight f = next_impact(model, at, std::nullopt, options);
+    if (f.status != FlightStatus::ok) {
+      total.status = f.status;
+      return total;
+    }
+    total.jacobian = f.jacobian * total.jacobian;
+    total.kinetic_integral += f.kinetic_integral;
+    total.flight_time += f.flight_time;
+    total.pre_impact_velocity = f.pre_impact_velocity;
+    total.relative_impact_velocity = f.relative_impact_velocity;
+    total.next = f.next;
+    if (f.next.plate == Plate::bottom) {
+      total.status = FlightStatus::ok;
+      return total;
+    }
+    at = f.next;
+  }
+  total.status = FlightStatus::no_impact;  // only lid impacts: no bottom impact within the cap
+  return total;
 }
 
 FullFlight next_impact_full(const SingleGrainModel& model, const FullState& from, const FlightOptions& options) {

@@ -71,6 +71,12 @@ template <class Drive>
 Flight next_impact(const Drive& drive, const SingleGrainModel& model, const ImpactPoint& from,
                    std::optional<Plate> target, const FlightOptions& options);
 
+// The map to the next *bottom* impact: natural flights (lid impacts included) until the
+// grain meets the bottom; the Jacobian is the product of theirs, kinetic_integral their
+// sum, flight_time the total.  At most `max_impacts` flights.
+Flight next_bottom_impact(const SingleGrainModel& model, const ImpactPoint& from, const FlightOptions& options = {},
+                          int max_impacts = 1000);
+
 // Position of the centre at contact with plate p at time t.
 double contact_height(const SingleGrainModel& model, const Waveform& drive, Plate p, double t);
 

@@ -1,0 +1,11 @@
+#pragma once
+// Shared by the maps commands (fixed-point, continue, scan).
+#include "shallowbox/core/scene.hpp"
+#include "shallowbox/maps/periodic_orbit.hpp"
+
+namespace shallowbox::cli {
+
+// Newton and scan settings from the scene's [maps] section (defaults when absent).
+maps::OrbitOptions orbit_options(const Scene& scene);
+
+}  // namespace shallowbox::cli
