@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include <cstdio>
+
 namespace shallowbox::cli {
 
 void SceneArguments::add_to(CLI::App& command) {
@@ -13,6 +15,12 @@ void SceneArguments::add_to(CLI::App& command) {
 }
 
 Scene SceneArguments::load() const { return load_scene(path, overrides); }
+
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
 
 int species_or_throw(const Scene& scene, const std::string& name) {
   const int i = scene.species_index(name);

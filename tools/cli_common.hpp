@@ -30,6 +30,9 @@ struct SceneArguments {
   Scene load() const;  // throws SceneError
 };
 
+// A number for CSV and messages: 12 significant digits, no trailing zeros.
+std::string number_text(double x);
+
 // The index of species `name` in the scene, or BadInput naming the scene's species.
 int species_or_throw(const Scene& scene, const std::string& name);
 

@@ -154,3 +154,51 @@ TEST(Continuation, StickSlipIsReportedWhereFrictionVanishes) {
   EXPECT_NE(first_of(b, SpecialPointType::stick_slip), nullptr) << b.stop_reason;
   EXPECT_NEAR(b.points.back().param, 0.0, 1e-12);
 }
+
+TEST(Continuation, SwitchingAtABranchPointFollowsAnotherBranch) {
+  // The stable bottom-lid orbit (sine, no gravity) meets a second family at a branch point
+  // (a multiplier +1 without a fold) near A = 0.27, where it stops being stable.
+  const S2Heavy s = s2("sine", false);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const auto orbits = find_periodic_orbits(s.model, 1, {}, {"bt"});
+  ASSERT_EQ(orbits.size(), 2u);
+  ASSERT_TRUE(orbits[0].stable());
+  const Branch b = continue_orbit(s.model, A, orbits[0], 0.4);
+  const SpecialPoint* bp = first_of(b, SpecialPointType::branch_point);
+  ASSERT_NE(bp, nullptr) << b.stop_reason;
+  const auto& m = bp->orbit.vertical.multipliers;
+  EXPECT_LT(std::min(std::abs(m[0] - 1.0), std::abs(m[1] - 1.0)), 1e-6);
+  const auto other = switch_at_branch_point(s.model, A, *bp, 0.4);
+  ASSERT_TRUE(other.has_value());
+  ASSERT_GT(other->points.size(), 2u);
+  // The second branch leaves the first: at the same amplitude its orbit differs.
+  const BranchPoint& q = other->points[other->points.size() / 2];
+  double closest = HUGE_VAL;
+  for (const auto& p : b.points)
+    if (std::abs(p.param - q.param) < 1e-3)
+      closest = std::min(closest, std::abs(p.orbit.impacts[0].velocity - q.orbit.impacts[0].velocity) +
+                                      std::abs(wrap_phase(p.orbit.impacts[0].time - q.orbit.impacts[0].time)));
+  EXPECT_GT(closest, 1e-4);
+}
+
+TEST(Continuation, TwoParameterFlipCurveKeepsAMultiplierAtMinusOne) {
+  S2Heavy s = s2("sine", true);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const ModelParameter alpha("species.heavy.restitution", s.scene, s.heavy);
+  A.set(s.model, 0.0082);
+  PeriodicOrbit start;
+  for (const auto& o : find_periodic_orbits(s.model, 1, {}, {"b"}))
+    if (o.vertical.stable) start = o;
+  ASSERT_EQ(start.status, OrbitStatus::converged);
+  const Branch b = continue_orbit(s.model, A, start, 0.05);
+  const SpecialPoint* flip = first_of(b, SpecialPointType::flip);
+  ASSERT_NE(flip, nullptr);
+  SingleGrainModel m = s.model;
+  A.set(m, flip->param);
+  const Curve c = continue_special_point(m, A, alpha, *flip, 0.85, 0.99);
+  ASSERT_GT(c.points.size(), 5u) << c.stop_reason;
+  for (const auto& p : c.points) {
+    const auto& mu = p.orbit.vertical.multipliers;
+    EXPECT_LT(std::min(std::abs(mu[0] + 1.0), std::abs(mu[1] + 1.0)), 1e-6) << "alpha " << p.param2;
+  }
+}

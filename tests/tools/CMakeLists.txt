@@ -75,3 +75,8 @@ set_tests_properties(cli.scan_writes_the_resolved_scene_beside_its_output PROPER
                      DEPENDS cli.scan_one_thread PASS_REGULAR_EXPRESSION "\\[maps\\]")
 shallowbox_cli_test(scan_bad_axis_exits_2 2 NO_STDOUT ARGS scan ${m}/S2_A0.062.toml --species heavy
   --param drive.amplitude=0.1:0.2 --out ${scan_out}_bad.csv STDERR "expected KEY=FROM:TO:COUNT")
+shallowbox_cli_test(fixed_point_from_a_guess 0
+  ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --guess -1.4:0.3 --sequence bt
+  STDOUT "bt +-1.3965480")
+shallowbox_cli_test(fixed_point_bad_guess_exits_2 2 NO_STDOUT
+  ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --guess 1.4 STDERR "--guess 1.4: expected PHASE:VELOCITY")

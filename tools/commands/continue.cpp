@@ -21,12 +21,6 @@ nlohmann::json multipliers_json(const maps::Stability& s) {
   return out;
 }
 
-std::string g(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", x);
-  return buf;
-}
-
 bool on_branch(const maps::Branch& b, double p, const maps::PeriodicOrbit& o) {
   for (const auto& pt : b.points)
     if (std::abs(pt.param - p) < 1e-9 && std::abs(maps::wrap_phase(pt.orbit.impacts[0].time - o.impacts[0].time)) < 1e-6 &&
@@ -36,7 +30,6 @@ bool on_branch(const maps::Branch& b, double p, const maps::PeriodicOrbit& o) {
 }
 
 }  // namespace
-
 
 void register_continue(CLI::App& app, CommandRunner& run) {
   auto* cmd = app.add_subcommand(
@@ -79,7 +72,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
   cmd->callback([&run, a] {
     run = [a] {
       std::vector<std::string> sets = a->scene.overrides;
-      sets.push_back(a->param + "=" + g(a->from));
+      sets.push_back(a->param + "=" + number_text(a->from));
       Scene scene = load_scene(a->scene.path, sets);  // --from validated like any key
       const int sp = species_or_throw(scene, a->species);
       const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
@@ -90,7 +83,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
       } catch (const std::invalid_argument& e) {
         throw BadInput(e.what());
       }
-      if (!param->allowed(a->to)) throw BadInput("--to " + g(a->to) + ": outside the allowed range of " + a->param);
+      if (!param->allowed(a->to)) throw BadInput("--to " + number_text(a->to) + ": outside the allowed range of " + a->param);
       if (param2 && (!param2->allowed(a->curve_from) || !param2->allowed(a->curve_to)))
         throw BadInput("--curve-from/--curve-to: outside the allowed range of " + a->curve_param);
       if (a->param == "drive.frequency" && model.gravity == 0.0)
@@ -135,10 +128,10 @@ void register_continue(CLI::App& app, CommandRunner& run) {
           for (const auto& p : branches[k].points) {
             const auto& o = p.orbit;
             const auto& m = o.vertical.multipliers;
-            csv << k << "," << branches[k].sequence << "," << branches[k].period << "," << g(p.param) << ","
-                << g(o.bottom_impact_phase()) << "," << g(o.impacts[0].velocity) << "," << g(o.vertical_energy) << ","
-                << g(m[0].real()) << "," << g(m[0].imag()) << "," << g(m[1].real()) << "," << g(m[1].imag()) << ","
-                << g(std::abs(o.transverse.multipliers[0])) << "," << g(std::abs(o.transverse.multipliers[1])) << ","
+            csv << k << "," << branches[k].sequence << "," << branches[k].period << "," << number_text(p.param) << ","
+                << number_text(o.bottom_impact_phase()) << "," << number_text(o.impacts[0].velocity) << "," << number_text(o.vertical_energy) << ","
+                << number_text(m[0].real()) << "," << number_text(m[0].imag()) << "," << number_text(m[1].real()) << "," << number_text(m[1].imag()) << ","
+                << number_text(std::abs(o.transverse.multipliers[0])) << "," << number_text(std::abs(o.transverse.multipliers[1])) << ","
                 << (o.stable() ? 1 : 0) << "," << maps::to_string(o.vertical.type) << ","
                 << (p.special >= 0 ? maps::to_string(branches[k].special_points[p.special].type) : "") << "\n";
           }
@@ -149,8 +142,8 @@ void register_continue(CLI::App& app, CommandRunner& run) {
           cc << "curve,type," << a->param << "," << a->curve_param << ",bottom_impact_phase[rad],vertical_energy[m_L*(sigma*omega)^2]\n";
           for (std::size_t k = 0; k < curves.size(); ++k)
             for (const auto& p : curves[k].points)
-              cc << k << "," << maps::to_string(curves[k].type) << "," << g(p.param) << "," << g(p.param2) << ","
-                 << g(p.orbit.bottom_impact_phase()) << "," << g(p.orbit.vertical_energy) << "\n";
+              cc << k << "," << maps::to_string(curves[k].type) << "," << number_text(p.param) << "," << number_text(p.param2) << ","
+                 << number_text(p.orbit.bottom_impact_phase()) << "," << number_text(p.orbit.vertical_energy) << "\n";
           std::filesystem::path cpath = out;
           write_file_atomically(cpath.replace_extension(".curves.csv"), cc.str());
         }
@@ -191,7 +184,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         }
         for (const auto& c : curves)
           std::printf("%s curve: %zu points; %s\n", maps::to_string(c.type).c_str(), c.points.size(), c.stop_reason.c_str());
-        if (branches.empty()) std::printf("no periodic orbit at %s = %s to continue\n", a->param.c_str(), g(a->from).c_str());
+        if (branches.empty()) std::printf("no periodic orbit at %s = %s to continue\n", a->param.c_str(), number_text(a->from).c_str());
       }
       return exit_ok;
     };

@@ -76,6 +76,7 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
     bool no_gravity = false;
     int period = 1;
     std::vector<std::string> sequences;
+    std::string guess;
     bool json = false;
   };
   auto a = std::make_shared<Args>();
@@ -86,6 +87,9 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--sequence", a->sequences,
                   "Only these impact sequences (e.g. bt, bbt); default: all with up to 2N impacts")
       ->take_all();
+  cmd->add_option("--guess", a->guess,
+                  "Newton from this state only, PHASE:VELOCITY just after a bottom impact (rad, sigma omega,\n"
+                  "lab frame), for each --sequence (default bt), instead of the scan");
   cmd->add_flag("--json", a->json, "Print one JSON object {\"fixed_points\": [...]}");
   cmd->callback([&run, a] {
     run = [a] {
@@ -95,7 +99,22 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
       const Scene scene = a->scene.load();
       const int sp = species_or_throw(scene, a->species);
       const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
-      const auto orbits = maps::find_periodic_orbits(model, a->period, orbit_options(scene), a->sequences);
+      std::vector<maps::PeriodicOrbit> orbits;
+      if (a->guess.empty()) {
+        orbits = maps::find_periodic_orbits(model, a->period, orbit_options(scene), a->sequences);
+      } else {
+        double phase = 0.0, v = 0.0;
+        char tail = 0;
+        if (std::sscanf(a->guess.c_str(), "%lf:%lf%c", &phase, &v, &tail) != 2 || !std::isfinite(phase) || !std::isfinite(v))
+          throw BadInput("--guess " + a->guess + ": expected PHASE:VELOCITY, e.g. -1.4:0.3");
+        for (const auto& seq : a->sequences.empty() ? std::vector<std::string>{"bt"} : a->sequences) {
+          maps::PeriodicOrbit o = maps::find_periodic_orbit(model, seq, a->period, {phase, v, maps::Plate::bottom},
+                                                           orbit_options(scene));
+          if (o.status == maps::OrbitStatus::converged) orbits.push_back(std::move(o));
+          else std::fprintf(stderr, "%s from the guess: %s (%s)\n", seq.c_str(), maps::to_string(o.status).c_str(),
+                            o.message.c_str());
+        }
+      }
       if (a->json) {
         nlohmann::json out = {{"scene", a->scene.path}, {"species", a->species}, {"gravity", model.gravity > 0.0},
                               {"units", {{"phase", "rad"}, {"velocity", "sigma omega"}, {"energy", "m_L (sigma omega)^2"},

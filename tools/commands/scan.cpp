@@ -33,12 +33,6 @@ maps::ScanAxis parse_axis(const std::string& text) {
   throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT, e.g. drive.amplitude=0.02:0.2:1000 (1 <= COUNT <= 100000)");
 }
 
-std::string g(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 }  // namespace
 
 void register_scan(CLI::App& app, CommandRunner& run) {
@@ -102,8 +96,8 @@ void register_scan(CLI::App& app, CommandRunner& run) {
         csv << "launch_phase[rad],launch_relative_velocity[sigma*omega],";
         for (int i = 0; i < np; ++i)
           for (int j = 0; j < nv; ++j) {
-            first.push_back(g(-pi + 2.0 * pi * (i + 0.5) / np));
-            second.push_back(g(nv == 1 ? lo : lo + (hi - lo) * j / (nv - 1)));
+            first.push_back(number_text(-pi + 2.0 * pi * (i + 0.5) / np));
+            second.push_back(number_text(nv == 1 ? lo : lo + (hi - lo) * j / (nv - 1)));
           }
       } else {
         try {
@@ -117,8 +111,8 @@ void register_scan(CLI::App& app, CommandRunner& run) {
         const int n2 = axes.size() > 1 ? axes[1].count : 1;
         for (int i = 0; i < axes[0].count; ++i)
           for (int j = 0; j < n2; ++j) {
-            first.push_back(g(axes[0].value(i)));
-            if (axes.size() > 1) second.push_back(g(axes[1].value(j)));
+            first.push_back(number_text(axes[0].value(i)));
+            if (axes.size() > 1) second.push_back(number_text(axes[1].value(j)));
           }
       }
       csv << "status,period[T],sequence,vertical_energy[m_L*(sigma*omega)^2],bottom_impact_phase[rad],"
@@ -126,8 +120,8 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       for (std::size_t k = 0; k < cells.size(); ++k) {
         const auto& c = cells[k];
         csv << first[k] << "," << (second.empty() ? "" : second[k] + ",") << maps::to_string(c.status) << "," << c.period
-            << "," << c.sequence << "," << g(c.vertical_energy) << "," << g(c.bottom_impact_phase) << ","
-            << g(c.bottom_impact_velocity) << "\n";
+            << "," << c.sequence << "," << number_text(c.vertical_energy) << "," << number_text(c.bottom_impact_phase) << ","
+            << number_text(c.bottom_impact_velocity) << "\n";
       }
       const std::filesystem::path out(a->out);
       write_file_atomically(out, csv.str());
