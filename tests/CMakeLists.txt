@@ -15,5 +15,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(maps)
+add_subdirectory(edmd)
 add_subdirectory(tools)
 add_subdirectory(notebooks)

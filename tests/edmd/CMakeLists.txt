@@ -1,0 +1,1 @@
+shallowbox_test(edmd_periodic_hard_spheres_test SOURCES periodic_hard_spheres_test.cpp LIBS shallowbox::edmd)
