@@ -38,11 +38,9 @@ PeriodicHardSpheres::PeriodicHardSpheres(const Eigen::Vector3d& box, std::vector
     insert_in_cell(static_cast<int>(i), cell_of(position_[i]));
   }
   if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping spheres");
-  heap_.resize(n);
-  heap_pos_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) heap_[i] = heap_pos_[i] = static_cast<int>(i);
+  event_time_.assign(n, never);
   for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
-  for (int p = static_cast<int>(n) / 2; p >= 0; --p) sift_down(p);
+  heap_.build(&event_time_);
 }
 
 int PeriodicHardSpheres::cell_of(const Vec3& r) const {
@@ -116,10 +114,11 @@ void PeriodicHardSpheres::predict(int i) {
     if (now_ + dt < best.time) best = {now_ + dt, k, 0, collision_count_[k], EventType::pair};
   });
   event_[i] = best;
+  event_time_[i] = best.time;
 }
 
 void PeriodicHardSpheres::process_top() {
-  const int i = heap_[0];
+  const int i = heap_.top();
   const Event e = event_[i];
   SB_ASSERT(e.time >= now_ - 1e-12, "event in the past");
   now_ = std::max(now_, e.time);
@@ -140,13 +139,13 @@ void PeriodicHardSpheres::process_top() {
     remove_from_cell(i);
     insert_in_cell(i, (ci[2] * cells_(1) + ci[1]) * cells_(0) + ci[0]);
     predict(i);
-    heap_update(i);
+    heap_.update(i);
     return;
   }
   const int k = e.partner;
   if (e.type != EventType::pair || collision_count_[k] != e.partner_collisions) {
     predict(i);  // stale: the partner moved on since
-    heap_update(i);
+    heap_.update(i);
     return;
   }
   synchronise(i);
@@ -166,19 +165,19 @@ void PeriodicHardSpheres::process_top() {
   ++collision_count_[k];
   ++collisions_;
   predict(i);
-  heap_update(i);
+  heap_.update(i);
   predict(k);
-  heap_update(k);
+  heap_.update(k);
 }
 
 void PeriodicHardSpheres::run_until(double t) {
-  while (!heap_.empty() && event_[heap_[0]].time <= t) process_top();
+  while (!heap_.empty() && event_time_[heap_.top()] <= t) process_top();
   now_ = std::max(now_, t);
 }
 
 void PeriodicHardSpheres::run_collisions(std::int64_t n) {
   const std::int64_t target = collisions_ + n;
-  while (collisions_ < target && !heap_.empty() && std::isfinite(event_[heap_[0]].time)) process_top();
+  while (collisions_ < target && !heap_.empty() && std::isfinite(event_time_[heap_.top()])) process_top();
 }
 
 const std::vector<Vec3>& PeriodicHardSpheres::positions() {
@@ -207,42 +206,6 @@ std::int64_t PeriodicHardSpheres::overlaps(double tolerance) {
       if (k > i && (position_[i] - position_[k] - shift).squaredNorm() < limit) ++count;
     });
   return count;
-}
-
-void PeriodicHardSpheres::heap_update(int i) {
-  sift_up(heap_pos_[i]);
-  sift_down(heap_pos_[i]);
-}
-
-void PeriodicHardSpheres::sift_up(int pos) {
-  const int i = heap_[pos];
-  const double t = event_[i].time;
-  while (pos > 0) {
-    const int parent = (pos - 1) / 2;
-    if (event_[heap_[parent]].time <= t) break;
-    heap_[pos] = heap_[parent];
-    heap_pos_[heap_[pos]] = pos;
-    pos = parent;
-  }
-  heap_[pos] = i;
-  heap_pos_[i] = pos;
-}
-
-void PeriodicHardSpheres::sift_down(int pos) {
-  const int n = static_cast<int>(heap_.size());
-  const int i = heap_[pos];
-  const double t = event_[i].time;
-  while (true) {
-    int child = 2 * pos + 1;
-    if (child >= n) break;
-    if (child + 1 < n && event_[heap_[child + 1]].time < event_[heap_[child]].time) ++child;
-    if (event_[heap_[child]].time >= t) break;
-    heap_[pos] = heap_[child];
-    heap_pos_[heap_[pos]] = pos;
-    pos = child;
-  }
-  heap_[pos] = i;
-  heap_pos_[i] = pos;
 }
 
 GasState lattice_gas(int n_per_side, double phi, std::uint64_t seed) {

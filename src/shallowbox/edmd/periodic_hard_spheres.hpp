@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "shallowbox/core/collision.hpp"
+#include "shallowbox/edmd/event_heap.hpp"
 
 namespace shallowbox::edmd {
 
@@ -69,10 +70,6 @@ class PeriodicHardSpheres {
   int cell_of(const Vec3& r) const;
   void insert_in_cell(int i, int cell);
   void remove_from_cell(int i);
-  // indexed min-heap on event_[i].time
-  void heap_update(int i);
-  void sift_up(int pos);
-  void sift_down(int pos);
 
   Eigen::Vector3d box_;
   Eigen::Vector3i cells_;
@@ -85,7 +82,8 @@ class PeriodicHardSpheres {
   std::vector<std::int64_t> collision_count_;
   std::vector<int> cell_, next_, prev_, head_;
   std::vector<Event> event_;
-  std::vector<int> heap_, heap_pos_;
+  std::vector<double> event_time_;  // event_[i].time, the heap's keys
+  EventHeap heap_;
 };
 
 // A gas at packing fraction phi: N spheres on a simple-cubic lattice filling a cube,

@@ -1,0 +1,265 @@
+#include "shallowbox/edmd/shallow_box.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "shallowbox/core/assert.hpp"
+
+namespace shallowbox::edmd {
+
+namespace {
+constexpr double never = std::numeric_limits<double>::infinity();
+inline int wrap(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
+}  // namespace
+
+template <class Drive>
+ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options)
+    : drive_(scene.drive.amplitude),
+      gravity_(scene.drive.gravity_acceleration()),
+      height_(scene.box.height),
+      length_x_(scene.box.length_x),
+      length_y_(scene.box.length_y),
+      options_(options),
+      n_species_(static_cast<int>(scene.species.size())),
+      grain_(std::move(grains)) {
+  if (scene.box.boundaries != HorizontalBoundary::periodic || scene.box.bottom != BottomShape::flat)
+    throw std::invalid_argument("the event-driven engine handles periodic sides and a flat bottom so far (issue 4)");
+  cells_x_ = static_cast<int>(std::floor(length_x_));
+  cells_y_ = static_cast<int>(std::floor(length_y_));
+  if (cells_x_ < 3 || cells_y_ < 3) throw std::invalid_argument("box side < 3 sigma: too small for the cell lists");
+  cell_x_ = length_x_ / cells_x_;
+  cell_y_ = length_y_ / cells_y_;
+  for (const Species& s : scene.species) {
+    mass_.push_back(s.mass);
+    wall_law_.push_back(s.coefficients);
+  }
+  for (int a = 0; a < n_species_; ++a)
+    for (int b = 0; b < n_species_; ++b) pair_law_.push_back(scene.pair_coefficients(a, b));
+  const std::size_t n = grain_.size();
+  updated_.assign(n, 0.0);
+  collision_count_.assign(n, 0);
+  cell_.assign(n, -1);
+  next_.assign(n, -1);
+  prev_.assign(n, -1);
+  head_.assign(static_cast<std::size_t>(cells_x_) * cells_y_, -1);
+  event_.assign(n, {});
+  event_time_.assign(n, never);
+  const double bottom = drive_.position(0.0) + grain_radius, lid = drive_.position(0.0) + height_ - grain_radius;
+  for (std::size_t i = 0; i < n; ++i) {
+    Grain& g = grain_[i];
+    if (g.species < 0 || g.species >= n_species_) throw std::invalid_argument("grain with an unknown species index");
+    if (!(g.position.z() >= bottom && g.position.z() <= lid))
+      throw std::invalid_argument("grain " + std::to_string(i) + " is not between the plates at t = 0");
+    g.position.x() -= length_x_ * std::floor(g.position.x() / length_x_);
+    g.position.y() -= length_y_ * std::floor(g.position.y() / length_y_);
+    insert_in_cell(static_cast<int>(i), cell_of(g.position));
+  }
+  if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping grains");
+  for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
+  heap_.build(&event_time_);
+}
+
+template <class Drive>
+Vec3 ShallowBox<Drive>::position_at(int i, double t) const {
+  const double dt = t - updated_[i];
+  Vec3 r = grain_[i].position + grain_[i].velocity * dt;
+  r.z() -= 0.5 * gravity_ * dt * dt;
+  return r;
+}
+
+template <class Drive>
+Vec3 ShallowBox<Drive>::velocity_at(int i, double t) const {
+  Vec3 v = grain_[i].velocity;
+  v.z() -= gravity_ * (t - updated_[i]);
+  return v;
+}
+
+template <class Drive>
+void ShallowBox<Drive>::synchronise(int i) {
+  grain_[i].position = position_at(i, now_);
+  grain_[i].velocity = velocity_at(i, now_);
+  updated_[i] = now_;
+}
+
+template <class Drive>
+int ShallowBox<Drive>::cell_of(const Vec3& r) const {
+  const int cx = std::clamp(static_cast<int>(r.x() / cell_x_), 0, cells_x_ - 1);
+  const int cy = std::clamp(static_cast<int>(r.y() / cell_y_), 0, cells_y_ - 1);
+  return cy * cells_x_ + cx;
+}
+
+template <class Drive>
+void ShallowBox<Drive>::insert_in_cell(int i, int cell) {
+  cell_[i] = cell;
+  prev_[i] = -1;
+  next_[i] = head_[cell];
+  if (head_[cell] >= 0) prev_[head_[cell]] = i;
+  head_[cell] = i;
+}
+
+template <class Drive>
+void ShallowBox<Drive>::remove_from_cell(int i) {
+  if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+  else head_[cell_[i]] = next_[i];
+  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+}
+
+template <class Drive>
+template <class F>
+void ShallowBox<Drive>::for_each_neighbour(int i, F&& f) const {
+  const int cx = cell_[i] % cells_x_, cy = cell_[i] / cells_x_;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int nx = cx + dx, ny = cy + dy;
+      const Vec3 shift(nx < 0 ? -length_x_ : nx >= cells_x_ ? length_x_ : 0.0,
+                       ny < 0 ? -length_y_ : ny >= cells_y_ ? length_y_ : 0.0, 0.0);
+      for (int k = head_[wrap(ny, cells_y_) * cells_x_ + wrap(nx, cells_x_)]; k >= 0; k = next_[k])
+        if (k != i) f(k, shift);
+    }
+}
+
+template <class Drive>
+void ShallowBox<Drive>::predict(int i) {
+  Event best;
+  double best_time = now_ + options_.horizon;  // re-predict then if nothing comes first
+  const Vec3 r = position_at(i, now_), v = velocity_at(i, now_);
+  // xy cell walls (straight lines: gravity acts along z only).
+  const int cx = cell_[i] % cells_x_, cy = cell_[i] / cells_x_;
+  const double cell_lo[2] = {cx * cell_x_, cy * cell_y_}, cell_w[2] = {cell_x_, cell_y_};
+  for (int d = 0; d < 2; ++d) {
+    if (v(d) == 0.0) continue;
+    const double wall = cell_lo[d] + (v(d) > 0.0 ? cell_w[d] : 0.0);
+    const double t = now_ + std::max(0.0, (wall - r(d)) / v(d));
+    if (t < best_time) best_time = t, best = {d, v(d) > 0.0 ? 1 : -1, 0, EventType::cell};
+  }
+  // Plates: core's first-contact solver, statically specialised to the drive.
+  const ContactResult b = first_plate_contact(drive_, bottom_gap(now_, r.z(), v.z(), gravity_), best_time, options_.contact);
+  if (b.status == ContactStatus::contact && b.time < best_time) best_time = b.time, best = {-1, 0, 0, EventType::bottom};
+  const ContactResult l =
+      first_plate_contact(drive_, lid_gap(now_, r.z(), v.z(), gravity_, height_), best_time, options_.contact);
+  if (l.status == ContactStatus::contact && l.time < best_time) best_time = l.time, best = {-1, 0, 0, EventType::lid};
+  // Pairs: relative motion is linear under common gravity.
+  for_each_neighbour(i, [&](int k, const Vec3& shift) {
+    const Vec3 dr = r - (position_at(k, now_) + shift);
+    const Vec3 dv = v - velocity_at(k, now_);
+    const double bdot = dr.dot(dv);
+    if (bdot >= 0.0) return;
+    const double gap = dr.squaredNorm() - 1.0;
+    const double disc = bdot * bdot - dv.squaredNorm() * gap;
+    if (disc < 0.0) return;
+    const double t = now_ + (gap <= 0.0 ? 0.0 : gap / (-bdot + std::sqrt(disc)));
+    if (t < best_time) best_time = t, best = {k, 0, collision_count_[k], EventType::pair};
+  });
+  event_[i] = best;
+  event_time_[i] = best_time;
+}
+
+template <class Drive>
+void ShallowBox<Drive>::process_top() {
+  const int i = heap_.top();
+  const Event e = event_[i];
+  const double t = event_time_[i];
+  SB_ASSERT(t >= now_ - 1e-12, "event in the past");
+  if (t == last_instant_) {
+    if (++events_at_instant_ > options_.max_events_at_one_instant) {
+      std::ostringstream os;
+      os << "event-driven engine stalled: " << events_at_instant_ << " events at t = " << t
+         << " (inelastic collapse; a collapse rule is needed)";
+      throw std::runtime_error(os.str());
+    }
+  } else {
+    last_instant_ = t;
+    events_at_instant_ = 0;
+  }
+  now_ = std::max(now_, t);
+  ++events_;
+  switch (e.type) {
+    case EventType::none:
+      break;
+    case EventType::cell: {
+      synchronise(i);
+      int c[2] = {cell_[i] % cells_x_, cell_[i] / cells_x_};
+      const int d = e.partner;
+      const double length = d == 0 ? length_x_ : length_y_;
+      const int n = d == 0 ? cells_x_ : cells_y_;
+      c[d] += e.direction;
+      if (c[d] < 0) c[d] += n, grain_[i].position(d) += length;
+      else if (c[d] >= n) c[d] -= n, grain_[i].position(d) -= length;
+      remove_from_cell(i);
+      insert_in_cell(i, c[1] * cells_x_ + c[0]);
+      break;
+    }
+    case EventType::bottom:
+    case EventType::lid: {
+      synchronise(i);
+      const bool lid = e.type == EventType::lid;
+      GrainMotion m{grain_[i].velocity, grain_[i].spin};
+      collide_with_wall(wall_law_[grain_[i].species], mass_[grain_[i].species], m, Vec3(0.0, 0.0, drive_.velocity(now_)),
+                        Vec3(0.0, 0.0, lid ? -1.0 : 1.0));
+      grain_[i].velocity = m.velocity;
+      grain_[i].spin = m.spin;
+      ++collision_count_[i];
+      ++plate_collisions_;
+      if (on_plate_impact) on_plate_impact({i, lid, now_, m.velocity.z()});
+      break;
+    }
+    case EventType::pair: {
+      const int k = e.partner;
+      if (collision_count_[k] != e.partner_collisions) break;  // stale: re-predict below
+      synchronise(i);
+      synchronise(k);
+      Vec3 dr = grain_[i].position - grain_[k].position;
+      if (dr.x() > 0.5 * length_x_) dr.x() -= length_x_;
+      else if (dr.x() < -0.5 * length_x_) dr.x() += length_x_;
+      if (dr.y() > 0.5 * length_y_) dr.y() -= length_y_;
+      else if (dr.y() < -0.5 * length_y_) dr.y() += length_y_;
+      const int si = grain_[i].species, sk = grain_[k].species;
+      GrainMotion a{grain_[i].velocity, grain_[i].spin}, b{grain_[k].velocity, grain_[k].spin};
+      collide_pair(pair_law_[si * n_species_ + sk], mass_[si], mass_[sk], a, b, dr.normalized());
+      grain_[i].velocity = a.velocity;
+      grain_[i].spin = a.spin;
+      grain_[k].velocity = b.velocity;
+      grain_[k].spin = b.spin;
+      ++collision_count_[i];
+      ++collision_count_[k];
+      ++pair_collisions_;
+      predict(k);
+      heap_.update(k);
+      break;
+    }
+  }
+  predict(i);
+  heap_.update(i);
+}
+
+template <class Drive>
+void ShallowBox<Drive>::run_until(double t) {
+  while (!heap_.empty() && event_time_[heap_.top()] <= t) process_top();
+  now_ = std::max(now_, t);
+}
+
+template <class Drive>
+const std::vector<Grain>& ShallowBox<Drive>::grains() {
+  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) synchronise(i);
+  return grain_;
+}
+
+template <class Drive>
+std::int64_t ShallowBox<Drive>::overlaps(double tolerance) {
+  grains();
+  std::int64_t count = 0;
+  const double limit = (1.0 - tolerance) * (1.0 - tolerance);
+  for (int i = 0; i < static_cast<int>(grain_.size()); ++i)
+    for_each_neighbour(i, [&](int k, const Vec3& shift) {
+      if (k > i && (grain_[i].position - grain_[k].position - shift).squaredNorm() < limit) ++count;
+    });
+  return count;
+}
+
+template class ShallowBox<SineDrive>;
+template class ShallowBox<BiparabolicDrive>;
+
+}  // namespace shallowbox::edmd

@@ -1,0 +1,110 @@
+#pragma once
+// Event-driven simulation of grains in the vibrated shallow box (physics.md): flat bottom
+// and lid moving as Z(t), gravity, rough spheres (core's collision law with spin), several
+// species, horizontally periodic.  Templated on the drive type so a biparabolic scene does
+// no iterative root finding and a sine scene no piece bookkeeping (issue 4; hard side
+// walls, the bowl, inelastic-collapse rules and the run front end are still to come).
+//
+// Events per grain: pair collision (neighbours in the 9 surrounding cells of the xy cell
+// grid: a box under 2 sigma high holds one layer of cells), xy cell crossing (linear: all
+// grains feel the same gravity, which only acts along z), plate contact (core's
+// first_plate_contact, searched `horizon` ahead; a grain with none is re-predicted then).
+// Pair motion is relative-linear under common gravity, so the drive never enters it.
+//
+// Units: sigma, m_L, 1/omega.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "shallowbox/core/contact_time.hpp"
+#include "shallowbox/core/scene.hpp"
+#include "shallowbox/edmd/event_heap.hpp"
+
+namespace shallowbox::edmd {
+
+struct Grain {
+  Vec3 position = Vec3::Zero();  // z: centre height, lab frame (the bottom surface is at Z(t))
+  Vec3 velocity = Vec3::Zero();
+  Vec3 spin = Vec3::Zero();
+  int species = 0;
+};
+
+struct PlateImpactRecord {
+  int grain = 0;
+  bool lid = false;
+  double time = 0.0;
+  double velocity_after = 0.0;  // lab vertical velocity just after
+};
+
+struct ShallowBoxOptions {
+  double horizon = 2.0 * drive_period;  // plate contacts are searched this far ahead
+  ContactOptions contact;
+  std::int64_t max_events_at_one_instant = 100000;  // more is an inelastic collapse: stop
+};
+
+template <class Drive>
+class ShallowBox {
+ public:
+  // Throws std::invalid_argument for a scene this engine does not handle yet (walls, bowl),
+  // grains outside the box or overlapping, or an unknown species index.
+  ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options = {});
+
+  // Process events up to time t, then synchronise every grain to t.  Throws
+  // std::runtime_error if the event sequence stalls (inelastic collapse).
+  void run_until(double t);
+
+  double time() const { return now_; }
+  std::int64_t pair_collisions() const { return pair_collisions_; }
+  std::int64_t plate_collisions() const { return plate_collisions_; }
+  std::int64_t events() const { return events_; }
+  const std::vector<Grain>& grains();  // synchronised to time()
+  std::int64_t overlaps(double tolerance = 1e-9);
+  // Called after every plate impact.
+  std::function<void(const PlateImpactRecord&)> on_plate_impact;
+
+ private:
+  enum class EventType : std::uint8_t { none, pair, cell, bottom, lid };
+  struct Event {
+    std::int32_t partner = -1;  // pair: the other grain; cell: axis (0 or 1)
+    std::int32_t direction = 0;
+    std::int64_t partner_collisions = 0;
+    EventType type = EventType::none;
+  };
+  Vec3 position_at(int i, double t) const;
+  Vec3 velocity_at(int i, double t) const;
+  void synchronise(int i);
+  void predict(int i);
+  void process_top();
+  template <class F>
+  void for_each_neighbour(int i, F&& f) const;
+  int cell_of(const Vec3& r) const;
+  void insert_in_cell(int i, int cell);
+  void remove_from_cell(int i);
+
+  Drive drive_;
+  double gravity_, height_, length_x_, length_y_;
+  int cells_x_, cells_y_;
+  double cell_x_, cell_y_;
+  ShallowBoxOptions options_;
+  std::vector<double> mass_;
+  std::vector<ContactCoefficients> wall_law_, pair_law_;  // pair_law_[s * n_species + t]
+  int n_species_;
+  std::vector<Grain> grain_;
+  std::vector<double> updated_;
+  std::vector<std::int64_t> collision_count_;
+  std::vector<int> cell_, next_, prev_, head_;
+  std::vector<Event> event_;
+  std::vector<double> event_time_;
+  EventHeap heap_;
+  double now_ = 0.0;
+  double last_instant_ = -1.0;
+  std::int64_t events_at_instant_ = 0;
+  std::int64_t pair_collisions_ = 0, plate_collisions_ = 0, events_ = 0;
+};
+
+extern template class ShallowBox<SineDrive>;
+extern template class ShallowBox<BiparabolicDrive>;
+
+}  // namespace shallowbox::edmd
