@@ -87,11 +87,99 @@ TEST(ShallowBox, ManyGrainsStayInsideAndNeverOverlapAndTheSameStartGivesTheSameR
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].position, b[i].position);
 }
 
-TEST(ShallowBox, RejectsWhatItDoesNotHandleYet) {
-  const Scene s2 = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");  // walls and bowl
-  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s2, {}), std::invalid_argument);
-  const Scene s = s2_periodic("biparabolic");
-  Grain outside;
-  outside.position = Vec3(1, 1, 5.0);
-  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {outside}), std::invalid_argument);
+TEST(ShallowBox, SingleGrainAtTheCentreOfTheRealS2BoxSettlesOnTheFixedPointToo) {
+  // Walls and the 1% bowl: at the centre the bowl is flat, so the maps tier's orbit holds.
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const int heavy = s.species_index("heavy");
+  maps::PeriodicOrbit fixed;
+  for (const auto& o : maps::find_periodic_orbits(maps::single_grain_model(s, heavy, true), 1, {}, {"bt"}))
+    if (o.stable()) fixed = o;
+  Grain g;
+  g.species = heavy;
+  g.position = Vec3(16.5, 16.5, 0.8);
+  g.velocity = Vec3(0.0, 0.0, 0.3);
+  ShallowBox<BiparabolicDrive> box(s, {g});
+  PlateImpactRecord last_bottom;
+  box.on_plate_impact = [&](const PlateImpactRecord& r) {
+    if (!r.lid) last_bottom = r;
+  };
+  box.run_until(600.0 * drive_period);
+  EXPECT_NEAR(last_bottom.velocity_after, fixed.impacts[0].velocity, 1e-6);
+}
+
+TEST(ShallowBox, S2WithWallsAndBowlKeepsEveryGrainInsideAndApart) {
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Grain> grains;
+  for (int x = 0; x < 20; ++x)
+    for (int y = 0; y < 20; ++y) {
+      Grain g;
+      g.species = (x * 20 + y) % 3 == 0 ? s.species_index("heavy") : s.species_index("light");
+      g.position = Vec3(1.0 + 1.6 * x, 1.0 + 1.6 * y, 0.9);
+      g.velocity = Vec3(U(rng) - 0.5, U(rng) - 0.5, 0.6 * (U(rng) - 0.5));
+      grains.push_back(g);
+    }
+  ShallowBox<BiparabolicDrive> box(s, grains);
+  const double t_end = 20.0 * drive_period;
+  box.run_until(t_end);
+  EXPECT_GT(box.wall_collisions(), 10);
+  EXPECT_GT(box.pair_collisions(), 1000);
+  EXPECT_EQ(box.overlaps(), 0);
+  const BiparabolicDrive drive(s.drive.amplitude);
+  const BowlShape bowl = s.box.bowl();
+  for (const Grain& g : box.grains()) {
+    EXPECT_GE(g.position.x(), 0.5 - 1e-9);
+    EXPECT_LE(g.position.x(), 33.0 - 0.5 + 1e-9);
+    EXPECT_GE(g.position.y(), 0.5 - 1e-9);
+    EXPECT_LE(g.position.y(), 33.0 - 0.5 + 1e-9);
+    const double dx = g.position.x() - bowl.centre_x, dy = g.position.y() - bowl.centre_y;
+    EXPECT_GE(g.position.z(), drive.position(t_end) + 0.5 + bowl.curvature * (dx * dx + dy * dy) - 1e-9);
+    EXPECT_LE(g.position.z(), drive.position(t_end) + s.box.height - 0.5 + 1e-9);
+  }
+}
+
+TEST(ShallowBox, RejectsGrainsOutsideTheBox) {
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  Grain above;
+  above.position = Vec3(5, 5, 5.0);
+  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {above}), std::invalid_argument);
+  Grain beyond_wall;
+  beyond_wall.position = Vec3(0.2, 5, 0.9);
+  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {beyond_wall}), std::invalid_argument);
+}
+
+TEST(ShallowBox, FrictionalGrainsInAStaticBoxNeverGainEnergy) {
+  // A = 1e-12 sigma and no gravity: the plates are still to rounding; rough grains
+  // (mu = 0.3, beta0 = 0.8) with spins must only lose kinetic energy, rotation included.
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S1.toml",
+                             {"drive.amplitude=1e-12", "drive.gravity=false", "box.length_x=10", "box.length_y=10",
+                              "species.light.count=18", "species.heavy.count=18"});
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::vector<Grain> grains;
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y) {
+      Grain g;
+      g.species = (x + y) % 2;
+      g.position = Vec3(0.8 + 1.6 * x, 0.8 + 1.6 * y, 0.91 + 0.2 * (x % 2));
+      g.velocity = Vec3(N(rng), N(rng), 0.3 * N(rng));
+      g.spin = Vec3(N(rng), N(rng), N(rng));
+      grains.push_back(g);
+    }
+  ShallowBox<BiparabolicDrive> box(s, grains);
+  auto energy = [&] {
+    double e = 0.0;
+    for (const Grain& g : box.grains()) e += kinetic_energy(s.species[g.species].mass, GrainMotion{g.velocity, g.spin});
+    return e;
+  };
+  double e = energy();
+  for (int k = 1; k <= 50; ++k) {
+    box.run_until(0.2 * k);
+    const double now = energy();
+    EXPECT_LE(now, e * (1.0 + 1e-12)) << "step " << k;
+    e = now;
+  }
+  EXPECT_GT(box.pair_collisions() + box.plate_collisions(), 200);
+  EXPECT_EQ(box.overlaps(), 0);
 }

@@ -25,8 +25,8 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
       options_(options),
       n_species_(static_cast<int>(scene.species.size())),
       grain_(std::move(grains)) {
-  if (scene.box.boundaries != HorizontalBoundary::periodic || scene.box.bottom != BottomShape::flat)
-    throw std::invalid_argument("the event-driven engine handles periodic sides and a flat bottom so far (issue 4)");
+  periodic_ = scene.box.boundaries == HorizontalBoundary::periodic;
+  if (scene.box.bottom == BottomShape::bowl) bowl_ = scene.box.bowl();
   cells_x_ = static_cast<int>(std::floor(length_x_));
   cells_y_ = static_cast<int>(std::floor(length_y_));
   if (cells_x_ < 3 || cells_y_ < 3) throw std::invalid_argument("box side < 3 sigma: too small for the cell lists");
@@ -47,14 +47,24 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
   head_.assign(static_cast<std::size_t>(cells_x_) * cells_y_, -1);
   event_.assign(n, {});
   event_time_.assign(n, never);
-  const double bottom = drive_.position(0.0) + grain_radius, lid = drive_.position(0.0) + height_ - grain_radius;
+  const double lid = drive_.position(0.0) + height_ - grain_radius;
   for (std::size_t i = 0; i < n; ++i) {
     Grain& g = grain_[i];
     if (g.species < 0 || g.species >= n_species_) throw std::invalid_argument("grain with an unknown species index");
+    double bottom = drive_.position(0.0) + grain_radius;
+    if (bowl_) {
+      const double dx = g.position.x() - bowl_->centre_x, dy = g.position.y() - bowl_->centre_y;
+      bottom += bowl_->curvature * (dx * dx + dy * dy);
+    }
     if (!(g.position.z() >= bottom && g.position.z() <= lid))
       throw std::invalid_argument("grain " + std::to_string(i) + " is not between the plates at t = 0");
-    g.position.x() -= length_x_ * std::floor(g.position.x() / length_x_);
-    g.position.y() -= length_y_ * std::floor(g.position.y() / length_y_);
+    if (periodic_) {
+      g.position.x() -= length_x_ * std::floor(g.position.x() / length_x_);
+      g.position.y() -= length_y_ * std::floor(g.position.y() / length_y_);
+    } else if (!(g.position.x() >= grain_radius && g.position.x() <= length_x_ - grain_radius &&
+                 g.position.y() >= grain_radius && g.position.y() <= length_y_ - grain_radius)) {
+      throw std::invalid_argument("grain " + std::to_string(i) + " is not inside the side walls");
+    }
     insert_in_cell(static_cast<int>(i), cell_of(g.position));
   }
   if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping grains");
@@ -114,6 +124,7 @@ void ShallowBox<Drive>::for_each_neighbour(int i, F&& f) const {
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
       const int nx = cx + dx, ny = cy + dy;
+      if (!periodic_ && (nx < 0 || nx >= cells_x_ || ny < 0 || ny >= cells_y_)) continue;  // walls: no images
       const Vec3 shift(nx < 0 ? -length_x_ : nx >= cells_x_ ? length_x_ : 0.0,
                        ny < 0 ? -length_y_ : ny >= cells_y_ ? length_y_ : 0.0, 0.0);
       for (int k = head_[wrap(ny, cells_y_) * cells_x_ + wrap(nx, cells_x_)]; k >= 0; k = next_[k])
@@ -135,8 +146,20 @@ void ShallowBox<Drive>::predict(int i) {
     const double t = now_ + std::max(0.0, (wall - r(d)) / v(d));
     if (t < best_time) best_time = t, best = {d, v(d) > 0.0 ? 1 : -1, 0, EventType::cell};
   }
+  // Side walls at x, y = R and L - R (vertical, moving vertically: linear in time).
+  if (!periodic_) {
+    const double length[2] = {length_x_, length_y_};
+    for (int d = 0; d < 2; ++d) {
+      if (v(d) == 0.0) continue;
+      const double wall = v(d) > 0.0 ? length[d] - grain_radius : grain_radius;
+      const double t = now_ + std::max(0.0, (wall - r(d)) / v(d));
+      if (t < best_time) best_time = t, best = {d, v(d) > 0.0 ? 1 : -1, 0, EventType::side_wall};
+    }
+  }
   // Plates: core's first-contact solver, statically specialised to the drive.
-  const ContactResult b = first_plate_contact(drive_, bottom_gap(now_, r.z(), v.z(), gravity_), best_time, options_.contact);
+  const PlateGap bottom = bowl_ ? bottom_gap_bowl(now_, r.x(), r.y(), r.z(), v.x(), v.y(), v.z(), gravity_, *bowl_)
+                                : bottom_gap(now_, r.z(), v.z(), gravity_);
+  const ContactResult b = first_plate_contact(drive_, bottom, best_time, options_.contact);
   if (b.status == ContactStatus::contact && b.time < best_time) best_time = b.time, best = {-1, 0, 0, EventType::bottom};
   const ContactResult l =
       first_plate_contact(drive_, lid_gap(now_, r.z(), v.z(), gravity_, height_), best_time, options_.contact);
@@ -188,17 +211,38 @@ void ShallowBox<Drive>::process_top() {
       c[d] += e.direction;
       if (c[d] < 0) c[d] += n, grain_[i].position(d) += length;
       else if (c[d] >= n) c[d] -= n, grain_[i].position(d) -= length;
+      SB_ASSERT(periodic_ || (c[d] >= 0 && c[d] < n && std::abs(grain_[i].position(d) - 0.5 * length) < 0.5 * length),
+                "a grain crossed a side wall");
       remove_from_cell(i);
       insert_in_cell(i, c[1] * cells_x_ + c[0]);
+      break;
+    }
+    case EventType::side_wall: {
+      synchronise(i);
+      Vec3 normal = Vec3::Zero();
+      normal(e.partner) = -static_cast<double>(e.direction);  // into the grain
+      GrainMotion m{grain_[i].velocity, grain_[i].spin};
+      collide_with_wall(wall_law_[grain_[i].species], mass_[grain_[i].species], m, Vec3(0.0, 0.0, drive_.velocity(now_)),
+                        normal);
+      grain_[i].velocity = m.velocity;
+      grain_[i].spin = m.spin;
+      ++collision_count_[i];
+      ++wall_collisions_;
       break;
     }
     case EventType::bottom:
     case EventType::lid: {
       synchronise(i);
       const bool lid = e.type == EventType::lid;
+      Vec3 normal(0.0, 0.0, lid ? -1.0 : 1.0);
+      if (bowl_ && !lid) {  // the bowl's surface normal, (-dz/dx, -dz/dy, 1) normalised
+        const double c2 = 2.0 * bowl_->curvature;
+        normal = Vec3(-c2 * (grain_[i].position.x() - bowl_->centre_x), -c2 * (grain_[i].position.y() - bowl_->centre_y), 1.0)
+                     .normalized();
+      }
       GrainMotion m{grain_[i].velocity, grain_[i].spin};
       collide_with_wall(wall_law_[grain_[i].species], mass_[grain_[i].species], m, Vec3(0.0, 0.0, drive_.velocity(now_)),
-                        Vec3(0.0, 0.0, lid ? -1.0 : 1.0));
+                        normal);
       grain_[i].velocity = m.velocity;
       grain_[i].spin = m.spin;
       ++collision_count_[i];
@@ -212,10 +256,12 @@ void ShallowBox<Drive>::process_top() {
       synchronise(i);
       synchronise(k);
       Vec3 dr = grain_[i].position - grain_[k].position;
-      if (dr.x() > 0.5 * length_x_) dr.x() -= length_x_;
-      else if (dr.x() < -0.5 * length_x_) dr.x() += length_x_;
-      if (dr.y() > 0.5 * length_y_) dr.y() -= length_y_;
-      else if (dr.y() < -0.5 * length_y_) dr.y() += length_y_;
+      if (periodic_) {  // the nearest image (touching grains are cell neighbours)
+        if (dr.x() > 0.5 * length_x_) dr.x() -= length_x_;
+        else if (dr.x() < -0.5 * length_x_) dr.x() += length_x_;
+        if (dr.y() > 0.5 * length_y_) dr.y() -= length_y_;
+        else if (dr.y() < -0.5 * length_y_) dr.y() += length_y_;
+      }
       const int si = grain_[i].species, sk = grain_[k].species;
       GrainMotion a{grain_[i].velocity, grain_[i].spin}, b{grain_[k].velocity, grain_[k].spin};
       collide_pair(pair_law_[si * n_species_ + sk], mass_[si], mass_[sk], a, b, dr.normalized());

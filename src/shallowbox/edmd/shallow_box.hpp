@@ -1,14 +1,17 @@
 #pragma once
 // Event-driven simulation of grains in the vibrated shallow box (physics.md): flat bottom
 // and lid moving as Z(t), gravity, rough spheres (core's collision law with spin), several
-// species, horizontally periodic.  Templated on the drive type so a biparabolic scene does
-// no iterative root finding and a sine scene no piece bookkeeping (issue 4; hard side
-// walls, the bowl, inelastic-collapse rules and the run front end are still to come).
+// species, periodic sides or hard side walls moving with the box, flat or bowl bottom.
+// Templated on the drive type so a biparabolic scene does no iterative root finding and a
+// sine scene no piece bookkeeping (issue 4; inelastic-collapse rules, observables and the
+// run front end are still to come).
 //
 // Events per grain: pair collision (neighbours in the 9 surrounding cells of the xy cell
 // grid: a box under 2 sigma high holds one layer of cells), xy cell crossing (linear: all
 // grains feel the same gravity, which only acts along z), plate contact (core's
-// first_plate_contact, searched `horizon` ahead; a grain with none is re-predicted then).
+// first_plate_contact, searched `horizon` ahead; a grain with none is re-predicted then;
+// the bowl's contact surface is core's BowlShape, its normal the surface normal), side-wall
+// contact (walls are vertical and move vertically, so the contact time is linear).
 // Pair motion is relative-linear under common gravity, so the drive never enters it.
 //
 // Units: sigma, m_L, 1/omega.
@@ -16,6 +19,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "shallowbox/core/contact_time.hpp"
@@ -47,8 +51,8 @@ struct ShallowBoxOptions {
 template <class Drive>
 class ShallowBox {
  public:
-  // Throws std::invalid_argument for a scene this engine does not handle yet (walls, bowl),
-  // grains outside the box or overlapping, or an unknown species index.
+  // Throws std::invalid_argument for grains outside the box or overlapping, or an unknown
+  // species index.
   ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options = {});
 
   // Process events up to time t, then synchronise every grain to t.  Throws
@@ -58,6 +62,7 @@ class ShallowBox {
   double time() const { return now_; }
   std::int64_t pair_collisions() const { return pair_collisions_; }
   std::int64_t plate_collisions() const { return plate_collisions_; }
+  std::int64_t wall_collisions() const { return wall_collisions_; }
   std::int64_t events() const { return events_; }
   const std::vector<Grain>& grains();  // synchronised to time()
   std::int64_t overlaps(double tolerance = 1e-9);
@@ -65,7 +70,7 @@ class ShallowBox {
   std::function<void(const PlateImpactRecord&)> on_plate_impact;
 
  private:
-  enum class EventType : std::uint8_t { none, pair, cell, bottom, lid };
+  enum class EventType : std::uint8_t { none, pair, cell, bottom, lid, side_wall };
   struct Event {
     std::int32_t partner = -1;  // pair: the other grain; cell: axis (0 or 1)
     std::int32_t direction = 0;
@@ -85,6 +90,8 @@ class ShallowBox {
 
   Drive drive_;
   double gravity_, height_, length_x_, length_y_;
+  bool periodic_;
+  std::optional<BowlShape> bowl_;
   int cells_x_, cells_y_;
   double cell_x_, cell_y_;
   ShallowBoxOptions options_;
@@ -101,7 +108,7 @@ class ShallowBox {
   double now_ = 0.0;
   double last_instant_ = -1.0;
   std::int64_t events_at_instant_ = 0;
-  std::int64_t pair_collisions_ = 0, plate_collisions_ = 0, events_ = 0;
+  std::int64_t pair_collisions_ = 0, plate_collisions_ = 0, wall_collisions_ = 0, events_ = 0;
 };
 
 extern template class ShallowBox<SineDrive>;
