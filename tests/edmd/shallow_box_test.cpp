@@ -7,6 +7,7 @@
 
 #include "shallowbox/maps/closed_form.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
+#include "long_run_check.hpp"
 
 using namespace shallowbox;
 using namespace shallowbox::edmd;
@@ -41,7 +42,7 @@ void expect_single_grain_settles_on_the_fixed_point(const std::string& waveform)
   };
   box.run_until(600.0 * drive_period);
   EXPECT_NEAR(last_bottom.velocity_after, fixed.impacts[0].velocity, 1e-6) << waveform;
-  EXPECT_NEAR(maps::wrap_phase(last_bottom.time), fixed.bottom_impact_phase(), 1e-6) << waveform;
+  EXPECT_NEAR(maps::wrap_phase(last_bottom.local_time), fixed.bottom_impact_phase(), 1e-6) << waveform;
   // Friction has killed the horizontal kick (transverse multipliers 0.94 per period).
   EXPECT_LT(std::abs(box.grains()[0].velocity.x()), 1e-10);
 }
@@ -182,4 +183,37 @@ TEST(ShallowBox, FrictionalGrainsInAStaticBoxNeverGainEnergy) {
   }
   EXPECT_GT(box.pair_collisions() + box.plate_collisions(), 200);
   EXPECT_EQ(box.overlaps(), 0);
+}
+
+TEST(ShallowBox, ImpactPhaseStaysExactOverAHundredThousandPeriods) { long_run::expect_phase_exact_after(100000); }
+
+
+TEST(ShallowBox, RestitutionPointThreeEndsInASoundRunOrAClearStopAndTheTCRuleRuns) {
+  auto run = [](const std::string& model) {
+    const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml",
+                               {"species.light.restitution=0.3", "species.heavy.restitution=0.3",
+                                "species.light.tangential_restitution=0.3", "species.heavy.tangential_restitution=0.3",
+                                "collapse.model=" + model});
+    std::vector<Grain> grains;
+    for (int x = 0; x < 12; ++x)
+      for (int y = 0; y < 12; ++y) {
+        Grain g;
+        g.species = (x + y) % 2;
+        g.position = Vec3(6.0 + 1.05 * x, 6.0 + 1.05 * y, 0.9);  // a dense patch
+        g.velocity = Vec3(0.1 * ((x * 7 + y * 3) % 5 - 2), 0.1 * ((x * 3 + y * 5) % 5 - 2), 0.2);
+        grains.push_back(g);
+      }
+    ShallowBox<BiparabolicDrive> box(s, grains);
+    box.run_periods(5);
+    EXPECT_EQ(box.overlaps(), 0);
+    return box.collapse_rule_uses();
+  };
+  EXPECT_GT(run("tc"), 0);
+  EXPECT_GT(run("restitution_cutoff"), 0);
+  // Without a rule the run either completes or stops with a message that says why.
+  try {
+    EXPECT_EQ(run("none"), 0);
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("inelastic collapse"), std::string::npos) << e.what();
+  }
 }

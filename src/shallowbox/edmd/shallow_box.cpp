@@ -26,6 +26,7 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
       n_species_(static_cast<int>(scene.species.size())),
       grain_(std::move(grains)) {
   periodic_ = scene.box.boundaries == HorizontalBoundary::periodic;
+  collapse_ = scene.collapse;
   if (scene.box.bottom == BottomShape::bowl) bowl_ = scene.box.bowl();
   cells_x_ = static_cast<int>(std::floor(length_x_));
   cells_y_ = static_cast<int>(std::floor(length_y_));
@@ -41,6 +42,7 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
   const std::size_t n = grain_.size();
   updated_.assign(n, 0.0);
   collision_count_.assign(n, 0);
+  last_collision_.assign(n, -never);
   cell_.assign(n, -1);
   next_.assign(n, -1);
   prev_.assign(n, -1);
@@ -70,6 +72,34 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
   if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping grains");
   for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
   heap_.build(&event_time_);
+}
+
+template <class Drive>
+ContactCoefficients ShallowBox<Drive>::law_for(const ContactCoefficients& law, int i, int k, double approach_speed) {
+  bool elastic = false;
+  if (collapse_.model == CollapseModel::tc)
+    elastic = now_ - last_collision_[i] < collapse_.tc_time || (k >= 0 && now_ - last_collision_[k] < collapse_.tc_time);
+  else if (collapse_.model == CollapseModel::restitution_cutoff)
+    elastic = approach_speed < collapse_.cutoff_velocity;
+  last_collision_[i] = now_;
+  if (k >= 0) last_collision_[k] = now_;
+  if (!elastic) return law;
+  ++collapse_rule_uses_;
+  return ContactCoefficients{1.0, -1.0, 0.0, 0.0};  // elastic and smooth
+}
+
+template <class Drive>
+void ShallowBox<Drive>::next_period() {
+  // The drive is 2 pi periodic: shifting every stored time by -2 pi changes nothing but
+  // keeps them small.  Event order is unchanged (a uniform shift), so the heap stands.
+  now_ -= drive_period;
+  for (std::size_t i = 0; i < grain_.size(); ++i) {
+    updated_[i] -= drive_period;
+    event_time_[i] -= drive_period;
+    last_collision_[i] -= drive_period;
+  }
+  last_instant_ -= drive_period;
+  ++periods_;
 }
 
 template <class Drive>
@@ -222,8 +252,10 @@ void ShallowBox<Drive>::process_top() {
       Vec3 normal = Vec3::Zero();
       normal(e.partner) = -static_cast<double>(e.direction);  // into the grain
       GrainMotion m{grain_[i].velocity, grain_[i].spin};
-      collide_with_wall(wall_law_[grain_[i].species], mass_[grain_[i].species], m, Vec3(0.0, 0.0, drive_.velocity(now_)),
-                        normal);
+      const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
+      const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
+      collide_with_wall(law_for(wall_law_[grain_[i].species], i, -1, approach), mass_[grain_[i].species], m,
+                        wall_velocity, normal);
       grain_[i].velocity = m.velocity;
       grain_[i].spin = m.spin;
       ++collision_count_[i];
@@ -241,13 +273,15 @@ void ShallowBox<Drive>::process_top() {
                      .normalized();
       }
       GrainMotion m{grain_[i].velocity, grain_[i].spin};
-      collide_with_wall(wall_law_[grain_[i].species], mass_[grain_[i].species], m, Vec3(0.0, 0.0, drive_.velocity(now_)),
-                        normal);
+      const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
+      const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
+      collide_with_wall(law_for(wall_law_[grain_[i].species], i, -1, approach), mass_[grain_[i].species], m,
+                        wall_velocity, normal);
       grain_[i].velocity = m.velocity;
       grain_[i].spin = m.spin;
       ++collision_count_[i];
       ++plate_collisions_;
-      if (on_plate_impact) on_plate_impact({i, lid, now_, m.velocity.z()});
+      if (on_plate_impact) on_plate_impact({i, lid, periods_, now_, m.velocity.z()});
       break;
     }
     case EventType::pair: {
@@ -264,7 +298,9 @@ void ShallowBox<Drive>::process_top() {
       }
       const int si = grain_[i].species, sk = grain_[k].species;
       GrainMotion a{grain_[i].velocity, grain_[i].spin}, b{grain_[k].velocity, grain_[k].spin};
-      collide_pair(pair_law_[si * n_species_ + sk], mass_[si], mass_[sk], a, b, dr.normalized());
+      const Vec3 n = dr.normalized();
+      const double approach = -pair_contact_velocity(a, b, n).dot(n);
+      collide_pair(law_for(pair_law_[si * n_species_ + sk], i, k, approach), mass_[si], mass_[sk], a, b, n);
       grain_[i].velocity = a.velocity;
       grain_[i].spin = a.spin;
       grain_[k].velocity = b.velocity;
@@ -283,8 +319,27 @@ void ShallowBox<Drive>::process_top() {
 
 template <class Drive>
 void ShallowBox<Drive>::run_until(double t) {
-  while (!heap_.empty() && event_time_[heap_.top()] <= t) process_top();
-  now_ = std::max(now_, t);
+  while (true) {
+    // The target in local time; at each period boundary, rebase and go on.
+    const double local_target = std::min(t - static_cast<double>(periods_) * drive_period, drive_period);
+    while (!heap_.empty() && event_time_[heap_.top()] <= local_target) process_top();
+    if (local_target < drive_period) {
+      now_ = std::max(now_, local_target);
+      return;
+    }
+    now_ = drive_period;
+    next_period();
+  }
+}
+
+template <class Drive>
+void ShallowBox<Drive>::run_periods(std::int64_t n) {
+  const std::int64_t target = periods_ + n;
+  while (periods_ < target) {
+    while (!heap_.empty() && event_time_[heap_.top()] <= drive_period) process_top();
+    now_ = drive_period;
+    next_period();
+  }
 }
 
 template <class Drive>

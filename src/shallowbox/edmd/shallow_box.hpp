@@ -3,8 +3,13 @@
 // and lid moving as Z(t), gravity, rough spheres (core's collision law with spin), several
 // species, periodic sides or hard side walls moving with the box, flat or bowl bottom.
 // Templated on the drive type so a biparabolic scene does no iterative root finding and a
-// sine scene no piece bookkeeping (issue 4; inelastic-collapse rules, observables and the
-// run front end are still to come).
+// sine scene no piece bookkeeping.  The scene's inelastic-collapse rule (physics.md) makes a
+// collision elastic and smooth (alpha = 1, no tangential impulse) when either grain collided
+// less than t_c ago (TC model) or the normal approach is slower than the cutoff; each use is
+// counted.  Time is kept as whole periods plus a local time in [0, 2 pi): every period all
+// stored times shift back by 2 pi (the drive is periodic), so a run of 10^7 periods keeps
+// its phases as exact as in period 1.  (Issue 4; observables and the run front end are
+// still to come.)
 //
 // Events per grain: pair collision (neighbours in the 9 surrounding cells of the xy cell
 // grid: a box under 2 sigma high holds one layer of cells), xy cell crossing (linear: all
@@ -38,8 +43,10 @@ struct Grain {
 struct PlateImpactRecord {
   int grain = 0;
   bool lid = false;
-  double time = 0.0;
+  std::int64_t period = 0;   // whole periods before the impact
+  double local_time = 0.0;   // in [0, 2 pi): the impact phase, exact however long the run
   double velocity_after = 0.0;  // lab vertical velocity just after
+  double time() const { return static_cast<double>(period) * drive_period + local_time; }  // rounded for long runs
 };
 
 struct ShallowBoxOptions {
@@ -55,11 +62,16 @@ class ShallowBox {
   // species index.
   ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options = {});
 
-  // Process events up to time t, then synchronise every grain to t.  Throws
-  // std::runtime_error if the event sequence stalls (inelastic collapse).
+  // Process events up to time t (since the start), then synchronise every grain to t.
+  // Throws std::runtime_error if the event sequence stalls (inelastic collapse).
   void run_until(double t);
+  void run_periods(std::int64_t n);  // to the start of period periods() + n
 
-  double time() const { return now_; }
+  // Time since the start: whole periods plus the local time, 1/omega.
+  double time() const { return static_cast<double>(periods_) * drive_period + now_; }
+  std::int64_t periods() const { return periods_; }  // whole periods elapsed
+  double local_time() const { return now_; }          // in [0, 2 pi)
+  std::int64_t collapse_rule_uses() const { return collapse_rule_uses_; }
   std::int64_t pair_collisions() const { return pair_collisions_; }
   std::int64_t plate_collisions() const { return plate_collisions_; }
   std::int64_t wall_collisions() const { return wall_collisions_; }
@@ -77,6 +89,9 @@ class ShallowBox {
     std::int64_t partner_collisions = 0;
     EventType type = EventType::none;
   };
+  void next_period();  // shift every stored time back by one period
+  // The law for a collision of grains i and k (k < 0: a wall), after the collapse rule.
+  ContactCoefficients law_for(const ContactCoefficients& law, int i, int k, double approach_speed);
   Vec3 position_at(int i, double t) const;
   Vec3 velocity_at(int i, double t) const;
   void synchronise(int i);
@@ -101,6 +116,9 @@ class ShallowBox {
   std::vector<Grain> grain_;
   std::vector<double> updated_;
   std::vector<std::int64_t> collision_count_;
+  std::vector<double> last_collision_;  // local time of each grain's last collision
+  CollapseSettings collapse_;
+  std::int64_t periods_ = 0, collapse_rule_uses_ = 0;
   std::vector<int> cell_, next_, prev_, head_;
   std::vector<Event> event_;
   std::vector<double> event_time_;

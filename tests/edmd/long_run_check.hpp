@@ -1,0 +1,49 @@
+#pragma once
+// Shared by the default and the slow edmd tests: a single heavy grain on S2's fixed point
+// for many periods keeps its impact phase as exact as early on.
+#include <gtest/gtest.h>
+
+#include "shallowbox/edmd/shallow_box.hpp"
+#include "shallowbox/maps/closed_form.hpp"
+#include "shallowbox/maps/periodic_orbit.hpp"
+
+namespace shallowbox::edmd::long_run {
+
+inline Scene s2_periodic_flat() {
+  return load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.boundaries=periodic", "box.bottom=flat"});
+}
+
+// A single heavy grain on S2's fixed point for `periods` periods: its bottom impact phase
+// and velocity at the end against the maps tier's orbit.
+inline void expect_phase_exact_after(std::int64_t periods) {
+  const Scene s = s2_periodic_flat();
+  const int heavy = s.species_index("heavy");
+  maps::PeriodicOrbit fixed;
+  for (const auto& o : maps::find_periodic_orbits(maps::single_grain_model(s, heavy, true), 1, {}, {"bt"}))
+    if (o.stable()) fixed = o;
+  ASSERT_EQ(fixed.status, maps::OrbitStatus::converged);
+  Grain g;
+  g.species = heavy;
+  g.position = Vec3(5.0, 5.0, 0.8);
+  g.velocity = Vec3(0.0, 0.0, 0.3);
+  ShallowBox<BiparabolicDrive> box(s, {g});
+  PlateImpactRecord last_bottom;
+  box.on_plate_impact = [&](const PlateImpactRecord& r) {
+    if (!r.lid) last_bottom = r;
+  };
+  box.run_periods(300);
+  const double phase_early = maps::wrap_phase(last_bottom.local_time);
+  box.run_periods(periods - 300);
+  EXPECT_EQ(box.periods(), periods);
+  EXPECT_GE(box.local_time(), 0.0);
+  EXPECT_LT(box.local_time(), drive_period);
+  // The impact phase, from the engine's local time: as exact at the end as after 300 periods.
+  const double phase_late = maps::wrap_phase(last_bottom.local_time);
+  EXPECT_NEAR(phase_late, fixed.bottom_impact_phase(), 1e-9);
+  EXPECT_NEAR(phase_late, phase_early, 1e-12);
+  EXPECT_NEAR(last_bottom.velocity_after, fixed.impacts[0].velocity, 1e-9);
+}
+
+
+
+}  // namespace shallowbox::edmd::long_run
