@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shallowbox VERSION 0.1.0 LANGUAGES CXX
+project(shallowbox VERSION 0.1.0 LANGUAGES C CXX  # C: FindHDF5 probes with it
         DESCRIPTION "Vibrated shallow granular mixtures: impact maps, lattice model, event-driven simulator")
 
 # Release by default; "Sanitize" = AddressSanitizer + UndefinedBehaviorSanitizer with

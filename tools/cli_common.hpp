@@ -42,5 +42,6 @@ void register_check(CLI::App& app, CommandRunner& run);
 void register_fixed_point(CLI::App& app, CommandRunner& run);
 void register_continue(CLI::App& app, CommandRunner& run);
 void register_scan(CLI::App& app, CommandRunner& run);
+void register_simulate(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

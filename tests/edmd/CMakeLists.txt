@@ -4,3 +4,5 @@ shallowbox_test(edmd_shallow_box_test SOURCES shallow_box_test.cpp LIBS shallowb
 shallowbox_test(edmd_shallow_box_slow_test SOURCES shallow_box_slow_test.cpp LIBS shallowbox::edmd shallowbox::maps LABEL slow)
 target_compile_definitions(edmd_shallow_box_slow_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 target_compile_definitions(edmd_shallow_box_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+shallowbox_test(edmd_simulation_test SOURCES simulation_test.cpp LIBS shallowbox::edmd)
+target_compile_definitions(edmd_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -80,3 +80,27 @@ shallowbox_cli_test(fixed_point_from_a_guess 0
   STDOUT "bt +-1.3965480")
 shallowbox_cli_test(fixed_point_bad_guess_exits_2 2 NO_STDOUT
   ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --guess 1.4 STDERR "--guess 1.4: expected PHASE:VELOCITY")
+
+# Simulator front end: a short S2 run, a run interrupted and resumed (bitwise equal).
+set(sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
+add_test(NAME cli.simulate_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${sim})
+set_tests_properties(cli.simulate_clean PROPERTIES FIXTURES_SETUP sim_clean LABELS fast)
+shallowbox_cli_test(simulate_s2 0 ARGS simulate ${m}/S2_A0.062.toml --periods 40 --set simulation.checkpoint_every=20
+  --out ${sim}/straight STDOUT "40 periods, [0-9]+ events, .* 0 overlaps")
+shallowbox_cli_test(simulate_s2_first_half 0 ARGS simulate ${m}/S2_A0.062.toml --periods 20 --set simulation.checkpoint_every=20
+  --out ${sim}/resumed STDOUT "20 periods")
+shallowbox_cli_test(simulate_s2_resume 0 ARGS simulate --resume ${sim}/resumed --periods 40 STDOUT "40 periods")
+shallowbox_cli_test(simulate_refuses_a_used_directory 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --periods 5 --out ${sim}/straight STDERR "exists and is not empty")
+shallowbox_cli_test(simulate_bad_override_exits_2 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --set simulation.periods=0 --out ${sim}/bad STDERR "simulation.periods = 0: expected an integer")
+set_tests_properties(cli.simulate_s2 cli.simulate_s2_first_half cli.simulate_bad_override_exits_2 PROPERTIES FIXTURES_REQUIRED sim_clean)
+set_tests_properties(cli.simulate_s2_resume PROPERTIES DEPENDS cli.simulate_s2_first_half FIXTURES_REQUIRED sim_clean)
+set_tests_properties(cli.simulate_refuses_a_used_directory PROPERTIES DEPENDS cli.simulate_s2 FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.simulate_resume_is_bitwise_the_uninterrupted_run
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/straight/checkpoint.bin ${sim}/resumed/checkpoint.bin)
+set_tests_properties(cli.simulate_resume_is_bitwise_the_uninterrupted_run PROPERTIES LABELS fast
+                     DEPENDS "cli.simulate_s2;cli.simulate_s2_resume")
+add_test(NAME cli.simulate_summary_has_the_documented_fields COMMAND ${CMAKE_COMMAND} -E cat ${sim}/straight/summary.json)
+set_tests_properties(cli.simulate_summary_has_the_documented_fields PROPERTIES LABELS fast DEPENDS cli.simulate_s2
+  PASS_REGULAR_EXPRESSION "\"events\".*\"events_per_second\".*\"overlaps\": 0.*\"periods\": 40.*\"wall_seconds\"")

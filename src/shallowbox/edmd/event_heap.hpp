@@ -1,7 +1,8 @@
 #pragma once
 // Indexed binary min-heap over particles: one entry per particle, ordered by a key the
-// caller owns (the particle's next event time).  After changing a particle's key, call
-// update(i).  O(log N) per update; top() is the particle with the earliest event.
+// caller owns (the particle's next event time) and passes in, so the heap holds no pointer
+// into its owner (which may be moved).  After changing a particle's key, call
+// update(i, keys).  O(log N) per update; top() is the particle with the earliest event.
 
 #include <vector>
 
@@ -9,21 +10,23 @@ namespace shallowbox::edmd {
 
 class EventHeap {
  public:
-  // `keys` must outlive the heap; keys[i] is particle i's event time.
-  explicit EventHeap(const std::vector<double>* keys = nullptr) : keys_(keys) {}
-  void build(const std::vector<double>* keys) {
-    keys_ = keys;
-    const int n = static_cast<int>(keys->size());
+  // keys[i] is particle i's event time.
+  void build(const std::vector<double>& keys) {
+    keys_ = &keys;
+    const int n = static_cast<int>(keys.size());
     heap_.resize(n);
     pos_.resize(n);
     for (int i = 0; i < n; ++i) heap_[i] = pos_[i] = i;
     for (int p = n / 2; p >= 0; --p) sift_down(p);
+    keys_ = nullptr;
   }
   bool empty() const { return heap_.empty(); }
   int top() const { return heap_[0]; }
-  void update(int i) {
+  void update(int i, const std::vector<double>& keys) {
+    keys_ = &keys;
     sift_up(pos_[i]);
     sift_down(pos_[i]);
+    keys_ = nullptr;
   }
 
  private:
@@ -58,7 +61,7 @@ class EventHeap {
     heap_[p] = i;
     pos_[i] = p;
   }
-  const std::vector<double>* keys_;
+  const std::vector<double>* keys_ = nullptr;  // only during build/update
   std::vector<int> heap_, pos_;
 };
 

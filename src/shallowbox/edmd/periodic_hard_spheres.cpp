@@ -40,7 +40,7 @@ PeriodicHardSpheres::PeriodicHardSpheres(const Eigen::Vector3d& box, std::vector
   if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping spheres");
   event_time_.assign(n, never);
   for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
-  heap_.build(&event_time_);
+  heap_.build(event_time_);
 }
 
 int PeriodicHardSpheres::cell_of(const Vec3& r) const {
@@ -139,13 +139,13 @@ void PeriodicHardSpheres::process_top() {
     remove_from_cell(i);
     insert_in_cell(i, (ci[2] * cells_(1) + ci[1]) * cells_(0) + ci[0]);
     predict(i);
-    heap_.update(i);
+    heap_.update(i, event_time_);
     return;
   }
   const int k = e.partner;
   if (e.type != EventType::pair || collision_count_[k] != e.partner_collisions) {
     predict(i);  // stale: the partner moved on since
-    heap_.update(i);
+    heap_.update(i, event_time_);
     return;
   }
   synchronise(i);
@@ -165,9 +165,9 @@ void PeriodicHardSpheres::process_top() {
   ++collision_count_[k];
   ++collisions_;
   predict(i);
-  heap_.update(i);
+  heap_.update(i, event_time_);
   predict(k);
-  heap_.update(k);
+  heap_.update(k, event_time_);
 }
 
 void PeriodicHardSpheres::run_until(double t) {

@@ -71,7 +71,7 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
   }
   if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping grains");
   for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
-  heap_.build(&event_time_);
+  heap_.build(event_time_);
 }
 
 template <class Drive>
@@ -275,13 +275,13 @@ void ShallowBox<Drive>::process_top() {
       GrainMotion m{grain_[i].velocity, grain_[i].spin};
       const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
       const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
-      collide_with_wall(law_for(wall_law_[grain_[i].species], i, -1, approach), mass_[grain_[i].species], m,
-                        wall_velocity, normal);
+      const CollisionImpulse J = collide_with_wall(law_for(wall_law_[grain_[i].species], i, -1, approach),
+                                                   mass_[grain_[i].species], m, wall_velocity, normal);
       grain_[i].velocity = m.velocity;
       grain_[i].spin = m.spin;
       ++collision_count_[i];
       ++plate_collisions_;
-      if (on_plate_impact) on_plate_impact({i, lid, periods_, now_, m.velocity.z()});
+      if (on_plate_impact) on_plate_impact({i, lid, periods_, now_, m.velocity.z(), (J.normal + J.tangential).z()});
       break;
     }
     case EventType::pair: {
@@ -309,12 +309,12 @@ void ShallowBox<Drive>::process_top() {
       ++collision_count_[k];
       ++pair_collisions_;
       predict(k);
-      heap_.update(k);
+      heap_.update(k, event_time_);
       break;
     }
   }
   predict(i);
-  heap_.update(i);
+  heap_.update(i, event_time_);
 }
 
 template <class Drive>
@@ -330,6 +330,13 @@ void ShallowBox<Drive>::run_until(double t) {
     now_ = drive_period;
     next_period();
   }
+}
+
+template <class Drive>
+void ShallowBox<Drive>::run_to_local_time(double t) {
+  SB_ASSERT(t >= now_ && t < drive_period, "run_to_local_time outside the current period");
+  while (!heap_.empty() && event_time_[heap_.top()] <= t) process_top();
+  now_ = std::max(now_, t);
 }
 
 template <class Drive>
@@ -358,6 +365,50 @@ std::int64_t ShallowBox<Drive>::overlaps(double tolerance) {
       if (k > i && (grain_[i].position - grain_[k].position - shift).squaredNorm() < limit) ++count;
     });
   return count;
+}
+
+template <class Drive>
+typename ShallowBox<Drive>::State ShallowBox<Drive>::state() {
+  SB_ASSERT(now_ == 0.0, "state() between periods");
+  State st;
+  st.periods = periods_;
+  st.grains = grains();
+  st.last_collision = last_collision_;
+  st.pair_collisions = pair_collisions_;
+  st.plate_collisions = plate_collisions_;
+  st.wall_collisions = wall_collisions_;
+  st.events = events_;
+  st.collapse_rule_uses = collapse_rule_uses_;
+  return st;
+}
+
+template <class Drive>
+void ShallowBox<Drive>::restore(const State& st) {
+  if (st.grains.size() != grain_.size() || st.last_collision.size() != grain_.size())
+    throw std::invalid_argument("checkpoint holds a different number of grains");
+  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) remove_from_cell(i);
+  grain_ = st.grains;
+  last_collision_ = st.last_collision;
+  periods_ = st.periods;
+  now_ = 0.0;
+  updated_.assign(grain_.size(), 0.0);
+  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) insert_in_cell(i, cell_of(grain_[i].position));
+  pair_collisions_ = st.pair_collisions;
+  plate_collisions_ = st.plate_collisions;
+  wall_collisions_ = st.wall_collisions;
+  events_ = st.events;
+  collapse_rule_uses_ = st.collapse_rule_uses;
+  rebuild_events();
+}
+
+template <class Drive>
+void ShallowBox<Drive>::rebuild_events() {
+  grains();
+  std::fill(collision_count_.begin(), collision_count_.end(), 0);
+  last_instant_ = -1.0;
+  events_at_instant_ = 0;
+  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) predict(i);
+  heap_.build(event_time_);
 }
 
 template class ShallowBox<SineDrive>;

@@ -46,6 +46,7 @@ struct PlateImpactRecord {
   std::int64_t period = 0;   // whole periods before the impact
   double local_time = 0.0;   // in [0, 2 pi): the impact phase, exact however long the run
   double velocity_after = 0.0;  // lab vertical velocity just after
+  double impulse_z = 0.0;       // vertical impulse the plate gave the grain, m_L sigma omega
   double time() const { return static_cast<double>(period) * drive_period + local_time; }  // rounded for long runs
 };
 
@@ -66,6 +67,8 @@ class ShallowBox {
   // Throws std::runtime_error if the event sequence stalls (inelastic collapse).
   void run_until(double t);
   void run_periods(std::int64_t n);  // to the start of period periods() + n
+  // Within the current period: process events up to local time t in [local_time(), 2 pi).
+  void run_to_local_time(double t);
 
   // Time since the start: whole periods plus the local time, 1/omega.
   double time() const { return static_cast<double>(periods_) * drive_period + now_; }
@@ -80,6 +83,21 @@ class ShallowBox {
   std::int64_t overlaps(double tolerance = 1e-9);
   // Called after every plate impact.
   std::function<void(const PlateImpactRecord&)> on_plate_impact;
+
+  // The engine's whole state at a period boundary, for checkpoints.  `restore` followed by
+  // `rebuild_events` reproduces the run bitwise, provided the uninterrupted run also calls
+  // rebuild_events at that boundary (Simulation does, at every checkpoint period).
+  struct State {
+    std::int64_t periods = 0;
+    std::vector<Grain> grains;                 // synchronised to the period start
+    std::vector<double> last_collision;        // local times (TC rule)
+    std::int64_t pair_collisions = 0, plate_collisions = 0, wall_collisions = 0, events = 0, collapse_rule_uses = 0;
+  };
+  State state();  // requires local_time() == 0 (a period boundary)
+  void restore(const State& s);
+  // Synchronise every grain, forget all predictions and predict afresh (deterministic in the
+  // state alone).
+  void rebuild_events();
 
  private:
   enum class EventType : std::uint8_t { none, pair, cell, bottom, lid, side_wall };

@@ -1,0 +1,262 @@
+#include "shallowbox/edmd/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "shallowbox/core/output.hpp"
+
+namespace shallowbox::edmd {
+
+std::vector<Grain> random_mixture(const Scene& scene, std::uint64_t seed) {
+  const bool walls = scene.box.boundaries == HorizontalBoundary::walls;
+  const double usable_x = scene.box.length_x - (walls ? 1.0 : 0.0), usable_y = scene.box.length_y - (walls ? 1.0 : 0.0);
+  const int nx = static_cast<int>(std::floor(usable_x / 1.01)), ny = static_cast<int>(std::floor(usable_y / 1.01));
+  const long sites = static_cast<long>(nx) * ny;
+  const long n = scene.grain_count();
+  if (n > sites)
+    throw std::invalid_argument("cannot place " + std::to_string(n) + " grains on " + std::to_string(sites) +
+                                " lattice sites of pitch 1.01 sigma (a denser start is not implemented)");
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<long> order(static_cast<std::size_t>(sites));
+  for (long k = 0; k < sites; ++k) order[static_cast<std::size_t>(k)] = k;
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<int> species;
+  for (std::size_t s = 0; s < scene.species.size(); ++s)
+    for (long c = 0; c < scene.species[s].count; ++c) species.push_back(static_cast<int>(s));
+  const double px = usable_x / nx, py = usable_y / ny, jitter_x = 0.5 * (px - 1.0), jitter_y = 0.5 * (py - 1.0);
+  const double x0 = walls ? 0.5 : 0.0, y0 = walls ? 0.5 : 0.0;
+  const BowlShape bowl = scene.box.bowl();
+  std::vector<Grain> grains;
+  for (long k = 0; k < n; ++k) {
+    const long site = order[static_cast<std::size_t>(k)];
+    Grain g;
+    g.species = species[static_cast<std::size_t>(k)];
+    g.position.x() = x0 + (static_cast<double>(site % nx) + 0.5) * px + jitter_x * (2.0 * U(rng) - 1.0);
+    g.position.y() = y0 + (static_cast<double>(site / nx) + 0.5) * py + jitter_y * (2.0 * U(rng) - 1.0);
+    const double dx = g.position.x() - bowl.centre_x, dy = g.position.y() - bowl.centre_y;
+    const double floor = 0.5 + bowl.curvature * (dx * dx + dy * dy), ceiling = scene.box.height - 0.5;
+    g.position.z() = floor + (ceiling - floor) * (0.05 + 0.9 * U(rng));  // Z(0) = 0
+    g.velocity = Vec3(0.1 * (2.0 * U(rng) - 1.0), 0.1 * (2.0 * U(rng) - 1.0), 0.1 * (2.0 * U(rng) - 1.0));
+    grains.push_back(g);
+  }
+  return grains;
+}
+
+Simulation::Engine Simulation::make_engine(const Scene& scene, std::vector<Grain> grains) {
+  if (scene.drive.waveform == WaveformKind::sine)
+    return Engine(std::in_place_type<ShallowBox<SineDrive>>, scene, std::move(grains));
+  return Engine(std::in_place_type<ShallowBox<BiparabolicDrive>>, scene, std::move(grains));
+}
+
+Simulation::Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options)
+    : scene_(scene), options_(options), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
+  engine_.emplace(make_engine(scene, random_mixture(scene, seed)));
+  attach();
+}
+
+void Simulation::attach() {
+  species_of_.clear();
+  for (const Grain& g : grains()) species_of_.push_back(g.species);
+  std::visit(
+      [&](auto& e) {
+        e.on_plate_impact = [this](const PlateImpactRecord& r) {
+          const int s = species_of_[static_cast<std::size_t>(r.grain)];
+          if (s == heavy_) impulse_H_ += r.impulse_z;
+          if (s == light_) impulse_L_ += r.impulse_z;
+        };
+      },
+      *engine_);
+}
+
+namespace {
+
+// delta and sigma_Hz of the heavy grains (physics.md): mean quadratic radius about their
+// centre (circular mean and minimum images with periodic sides), std of their heights.
+void heavy_cluster_shape(const Scene& scene, const std::vector<Grain>& gs, int heavy, PeriodObservables& row) {
+  const bool periodic = scene.box.boundaries == HorizontalBoundary::periodic;
+  const double Lx = scene.box.length_x, Ly = scene.box.length_y;
+  double sx = 0, cx = 0, sy = 0, cy = 0, mx = 0, my = 0, z = 0, z2 = 0;
+  long n = 0;
+  for (const Grain& g : gs) {
+    if (g.species != heavy) continue;
+    ++n;
+    sx += std::sin(2 * pi * g.position.x() / Lx), cx += std::cos(2 * pi * g.position.x() / Lx);
+    sy += std::sin(2 * pi * g.position.y() / Ly), cy += std::cos(2 * pi * g.position.y() / Ly);
+    mx += g.position.x(), my += g.position.y();
+    z += g.position.z(), z2 += g.position.z() * g.position.z();
+  }
+  if (n == 0) return;
+  const double nn = static_cast<double>(n);
+  const double centre_x = periodic ? Lx * (std::atan2(-sx, -cx) + pi) / (2 * pi) : mx / nn;
+  const double centre_y = periodic ? Ly * (std::atan2(-sy, -cy) + pi) / (2 * pi) : my / nn;
+  double r2 = 0;
+  for (const Grain& g : gs) {
+    if (g.species != heavy) continue;
+    double dx = g.position.x() - centre_x, dy = g.position.y() - centre_y;
+    if (periodic) dx -= Lx * std::round(dx / Lx), dy -= Ly * std::round(dy / Ly);
+    r2 += dx * dx + dy * dy;
+  }
+  row.delta = std::sqrt(r2 / nn);
+  row.sigma_Hz = std::sqrt(std::max(0.0, z2 / nn - (z / nn) * (z / nn)));
+}
+
+}  // namespace
+
+void Simulation::run_period() {
+  PeriodObservables row;
+  impulse_H_ = impulse_L_ = 0.0;
+  std::visit(
+      [&](auto& e) {
+        const std::int64_t pc = e.pair_collisions(), lc = e.plate_collisions(), wc = e.wall_collisions(),
+                           cu = e.collapse_rule_uses();
+        // m energy samples at (k + 1/2) T/m, and the instant the box is lowest (3 pi/2, both
+        // waveforms) for delta and sigma_Hz; visited in time order.
+        const int m = options_.samples_per_period;
+        const double lowest = 1.5 * pi;
+        bool shape_done = false;
+        long nH = 0, nL = 0, samples = 0;
+        for (int k = 0; k <= m; ++k) {
+          const double t = k < m ? (k + 0.5) * drive_period / m : drive_period;
+          if (!shape_done && lowest <= t) {
+            e.run_to_local_time(lowest);
+            heavy_cluster_shape(scene_, e.grains(), heavy_, row);
+            shape_done = true;
+          }
+          if (k == m) break;
+          e.run_to_local_time(t);
+          ++samples;
+          nH = nL = 0;
+          for (const Grain& g : e.grains()) {
+            const double mass = scene_.species[g.species].mass;
+            const double h = 0.5 * mass * (g.velocity.x() * g.velocity.x() + g.velocity.y() * g.velocity.y());
+            const double v = 0.5 * mass * g.velocity.z() * g.velocity.z();
+            if (g.species == heavy_) row.E_Hh += h, row.E_Hv += v, ++nH;
+            if (g.species == light_) row.E_Lh += h, row.E_Lv += v, ++nL;
+            row.E_rot += 0.5 * 0.4 * mass * grain_radius * grain_radius * g.spin.squaredNorm();
+          }
+        }
+        e.run_periods(1);
+        const double ns = static_cast<double>(samples);
+        if (nH > 0) row.E_Hh /= ns * static_cast<double>(nH), row.E_Hv /= ns * static_cast<double>(nH);
+        if (nL > 0) row.E_Lh /= ns * static_cast<double>(nL), row.E_Lv /= ns * static_cast<double>(nL);
+        if (!species_of_.empty()) row.E_rot /= ns * static_cast<double>(species_of_.size());
+        row.pair_collisions = e.pair_collisions() - pc;
+        row.plate_collisions = e.plate_collisions() - lc;
+        row.wall_collisions = e.wall_collisions() - wc;
+        row.collapse_rule_uses = e.collapse_rule_uses() - cu;
+        row.impulse_H = impulse_H_;
+        row.impulse_L = impulse_L_;
+        rows_.push_back(row);
+        if (checkpoint_due()) e.rebuild_events();  // the same in every run: resumes stay bitwise equal
+      },
+      *engine_);
+}
+
+std::int64_t Simulation::events() const {
+  return std::visit([](const auto& e) { return e.events(); }, *engine_);
+}
+
+std::int64_t Simulation::overlaps() {
+  return std::visit([](auto& e) { return e.overlaps(); }, *engine_);
+}
+
+const std::vector<Grain>& Simulation::grains() {
+  return std::visit([](auto& e) -> const std::vector<Grain>& { return e.grains(); }, *engine_);
+}
+
+// Checkpoint file: "SBCK" v1, then the engine state and the observable rows, raw (this
+// machine's doubles; checkpoints are for resuming here, not for exchange).
+namespace {
+constexpr char magic[4] = {'S', 'B', 'C', 'K'};
+constexpr std::uint32_t version = 1;
+template <class T>
+void put(std::string& out, const T& x) {
+  out.append(reinterpret_cast<const char*>(&x), sizeof x);
+}
+template <class T>
+void get(std::istream& in, T& x) {
+  in.read(reinterpret_cast<char*>(&x), sizeof x);
+}
+}  // namespace
+
+void Simulation::write_checkpoint(const std::filesystem::path& path) {
+  std::string out(magic, 4);
+  put(out, version);
+  std::visit(
+      [&](auto& e) {
+        const auto st = e.state();
+        put(out, st.periods);
+        put(out, static_cast<std::uint64_t>(st.grains.size()));
+        for (std::size_t i = 0; i < st.grains.size(); ++i) {
+          const Grain& g = st.grains[i];
+          for (int d = 0; d < 3; ++d) put(out, g.position(d)), put(out, g.velocity(d)), put(out, g.spin(d));
+          put(out, static_cast<std::int32_t>(g.species));
+          put(out, st.last_collision[i]);
+        }
+        put(out, st.pair_collisions), put(out, st.plate_collisions), put(out, st.wall_collisions);
+        put(out, st.events), put(out, st.collapse_rule_uses);
+      },
+      *engine_);
+  put(out, static_cast<std::uint64_t>(rows_.size()));
+  for (const PeriodObservables& r : rows_) put(out, r);
+  write_file_atomically(path, out);
+}
+
+Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoint, const SimulationOptions& options)
+    : scene_(scene), options_(options), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
+  std::ifstream in(checkpoint, std::ios::binary);
+  auto fail = [&](const std::string& why) { throw std::runtime_error(checkpoint.string() + ": " + why); };
+  if (!in) fail("cannot open checkpoint");
+  char m[4];
+  std::uint32_t v = 0;
+  in.read(m, 4);
+  get(in, v);
+  if (!in || std::memcmp(m, magic, 4) != 0 || v != version) fail("not a shallowbox checkpoint (version 1)");
+  typename ShallowBox<SineDrive>::State st;  // the State layout does not depend on the drive
+  std::uint64_t n = 0;
+  get(in, st.periods);
+  get(in, n);
+  if (!in || n != static_cast<std::uint64_t>(scene.grain_count())) fail("checkpoint is for another number of grains");
+  st.grains.resize(n);
+  st.last_collision.resize(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    Grain& g = st.grains[i];
+    for (int d = 0; d < 3; ++d) get(in, g.position(d)), get(in, g.velocity(d)), get(in, g.spin(d));
+    std::int32_t s = 0;
+    get(in, s);
+    g.species = s;
+    get(in, st.last_collision[i]);
+  }
+  get(in, st.pair_collisions), get(in, st.plate_collisions), get(in, st.wall_collisions);
+  get(in, st.events), get(in, st.collapse_rule_uses);
+  std::uint64_t rows = 0;
+  get(in, rows);
+  if (!in || rows != static_cast<std::uint64_t>(st.periods)) fail("truncated or inconsistent checkpoint");
+  rows_.resize(rows);
+  for (auto& r : rows_) get(in, r);
+  if (!in) fail("truncated checkpoint");
+  engine_.emplace(make_engine(scene, st.grains));
+  std::visit(
+      [&](auto& e) {
+        typename std::remove_reference_t<decltype(e)>::State s2;
+        s2.periods = st.periods;
+        s2.grains = st.grains;
+        s2.last_collision = st.last_collision;
+        s2.pair_collisions = st.pair_collisions;
+        s2.plate_collisions = st.plate_collisions;
+        s2.wall_collisions = st.wall_collisions;
+        s2.events = st.events;
+        s2.collapse_rule_uses = st.collapse_rule_uses;
+        e.restore(s2);
+      },
+      *engine_);
+  attach();
+}
+
+}  // namespace shallowbox::edmd

@@ -1,0 +1,96 @@
+#include "shallowbox/edmd/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+using namespace shallowbox;
+using namespace shallowbox::edmd;
+
+namespace {
+
+Scene s2() { return load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml"); }
+
+bool same_rows(const std::vector<PeriodObservables>& a, const std::vector<PeriodObservables>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::memcmp(&a[k], &b[k], sizeof(PeriodObservables)) != 0) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(Simulation, RandomMixtureHasTheScenesGrainsAndNoOverlap) {
+  const Scene s = s2();
+  Simulation sim(s, 1);
+  EXPECT_EQ(static_cast<long>(sim.grains().size()), s.grain_count());
+  long heavy = 0;
+  for (const Grain& g : sim.grains()) heavy += g.species == s.species_index("heavy");
+  EXPECT_EQ(heavy, 170);
+  EXPECT_EQ(sim.overlaps(), 0);
+}
+
+TEST(Simulation, ObservablesAreFiniteAndPhysical) {
+  const Scene s = s2();
+  Simulation sim(s, 2);
+  for (int k = 0; k < 20; ++k) sim.run_period();
+  ASSERT_EQ(sim.periods(), 20);
+  for (const PeriodObservables& r : sim.observables()) {
+    for (double x : {r.E_Hh, r.E_Hv, r.E_Lh, r.E_Lv, r.E_rot, r.delta, r.sigma_Hz, r.impulse_H, r.impulse_L}) {
+      EXPECT_TRUE(std::isfinite(x));
+    }
+    EXPECT_GE(r.E_Hh, 0.0);
+    EXPECT_GT(r.E_Hv, 0.0);
+    EXPECT_GT(r.delta, 1.0);   // 170 grains spread over a 33 x 33 box
+    EXPECT_LT(r.delta, 33.0);
+    EXPECT_GT(r.plate_collisions, 0);
+    // Over a period the plates push the grains up on balance against gravity: m g T per grain.
+  }
+  EXPECT_EQ(sim.overlaps(), 0);
+  // Plate impulse over many periods balances the grains' weight: N m g T on average.
+  double impulse = 0;
+  for (const auto& r : sim.observables()) impulse += r.impulse_H + r.impulse_L;
+  const double weight = (170 * 7.8 + 291 * 1.0) * s.drive.gravity_acceleration() * drive_period * 20;
+  EXPECT_NEAR(impulse / weight, 1.0, 0.25);
+}
+
+TEST(Simulation, SameSeedSameRunAndResumeEqualsAnUninterruptedRun) {
+  const Scene s = s2();
+  SimulationOptions o;
+  o.checkpoint_every = 10;
+  Simulation straight(s, 3, o);
+  for (int k = 0; k < 25; ++k) straight.run_period();
+
+  const auto dir = std::filesystem::temp_directory_path() / "shallowbox_simulation_test";
+  std::filesystem::create_directories(dir);
+  Simulation first(s, 3, o);
+  for (int k = 0; k < 10; ++k) first.run_period();
+  ASSERT_TRUE(first.checkpoint_due());
+  first.write_checkpoint(dir / "checkpoint.bin");
+  Simulation resumed(s, dir / "checkpoint.bin", o);
+  EXPECT_EQ(resumed.periods(), 10);
+  for (int k = 0; k < 15; ++k) resumed.run_period();
+  EXPECT_TRUE(same_rows(straight.observables(), resumed.observables()));
+  EXPECT_EQ(straight.events(), resumed.events());
+
+  Simulation again(s, 3, o);
+  for (int k = 0; k < 25; ++k) again.run_period();
+  EXPECT_TRUE(same_rows(straight.observables(), again.observables()));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, BadCheckpointsAreNamed) {
+  const Scene s = s2();
+  const auto path = std::filesystem::temp_directory_path() / "shallowbox_bad_checkpoint.bin";
+  { std::ofstream(path) << "not a checkpoint"; }
+  try {
+    Simulation sim(s, path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a shallowbox checkpoint"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
