@@ -9,6 +9,14 @@
 
 namespace shallowbox::edmd::long_run {
 
+// The maps tier's stable bottom-lid orbit for one species of a scene, with gravity.
+inline maps::PeriodicOrbit stable_bottom_lid_orbit(const Scene& s, int species) {
+  maps::PeriodicOrbit fixed;
+  for (const auto& o : maps::find_periodic_orbits(maps::single_grain_model(s, species, true), 1, {}, {"bt"}))
+    if (o.stable()) fixed = o;
+  return fixed;
+}
+
 inline Scene s2_periodic_flat() {
   return load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.boundaries=periodic", "box.bottom=flat"});
 }
@@ -18,9 +26,7 @@ inline Scene s2_periodic_flat() {
 inline void expect_phase_exact_after(std::int64_t periods) {
   const Scene s = s2_periodic_flat();
   const int heavy = s.species_index("heavy");
-  maps::PeriodicOrbit fixed;
-  for (const auto& o : maps::find_periodic_orbits(maps::single_grain_model(s, heavy, true), 1, {}, {"bt"}))
-    if (o.stable()) fixed = o;
+  const maps::PeriodicOrbit fixed = stable_bottom_lid_orbit(s, heavy);
   ASSERT_EQ(fixed.status, maps::OrbitStatus::converged);
   Grain g;
   g.species = heavy;

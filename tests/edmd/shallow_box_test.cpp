@@ -25,10 +25,7 @@ template <class Drive>
 void expect_single_grain_settles_on_the_fixed_point(const std::string& waveform) {
   const Scene s = s2_periodic(waveform);
   const int heavy = s.species_index("heavy");
-  // The maps tier's stable bottom-lid orbit with gravity.
-  maps::PeriodicOrbit fixed;
-  for (const auto& o : maps::find_periodic_orbits(maps::single_grain_model(s, heavy, true), 1, {}, {"bt"}))
-    if (o.stable()) fixed = o;
+  const maps::PeriodicOrbit fixed = long_run::stable_bottom_lid_orbit(s, heavy);
   ASSERT_EQ(fixed.status, maps::OrbitStatus::converged);
   // One heavy grain, launched off the fixed point.
   Grain g;
@@ -92,9 +89,7 @@ TEST(ShallowBox, SingleGrainAtTheCentreOfTheRealS2BoxSettlesOnTheFixedPointToo) 
   // Walls and the 1% bowl: at the centre the bowl is flat, so the maps tier's orbit holds.
   const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
   const int heavy = s.species_index("heavy");
-  maps::PeriodicOrbit fixed;
-  for (const auto& o : maps::find_periodic_orbits(maps::single_grain_model(s, heavy, true), 1, {}, {"bt"}))
-    if (o.stable()) fixed = o;
+  const maps::PeriodicOrbit fixed = long_run::stable_bottom_lid_orbit(s, heavy);
   Grain g;
   g.species = heavy;
   g.position = Vec3(16.5, 16.5, 0.8);

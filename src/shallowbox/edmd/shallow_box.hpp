@@ -50,6 +50,16 @@ struct PlateImpactRecord {
   double time() const { return static_cast<double>(period) * drive_period + local_time; }  // rounded for long runs
 };
 
+// The engine's whole state at a period boundary, for checkpoints.  `restore` followed by
+// `rebuild_events` reproduces the run bitwise, provided the uninterrupted run also calls
+// rebuild_events at that boundary (Simulation does, at every checkpoint period).
+struct EngineState {
+  std::int64_t periods = 0;
+  std::vector<Grain> grains;           // synchronised to the period start
+  std::vector<double> last_collision;  // local times (TC rule)
+  std::int64_t pair_collisions = 0, plate_collisions = 0, wall_collisions = 0, events = 0, collapse_rule_uses = 0;
+};
+
 struct ShallowBoxOptions {
   double horizon = 2.0 * drive_period;  // plate contacts are searched this far ahead
   ContactOptions contact;
@@ -84,15 +94,8 @@ class ShallowBox {
   // Called after every plate impact.
   std::function<void(const PlateImpactRecord&)> on_plate_impact;
 
-  // The engine's whole state at a period boundary, for checkpoints.  `restore` followed by
-  // `rebuild_events` reproduces the run bitwise, provided the uninterrupted run also calls
-  // rebuild_events at that boundary (Simulation does, at every checkpoint period).
-  struct State {
-    std::int64_t periods = 0;
-    std::vector<Grain> grains;                 // synchronised to the period start
-    std::vector<double> last_collision;        // local times (TC rule)
-    std::int64_t pair_collisions = 0, plate_collisions = 0, wall_collisions = 0, events = 0, collapse_rule_uses = 0;
-  };
+  // The engine's whole state at a period boundary, for checkpoints (EngineState).
+  using State = EngineState;
   State state();  // requires local_time() == 0 (a period boundary)
   void restore(const State& s);
   // Synchronise every grain, forget all predictions and predict afresh (deterministic in the

@@ -218,7 +218,7 @@ Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoi
   in.read(m, 4);
   get(in, v);
   if (!in || std::memcmp(m, magic, 4) != 0 || v != version) fail("not a shallowbox checkpoint (version 1)");
-  typename ShallowBox<SineDrive>::State st;  // the State layout does not depend on the drive
+  EngineState st;
   std::uint64_t n = 0;
   get(in, st.periods);
   get(in, n);
@@ -242,20 +242,7 @@ Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoi
   for (auto& r : rows_) get(in, r);
   if (!in) fail("truncated checkpoint");
   engine_.emplace(make_engine(scene, st.grains));
-  std::visit(
-      [&](auto& e) {
-        typename std::remove_reference_t<decltype(e)>::State s2;
-        s2.periods = st.periods;
-        s2.grains = st.grains;
-        s2.last_collision = st.last_collision;
-        s2.pair_collisions = st.pair_collisions;
-        s2.plate_collisions = st.plate_collisions;
-        s2.wall_collisions = st.wall_collisions;
-        s2.events = st.events;
-        s2.collapse_rule_uses = st.collapse_rule_uses;
-        e.restore(s2);
-      },
-      *engine_);
+  std::visit([&](auto& e) { e.restore(st); }, *engine_);
   attach();
 }
 
