@@ -17,6 +17,22 @@ inline maps::PeriodicOrbit stable_bottom_lid_orbit(const Scene& s, int species) 
   return fixed;
 }
 
+// One heavy grain launched off the fixed point (x, y given, z = 0.8, v_z = 0.3 plus a small
+// horizontal kick); the returned engine records its last bottom impact in `last_bottom`.
+template <class Drive>
+ShallowBox<Drive> launch_single_grain(const Scene& s, int species, double x, double y, double vx,
+                                      PlateImpactRecord& last_bottom) {
+  Grain g;
+  g.species = species;
+  g.position = Vec3(x, y, 0.8);
+  g.velocity = Vec3(vx, 0.0, 0.3);
+  ShallowBox<Drive> box(s, {g});
+  box.on_plate_impact = [&last_bottom](const PlateImpactRecord& r) {
+    if (!r.lid) last_bottom = r;
+  };
+  return box;
+}
+
 inline Scene s2_periodic_flat() {
   return load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.boundaries=periodic", "box.bottom=flat"});
 }
@@ -28,15 +44,8 @@ inline void expect_phase_exact_after(std::int64_t periods) {
   const int heavy = s.species_index("heavy");
   const maps::PeriodicOrbit fixed = stable_bottom_lid_orbit(s, heavy);
   ASSERT_EQ(fixed.status, maps::OrbitStatus::converged);
-  Grain g;
-  g.species = heavy;
-  g.position = Vec3(5.0, 5.0, 0.8);
-  g.velocity = Vec3(0.0, 0.0, 0.3);
-  ShallowBox<BiparabolicDrive> box(s, {g});
   PlateImpactRecord last_bottom;
-  box.on_plate_impact = [&](const PlateImpactRecord& r) {
-    if (!r.lid) last_bottom = r;
-  };
+  auto box = launch_single_grain<BiparabolicDrive>(s, heavy, 5.0, 5.0, 0.0, last_bottom);
   box.run_periods(300);
   const double phase_early = maps::wrap_phase(last_bottom.local_time);
   box.run_periods(periods - 300);

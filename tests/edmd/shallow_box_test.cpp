@@ -27,16 +27,9 @@ void expect_single_grain_settles_on_the_fixed_point(const std::string& waveform)
   const int heavy = s.species_index("heavy");
   const maps::PeriodicOrbit fixed = long_run::stable_bottom_lid_orbit(s, heavy);
   ASSERT_EQ(fixed.status, maps::OrbitStatus::converged);
-  // One heavy grain, launched off the fixed point.
-  Grain g;
-  g.species = heavy;
-  g.position = Vec3(5.0, 5.0, 0.8);
-  g.velocity = Vec3(0.01, 0.0, 0.3);
-  ShallowBox<Drive> box(s, {g});
+  // One heavy grain, launched off the fixed point with a horizontal kick.
   PlateImpactRecord last_bottom;
-  box.on_plate_impact = [&](const PlateImpactRecord& r) {
-    if (!r.lid) last_bottom = r;
-  };
+  auto box = long_run::launch_single_grain<Drive>(s, heavy, 5.0, 5.0, 0.01, last_bottom);
   box.run_until(600.0 * drive_period);
   EXPECT_NEAR(last_bottom.velocity_after, fixed.impacts[0].velocity, 1e-6) << waveform;
   EXPECT_NEAR(maps::wrap_phase(last_bottom.local_time), fixed.bottom_impact_phase(), 1e-6) << waveform;
@@ -90,15 +83,8 @@ TEST(ShallowBox, SingleGrainAtTheCentreOfTheRealS2BoxSettlesOnTheFixedPointToo) 
   const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
   const int heavy = s.species_index("heavy");
   const maps::PeriodicOrbit fixed = long_run::stable_bottom_lid_orbit(s, heavy);
-  Grain g;
-  g.species = heavy;
-  g.position = Vec3(16.5, 16.5, 0.8);
-  g.velocity = Vec3(0.0, 0.0, 0.3);
-  ShallowBox<BiparabolicDrive> box(s, {g});
   PlateImpactRecord last_bottom;
-  box.on_plate_impact = [&](const PlateImpactRecord& r) {
-    if (!r.lid) last_bottom = r;
-  };
+  auto box = long_run::launch_single_grain<BiparabolicDrive>(s, heavy, 16.5, 16.5, 0.0, last_bottom);
   box.run_until(600.0 * drive_period);
   EXPECT_NEAR(last_bottom.velocity_after, fixed.impacts[0].velocity, 1e-6);
 }
