@@ -24,6 +24,9 @@ target_compile_options(shallowbox_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
   -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
   $<$<BOOL:${SHALLOWBOX_WERROR}>:-Werror>)
+# No errno from sqrt & co.: lets sqrt be one instruction on the event engines' hot paths
+# (nothing in shallowbox reads errno).  Value-safe: results are unchanged.
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

@@ -2,11 +2,13 @@
 add_executable(shallowbox
   shallowbox.cpp
   cli_common.cpp
+  run_files.cpp
   commands/check.cpp
   commands/fixed_point.cpp
   commands/continue.cpp
   commands/scan.cpp
-  commands/simulate.cpp)
+  commands/simulate.cpp
+  commands/picture.cpp)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)

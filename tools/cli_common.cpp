@@ -23,6 +23,8 @@ std::string number_text(double x) {
 }
 
 int species_or_throw(const Scene& scene, const std::string& name) {
+  if (!scene.box.has_plates())
+    throw BadInput("box.kind = \"periodic_3d\": the maps tier needs the plates of a shallow box");
   const int i = scene.species_index(name);
   if (i >= 0) return i;
   std::string names;

@@ -33,7 +33,8 @@ struct SceneArguments {
 // A number for CSV and messages: 12 significant digits, no trailing zeros.
 std::string number_text(double x);
 
-// The index of species `name` in the scene, or BadInput naming the scene's species.
+// The index of species `name` in the scene, or BadInput naming the scene's species (or
+// saying that a periodic_3d scene has no plates for the maps tier).
 int species_or_throw(const Scene& scene, const std::string& name);
 
 // Each command registers itself with a callback that returns the exit status.
@@ -43,5 +44,6 @@ void register_fixed_point(CLI::App& app, CommandRunner& run);
 void register_continue(CLI::App& app, CommandRunner& run);
 void register_scan(CLI::App& app, CommandRunner& run);
 void register_simulate(CLI::App& app, CommandRunner& run);
+void register_picture(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -1,15 +1,14 @@
 // shallowbox simulate SCENE --periods N --out DIR   |   shallowbox simulate --resume DIR --periods N
-#include <hdf5.h>
-
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "../cli_common.hpp"
 #include "../progress.hpp"
+#include "../run_files.hpp"
 #include "shallowbox/core/output.hpp"
+#include "shallowbox/edmd/gas_simulation.hpp"
 #include "shallowbox/edmd/simulation.hpp"
 
 namespace shallowbox::cli {
@@ -18,64 +17,181 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// observables.h5: one dataset per observable, one row per period, units as attributes.
-void write_observables(const fs::path& path, const std::vector<edmd::PeriodObservables>& rows) {
-  const fs::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error(path.string() + ": cannot create HDF5 file");
-  const hsize_t n = rows.size();
-  const hid_t space = H5Screate_simple(1, &n, nullptr);
-  auto attribute = [](hid_t object, const char* name, const std::string& value) {
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, value.size() + 1);
-    const hid_t s = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(object, name, type, s, H5P_DEFAULT, H5P_DEFAULT);
-    H5Awrite(a, type, value.c_str());
-    H5Aclose(a), H5Sclose(s), H5Tclose(type);
-  };
-  auto column = [&](const char* name, const char* units, const char* meaning, auto field) {
-    using T = std::remove_cvref_t<decltype(field(rows.front()))>;
-    std::vector<T> data;
-    for (const auto& r : rows) data.push_back(field(r));
-    const hid_t type = std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
-    const hid_t d = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (n > 0) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-    attribute(d, "units", units);
-    attribute(d, "meaning", meaning);
-    H5Dclose(d);
-  };
+std::vector<Column> table(const std::vector<edmd::PeriodObservables>& rows) {
   using R = edmd::PeriodObservables;
-  column("E_Hh", "m_L (sigma omega)^2", "horizontal kinetic energy per heavy grain, period average", [](const R& r) { return r.E_Hh; });
-  column("E_Hv", "m_L (sigma omega)^2", "vertical kinetic energy per heavy grain, period average", [](const R& r) { return r.E_Hv; });
-  column("E_Lh", "m_L (sigma omega)^2", "horizontal kinetic energy per light grain, period average", [](const R& r) { return r.E_Lh; });
-  column("E_Lv", "m_L (sigma omega)^2", "vertical kinetic energy per light grain, period average", [](const R& r) { return r.E_Lv; });
-  column("E_rot", "m_L (sigma omega)^2", "rotational kinetic energy per grain, period average", [](const R& r) { return r.E_rot; });
-  column("delta", "sigma", "mean quadratic radius of the heavy grains, box lowest", [](const R& r) { return r.delta; });
-  column("sigma_Hz", "sigma", "std of heavy-grain heights, box lowest", [](const R& r) { return r.sigma_Hz; });
-  column("impulse_H", "m_L sigma omega", "vertical plate impulse on heavy grains in the period", [](const R& r) { return r.impulse_H; });
-  column("impulse_L", "m_L sigma omega", "vertical plate impulse on light grains in the period", [](const R& r) { return r.impulse_L; });
-  column("pair_collisions", "count", "grain-grain collisions in the period", [](const R& r) { return r.pair_collisions; });
-  column("plate_collisions", "count", "grain-plate collisions in the period", [](const R& r) { return r.plate_collisions; });
-  column("wall_collisions", "count", "grain-side wall collisions in the period", [](const R& r) { return r.wall_collisions; });
-  column("collapse_rule_uses", "count", "collisions made elastic by the collapse rule", [](const R& r) { return r.collapse_rule_uses; });
-  attribute(file, "time_unit", "one row per drive period T = 2 pi / omega");
-  H5Sclose(space);
-  if (H5Fclose(file) < 0) throw std::runtime_error(path.string() + ": HDF5 write failed");
-  fs::rename(tmp, path);
+  std::vector<Column> c;
+  auto real = [&](const char* name, const char* units, const char* meaning, double R::*field) {
+    Column col{name, units, meaning, {}, {}};
+    for (const R& r : rows) col.real.push_back(r.*field);
+    c.push_back(std::move(col));
+  };
+  auto count = [&](const char* name, const char* meaning, std::int64_t R::*field) {
+    Column col{name, "count", meaning, {}, {}};
+    for (const R& r : rows) col.count.push_back(r.*field);
+    c.push_back(std::move(col));
+  };
+  constexpr const char* energy = "m_L (sigma omega)^2";
+  real("E_Hh", energy, "horizontal kinetic energy per heavy grain, exact period average", &R::E_Hh);
+  real("E_Hv", energy, "vertical kinetic energy per heavy grain, exact period average", &R::E_Hv);
+  real("E_Lh", energy, "horizontal kinetic energy per light grain, exact period average", &R::E_Lh);
+  real("E_Lv", energy, "vertical kinetic energy per light grain, exact period average", &R::E_Lv);
+  real("E_rot", energy, "rotational kinetic energy per grain, exact period average", &R::E_rot);
+  real("delta", "sigma", "mean quadratic radius of the heavy grains, box lowest", &R::delta);
+  real("sigma_Hz", "sigma", "std of heavy-grain heights, box lowest", &R::sigma_Hz);
+  real("impulse_H", "m_L sigma omega", "vertical plate impulse on heavy grains in the period", &R::impulse_H);
+  real("impulse_L", "m_L sigma omega", "vertical plate impulse on light grains in the period", &R::impulse_L);
+  count("pair_collisions", "grain-grain collisions in the period", &R::pair_collisions);
+  count("plate_collisions", "grain-plate collisions in the period", &R::plate_collisions);
+  count("wall_collisions", "grain-side wall collisions in the period", &R::wall_collisions);
+  count("collapse_rule_uses", "collisions made elastic by the collapse rule", &R::collapse_rule_uses);
+  return c;
+}
+
+std::vector<Column> table(const std::vector<edmd::GasObservables>& rows) {
+  Column t{"temperature", "kT0", "kT = 2 E_kin / (3 N) at the end of the time unit", {}, {}};
+  Column c{"pair_collisions", "count", "sphere-sphere collisions in the time unit", {}, {}};
+  Column e{"events", "count", "events (collisions, cell crossings, re-predictions) in the time unit", {}, {}};
+  for (const auto& r : rows) t.real.push_back(r.temperature), c.count.push_back(r.collisions), e.count.push_back(r.events);
+  return {t, c, e};
+}
+
+Snapshot base_snapshot(const Scene& scene) {
+  Snapshot s;
+  for (const Species& sp : scene.species) s.species_names.push_back(sp.name), s.species_masses.push_back(sp.mass);
+  if (scene.box.has_plates()) {
+    s.box = Eigen::Vector3d(scene.box.length_x, scene.box.length_y, scene.box.height);
+    s.periodic_xy = scene.box.boundaries == HorizontalBoundary::periodic;
+    s.time_unit = "1/omega";
+  } else {
+    s.box = Eigen::Vector3d(scene.box.length_x, scene.box.length_y, scene.box.length_z);
+    s.periodic_xy = s.periodic_z = true;
+    s.time_unit = "sigma sqrt(m_L/kT)";
+  }
+  return s;
+}
+
+Snapshot snapshot(const Scene& scene, edmd::Simulation& sim) {
+  Snapshot s = base_snapshot(scene);
+  s.period = sim.periods();
+  s.time = static_cast<double>(sim.periods()) * drive_period;
+  for (const edmd::Grain& g : sim.grains()) {
+    s.position.push_back(g.position), s.velocity.push_back(g.velocity), s.spin.push_back(g.spin);
+    s.species.push_back(g.species);
+  }
+  return s;
+}
+
+Snapshot snapshot(const Scene& scene, edmd::GasSimulation& sim) {
+  Snapshot s = base_snapshot(scene);
+  s.period = sim.periods();
+  s.time = sim.engine().time();
+  s.position = sim.engine().positions();
+  s.velocity = sim.engine().velocities();
+  s.spin.assign(s.position.size(), Eigen::Vector3d::Zero());
+  s.species = sim.engine().composition().species;
+  return s;
+}
+
+void write_snapshot_files(const fs::path& dir, const std::string& stem, const Snapshot& s) {
+  fs::create_directories(dir);
+  write_snapshot(dir / (stem + ".h5"), s);
+  write_extended_xyz(dir / (stem + ".xyz"), s);
+}
+
+std::string snapshot_stem(std::int64_t period) {
+  char name[32];
+  std::snprintf(name, sizeof name, "snapshot_%08lld", static_cast<long long>(period));
+  return name;
+}
+
+const char* collapse_name(CollapseModel m) {
+  return m == CollapseModel::none ? "none" : m == CollapseModel::tc ? "tc" : "restitution_cutoff";
+}
+
+// The run loop, the same for both box kinds: periods, checkpoints, snapshots, progress,
+// summary.  On an engine inconsistency it saves the state it stopped in and says where.
+template <class Sim>
+int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool resuming) {
+  const SimulationSettings& settings = *scene.simulation;
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t events0 = sim.events(), periods0 = sim.periods();
+  const bool tty = ::isatty(2) != 0;
+  const fs::path snapshots = dir / "snapshots";
+  if (!resuming) write_snapshot_files(snapshots, snapshot_stem(0), snapshot(scene, sim));
+  while (sim.periods() < target) {
+    try {
+      sim.run_period();
+    } catch (const std::runtime_error& e) {
+      write_snapshot_files(dir, "failure_state", snapshot(scene, sim));
+      throw std::runtime_error(std::string(e.what()) + " in period " + std::to_string(sim.periods() + 1) +
+                               "; the state it stopped in is saved as " + (dir / "failure_state.h5").string() +
+                               " and .xyz; the last checkpoint is still " + (dir / "checkpoint.bin").string());
+    }
+    if (sim.periods() % settings.snapshot_every == 0)
+      write_snapshot_files(snapshots, snapshot_stem(sim.periods()), snapshot(scene, sim));
+    if (sim.checkpoint_due() || sim.periods() == target) {
+      write_table(dir / "observables.h5", table(sim.observables()),
+                  {{"time_unit", scene.box.has_plates() ? "one row per drive period T = 2 pi / omega"
+                                                        : "one row per time unit sigma sqrt(m_L/kT0)"}});
+      sim.write_checkpoint(dir / "checkpoint.bin");
+    }
+    if (tty && (sim.periods() % 10 == 0 || sim.periods() == target)) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double rate = static_cast<double>(sim.events() - events0) / std::max(s, 1e-9);
+      const double per_period = s / static_cast<double>(sim.periods() - periods0);
+      std::fprintf(stderr, "\rsimulate: period %lld/%ld, %.3g events/s, ETA %s   ", static_cast<long long>(sim.periods()),
+                   target, rate, Progress::duration(per_period * static_cast<double>(target - sim.periods())).c_str());
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::int64_t overlaps = sim.overlaps();
+  nlohmann::json summary = {{"periods", sim.periods()},
+                            {"grains", scene.grain_count()},
+                            {"events", sim.events()},
+                            {"events_this_invocation", sim.events() - events0},
+                            {"wall_seconds", wall},
+                            {"events_per_second", static_cast<double>(sim.events() - events0) / std::max(wall, 1e-9)},
+                            {"overlaps", overlaps}};
+  if constexpr (std::is_same_v<Sim, edmd::GasSimulation>) {
+    summary["time_unit"] = "sigma sqrt(m_L/kT0)";
+    summary["packing_fraction"] = scene.packing_fraction();
+    summary["pair_collisions"] = sim.collisions();
+    summary["mean_free_time"] = sim.mean_free_time();
+    summary["mean_free_time_enskog"] = sim.enskog_mean_free_time();
+    summary["mean_free_time_note"] =
+        "N t / (2 collisions) over the whole run; Enskog with the Carnahan-Starling contact value, one species of unit mass";
+  } else {
+    std::int64_t collapse = 0;
+    for (const auto& r : sim.observables()) collapse += r.collapse_rule_uses;
+    summary["time_unit"] = "T = 2 pi / omega";
+    summary["collapse_rule_uses"] = collapse;
+    summary["collapse_model"] = collapse_name(scene.collapse.model);
+  }
+  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", static_cast<long long>(sim.periods()),
+              static_cast<long long>(sim.events()), summary["events_per_second"].get<double>(),
+              static_cast<long long>(overlaps), dir.c_str());
+  return overlaps == 0 ? exit_ok : exit_failure;
 }
 
 }  // namespace
 
-void register_simulate(CLI::App& app, CommandRunner& run) {
+void register_simulate(CLI::App& app, CommandRunner& run_command) {
   auto* cmd = app.add_subcommand(
       "simulate",
       "Event-driven simulation of the whole box (the scene's grains, randomly mixed with the\n"
       "seed of [simulation]): exact collision times, core's collision law, the scene's drive\n"
       "and collapse rule. Writes in DIR: scene.toml (resolved), observables.h5 (one row per\n"
-      "period T: E_Hh, E_Hv, E_Lh, E_Lv, E_rot in m_L (sigma omega)^2, delta and sigma_Hz in\n"
-      "sigma, plate impulses in m_L sigma omega, collision counts; units as attributes),\n"
-      "checkpoint.bin every [simulation] checkpoint_every periods (atomic), summary.json at the\n"
-      "end. --resume DIR continues a run to --periods in total, bitwise as if uninterrupted.\n"
+      "period T: E_Hh, E_Hv, E_Lh, E_Lv, E_rot in m_L (sigma omega)^2 averaged exactly over\n"
+      "the period, delta and sigma_Hz in sigma, plate impulses in m_L sigma omega, collision\n"
+      "counts; units as attributes), snapshots/snapshot_PPPPPPPP.{h5,xyz} every [simulation]\n"
+      "snapshot_every periods (positions, velocities, spins, species; the .xyz is extended XYZ\n"
+      "for OVITO; 'shallowbox picture' draws one), checkpoint.bin every checkpoint_every\n"
+      "periods (atomic), summary.json at the end. --resume DIR continues a run to --periods in\n"
+      "total, bitwise as if uninterrupted. A box.kind = \"periodic_3d\" scene (e.g.\n"
+      "models/validation/hard_sphere_gas.toml) runs the fully periodic hard-sphere gas: a\n"
+      "period is then one time unit sigma sqrt(m_L/kT) and summary.json has mean_free_time.\n"
       "Progress (period, events/s, ETA) on a terminal.");
   struct Args {
     SceneArguments scene;
@@ -91,70 +207,51 @@ void register_simulate(CLI::App& app, CommandRunner& run) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)");
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
-  cmd->callback([&run, a] {
-    run = [a] {
+  cmd->callback([&run_command, a] {
+    run_command = [a] {
       const bool resuming = !a->resume.empty();
       if (resuming == !a->out.empty()) throw BadInput("give either SCENE --out DIR or --resume DIR");
       if (resuming && (!a->scene.path.empty() || !a->scene.overrides.empty()))
         throw BadInput("--resume takes the run's own scene.toml: no SCENE or --set");
       if (!resuming && a->scene.path.empty()) throw BadInput("SCENE is required (or --resume DIR)");
       const fs::path dir = resuming ? fs::path(a->resume) : fs::path(a->out);
+      if (resuming && !fs::exists(dir / "checkpoint.bin"))
+        throw BadInput("--resume " + dir.string() + ": no checkpoint.bin there (not a simulate run directory?)");
       Scene scene = resuming ? load_scene(dir / "scene.toml") : a->scene.load();
       if (!scene.simulation) scene.simulation = SimulationSettings{};
       if (a->periods > 0) scene.simulation->periods = a->periods;
       const long target = scene.simulation->periods;
-      if (!resuming) {
-        if (fs::exists(dir) && !fs::is_empty(dir)) throw BadInput("--out " + dir.string() + ": exists and is not empty");
+      if (!resuming && fs::exists(dir) && !fs::is_empty(dir))
+        throw BadInput("--out " + dir.string() + ": exists and is not empty");
+      const std::int64_t every = scene.simulation->checkpoint_every;
+      if (scene.box.has_plates()) {
+        edmd::SimulationOptions options;
+        options.checkpoint_every = every;
+        std::optional<edmd::Simulation> sim;
+        try {
+          if (resuming) sim.emplace(scene, dir / "checkpoint.bin", options);
+          else sim.emplace(scene, scene.simulation->seed, options);
+        } catch (const std::invalid_argument& e) {
+          throw BadInput(e.what());
+        }
+        if (resuming && sim->periods() > target)
+          throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
         fs::create_directories(dir);
+        write_resolved_scene(dir, scene);
+        return run(*sim, scene, dir, target, resuming);
       }
-      edmd::SimulationOptions options;
-      options.checkpoint_every = scene.simulation->checkpoint_every;
-      std::optional<edmd::Simulation> sim;
+      std::optional<edmd::GasSimulation> gas;
       try {
-        if (resuming) sim.emplace(scene, dir / "checkpoint.bin", options);
-        else sim.emplace(scene, scene.simulation->seed, options);
+        if (resuming) gas.emplace(scene, dir / "checkpoint.bin", every);
+        else gas.emplace(scene, scene.simulation->seed, every);
       } catch (const std::invalid_argument& e) {
         throw BadInput(e.what());
       }
+      if (resuming && gas->periods() > target)
+        throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(gas->periods()));
+      fs::create_directories(dir);
       write_resolved_scene(dir, scene);
-      const auto start = std::chrono::steady_clock::now();
-      const std::int64_t events0 = sim->events(), periods0 = sim->periods();
-      const bool tty = ::isatty(2) != 0;
-      while (sim->periods() < target) {
-        sim->run_period();
-        if (sim->checkpoint_due() || sim->periods() == target) {
-          sim->write_checkpoint(dir / "checkpoint.bin");
-          write_observables(dir / "observables.h5", sim->observables());
-        }
-        if (tty && (sim->periods() % 10 == 0 || sim->periods() == target)) {
-          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          const double rate = static_cast<double>(sim->events() - events0) / std::max(s, 1e-9);
-          const double per_period = s / static_cast<double>(sim->periods() - periods0);
-          std::fprintf(stderr, "\rsimulate: period %lld/%ld, %.3g events/s, ETA %s   ", static_cast<long long>(sim->periods()),
-                       target, rate, Progress::duration(per_period * static_cast<double>(target - sim->periods())).c_str());
-        }
-      }
-      if (tty) std::fprintf(stderr, "\n");
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const std::int64_t overlaps = sim->overlaps();
-      std::int64_t collapse = 0;
-      for (const auto& r : sim->observables()) collapse += r.collapse_rule_uses;
-      const nlohmann::json summary = {{"periods", sim->periods()},
-                                      {"grains", scene.grain_count()},
-                                      {"events", sim->events()},
-                                      {"events_this_invocation", sim->events() - events0},
-                                      {"wall_seconds", wall},
-                                      {"events_per_second", static_cast<double>(sim->events() - events0) / std::max(wall, 1e-9)},
-                                      {"overlaps", overlaps},
-                                      {"collapse_rule_uses", collapse},
-                                      {"collapse_model", scene.collapse.model == CollapseModel::none ? "none"
-                                                         : scene.collapse.model == CollapseModel::tc ? "tc"
-                                                                                                     : "restitution_cutoff"}};
-      write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
-      std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", static_cast<long long>(sim->periods()),
-                  static_cast<long long>(sim->events()), summary["events_per_second"].get<double>(),
-                  static_cast<long long>(overlaps), dir.c_str());
-      return overlaps == 0 ? exit_ok : exit_failure;
+      return run(*gas, scene, dir, target, resuming);
     };
   });
 }

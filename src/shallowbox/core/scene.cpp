@@ -55,10 +55,14 @@ long Scene::grain_count() const {
 }
 
 double Scene::packing_fraction() const {
+  if (!box.has_plates())
+    return static_cast<double>(grain_count()) * pi / (6.0 * box.length_x * box.length_y * box.length_z);
   return static_cast<double>(grain_count()) * pi / (4.0 * box.length_x * box.length_y);
 }
 
 long max_grains_that_fit(const BoxSettings& box) {
+  if (!box.has_plates())
+    return static_cast<long>(std::floor(box.length_x) * std::floor(box.length_y) * std::floor(box.length_z));
   const double h = box.gap();
   const double d2 = 1.0 - h * h;  // squared least horizontal distance of two centres
   const double d = std::sqrt(d2);
@@ -100,32 +104,46 @@ class Writer {
 std::string to_toml(const Scene& s) {
   Writer w;
   w.comment("shallowbox resolved scene: every default filled in. Lengths in sigma, masses in m_L,");
-  w.comment("times in 1/omega (T = 2 pi), velocities in sigma*omega. Replay any run from this file.");
+  if (s.box.has_plates())
+    w.comment("times in 1/omega (T = 2 pi), velocities in sigma*omega. Replay any run from this file.");
+  else
+    w.comment("times in sigma sqrt(m_L/kT) (a run's \"period\" is one such unit), velocities in sqrt(kT/m_L).");
   if (!s.description.empty()) w.key("description", toml_string(s.description));
 
   const BoxSettings& b = s.box;
   w.header("[box]");
-  w.key("height", num(b.height), "L_z/sigma, in (1, 2)");
-  w.key("length_x", num(b.length_x), "L_x/sigma");
-  w.key("length_y", num(b.length_y), "L_y/sigma");
-  w.key("boundaries", toml_string(b.boundaries == HorizontalBoundary::periodic ? "periodic" : "walls"),
-        "\"periodic\" | \"walls\"");
-  w.key("bottom", toml_string(b.bottom == BottomShape::flat ? "flat" : "bowl"), "\"flat\" | \"bowl\"");
-  w.key("bowl_drop", num(b.bowl_drop), "used when bottom = \"bowl\": gap at a side wall smaller by this * L_z");
-  if (b.bottom == BottomShape::bowl)
-    w.comment("derived: bottom contact surface Z(t) + 1/2 + c r^2 with c = " + num(b.bowl().curvature) + " /sigma");
-  w.comment("derived: gap h = L_z - sigma = " + num(b.gap()) + "; at most " +
-            std::to_string(max_grains_that_fit(b)) + " grains fit");
+  if (!b.has_plates()) {
+    w.key("kind", toml_string("periodic_3d"), "\"shallow\" | \"periodic_3d\"");
+    w.key("length_x", num(b.length_x), "L_x/sigma");
+    w.key("length_y", num(b.length_y), "L_y/sigma");
+    w.key("length_z", num(b.length_z), "L_z/sigma");
+    w.comment("derived: no plates, no gravity, periodic in x, y and z; at most " +
+              std::to_string(max_grains_that_fit(b)) + " grains fit the simple-cubic start");
+  } else {
+    w.key("height", num(b.height), "L_z/sigma, in (1, 2)");
+    w.key("length_x", num(b.length_x), "L_x/sigma");
+    w.key("length_y", num(b.length_y), "L_y/sigma");
+    w.key("boundaries", toml_string(b.boundaries == HorizontalBoundary::periodic ? "periodic" : "walls"),
+          "\"periodic\" | \"walls\"");
+    w.key("bottom", toml_string(b.bottom == BottomShape::flat ? "flat" : "bowl"), "\"flat\" | \"bowl\"");
+    w.key("bowl_drop", num(b.bowl_drop), "used when bottom = \"bowl\": gap at a side wall smaller by this * L_z");
+    if (b.bottom == BottomShape::bowl)
+      w.comment("derived: bottom contact surface Z(t) + 1/2 + c r^2 with c = " + num(b.bowl().curvature) + " /sigma");
+    w.comment("derived: gap h = L_z - sigma = " + num(b.gap()) + "; at most " +
+              std::to_string(max_grains_that_fit(b)) + " grains fit");
+  }
 
   const DriveSettings& d = s.drive;
-  w.header("[drive]");
-  w.key("waveform", toml_string(to_string(d.waveform)), "\"sine\" | \"biparabolic\"");
-  w.key("amplitude", num(d.amplitude), "A/sigma");
-  w.key("frequency", num(d.frequency), "omega sqrt(sigma/g)");
-  w.key("gravity", d.gravity ? "true" : "false");
-  if (d.gravity)
-    w.comment("derived: g = " + num(d.gravity_acceleration()) + " sigma omega^2; peak acceleration " +
-              num(d.peak_acceleration_over_g()) + " g");
+  if (b.has_plates()) {
+    w.header("[drive]");
+    w.key("waveform", toml_string(to_string(d.waveform)), "\"sine\" | \"biparabolic\"");
+    w.key("amplitude", num(d.amplitude), "A/sigma");
+    w.key("frequency", num(d.frequency), "omega sqrt(sigma/g)");
+    w.key("gravity", d.gravity ? "true" : "false");
+    if (d.gravity)
+      w.comment("derived: g = " + num(d.gravity_acceleration()) + " sigma omega^2; peak acceleration " +
+                num(d.peak_acceleration_over_g()) + " g");
+  }
 
   for (const Species& sp : s.species) {
     w.header("[[species]]");

@@ -7,7 +7,8 @@
 // drive frequency as the dimensionless w = omega sqrt(sigma/g).
 //
 // Invariants after load_scene / parse_scene (all checked there, with file:line messages):
-//   1 < box.height < 2;  box lengths > 1;  a bowl only with side walls, with its drop
+//   1 < box.height < 2;  box lengths > 1  (periodic_3d: lengths >= 3, no [drive], smooth
+//   grains, no collapse rule);  a bowl only with side walls, with its drop
 //   leaving a positive gap in the corners;  amplitude > 0;  frequency > 0 when gravity is
 //   on;  at least one species, names unique;  mass > 0;  count >= 0;  0 < alpha <= 1;
 //   -1 <= beta0 <= 1;  0 <= mu_d <= mu_s;  all grains fit in the box.
@@ -26,13 +27,18 @@
 
 namespace shallowbox {
 
+// A shallow box between two plates (every tier), or a fully periodic 3D box without plates
+// or gravity (the simulator's validation case: models/validation/hard_sphere_gas.toml).
+enum class BoxKind { shallow, periodic_3d };
 enum class HorizontalBoundary { periodic, walls };
 enum class BottomShape { flat, bowl };
 enum class MixingRule { arithmetic, geometric };
 enum class CollapseModel { none, tc, restitution_cutoff };
 
 struct BoxSettings {
-  double height = 0.0;    // L_z / sigma
+  BoxKind kind = BoxKind::shallow;
+  double height = 0.0;    // L_z / sigma (shallow)
+  double length_z = 0.0;  // L_z / sigma (periodic_3d only; >= 3)
   double length_x = 0.0;  // L_x / sigma
   double length_y = 0.0;  // L_y / sigma
   HorizontalBoundary boundaries = HorizontalBoundary::walls;
@@ -42,6 +48,7 @@ struct BoxSettings {
   // (and validated) with a flat bottom too, so that the bottom can be switched by --set.
   double bowl_drop = 0.01;
 
+  bool has_plates() const { return kind == BoxKind::shallow; }
   double gap() const { return height - 1.0; }  // h = L_z - sigma, travel of a centre
   BowlShape bowl() const;                      // curvature 0 for a flat bottom
   bool operator==(const BoxSettings&) const = default;
@@ -131,7 +138,9 @@ struct Scene {
   // Coefficients of a grain of species i against any wall (its own, as in the paper).
   const ContactCoefficients& wall_coefficients(int i) const { return species[i].coefficients; }
   long grain_count() const;
-  double packing_fraction() const;  // N pi sigma^2 / (4 L_x L_y), as the paper defines rho
+  // Shallow: N pi sigma^2 / (4 L_x L_y), as the paper defines rho; periodic_3d: the volume
+  // fraction N pi sigma^3 / (6 L_x L_y L_z).
+  double packing_fraction() const;
   bool operator==(const Scene&) const = default;
 };
 
@@ -159,7 +168,8 @@ std::string to_toml(const Scene& scene);
 
 // Largest number of grains the box can hold: in projection two centres are at least
 // sqrt(sigma^2 - h^2) apart, and discs of that diameter pack at most hexagonally.  A
-// necessary condition, used to reject impossible scenes.
+// necessary condition, used to reject impossible scenes.  For a periodic_3d box: the sites
+// of the simple-cubic start, floor(L_x) floor(L_y) floor(L_z).
 long max_grains_that_fit(const BoxSettings& box);
 
 }  // namespace shallowbox

@@ -254,6 +254,17 @@ constexpr const char* shallow_box_meaning =
 BoxSettings read_box(const toml::table& t, Errors& errors) {
   TableReader r(t, "box", errors);
   BoxSettings box;
+  box.kind = static_cast<BoxKind>(r.choice("kind", {"shallow", "periodic_3d"}, 0));
+  if (box.kind == BoxKind::periodic_3d) {
+    // The validation box: periodic in x, y, z, no plates; cell lists need 3 sigma per side.
+    constexpr const char* side = "side of the fully periodic box in sigma, at least 3 for the cell lists";
+    box.length_x = r.number("length_x", std::nullopt, at_least(3.0), side);
+    box.length_y = r.number("length_y", box.length_x, at_least(3.0), side);
+    box.length_z = r.number("length_z", box.length_x, at_least(3.0), side);
+    box.boundaries = HorizontalBoundary::periodic;
+    r.finish();
+    return box;
+  }
   box.height = r.number("height", std::nullopt, open_interval(1.0, 2.0), shallow_box_meaning);
   box.length_x = r.number("length_x", std::nullopt, greater_than(1.0), "L_x/sigma");
   box.length_y = r.number("length_y", box.length_x, greater_than(1.0), "L_y/sigma");
@@ -553,8 +564,16 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
   const toml::source_region whole = doc.source();
   if (auto t = top("box")) scene.box = read_box(*t, errors);
   else errors.missing(whole, "[box]", "a [box] section with height, length_x, ...");
-  if (auto t = top("drive")) scene.drive = read_drive(*t, errors);
-  else errors.missing(whole, "[drive]", "a [drive] section with waveform, amplitude, frequency");
+  if (auto t = top("drive")) {
+    if (scene.box.has_plates()) scene.drive = read_drive(*t, errors);
+    else
+      errors.bad_value(*doc.get("drive"), "drive",
+                       "no [drive] section with box.kind = \"periodic_3d\" (a fully periodic box has no plates)");
+  } else if (scene.box.has_plates()) {
+    errors.missing(whole, "[drive]", "a [drive] section with waveform, amplitude, frequency");
+  } else {
+    scene.drive.gravity = false;  // no plates, no gravity
+  }
   if (const toml::node* s = root.find("species")) scene.species = read_species(*s, errors);
   else errors.missing(whole, "[[species]]", "one or more [[species]] tables");
   if (auto t = top("pairs")) read_pairs(*t, scene.species, scene, errors);
@@ -575,6 +594,29 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
   }
 
   // Cross-section checks, once every section read cleanly.
+  if (errors.empty() && !scene.box.has_plates()) {
+    // The fully periodic box runs smooth spheres without a collapse rule (its engine has
+    // neither spin nor the rules).
+    const toml::array* species = doc.get("species") ? doc.get("species")->as_array() : nullptr;
+    for (std::size_t i = 0; i < scene.species.size(); ++i)
+      if (scene.species[i].coefficients.static_friction > 0.0) {
+        const toml::node* at = species ? species->get(i) : nullptr;
+        errors.add(errors.where(at ? at->source() : whole) + ": species." + scene.species[i].name +
+                   ".static_friction = " + detail::toml_float(scene.species[i].coefficients.static_friction) +
+                   ": expected 0 with box.kind = \"periodic_3d\" (smooth spheres only)");
+      }
+    if (scene.collapse.model != CollapseModel::none) {
+      const toml::node* c = doc.get("collapse");
+      errors.add(errors.where(c ? c->source() : whole) +
+                 ": collapse.model: expected \"none\" with box.kind = \"periodic_3d\" (no collapse rule there)");
+    }
+    for (const PairOverride& o : scene.pair_overrides)
+      if (o.coefficients.static_friction > 0.0) {
+        const toml::node* pairs = doc.get("pairs");
+        errors.add(errors.where(pairs ? pairs->source() : whole) + ": pairs.override " + o.first + "-" + o.second +
+                   ": static_friction: expected 0 with box.kind = \"periodic_3d\" (smooth spheres only)");
+      }
+  }
   if (errors.empty() && !scene.species.empty()) {
     const long n = scene.grain_count();
     const long fit = max_grains_that_fit(scene.box);
@@ -582,8 +624,10 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
       const toml::node* box = doc.get("box");
       errors.add(errors.where(box ? box->source() : whole) + ": species counts total = " +
                  std::to_string(n) + ": expected at most " + std::to_string(fit) +
-                 " grains, the most that fit in this box (projected centres at least sqrt(1 - h^2) "
-                 "apart, hexagonal packing)");
+                 (scene.box.has_plates() ? " grains, the most that fit in this box (projected centres at least "
+                                           "sqrt(1 - h^2) apart, hexagonal packing)"
+                                         : " spheres, the sites of the simple-cubic start (floor(L_x) floor(L_y) "
+                                           "floor(L_z))"));
     }
   }
   if (!errors.empty()) throw SceneError(errors.take());

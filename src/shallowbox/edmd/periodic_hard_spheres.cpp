@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "shallowbox/core/assert.hpp"
 #include "shallowbox/core/units.hpp"
@@ -13,137 +15,262 @@ namespace shallowbox::edmd {
 
 namespace {
 constexpr double never = std::numeric_limits<double>::infinity();
-inline int wrap(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
+constexpr int all_offsets[3] = {-1, 0, 1};
 }  // namespace
 
-PeriodicHardSpheres::PeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions,
-                                         std::vector<Vec3> velocities, double restitution)
-    : box_(box), law_{restitution, -1.0, 0.0, 0.0}, position_(std::move(positions)), velocity_(std::move(velocities)) {
-  const std::size_t n = position_.size();
-  if (velocity_.size() != n) throw std::invalid_argument("positions and velocities differ in number");
+template <class Heap>
+BasicPeriodicHardSpheres<Heap>::BasicPeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions,
+                                                         std::vector<Vec3> velocities, double restitution)
+    : box_(box) {
+  composition_.species.assign(positions.size(), 0);
+  composition_.masses = {1.0};
+  composition_.restitution = {restitution};
+  setup(std::move(positions), std::move(velocities));
+}
+
+template <class Heap>
+BasicPeriodicHardSpheres<Heap>::BasicPeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions,
+                                                         std::vector<Vec3> velocities, GasComposition composition,
+                                                         double time)
+    : box_(box), composition_(std::move(composition)), now_(time) {
+  setup(std::move(positions), std::move(velocities));
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vector<Vec3> velocities) {
+  const std::size_t n = positions.size();
+  if (velocities.size() != n) throw std::invalid_argument("positions and velocities differ in number");
+  const std::size_t species = composition_.masses.size();
+  if (composition_.species.size() != n) throw std::invalid_argument("composition: one species per sphere expected");
+  if (composition_.restitution.size() != species * species)
+    throw std::invalid_argument("composition: a species x species restitution table expected");
+  for (int s : composition_.species)
+    if (s < 0 || static_cast<std::size_t>(s) >= species) throw std::invalid_argument("composition: species index out of range");
+  for (double m : composition_.masses)
+    if (!(m > 0.0)) throw std::invalid_argument("composition: masses must be > 0");
+  for (double a : composition_.restitution)
+    if (!(a > 0.0 && a <= 1.0)) throw std::invalid_argument("composition: restitution must be in (0, 1]");
+  for (double a : composition_.restitution) law_.push_back({a, -1.0, 0.0, 0.0});
+  double widest = 0.0;
   for (int d = 0; d < 3; ++d) {
-    cells_(d) = static_cast<int>(std::floor(box_(d)));  // cells at least sigma = 1 wide
-    if (cells_(d) < 3) throw std::invalid_argument("box side < 3 sigma: too small for the cell lists");
-    cell_size_(d) = box_(d) / cells_(d);
+    if (!(box_(d) >= 3.0) || !std::isfinite(box_(d)))
+      throw std::invalid_argument("box side " + std::to_string(box_(d)) + " sigma: at least 3 sigma needed for the cell lists");
+    if (box_(d) > 30000.0) throw std::invalid_argument("box side above 30000 sigma");
+    cells_[d] = static_cast<int>(std::floor(box_(d)));  // cells at least sigma = 1 wide
+    cell_size_[d] = box_(d) / cells_[d];
+    widest = std::max(widest, cell_size_[d]);
   }
-  updated_.assign(n, 0.0);
-  collision_count_.assign(n, 0);
-  cell_.assign(n, -1);
-  next_.assign(n, -1);
-  prev_.assign(n, -1);
-  head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
-  event_.assign(n, {});
+  // Spheres of diameter 1 centred in a cell lie in a cube of side (size + 1): volume bound.
+  capacity_ = static_cast<int>(std::floor(std::pow(widest + 1.0, 3) / (pi / 6.0)));
+  SB_ASSERT(capacity_ >= 4 && capacity_ <= 32, "cell capacity outside the candidate buffer's design");
+  const std::size_t cell_count = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+  stride_ = capacity_ + 1;
+  members_.assign(cell_count * stride_, 0);
+  body_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < 3; ++d) position_[i](d) -= box_(d) * std::floor(position_[i](d) / box_(d));
-    insert_in_cell(static_cast<int>(i), cell_of(position_[i]));
+    body_[i].r = positions[i];
+    body_[i].v = velocities[i];
   }
-  if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping spheres");
+  id_.resize(n);
+  std::iota(id_.begin(), id_.end(), 0);
+  species_ = composition_.species;
+  sort_every_ = 16 * static_cast<std::int64_t>(n) + 1000;
+  collision_count_.assign(n, 0);
+  prediction_.assign(n, {});
   event_time_.assign(n, never);
-  for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
+  rebuild_events();
+  if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping spheres");
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::rebuild_events() {
+  for (std::size_t c = 0; c < members_.size(); c += stride_) members_[c] = 0;
+  const std::size_t n = body_.size();
+  std::vector<std::int32_t> cell(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Body& b = body_[i];
+    b.r += b.v * (now_ - b.t);
+    b.t = now_;
+    for (int d = 0; d < 3; ++d) {
+      b.r(d) -= box_(d) * std::floor(b.r(d) / box_(d));
+      if (b.r(d) >= box_(d)) b.r(d) = 0.0;  // -tiny wraps to L in rounding
+      b.c[d] = static_cast<std::int16_t>(std::clamp(static_cast<int>(b.r(d) / cell_size_[d]), 0, cells_[d] - 1));
+    }
+    cell[i] = cell_of(b);
+  }
+  // Spheres in cell order, so that neighbours in space are
+  // neighbours in memory: this keeps the cost per event flat in N (PERFORMANCE.md).
+  std::vector<std::int32_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  // Ties by the caller's index: the order follows from the state alone, as resumes need.
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return cell[a] != cell[b] ? cell[a] < cell[b] : id_[a] < id_[b]; });
+  auto permute = [&](auto& v) {
+    auto copy = v;
+    for (std::size_t i = 0; i < n; ++i) v[i] = copy[order[i]];
+  };
+  permute(body_);
+  permute(id_);
+  permute(species_);
+  permute(collision_count_);
+  for (std::size_t i = 0; i < n; ++i) insert_in_cell(static_cast<int>(i));
+  next_sort_ = events_ + sort_every_;
+  for (std::size_t i = 0; i < body_.size(); ++i) predict(static_cast<int>(i));
   heap_.build(event_time_);
 }
 
-int PeriodicHardSpheres::cell_of(const Vec3& r) const {
-  int c[3];
-  for (int d = 0; d < 3; ++d) c[d] = std::clamp(static_cast<int>(r(d) / cell_size_(d)), 0, cells_(d) - 1);
-  return (c[2] * cells_(1) + c[1]) * cells_(0) + c[0];
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::insert_in_cell(int i) {
+  Body& b = body_[i];
+  std::int32_t* block = &members_[static_cast<std::size_t>(cell_of(b)) * stride_];
+  const int slot = block[0];
+  if (slot >= capacity_) throw std::runtime_error("cell list overflow: spheres overlap (engine inconsistency)");
+  block[1 + slot] = i;
+  b.slot = static_cast<std::uint8_t>(slot);
+  block[0] = slot + 1;
 }
 
-void PeriodicHardSpheres::insert_in_cell(int i, int cell) {
-  cell_[i] = cell;
-  prev_[i] = -1;
-  next_[i] = head_[cell];
-  if (head_[cell] >= 0) prev_[head_[cell]] = i;
-  head_[cell] = i;
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::remove_from_cell(int i) {
+  std::int32_t* block = &members_[static_cast<std::size_t>(cell_of(body_[i])) * stride_];
+  const int moved = block[block[0]--];
+  block[1 + body_[i].slot] = moved;
+  body_[moved].slot = body_[i].slot;
 }
 
-void PeriodicHardSpheres::remove_from_cell(int i) {
-  if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-  else head_[cell_[i]] = next_[i];
-  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::synchronise(int i) {
+  Body& b = body_[i];
+  b.r += b.v * (now_ - b.t);
+  b.t = now_;
 }
 
-void PeriodicHardSpheres::synchronise(int i) {
-  position_[i] += velocity_[i] * (now_ - updated_[i]);
-  updated_[i] = now_;
-}
-
-template <class F>
-void PeriodicHardSpheres::for_each_neighbour(int i, F&& f) const {
-  const int c = cell_[i];
-  const int cx = c % cells_(0), cy = (c / cells_(0)) % cells_(1), cz = c / (cells_(0) * cells_(1));
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = cx + dx, ny = cy + dy, nz = cz + dz;
-        const Vec3 shift((nx < 0 ? -box_(0) : nx >= cells_(0) ? box_(0) : 0.0),
-                         (ny < 0 ? -box_(1) : ny >= cells_(1) ? box_(1) : 0.0),
-                         (nz < 0 ? -box_(2) : nz >= cells_(2) ? box_(2) : 0.0));
-        const int cell = (wrap(nz, cells_(2)) * cells_(1) + wrap(ny, cells_(1))) * cells_(0) + wrap(nx, cells_(0));
-        for (int k = head_[cell]; k >= 0; k = next_[k])
-          if (k != i) f(k, shift);
-      }
-}
-
-void PeriodicHardSpheres::predict(int i) {
-  Event best;
-  best.time = never;
-  // Cell crossing: the earliest wall of i's cell it reaches.
-  const int c = cell_[i];
-  const int ci[3] = {c % cells_(0), (c / cells_(0)) % cells_(1), c / (cells_(0) * cells_(1))};
-  const Vec3 r = position_[i] + velocity_[i] * (now_ - updated_[i]);
-  for (int d = 0; d < 3; ++d) {
-    const double v = velocity_[i](d);
-    if (v == 0.0) continue;
-    const double wall = (v > 0.0 ? ci[d] + 1 : ci[d]) * cell_size_(d);
-    const double dt = std::max(0.0, (wall - r(d)) / v);
-    if (now_ + dt < best.time) best = {now_ + dt, d, v > 0.0 ? 1 : -1, 0, EventType::cell};
-  }
-  // Pair collisions with the 27 neighbour cells, images from the wrap.
-  for_each_neighbour(i, [&](int k, const Vec3& shift) {
-    const Vec3 dr = r - (position_[k] + velocity_[k] * (now_ - updated_[k]) + shift);
-    const Vec3 dv = velocity_[i] - velocity_[k];
-    const double b = dr.dot(dv);
-    if (b >= 0.0) return;  // separating
-    const double v2 = dv.squaredNorm();
-    const double gap = dr.squaredNorm() - 1.0;
-    const double disc = b * b - v2 * gap;
-    if (disc < 0.0) return;  // misses
-    // Cancellation-free root; a pair already touching (gap <= 0, approaching) collides now.
-    const double dt = gap <= 0.0 ? 0.0 : gap / (-b + std::sqrt(disc));
-    if (now_ + dt < best.time) best = {now_ + dt, k, 0, collision_count_[k], EventType::pair};
-  });
-  event_[i] = best;
-  event_time_[i] = best.time;
-}
-
-void PeriodicHardSpheres::process_top() {
-  const int i = heap_.top();
-  const Event e = event_[i];
-  SB_ASSERT(e.time >= now_ - 1e-12, "event in the past");
-  now_ = std::max(now_, e.time);
-  ++events_;
-  if (e.type == EventType::cell) {
-    synchronise(i);
-    const int c = cell_[i];
-    int ci[3] = {c % cells_(0), (c / cells_(0)) % cells_(1), c / (cells_(0) * cells_(1))};
-    const int d = e.partner;
-    ci[d] += e.direction;
-    if (ci[d] < 0) {
-      ci[d] += cells_(d);
-      position_[i](d) += box_(d);
-    } else if (ci[d] >= cells_(d)) {
-      ci[d] -= cells_(d);
-      position_[i](d) -= box_(d);
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, const int* oy, int ny, const int* oz,
+                                                int nz, Prediction& p) const {
+  // Two passes, both nearly free of unpredictable branches (they, not arithmetic, bound the
+  // speed): gather the candidates of the cells with their image shifts, then compute every
+  // candidate's collision time branch-free and keep the earliest.
+  const Body& bi = body_[i];
+  constexpr int max_candidates = 27 * 32;
+  std::int32_t candidate[max_candidates + 8];
+  std::uint8_t image[max_candidates + 8];
+  double shift[3][3];  // per axis, per offset index: the image shift of that neighbour cell
+  int n = 0;
+  int z[3], y[3], x[3];
+  auto wrap = [&](int d, const int* o, int count, int* out) {
+    for (int a = 0; a < count; ++a) {
+      int c = bi.c[d] + o[a];
+      shift[d][a] = 0.0;
+      if (c < 0) c += cells_[d], shift[d][a] = -box_(d);
+      else if (c >= cells_[d]) c -= cells_[d], shift[d][a] = box_(d);
+      out[a] = c;
     }
+  };
+  wrap(0, ox, nx, x);
+  wrap(1, oy, ny, y);
+  wrap(2, oz, nz, z);
+  for (int a = 0; a < nz; ++a)
+    for (int b = 0; b < ny; ++b)
+      for (int c = 0; c < nx; ++c) {
+        const int cell = cell_index(x[c], y[b], z[a]);
+        const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * stride_];
+        const std::int32_t* member = block + 1;
+        const int count = block[0];
+        const auto code = static_cast<std::uint8_t>((a * 3 + b) * 3 + c);
+        // Copy four unconditionally (capacity_ >= 4), advance by the true count.
+        for (int s = 0; s < 4; ++s) candidate[n + s] = member[s], image[n + s] = code;
+        for (int s = 4; s < count; ++s) candidate[n + s] = member[s], image[n + s] = code;
+        n += count;
+      }
+  const Vec3 ri = bi.r + bi.v * (now_ - bi.t);
+  double best = p.pair_time;
+  int best_k = -1;
+  for (int s = 0; s < n; ++s) {
+    const int k = candidate[s];
+    const int code = image[s];
+    const Body& bk = body_[k];
+    const Vec3 dr(ri(0) - shift[0][code % 3] - (bk.r(0) + bk.v(0) * (now_ - bk.t)),
+                  ri(1) - shift[1][(code / 3) % 3] - (bk.r(1) + bk.v(1) * (now_ - bk.t)),
+                  ri(2) - shift[2][code / 9] - (bk.r(2) + bk.v(2) * (now_ - bk.t)));
+    const Vec3 dv = bi.v - bk.v;
+    const double bb = dr.dot(dv);
+    const double gap = dr.squaredNorm() - 1.0;
+    const double disc = bb * bb - dv.squaredNorm() * gap;
+    // Can it beat the best so far, dt < D?  With dt = gap / (-bb + sqrt(disc)) that is
+    // gap + D bb < D sqrt(disc): decided without the root or a division, branch-free.
+    // Approaching (bb < 0; i itself has bb = 0), not missing (disc >= 0).
+    const double D = best - now_;
+    const double lhs = gap + D * bb;
+    const bool hit = (bb < 0.0) & (disc >= 0.0) & ((gap <= 0.0) | (lhs < 0.0) | (lhs * lhs < D * D * disc));
+    if (hit) {
+      // Cancellation-free root; a pair already touching (gap <= 0, approaching) collides now.
+      const double t = now_ + (gap <= 0.0 ? 0.0 : gap / (-bb + std::sqrt(disc)));
+      if (t < best) best = t, best_k = k;
+    }
+  }
+  if (best_k >= 0) {
+    p.pair_time = best;
+    p.partner = best_k;
+    p.partner_collisions = collision_count_[best_k];
+  }
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::predict_cell(int i, Prediction& p) const {
+  const Body& b = body_[i];
+  p.cell_time = never;
+  for (int d = 0; d < 3; ++d) {
+    const double v = b.v(d);
+    if (v == 0.0) continue;
+    const double r = b.r(d) + v * (now_ - b.t);
+    const double wall = (v > 0.0 ? b.c[d] + 1 : b.c[d]) * cell_size_[d];
+    const double t = now_ + std::max(0.0, (wall - r) / v);
+    if (t < p.cell_time) {
+      p.cell_time = t;
+      p.axis = static_cast<std::int8_t>(d);
+      p.direction = v > 0.0 ? 1 : -1;
+    }
+  }
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::predict(int i) {
+  Prediction& p = prediction_[i];
+  p.pair_time = never;
+  p.partner = -1;
+  predict_cell(i, p);
+  scan_pairs(i, all_offsets, 3, all_offsets, 3, all_offsets, 3, p);
+  event_time_[i] = std::min(p.pair_time, p.cell_time);
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::process_top() {
+  const int i = heap_.top();
+  Prediction& p = prediction_[i];
+  SB_ASSERT(event_time_[i] >= now_ - 1e-12, "event in the past");
+  now_ = std::max(now_, event_time_[i]);
+  ++events_;
+  if (p.cell_time <= p.pair_time) {
+    // Cell crossing: keep the pair prediction, scan the layer of 9 cells that became neighbours.
+    synchronise(i);
+    Body& b = body_[i];
+    const int d = p.axis, s = p.direction;
     remove_from_cell(i);
-    insert_in_cell(i, (ci[2] * cells_(1) + ci[1]) * cells_(0) + ci[0]);
-    predict(i);
+    int c = b.c[d] + s;
+    if (c < 0) c += cells_[d], b.r(d) += box_(d);
+    else if (c >= cells_[d]) c -= cells_[d], b.r(d) -= box_(d);
+    b.c[d] = static_cast<std::int16_t>(c);
+    insert_in_cell(i);
+    predict_cell(i, p);
+    const int layer[1] = {s};
+    scan_pairs(i, d == 0 ? layer : all_offsets, d == 0 ? 1 : 3, d == 1 ? layer : all_offsets, d == 1 ? 1 : 3,
+               d == 2 ? layer : all_offsets, d == 2 ? 1 : 3, p);
+    event_time_[i] = std::min(p.pair_time, p.cell_time);
     heap_.update(i, event_time_);
     return;
   }
-  const int k = e.partner;
-  if (e.type != EventType::pair || collision_count_[k] != e.partner_collisions) {
+  const int k = p.partner;
+  if (collision_count_[k] != p.partner_collisions) {
     predict(i);  // stale: the partner moved on since
     heap_.update(i, event_time_);
     return;
@@ -151,16 +278,17 @@ void PeriodicHardSpheres::process_top() {
   synchronise(i);
   synchronise(k);
   // The image of k nearest to i: cells are >= sigma and touching spheres are neighbours.
-  Vec3 dr = position_[i] - position_[k];
+  Vec3 dr = body_[i].r - body_[k].r;
   for (int d = 0; d < 3; ++d) {
     if (dr(d) > 0.5 * box_(d)) dr(d) -= box_(d);
     else if (dr(d) < -0.5 * box_(d)) dr(d) += box_(d);
   }
   const Vec3 normal = dr.normalized();
-  GrainMotion a{velocity_[i], Vec3::Zero()}, b{velocity_[k], Vec3::Zero()};
-  collide_pair(law_, 1.0, 1.0, a, b, normal);
-  velocity_[i] = a.velocity;
-  velocity_[k] = b.velocity;
+  const int si = species_[i], sk = species_[k];
+  GrainMotion a{body_[i].v, Vec3::Zero()}, b{body_[k].v, Vec3::Zero()};
+  collide_pair(law_[si * composition_.masses.size() + sk], composition_.masses[si], composition_.masses[sk], a, b, normal);
+  body_[i].v = a.velocity;
+  body_[k].v = b.velocity;
   ++collision_count_[i];
   ++collision_count_[k];
   ++collisions_;
@@ -170,43 +298,114 @@ void PeriodicHardSpheres::process_top() {
   heap_.update(k, event_time_);
 }
 
-void PeriodicHardSpheres::run_until(double t) {
-  while (!heap_.empty() && event_time_[heap_.top()] <= t) process_top();
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::run_until(double t) {
+  while (!heap_.empty() && event_time_[heap_.top()] <= t) {
+    process_top();
+    if (events_ >= next_sort_) rebuild_events();
+  }
   now_ = std::max(now_, t);
+  for (std::size_t i = 0; i < body_.size(); ++i) synchronise(static_cast<int>(i));
 }
 
-void PeriodicHardSpheres::run_collisions(std::int64_t n) {
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::run_collisions(std::int64_t n) {
   const std::int64_t target = collisions_ + n;
-  while (collisions_ < target && !heap_.empty() && std::isfinite(event_time_[heap_.top()])) process_top();
+  while (collisions_ < target && !heap_.empty() && std::isfinite(event_time_[heap_.top()])) {
+    process_top();
+    if (events_ >= next_sort_) rebuild_events();
+  }
 }
 
-const std::vector<Vec3>& PeriodicHardSpheres::positions() {
-  for (std::size_t i = 0; i < position_.size(); ++i) synchronise(static_cast<int>(i));
-  return position_;
+template <class Heap>
+std::vector<Vec3> BasicPeriodicHardSpheres<Heap>::positions() {
+  std::vector<Vec3> r(body_.size());
+  for (std::size_t i = 0; i < body_.size(); ++i) {
+    synchronise(static_cast<int>(i));
+    r[id_[i]] = body_[i].r;
+  }
+  return r;
 }
 
-double PeriodicHardSpheres::kinetic_energy() const {
+template <class Heap>
+std::vector<Vec3> BasicPeriodicHardSpheres<Heap>::velocities() const {
+  std::vector<Vec3> v(body_.size());
+  for (std::size_t i = 0; i < body_.size(); ++i) v[id_[i]] = body_[i].v;
+  return v;
+}
+
+template <class Heap>
+double BasicPeriodicHardSpheres<Heap>::kinetic_energy() const {
   double e = 0.0;
-  for (const Vec3& v : velocity_) e += 0.5 * v.squaredNorm();
+  for (std::size_t i = 0; i < body_.size(); ++i) e += 0.5 * mass(static_cast<int>(i)) * body_[i].v.squaredNorm();
   return e;
 }
 
-Vec3 PeriodicHardSpheres::momentum() const {
+template <class Heap>
+Vec3 BasicPeriodicHardSpheres<Heap>::momentum() const {
   Vec3 p = Vec3::Zero();
-  for (const Vec3& v : velocity_) p += v;
+  for (std::size_t i = 0; i < body_.size(); ++i) p += mass(static_cast<int>(i)) * body_[i].v;
   return p;
 }
 
-std::int64_t PeriodicHardSpheres::overlaps(double tolerance) {
-  positions();
+template <class Heap>
+std::int64_t BasicPeriodicHardSpheres<Heap>::overlaps(double tolerance) {
+  for (std::size_t i = 0; i < body_.size(); ++i) synchronise(static_cast<int>(i));
   std::int64_t count = 0;
   const double limit = (1.0 - tolerance) * (1.0 - tolerance);
-  for (int i = 0; i < static_cast<int>(position_.size()); ++i)
-    for_each_neighbour(i, [&](int k, const Vec3& shift) {
-      if (k > i && (position_[i] - position_[k] - shift).squaredNorm() < limit) ++count;
-    });
+  for (int i = 0; i < static_cast<int>(body_.size()); ++i) {
+    const Body& bi = body_[i];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int off[3] = {dx, dy, dz};
+          int c[3];
+          Vec3 shift = Vec3::Zero();
+          for (int d = 0; d < 3; ++d) {
+            c[d] = bi.c[d] + off[d];
+            if (c[d] < 0) c[d] += cells_[d], shift(d) = -box_(d);
+            else if (c[d] >= cells_[d]) c[d] -= cells_[d], shift(d) = box_(d);
+          }
+          const int cell = cell_index(c[0], c[1], c[2]);
+          const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * stride_];
+          for (int s = 0; s < block[0]; ++s) {
+            const int k = block[1 + s];
+            if (k > i && (bi.r - body_[k].r - shift).squaredNorm() < limit) ++count;
+          }
+        }
+  }
   return count;
 }
+
+template class BasicPeriodicHardSpheres<BasicEventHeap<2>>;
+template class BasicPeriodicHardSpheres<BasicEventHeap<4>>;
+template class BasicPeriodicHardSpheres<BasicEventHeap<8>>;
+
+namespace {
+// Maxwellian velocities at kT = 1 for the given masses, zero total momentum, exact kT.
+std::vector<Vec3> maxwellian(const std::vector<double>& masses, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<Vec3> v;
+  double total = 0.0;
+  Vec3 p = Vec3::Zero();
+  for (double m : masses) {
+    const double s = 1.0 / std::sqrt(m);
+    v.emplace_back(s * unit(rng), s * unit(rng), s * unit(rng));
+    p += m * v.back();
+    total += m;
+  }
+  double e = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] -= p / total;
+    e += 0.5 * masses[i] * v[i].squaredNorm();
+  }
+  if (e > 0.0) {
+    const double scale = std::sqrt(1.5 * static_cast<double>(v.size()) / e);
+    for (Vec3& u : v) u *= scale;
+  }
+  return v;
+}
+}  // namespace
 
 GasState lattice_gas(int n_per_side, double phi, std::uint64_t seed) {
   GasState g;
@@ -215,24 +414,41 @@ GasState lattice_gas(int n_per_side, double phi, std::uint64_t seed) {
   if (side / n < 1.0) throw std::invalid_argument("packing fraction too high for a simple-cubic start (max pi/6)");
   g.box = Eigen::Vector3d::Constant(side);
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> maxwell(0.0, 1.0);
   const double a = side / n;
   for (int x = 0; x < n_per_side; ++x)
     for (int y = 0; y < n_per_side; ++y)
-      for (int z = 0; z < n_per_side; ++z) {
-        g.positions.emplace_back((x + 0.5) * a, (y + 0.5) * a, (z + 0.5) * a);
-        g.velocities.emplace_back(maxwell(rng), maxwell(rng), maxwell(rng));
-      }
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& v : g.velocities) mean += v;
-  mean /= static_cast<double>(g.velocities.size());
-  double e = 0.0;
-  for (Vec3& v : g.velocities) {
-    v -= mean;
-    e += 0.5 * v.squaredNorm();
+      for (int z = 0; z < n_per_side; ++z) g.positions.emplace_back((x + 0.5) * a, (y + 0.5) * a, (z + 0.5) * a);
+  g.velocities = maxwellian(std::vector<double>(g.positions.size(), 1.0), rng);
+  return g;
+}
+
+GasState random_gas(const Eigen::Vector3d& box, const std::vector<double>& masses, std::uint64_t seed) {
+  GasState g;
+  g.box = box;
+  const std::size_t count = masses.size();
+  // Smallest cubic-pitch lattice with at least `count` sites: pitch a, sites floor(L/a)^3.
+  double a = std::cbrt(box.prod() / static_cast<double>(std::max<std::size_t>(count, 1)));
+  int side[3];
+  auto sites = [&] {
+    for (int d = 0; d < 3; ++d) side[d] = static_cast<int>(std::floor(box(d) / a));
+    return static_cast<std::size_t>(side[0]) * side[1] * side[2];
+  };
+  while (sites() < count) a *= 0.999;
+  if (a < 1.0 + 1e-9)
+    throw std::invalid_argument(std::to_string(count) + " spheres do not fit a simple-cubic start in this box (pitch " +
+                                std::to_string(a) + " sigma < 1)");
+  std::mt19937_64 rng(seed);
+  std::vector<std::size_t> site(sites());
+  std::iota(site.begin(), site.end(), std::size_t{0});
+  std::shuffle(site.begin(), site.end(), rng);
+  site.resize(count);
+  std::sort(site.begin(), site.end());  // spatial order: neighbours in memory are neighbours in space
+  for (std::size_t s : site) {
+    const int x = static_cast<int>(s % side[0]), y = static_cast<int>((s / side[0]) % side[1]),
+              z = static_cast<int>(s / (static_cast<std::size_t>(side[0]) * side[1]));
+    g.positions.emplace_back((x + 0.5) * box(0) / side[0], (y + 0.5) * box(1) / side[1], (z + 0.5) * box(2) / side[2]);
   }
-  const double scale = std::sqrt(1.5 * static_cast<double>(g.velocities.size()) / e);  // kT = 1
-  for (Vec3& v : g.velocities) v *= scale;
+  g.velocities = maxwellian(masses, rng);
   return g;
 }
 

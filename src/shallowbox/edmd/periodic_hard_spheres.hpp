@@ -1,19 +1,22 @@
 #pragma once
 // Event-driven dynamics of smooth hard spheres (sigma = 1) in a fully periodic box, no
-// gravity: the simulator's engine core and its validation case (issue 4; plates, walls,
-// gravity, friction and the scene front end are still to come).
+// gravity, no plates: the validation case of the simulator (issue 4), bundled as the scene
+// models/validation/hard_sphere_gas.toml.
 //
-// Algorithm.  Cell lists (cells >= sigma, at least 3 per side); every particle keeps its
-// position at its own last update time (local, delayed updates: an event touches only the
-// particles it involves) and one predicted event, the earliest of its pair collisions with
-// the particles of its 27 neighbour cells and its next cell crossing.  An indexed binary
-// heap orders particles by event time (one entry per particle, so memory stays O(N)).
-// A pair event stores the partner's collision count at prediction; if the partner collided
-// since, the event is stale and is re-predicted when it reaches the top.  Periodic images
-// come from the neighbour cell's wrap, never from remainder()/fmod.  The collision law is
-// core's (collide_pair, smooth: no tangential impulse).
+// Algorithm.  Cell lists (cells >= sigma, at least 3 per side), each cell a fixed-capacity
+// array of sphere indices (capacity from the densest packing, so it cannot overflow).
+// Every sphere keeps its position at its own last update time (local, delayed updates: an
+// event touches only the spheres it involves) and two predictions: its earliest pair
+// collision with the spheres of its 27 neighbour cells, and its next cell crossing.  An
+// indexed d-ary heap orders spheres by the earlier of the two (one entry per sphere, O(N)
+// memory).  A pair prediction stores the partner's collision count; if the partner has
+// collided since, the prediction is stale and is redone when it reaches the top (it is a
+// lower bound of the true next event, so nothing is missed).  A cell crossing keeps the
+// pair prediction and scans only the 9 cells that became neighbours.  Periodic images come
+// from the neighbour cell's wrap, never from remainder()/fmod.  The collision law is core's
+// (collide_pair, smooth: no tangential impulse).
 //
-// Units: sigma, particle mass m (all equal), time in whatever the initial velocities
+// Units: sigma, masses in the caller's unit m, time in whatever the initial velocities
 // imply (sigma sqrt(m/kT) for kT = 1).
 
 #include <Eigen/Core>
@@ -25,66 +28,105 @@
 
 namespace shallowbox::edmd {
 
-class PeriodicHardSpheres {
- public:
-  // Throws std::invalid_argument when the box is too small (< 3 sigma per side), sizes
-  // differ, or two spheres overlap.
-  PeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions, std::vector<Vec3> velocities,
-                      double restitution = 1.0);
+// Which sphere is of which species, the species' masses and their pair restitutions.
+struct GasComposition {
+  std::vector<int> species;         // per sphere, 0 .. masses.size()-1
+  std::vector<double> masses;       // per species (> 0)
+  std::vector<double> restitution;  // species x species, row-major, symmetric, in (0, 1]
+};
 
-  // Process events up to time t (all particles are then synchronised to t).
+template <class Heap>
+class BasicPeriodicHardSpheres {
+ public:
+  // One species of unit mass.  Throws std::invalid_argument when the box is too small
+  // (< 3 sigma per side), sizes differ, or two spheres overlap.
+  BasicPeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions, std::vector<Vec3> velocities,
+                           double restitution = 1.0);
+  BasicPeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions, std::vector<Vec3> velocities,
+                           GasComposition composition, double time = 0.0);
+
+  // Process events up to time t (all spheres are then synchronised to t).
   void run_until(double t);
   // Process events until `n` more pair collisions have happened.
   void run_collisions(std::int64_t n);
+  // Synchronise every sphere, re-sort them in cell order (memory locality) and predict
+  // every event afresh from the state alone, as a run restored from that state does: a
+  // run that calls this at its checkpoints is bitwise equal to one resumed from them.
+  // Also done automatically every 16 N + 1000 events (counted from the last call).
+  void rebuild_events();
+
+  // After restoring a state: the counters of the run it came from (and the re-sort
+  // schedule they imply).
+  void restore_counts(std::int64_t collisions, std::int64_t events) {
+    collisions_ = collisions;
+    events_ = events;
+    next_sort_ = events_ + sort_every_;
+  }
 
   double time() const { return now_; }
   std::int64_t collisions() const { return collisions_; }
   std::int64_t events() const { return events_; }
-  std::size_t size() const { return position_.size(); }
+  std::size_t size() const { return body_.size(); }
+  const Eigen::Vector3d& box() const { return box_; }
+  const GasComposition& composition() const { return composition_; }
 
-  // State at the current time (synchronises every particle first).
-  const std::vector<Vec3>& positions();
-  const std::vector<Vec3>& velocities() const { return velocity_; }
-  double kinetic_energy() const;  // sum m v^2 / 2 with m = 1
+  // State at the current time (synchronises every sphere first); positions in [0, L).
+  std::vector<Vec3> positions();
+  std::vector<Vec3> velocities() const;
+  double kinetic_energy() const;  // sum m v^2 / 2
   Vec3 momentum() const;
   // Pairs closer than 1 - tolerance (O(N) with the cells).
   std::int64_t overlaps(double tolerance = 1e-9);
 
  private:
-  enum class EventType : std::uint8_t { none, pair, cell };
-  struct Event {
-    double time = 0.0;
-    std::int32_t partner = -1;            // pair: the other particle; cell: the axis
-    std::int32_t direction = 0;           // cell: +1 or -1
-    std::int64_t partner_collisions = 0;  // pair: partner's count at prediction
-    EventType type = EventType::none;
+  struct Body {  // 64 bytes, one cache line: all a prediction reads of a neighbour
+    Vec3 r;         // position at time t
+    double t = 0;   // time of the last update
+    Vec3 v;
+    std::int16_t c[3] = {0, 0, 0};  // cell coordinates
+    std::uint8_t slot = 0;          // place in the cell's array
+  };
+  struct Prediction {
+    double pair_time, cell_time;
+    std::int64_t partner_collisions;
+    std::int32_t partner;
+    std::int8_t axis, direction;  // cell crossing
   };
 
-  // Calls f(k, image_shift) for every particle k != i in i's 27 neighbour cells; the
-  // image of k nearest to i is at position(k) + image_shift.
-  template <class F>
-  void for_each_neighbour(int i, F&& f) const;
+  void setup(std::vector<Vec3> positions, std::vector<Vec3> velocities);
   void synchronise(int i);
-  void predict(int i);
+  // Earliest collision of i with the spheres of cells (cx+dx, cy+dy, cz+dz) for the
+  // offsets given, improving p's pair prediction.
+  void scan_pairs(int i, const int* dx, int nx, const int* dy, int ny, const int* dz, int nz, Prediction& p) const;
+  void predict_cell(int i, Prediction& p) const;
+  void predict(int i);  // both parts, all 27 cells
   void process_top();
-  int cell_of(const Vec3& r) const;
-  void insert_in_cell(int i, int cell);
+  void insert_in_cell(int i);  // into the cell of body_[i].c
   void remove_from_cell(int i);
+  int cell_index(int cx, int cy, int cz) const { return (cz * cells_[1] + cy) * cells_[0] + cx; }
+  int cell_of(const Body& b) const { return cell_index(b.c[0], b.c[1], b.c[2]); }
+  double mass(int i) const { return composition_.masses[species_[i]]; }
 
   Eigen::Vector3d box_;
-  Eigen::Vector3i cells_;
-  Eigen::Vector3d cell_size_;
-  ContactCoefficients law_;
+  int cells_[3] = {0, 0, 0};
+  double cell_size_[3] = {0, 0, 0};
+  int capacity_ = 0;  // spheres a cell can hold
+  GasComposition composition_;
+  std::vector<ContactCoefficients> law_;  // per species pair
   double now_ = 0.0;
   std::int64_t collisions_ = 0, events_ = 0;
-  std::vector<Vec3> position_, velocity_;
-  std::vector<double> updated_;  // time each position refers to
+  std::vector<Body> body_;  // in cell order since the last rebuild_events
+  std::vector<std::int32_t> id_, species_;  // per body: the caller's index, its species
+  std::int64_t sort_every_ = 0, next_sort_ = 0;  // events between re-sorts (rebuild_events)
   std::vector<std::int64_t> collision_count_;
-  std::vector<int> cell_, next_, prev_, head_;
-  std::vector<Event> event_;
-  std::vector<double> event_time_;  // event_[i].time, the heap's keys
-  EventHeap heap_;
+  int stride_ = 0;                     // capacity_ + 1
+  std::vector<std::int32_t> members_;  // per cell: [count, sphere, sphere, ...], stride_ ints
+  std::vector<Prediction> prediction_;
+  std::vector<double> event_time_;  // min(pair_time, cell_time): the heap's keys
+  Heap heap_;
 };
+
+using PeriodicHardSpheres = BasicPeriodicHardSpheres<EventHeap>;
 
 // A gas at packing fraction phi: N spheres on a simple-cubic lattice filling a cube,
 // Maxwellian velocities (seeded), zero total momentum, kT = 1 exactly.
@@ -93,6 +135,11 @@ struct GasState {
   std::vector<Vec3> positions, velocities;
 };
 GasState lattice_gas(int n_per_side, double packing_fraction, std::uint64_t seed);
+
+// `count` spheres of the given masses (per sphere) at random sites of the smallest simple-
+// cubic lattice that holds them in `box`, Maxwellian velocities at kT = 1 (seeded), zero
+// total momentum.  Throws std::invalid_argument if the lattice pitch would be below sigma.
+GasState random_gas(const Eigen::Vector3d& box, const std::vector<double>& masses, std::uint64_t seed);
 
 // Enskog collision frequency per particle, 4 n sigma^2 g(sigma) sqrt(pi kT/m), with the
 // Carnahan-Starling contact value g(sigma) = (1 - phi/2)/(1 - phi)^3 (kT = m = sigma = 1).

@@ -43,6 +43,7 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
   updated_.assign(n, 0.0);
   collision_count_.assign(n, 0);
   last_collision_.assign(n, -never);
+  energy_integral_.assign(static_cast<std::size_t>(n_species_), {});
   cell_.assign(n, -1);
   next_.assign(n, -1);
   prev_.assign(n, -1);
@@ -119,6 +120,15 @@ Vec3 ShallowBox<Drive>::velocity_at(int i, double t) const {
 
 template <class Drive>
 void ShallowBox<Drive>::synchronise(int i) {
+  const double dt = now_ - updated_[i];
+  if (dt > 0.0) {  // kinetic energy integrals over the free flight, exact
+    const Grain& g = grain_[i];
+    const double m = mass_[g.species], vz = g.velocity.z();
+    EnergyIntegrals& e = energy_integral_[g.species];
+    e.horizontal += 0.5 * m * (g.velocity.x() * g.velocity.x() + g.velocity.y() * g.velocity.y()) * dt;
+    e.vertical += 0.5 * m * dt * (vz * vz - vz * gravity_ * dt + gravity_ * gravity_ * dt * dt / 3.0);
+    e.rotational += 0.5 * 0.4 * m * grain_radius * grain_radius * g.spin.squaredNorm() * dt;
+  }
   grain_[i].position = position_at(i, now_);
   grain_[i].velocity = velocity_at(i, now_);
   updated_[i] = now_;

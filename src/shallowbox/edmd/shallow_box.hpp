@@ -60,6 +60,12 @@ struct EngineState {
   std::int64_t pair_collisions = 0, plate_collisions = 0, wall_collisions = 0, events = 0, collapse_rule_uses = 0;
 };
 
+// Time integrals of the kinetic energy of one species' grains, summed over its grains, since
+// the last reset: exact (free flight is a parabola), m_L (sigma omega)^2 / omega.
+struct EnergyIntegrals {
+  double horizontal = 0, vertical = 0, rotational = 0;
+};
+
 struct ShallowBoxOptions {
   double horizon = 2.0 * drive_period;  // plate contacts are searched this far ahead
   ContactOptions contact;
@@ -91,6 +97,10 @@ class ShallowBox {
   std::int64_t events() const { return events_; }
   const std::vector<Grain>& grains();  // synchronised to time()
   std::int64_t overlaps(double tolerance = 1e-9);
+  // Exact time integrals of the kinetic energies per species since the last reset, up to
+  // each grain's last update: call grains() first to bring them all to time().
+  const std::vector<EnergyIntegrals>& energy_integrals() const { return energy_integral_; }
+  void reset_energy_integrals() { energy_integral_.assign(energy_integral_.size(), {}); }
   // Called after every plate impact.
   std::function<void(const PlateImpactRecord&)> on_plate_impact;
 
@@ -138,6 +148,7 @@ class ShallowBox {
   std::vector<double> updated_;
   std::vector<std::int64_t> collision_count_;
   std::vector<double> last_collision_;  // local time of each grain's last collision
+  std::vector<EnergyIntegrals> energy_integral_;  // per species
   CollapseSettings collapse_;
   std::int64_t periods_ = 0, collapse_rule_uses_ = 0;
   std::vector<int> cell_, next_, prev_, head_;

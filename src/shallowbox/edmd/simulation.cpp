@@ -115,37 +115,26 @@ void Simulation::run_period() {
       [&](auto& e) {
         const std::int64_t pc = e.pair_collisions(), lc = e.plate_collisions(), wc = e.wall_collisions(),
                            cu = e.collapse_rule_uses();
-        // m energy samples at (k + 1/2) T/m, and the instant the box is lowest (3 pi/2, both
-        // waveforms) for delta and sigma_Hz; visited in time order.
-        const int m = options_.samples_per_period;
-        const double lowest = 1.5 * pi;
-        bool shape_done = false;
-        long nH = 0, nL = 0, samples = 0;
-        for (int k = 0; k <= m; ++k) {
-          const double t = k < m ? (k + 0.5) * drive_period / m : drive_period;
-          if (!shape_done && lowest <= t) {
-            e.run_to_local_time(lowest);
-            heavy_cluster_shape(scene_, e.grains(), heavy_, row);
-            shape_done = true;
-          }
-          if (k == m) break;
-          e.run_to_local_time(t);
-          ++samples;
-          nH = nL = 0;
-          for (const Grain& g : e.grains()) {
-            const double mass = scene_.species[g.species].mass;
-            const double h = 0.5 * mass * (g.velocity.x() * g.velocity.x() + g.velocity.y() * g.velocity.y());
-            const double v = 0.5 * mass * g.velocity.z() * g.velocity.z();
-            if (g.species == heavy_) row.E_Hh += h, row.E_Hv += v, ++nH;
-            if (g.species == light_) row.E_Lh += h, row.E_Lv += v, ++nL;
-            row.E_rot += 0.5 * 0.4 * mass * grain_radius * grain_radius * g.spin.squaredNorm();
-          }
-        }
+        // Energies: exact time integrals over the period / T.  delta and sigma_Hz at the
+        // instant the box is lowest (3 pi/2, both waveforms).
+        e.grains();  // every grain at the period start, so the integrals cover exactly this period
+        e.reset_energy_integrals();
+        e.run_to_local_time(1.5 * pi);
+        heavy_cluster_shape(scene_, e.grains(), heavy_, row);
         e.run_periods(1);
-        const double ns = static_cast<double>(samples);
-        if (nH > 0) row.E_Hh /= ns * static_cast<double>(nH), row.E_Hv /= ns * static_cast<double>(nH);
-        if (nL > 0) row.E_Lh /= ns * static_cast<double>(nL), row.E_Lv /= ns * static_cast<double>(nL);
-        if (!species_of_.empty()) row.E_rot /= ns * static_cast<double>(species_of_.size());
+        e.grains();
+        const auto& integral = e.energy_integrals();
+        auto per_grain = [&](int s, double EnergyIntegrals::*part) {
+          const long n = s >= 0 ? scene_.species[s].count : 0;
+          return n > 0 ? integral[s].*part / (drive_period * static_cast<double>(n)) : 0.0;
+        };
+        row.E_Hh = per_grain(heavy_, &EnergyIntegrals::horizontal);
+        row.E_Hv = per_grain(heavy_, &EnergyIntegrals::vertical);
+        row.E_Lh = per_grain(light_, &EnergyIntegrals::horizontal);
+        row.E_Lv = per_grain(light_, &EnergyIntegrals::vertical);
+        double rotation = 0.0;
+        for (const EnergyIntegrals& x : integral) rotation += x.rotational;
+        if (!species_of_.empty()) row.E_rot = rotation / (drive_period * static_cast<double>(species_of_.size()));
         row.pair_collisions = e.pair_collisions() - pc;
         row.plate_collisions = e.plate_collisions() - lc;
         row.wall_collisions = e.wall_collisions() - wc;

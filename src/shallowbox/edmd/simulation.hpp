@@ -18,8 +18,8 @@
 
 namespace shallowbox::edmd {
 
-// One period's observables.  Energies: mean per grain of the species, averaged over
-// `samples_per_period` instants of the period; delta and sigma_Hz at the instant the box is
+// One period's observables.  Energies: mean per grain of the species, averaged over the
+// period exactly (time integrals of the free flights); delta and sigma_Hz at the instant the box is
 // lowest (phase 3 pi/2); impulses: summed vertical plate impulse on the species' grains.
 struct PeriodObservables {
   double E_Hh = 0, E_Hv = 0, E_Lh = 0, E_Lv = 0, E_rot = 0;
@@ -29,7 +29,6 @@ struct PeriodObservables {
 };
 
 struct SimulationOptions {
-  int samples_per_period = 16;
   std::int64_t checkpoint_every = 100;  // periods
 };
 

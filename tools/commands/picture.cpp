@@ -1,0 +1,44 @@
+// shallowbox picture SNAPSHOT.h5 --out FILE.svg: top view of a simulate snapshot.
+#include <cstdio>
+
+#include "../cli_common.hpp"
+#include "../run_files.hpp"
+#include "shallowbox/core/output.hpp"
+
+namespace shallowbox::cli {
+
+void register_picture(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "picture",
+      "Top view (SVG) of a snapshot written by 'shallowbox simulate' (DIR/snapshots/\n"
+      "snapshot_PPPPPPPP.h5 or DIR/failure_state.h5): grains as discs of diameter sigma seen\n"
+      "from above the lid, heavy blue and light red as in the paper's Figure 1, any other\n"
+      "species grey; dashed outline for periodic sides. Default output: the snapshot's name\n"
+      "with .svg.");
+  struct Args {
+    std::string snapshot, out;
+    double scale = 12.0;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("snapshot", a->snapshot, "Snapshot file (HDF5)")->required();
+  cmd->add_option("--out", a->out, "SVG file to write");
+  cmd->add_option("--scale", a->scale, "Pixels per sigma (default 12)")->check(CLI::Range(1.0, 200.0));
+  cmd->callback([&run, a] {
+    run = [a] {
+      namespace fs = std::filesystem;
+      if (!fs::exists(a->snapshot)) throw BadInput(a->snapshot + ": no such snapshot file");
+      Snapshot s;
+      try {
+        s = read_snapshot(a->snapshot);
+      } catch (const std::runtime_error& e) {
+        throw BadInput(e.what());
+      }
+      const fs::path out = a->out.empty() ? fs::path(a->snapshot).replace_extension(".svg") : fs::path(a->out);
+      write_file_atomically(out, top_view_svg(s, a->scale));
+      std::printf("%s: period %lld, %zu grains\n", out.c_str(), static_cast<long long>(s.period), s.position.size());
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli

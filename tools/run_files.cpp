@@ -1,0 +1,277 @@
+#include "run_files.hpp"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "shallowbox/core/output.hpp"
+
+namespace shallowbox::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temporary_beside(const fs::path& path) { return path.string() + ".tmp" + std::to_string(::getpid()); }
+
+void string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  const hid_t s = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(object, name.c_str(), type, s, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.c_str());
+  H5Aclose(a), H5Sclose(s), H5Tclose(type);
+}
+
+void real_attribute(hid_t object, const std::string& name, double value) {
+  const hid_t s = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(object, name.c_str(), H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+  H5Aclose(a), H5Sclose(s);
+}
+
+// A dataset of rows x cols values of `type`, with units and meaning.
+void dataset(hid_t file, const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols,
+             const std::string& units, const std::string& meaning) {
+  const hsize_t dims[2] = {rows, cols};
+  const hid_t space = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
+  const hid_t d = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (rows > 0) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  string_attribute(d, "units", units);
+  string_attribute(d, "meaning", meaning);
+  H5Dclose(d);
+  H5Sclose(space);
+}
+
+// Opens an HDF5 file for writing at a temporary; `finish` renames it into place.
+struct AtomicHdf5 {
+  fs::path path, tmp;
+  hid_t file;
+  explicit AtomicHdf5(const fs::path& p) : path(p), tmp(temporary_beside(p)) {
+    file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0) throw std::runtime_error(path.string() + ": cannot create HDF5 file");
+  }
+  void finish() {
+    const herr_t closed = H5Fclose(file);
+    file = -1;
+    if (closed < 0) {
+      fs::remove(tmp);
+      throw std::runtime_error(path.string() + ": HDF5 write failed");
+    }
+    fs::rename(tmp, path);
+  }
+  ~AtomicHdf5() {
+    if (file >= 0) {
+      H5Fclose(file);
+      std::error_code ec;
+      fs::remove(tmp, ec);
+    }
+  }
+};
+
+struct ReadHdf5 {
+  hid_t file;
+  explicit ReadHdf5(const fs::path& path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our messages, not HDF5's stack dumps
+    file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) throw std::runtime_error(path.string() + ": cannot open as an HDF5 file");
+  }
+  ~ReadHdf5() { H5Fclose(file); }
+};
+
+std::vector<double> read_doubles(hid_t file, const fs::path& path, const std::string& name, hsize_t* cols = nullptr) {
+  const hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error(path.string() + ": no dataset '" + name + "'");
+  const hid_t space = H5Dget_space(d);
+  hsize_t dims[2] = {0, 1};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (cols) *cols = rank > 1 ? dims[1] : 1;
+  std::vector<double> v(dims[0] * (rank > 1 ? dims[1] : 1));
+  if (!v.empty()) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  return v;
+}
+
+std::string read_string_attribute(hid_t object, const std::string& name) {
+  if (H5Aexists(object, name.c_str()) <= 0) return {};
+  const hid_t a = H5Aopen(object, name.c_str(), H5P_DEFAULT);
+  const hid_t type = H5Aget_type(a);
+  std::string value(H5Tget_size(type), '\0');
+  H5Aread(a, type, value.data());
+  H5Tclose(type);
+  H5Aclose(a);
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
+}
+
+double read_real_attribute(hid_t object, const std::string& name) {
+  double x = 0;
+  const hid_t a = H5Aopen(object, name.c_str(), H5P_DEFAULT);
+  if (a < 0) return 0;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &x);
+  H5Aclose(a);
+  return x;
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+}  // namespace
+
+void write_table(const fs::path& path, const std::vector<Column>& columns,
+                 const std::vector<std::pair<std::string, std::string>>& file_attributes) {
+  AtomicHdf5 out(path);
+  for (const Column& c : columns) {
+    if (!c.count.empty() || c.real.empty())
+      dataset(out.file, c.name, H5T_NATIVE_INT64, c.count.data(), c.count.size(), 1, c.units, c.meaning);
+    else
+      dataset(out.file, c.name, H5T_NATIVE_DOUBLE, c.real.data(), c.real.size(), 1, c.units, c.meaning);
+  }
+  for (const auto& [k, v] : file_attributes) string_attribute(out.file, k, v);
+  out.finish();
+}
+
+std::vector<double> read_column(const fs::path& path, const std::string& name) {
+  ReadHdf5 in(path);
+  return read_doubles(in.file, path, name);
+}
+
+bool has_column(const fs::path& path, const std::string& name) {
+  ReadHdf5 in(path);
+  return H5Lexists(in.file, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::string read_attribute(const fs::path& path, const std::string& object, const std::string& name) {
+  ReadHdf5 in(path);
+  const hid_t o = H5Oopen(in.file, object.c_str(), H5P_DEFAULT);
+  if (o < 0) throw std::runtime_error(path.string() + ": no object '" + object + "'");
+  std::string v = read_string_attribute(o, name);
+  H5Oclose(o);
+  return v;
+}
+
+void write_snapshot(const fs::path& path, const Snapshot& s) {
+  AtomicHdf5 out(path);
+  const std::size_t n = s.position.size();
+  auto rows = [&](const std::vector<Eigen::Vector3d>& v) {
+    std::vector<double> flat;
+    flat.reserve(3 * v.size());
+    for (const auto& x : v) flat.insert(flat.end(), {x(0), x(1), x(2)});
+    return flat;
+  };
+  const auto r = rows(s.position), v = rows(s.velocity), w = rows(s.spin);
+  const bool lab = s.time_unit == "1/omega";
+  dataset(out.file, "position", H5T_NATIVE_DOUBLE, r.data(), n, 3, "sigma",
+          lab ? "grain centres; z in the lab frame (the bottom plate is at Z(t))" : "sphere centres in [0, L)");
+  dataset(out.file, "velocity", H5T_NATIVE_DOUBLE, v.data(), n, 3, lab ? "sigma omega" : "sqrt(kT/m_L)",
+          "centre velocities, lab frame");
+  dataset(out.file, "spin", H5T_NATIVE_DOUBLE, w.data(), n, 3, lab ? "omega" : "sqrt(kT/m_L)/sigma",
+          "angular velocities");
+  std::vector<std::int32_t> sp(s.species.begin(), s.species.end());
+  dataset(out.file, "species", H5T_NATIVE_INT32, sp.data(), n, 1, "index", "index into the species_names attribute");
+  dataset(out.file, "species_mass", H5T_NATIVE_DOUBLE, s.species_masses.data(), s.species_masses.size(), 1, "m_L",
+          "mass of each species");
+  real_attribute(out.file, "period", static_cast<double>(s.period));
+  real_attribute(out.file, "time", s.time);
+  string_attribute(out.file, "time_unit", s.time_unit);
+  real_attribute(out.file, "length_x", s.box(0));
+  real_attribute(out.file, "length_y", s.box(1));
+  real_attribute(out.file, "length_z", s.box(2));
+  string_attribute(out.file, "periodic", std::string(s.periodic_xy ? "T T " : "F F ") + (s.periodic_z ? "T" : "F"));
+  string_attribute(out.file, "species_names", join(s.species_names));
+  out.finish();
+}
+
+Snapshot read_snapshot(const fs::path& path) {
+  ReadHdf5 in(path);
+  Snapshot s;
+  hsize_t cols = 0;
+  auto vectors = [&](const char* name) {
+    const auto flat = read_doubles(in.file, path, name, &cols);
+    if (cols != 3) throw std::runtime_error(path.string() + ": dataset '" + name + "' is not N x 3");
+    std::vector<Eigen::Vector3d> v(flat.size() / 3);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = Eigen::Vector3d(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    return v;
+  };
+  s.position = vectors("position");
+  s.velocity = vectors("velocity");
+  s.spin = vectors("spin");
+  for (double x : read_doubles(in.file, path, "species")) s.species.push_back(static_cast<int>(x));
+  s.species_masses = read_doubles(in.file, path, "species_mass");
+  s.period = static_cast<std::int64_t>(read_real_attribute(in.file, "period"));
+  s.time = read_real_attribute(in.file, "time");
+  s.time_unit = read_string_attribute(in.file, "time_unit");
+  s.box = Eigen::Vector3d(read_real_attribute(in.file, "length_x"), read_real_attribute(in.file, "length_y"),
+                          read_real_attribute(in.file, "length_z"));
+  const std::string periodic = read_string_attribute(in.file, "periodic");
+  s.periodic_xy = periodic.rfind("T T", 0) == 0;
+  s.periodic_z = !periodic.empty() && periodic.back() == 'T';
+  std::stringstream names(read_string_attribute(in.file, "species_names"));
+  for (std::string name; std::getline(names, name, ',');) s.species_names.push_back(name);
+  if (s.species.size() != s.position.size()) throw std::runtime_error(path.string() + ": species and positions differ in length");
+  for (int k : s.species)
+    if (k < 0 || static_cast<std::size_t>(k) >= s.species_names.size())
+      throw std::runtime_error(path.string() + ": species index out of range of species_names");
+  return s;
+}
+
+void write_extended_xyz(const fs::path& path, const Snapshot& s) {
+  std::ostringstream o;
+  o.precision(12);
+  o << s.position.size() << "\n";
+  o << "Lattice=\"" << s.box(0) << " 0 0 0 " << s.box(1) << " 0 0 0 " << s.box(2) << "\""
+    << " Properties=species:S:1:pos:R:3:velo:R:3:spin:R:3:mass:R:1:radius:R:1"
+    << " Time=" << s.time << " period=" << s.period << " pbc=\"" << (s.periodic_xy ? "T T " : "F F ")
+    << (s.periodic_z ? "T" : "F") << "\"\n";
+  for (std::size_t i = 0; i < s.position.size(); ++i) {
+    const auto& r = s.position[i];
+    const auto& v = s.velocity[i];
+    const auto& w = s.spin[i];
+    o << s.species_names[s.species[i]] << ' ' << r(0) << ' ' << r(1) << ' ' << r(2) << ' ' << v(0) << ' ' << v(1) << ' '
+      << v(2) << ' ' << w(0) << ' ' << w(1) << ' ' << w(2) << ' ' << s.species_masses[s.species[i]] << " 0.5\n";
+  }
+  write_file_atomically(path, o.str());
+}
+
+std::string top_view_svg(const Snapshot& s, double scale) {
+  const double margin = 1.0, width = (s.box(0) + 2 * margin) * scale, height = (s.box(1) + 2 * margin) * scale + 24;
+  std::ostringstream o;
+  o.precision(6);
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
+    << width << ' ' << height << "\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  auto X = [&](double x) { return (x + margin) * scale; };
+  auto Y = [&](double y) { return (s.box(1) + margin - y) * scale; };  // y up
+  o << "<rect x=\"" << X(0) << "\" y=\"" << Y(s.box(1)) << "\" width=\"" << s.box(0) * scale << "\" height=\""
+    << s.box(1) * scale << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"" << (s.periodic_xy ? " stroke-dasharray=\"4 3\"" : "")
+    << "/>\n";
+  auto colour = [&](int k) {
+    const std::string& name = s.species_names[k];
+    return name == "heavy" ? "#1f4fd8" : name == "light" ? "#d81f1f" : "#888888";
+  };
+  // Lower grains first, so the picture shows what a camera above the lid sees.
+  std::vector<std::size_t> order(s.position.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.position[a](2) < s.position[b](2); });
+  for (std::size_t i : order)
+    o << "<circle cx=\"" << X(s.position[i](0)) << "\" cy=\"" << Y(s.position[i](1)) << "\" r=\"" << 0.5 * scale
+      << "\" fill=\"" << colour(s.species[i]) << "\" stroke=\"black\" stroke-width=\"0.3\"/>\n";
+  long counts[3] = {0, 0, 0};
+  for (int k : s.species) ++counts[s.species_names[k] == "heavy" ? 0 : s.species_names[k] == "light" ? 1 : 2];
+  o << "<text x=\"" << X(0) << "\" y=\"" << height - 8 << "\" font-family=\"sans-serif\" font-size=\"13\">period "
+    << s.period << " (t = " << s.time << ' ' << s.time_unit << "): " << counts[0] << " heavy (blue), " << counts[1]
+    << " light (red)" << (counts[2] ? ", " + std::to_string(counts[2]) + " other (grey)" : "") << "; top view, sigma = "
+    << scale << " px</text>\n";
+  o << "</svg>\n";
+  return o.str();
+}
+
+}  // namespace shallowbox::cli
