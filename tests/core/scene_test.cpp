@@ -306,3 +306,45 @@ TEST(ResolvedSceneFile, IsWrittenAtomicallyBesideTheResults) {
   EXPECT_THROW(write_file_atomically(dir / "no" / "such" / "dir" / "x", "y"), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+const std::string gas = R"(
+[box]
+kind = "periodic_3d"
+length_x = 10.0
+[[species]]
+name = "gas"
+mass = 1.0
+count = 100
+restitution = 1.0
+)";
+}  // namespace
+
+TEST(Scene, PeriodicGasBoxHasNoPlatesAndReloadsToTheSameScene) {
+  const Scene s = parse_scene(gas, "gas.toml");
+  EXPECT_FALSE(s.box.has_plates());
+  EXPECT_EQ(s.box.length_y, 10.0);
+  EXPECT_EQ(s.box.length_z, 10.0);
+  EXPECT_FALSE(s.drive.gravity);
+  EXPECT_NEAR(s.packing_fraction(), 100 * 3.14159265358979 / 6 / 1000, 1e-12);
+  EXPECT_EQ(max_grains_that_fit(s.box), 1000);
+  EXPECT_EQ(parse_scene(to_toml(s), "resolved.toml"), s);
+  const Scene bundled = load_scene(SHALLOWBOX_MODELS_DIR "/validation/hard_sphere_gas.toml");
+  EXPECT_NEAR(bundled.packing_fraction(), 0.2, 1e-5);
+  EXPECT_EQ(bundled.grain_count(), 4096);
+}
+
+TEST(SceneBadInput, PeriodicGasBoxRefusesPlatesFrictionCollapseRulesAndSmallSides) {
+  EXPECT_REJECTED_WITH(gas + "[drive]\nwaveform = \"sine\"\namplitude = 0.1\nfrequency = 5.0\n",
+                       "test.toml:10: drive = {...}: expected no [drive] section with box.kind = \"periodic_3d\"");
+  EXPECT_REJECTED_WITH(replace(gas, "restitution = 1.0", "restitution = 1.0\nstatic_friction = 0.1\ntangential_restitution = 0.5"),
+                       "species.gas.static_friction = 0.1: expected 0 with box.kind = \"periodic_3d\" (smooth spheres only)");
+  EXPECT_REJECTED_WITH(gas + "[collapse]\nmodel = \"tc\"\n", "collapse.model: expected \"none\" with box.kind = \"periodic_3d\"");
+  EXPECT_REJECTED_WITH(replace(gas, "length_x = 10.0", "length_x = 2.5"),
+                       "box.length_x = 2.5: expected box.length_x >= 3");
+  EXPECT_REJECTED_WITH(replace(gas, "length_x = 10.0", "length_x = 10.0\nheight = 1.5"), "box.height");
+  EXPECT_REJECTED_WITH(replace(gas, "count = 100", "count = 1001"),
+                       "expected at most 1000 spheres, the sites of the simple-cubic start");
+  EXPECT_REJECTED_WITH(replace(gas, "kind = \"periodic_3d\"", "kind = \"torus\""),
+                       "box.kind = \"torus\": expected one of \"shallow\", \"periodic_3d\"");
+}

@@ -6,3 +6,5 @@ target_compile_definitions(edmd_shallow_box_slow_test PRIVATE SHALLOWBOX_MODELS_
 target_compile_definitions(edmd_shallow_box_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 shallowbox_test(edmd_simulation_test SOURCES simulation_test.cpp LIBS shallowbox::edmd)
 target_compile_definitions(edmd_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+shallowbox_test(edmd_gas_simulation_test SOURCES gas_simulation_test.cpp LIBS shallowbox::edmd)
+target_compile_definitions(edmd_gas_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

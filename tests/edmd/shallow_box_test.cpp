@@ -1,4 +1,5 @@
 #include "shallowbox/edmd/shallow_box.hpp"
+#include "shallowbox/edmd/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -196,5 +197,41 @@ TEST(ShallowBox, RestitutionPointThreeEndsInASoundRunOrAClearStopAndTheTCRuleRun
     EXPECT_EQ(run("none"), 0);
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("inelastic collapse"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ShallowBox, PeriodAveragedEnergiesAreExactTimeIntegrals) {
+  // A few grains in the S2 box: the engine's exact integrals against a dense trapezoid rule
+  // over 20000 instants of one period (error ~ (T/20000)^2 between impacts, and impacts
+  // cost at most one step's energy jump each).
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  for (Species& sp : s.species) sp.count = 8;
+  auto grains = random_mixture(s, 4);
+  ShallowBox<BiparabolicDrive> box(s, grains);
+  box.run_periods(20);
+  box.grains();
+  box.reset_energy_integrals();
+  const int steps = 20000;
+  std::vector<double> vertical(s.species.size(), 0.0), horizontal(s.species.size(), 0.0);
+  auto sample = [&](double weight) {
+    for (const Grain& g : box.grains()) {
+      const double m = s.species[g.species].mass;
+      vertical[g.species] += weight * 0.5 * m * g.velocity.z() * g.velocity.z();
+      horizontal[g.species] += weight * 0.5 * m * (g.velocity.x() * g.velocity.x() + g.velocity.y() * g.velocity.y());
+    }
+  };
+  const double h = drive_period / steps;
+  sample(0.5 * h);
+  for (int k = 1; k < steps; ++k) {
+    box.run_to_local_time(k * h);
+    sample(h);
+  }
+  box.run_periods(1);
+  sample(0.5 * h);
+  const auto& exact = box.energy_integrals();
+  for (std::size_t sp = 0; sp < s.species.size(); ++sp) {
+    EXPECT_GT(exact[sp].vertical, 0.0);
+    EXPECT_NEAR(exact[sp].vertical / vertical[sp], 1.0, 2e-3) << s.species[sp].name;
+    EXPECT_NEAR(exact[sp].horizontal / horizontal[sp], 1.0, 2e-3) << s.species[sp].name;
   }
 }

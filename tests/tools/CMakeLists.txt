@@ -86,9 +86,9 @@ set(sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
 add_test(NAME cli.simulate_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${sim})
 set_tests_properties(cli.simulate_clean PROPERTIES FIXTURES_SETUP sim_clean LABELS fast)
 shallowbox_cli_test(simulate_s2 0 ARGS simulate ${m}/S2_A0.062.toml --periods 40 --set simulation.checkpoint_every=20
-  --out ${sim}/straight STDOUT "40 periods, [0-9]+ events, .* 0 overlaps")
+  --set simulation.snapshot_every=20 --out ${sim}/straight STDOUT "40 periods, [0-9]+ events, .* 0 overlaps")
 shallowbox_cli_test(simulate_s2_first_half 0 ARGS simulate ${m}/S2_A0.062.toml --periods 20 --set simulation.checkpoint_every=20
-  --out ${sim}/resumed STDOUT "20 periods")
+  --set simulation.snapshot_every=20 --out ${sim}/resumed STDOUT "20 periods")
 shallowbox_cli_test(simulate_s2_resume 0 ARGS simulate --resume ${sim}/resumed --periods 40 STDOUT "40 periods")
 shallowbox_cli_test(simulate_refuses_a_used_directory 2 NO_STDOUT
   ARGS simulate ${m}/S2_A0.062.toml --periods 5 --out ${sim}/straight STDERR "exists and is not empty")
@@ -104,3 +104,45 @@ set_tests_properties(cli.simulate_resume_is_bitwise_the_uninterrupted_run PROPER
 add_test(NAME cli.simulate_summary_has_the_documented_fields COMMAND ${CMAKE_COMMAND} -E cat ${sim}/straight/summary.json)
 set_tests_properties(cli.simulate_summary_has_the_documented_fields PROPERTIES LABELS fast DEPENDS cli.simulate_s2
   PASS_REGULAR_EXPRESSION "\"events\".*\"events_per_second\".*\"overlaps\": 0.*\"periods\": 40.*\"wall_seconds\"")
+
+# Snapshots: HDF5 + extended XYZ every snapshot_every periods, the same after a resume; the
+# top-view picture has one disc per grain.
+function(shallowbox_file_test name file depends)
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DFILE=${file} ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/file_check.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS fast DEPENDS "${depends}")
+endfunction()
+shallowbox_file_test(simulate_writes_extended_xyz_snapshots ${sim}/straight/snapshots/snapshot_00000040.xyz cli.simulate_s2
+  "-DREGEX=^461\nLattice=\"33 0 0 0 33 0 0 0 1.78\" Properties=species:S:1:pos:R:3:velo:R:3:spin:R:3:mass:R:1:radius:R:1 Time=251.327"
+  -DCOUNT_OF=heavy -DCOUNT=170)
+add_test(NAME cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/straight/snapshots/snapshot_00000040.xyz ${sim}/resumed/snapshots/snapshot_00000040.xyz)
+set_tests_properties(cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones PROPERTIES LABELS fast
+                     DEPENDS "cli.simulate_s2;cli.simulate_s2_resume")
+shallowbox_cli_test(picture_of_a_snapshot 0 ARGS picture ${sim}/straight/snapshots/snapshot_00000020.h5 --out ${sim}/top.svg
+  STDOUT "top.svg: period 20, 461 grains")
+set_tests_properties(cli.picture_of_a_snapshot PROPERTIES DEPENDS cli.simulate_s2)
+shallowbox_file_test(picture_draws_every_grain_heavy_blue_light_red ${sim}/top.svg cli.picture_of_a_snapshot
+  "-DREGEX=170 heavy \\(blue\\), 291 light \\(red\\)" -DCOUNT_OF=<circle -DCOUNT=461)
+shallowbox_file_test(picture_colours_heavy_blue ${sim}/top.svg cli.picture_of_a_snapshot "-DCOUNT_OF=#1f4fd8" -DCOUNT=170)
+shallowbox_cli_test(picture_of_a_missing_file_exits_2 2 NO_STDOUT ARGS picture ${sim}/none.h5 STDERR "none.h5: no such snapshot file")
+shallowbox_cli_test(picture_of_a_non_snapshot_exits_2 2 NO_STDOUT ARGS picture ${m}/S1.toml --out ${sim}/x.svg
+  STDERR "S1.toml: cannot open as an HDF5 file")
+
+# The validation gas as a scene: mean free time in summary.json; resume bitwise.
+shallowbox_cli_test(simulate_gas 0 ARGS simulate ${m}/validation/hard_sphere_gas.toml --periods 20
+  --set simulation.checkpoint_every=10 --out ${sim}/gas STDOUT "20 periods, [0-9]+ events, .* 0 overlaps")
+shallowbox_cli_test(simulate_gas_first_half 0 ARGS simulate ${m}/validation/hard_sphere_gas.toml --periods 10
+  --set simulation.checkpoint_every=10 --out ${sim}/gas_resumed STDOUT "10 periods")
+shallowbox_cli_test(simulate_gas_resume 0 ARGS simulate --resume ${sim}/gas_resumed --periods 20 STDOUT "20 periods")
+set_tests_properties(cli.simulate_gas cli.simulate_gas_first_half PROPERTIES FIXTURES_REQUIRED sim_clean)
+set_tests_properties(cli.simulate_gas_resume PROPERTIES DEPENDS cli.simulate_gas_first_half FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.simulate_gas_resume_is_bitwise_the_uninterrupted_run
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/gas/checkpoint.bin ${sim}/gas_resumed/checkpoint.bin)
+set_tests_properties(cli.simulate_gas_resume_is_bitwise_the_uninterrupted_run PROPERTIES LABELS fast
+                     DEPENDS "cli.simulate_gas;cli.simulate_gas_resume")
+shallowbox_file_test(simulate_gas_summary_has_the_mean_free_time ${sim}/gas/summary.json cli.simulate_gas
+  "-DREGEX=\"mean_free_time\": 0\\.2[0-9]+,.*\"mean_free_time_enskog\": 0\\.2100[0-9]+,.*\"overlaps\": 0")
+shallowbox_cli_test(maps_refuse_the_gas_scene 2 NO_STDOUT ARGS fixed-point ${m}/validation/hard_sphere_gas.toml --species gas
+  STDERR "periodic_3d.: the maps tier needs the plates")
+shallowbox_cli_test(resume_without_a_checkpoint_exits_2 2 NO_STDOUT ARGS simulate --resume ${m} --periods 5
+  STDERR "no checkpoint.bin there")

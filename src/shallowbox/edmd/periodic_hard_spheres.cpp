@@ -70,6 +70,7 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
   for (std::size_t i = 0; i < n; ++i) {
     body_[i].r = positions[i];
     body_[i].v = velocities[i];
+    body_[i].t = now_;  // the given state is at the given time
   }
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0);
