@@ -146,3 +146,12 @@ shallowbox_cli_test(maps_refuse_the_gas_scene 2 NO_STDOUT ARGS fixed-point ${m}/
   STDERR "periodic_3d.: the maps tier needs the plates")
 shallowbox_cli_test(resume_without_a_checkpoint_exits_2 2 NO_STDOUT ARGS simulate --resume ${m} --periods 5
   STDERR "no checkpoint.bin there")
+
+# An engine that cannot go on (here an inelastic collapse without a collapse rule) stops
+# with a clear message, exit 1, and saves the state it stopped in for inspection.
+shallowbox_cli_test(simulate_collapse_saves_the_state_and_exits_1 1 ARGS simulate ${m}/S2_A0.062.toml
+  --set collapse.model=none --set species.heavy.restitution=0.05 --set species.light.restitution=0.05 --periods 50
+  --out ${sim}/collapse STDERR "stalled: .* \\(inelastic collapse; a collapse rule is needed\\) in period [0-9]+; the state it stopped in is saved as .*failure_state.h5")
+set_tests_properties(cli.simulate_collapse_saves_the_state_and_exits_1 PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_file_test(simulate_failure_state_is_a_readable_snapshot ${sim}/collapse/failure_state.xyz
+  cli.simulate_collapse_saves_the_state_and_exits_1 "-DREGEX=^461\nLattice=" -DCOUNT_OF=light -DCOUNT=291)

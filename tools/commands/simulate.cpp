@@ -123,9 +123,12 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
       sim.run_period();
     } catch (const std::runtime_error& e) {
       write_snapshot_files(dir, "failure_state", snapshot(scene, sim));
+      const fs::path checkpoint = dir / "checkpoint.bin";
       throw std::runtime_error(std::string(e.what()) + " in period " + std::to_string(sim.periods() + 1) +
                                "; the state it stopped in is saved as " + (dir / "failure_state.h5").string() +
-                               " and .xyz; the last checkpoint is still " + (dir / "checkpoint.bin").string());
+                               " and .xyz" +
+                               (fs::exists(checkpoint) ? "; the last checkpoint is still " + checkpoint.string()
+                                                       : "; no checkpoint was written yet"));
     }
     if (sim.periods() % settings.snapshot_every == 0)
       write_snapshot_files(snapshots, snapshot_stem(sim.periods()), snapshot(scene, sim));

@@ -248,7 +248,9 @@ template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::process_top() {
   const int i = heap_.top();
   Prediction& p = prediction_[i];
-  SB_ASSERT(event_time_[i] >= now_ - 1e-12, "event in the past");
+  if (event_time_[i] < now_ - 1e-9)
+    throw std::runtime_error("engine inconsistency: an event at t = " + std::to_string(event_time_[i]) +
+                             " predicted in the past (now " + std::to_string(now_) + ") for sphere " + std::to_string(id_[i]));
   now_ = std::max(now_, event_time_[i]);
   ++events_;
   if (p.cell_time <= p.pair_time) {

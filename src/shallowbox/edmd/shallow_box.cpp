@@ -225,7 +225,12 @@ void ShallowBox<Drive>::process_top() {
   const int i = heap_.top();
   const Event e = event_[i];
   const double t = event_time_[i];
-  SB_ASSERT(t >= now_ - 1e-12, "event in the past");
+  if (t < now_ - 1e-9) {  // cheap enough to check in every build
+    std::ostringstream os;
+    os << "engine inconsistency: an event at local time " << t << " predicted in the past (now " << now_ << ") for grain "
+       << i;
+    throw std::runtime_error(os.str());
+  }
   if (t == last_instant_) {
     if (++events_at_instant_ > options_.max_events_at_one_instant) {
       std::ostringstream os;
@@ -325,6 +330,24 @@ void ShallowBox<Drive>::process_top() {
   }
   predict(i);
   heap_.update(i, event_time_);
+#ifdef SHALLOWBOX_CHECKS
+  check_no_overlap(i);
+  if (e.type == EventType::pair) check_no_overlap(e.partner);
+#endif
+}
+
+template <class Drive>
+void ShallowBox<Drive>::check_no_overlap(int i) const {
+  const Vec3 ri = position_at(i, now_);
+  for_each_neighbour(i, [&](int k, const Vec3& shift) {
+    const double d = (ri - position_at(k, now_) - shift).norm();
+    if (d < 1.0 - 1e-9) {
+      std::ostringstream os;
+      os << "engine inconsistency: grains " << i << " and " << k << " overlap (distance " << d << " sigma) in period "
+         << periods_ + 1 << " at local time " << now_;
+      throw std::runtime_error(os.str());
+    }
+  });
 }
 
 template <class Drive>
@@ -403,6 +426,7 @@ void ShallowBox<Drive>::restore(const State& st) {
   now_ = 0.0;
   updated_.assign(grain_.size(), 0.0);
   for (int i = 0; i < static_cast<int>(grain_.size()); ++i) insert_in_cell(i, cell_of(grain_[i].position));
+  if (overlaps(1e-12) > 0) throw std::invalid_argument("checkpoint state has overlapping grains");
   pair_collisions_ = st.pair_collisions;
   plate_collisions_ = st.plate_collisions;
   wall_collisions_ = st.wall_collisions;

@@ -126,6 +126,9 @@ class ShallowBox {
   Vec3 position_at(int i, double t) const;
   Vec3 velocity_at(int i, double t) const;
   void synchronise(int i);
+  // Debug builds (SHALLOWBOX_CHECKS), after every event: throws std::runtime_error naming
+  // the pair if grain i overlaps a neighbour.
+  void check_no_overlap(int i) const;
   void predict(int i);
   void process_top();
   template <class F>
