@@ -7,3 +7,6 @@ target_link_libraries(bench_maps PRIVATE shallowbox::maps benchmark::benchmark s
 target_compile_definitions(bench_maps PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_executable(bench_edmd_gas edmd_gas_bench.cpp)
 target_link_libraries(bench_edmd_gas PRIVATE shallowbox::edmd benchmark::benchmark shallowbox_warnings)
+add_executable(bench_edmd_box edmd_box_bench.cpp)
+target_link_libraries(bench_edmd_box PRIVATE shallowbox::edmd benchmark::benchmark shallowbox_warnings)
+target_compile_definitions(bench_edmd_box PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

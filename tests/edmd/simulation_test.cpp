@@ -94,3 +94,30 @@ TEST(Simulation, BadCheckpointsAreNamed) {
   }
   std::filesystem::remove(path);
 }
+
+namespace {
+// A run of `periods` that must end sound: finite observables, no overlap.
+void expect_sound_run(const Scene& s, int periods) {
+  Simulation sim(s, 9);
+  for (int k = 0; k < periods; ++k) sim.run_period();
+  for (const PeriodObservables& r : sim.observables())
+    for (double x : {r.E_Hh, r.E_Hv, r.E_Lh, r.E_Lv, r.E_rot, r.delta, r.sigma_Hz, r.impulse_H, r.impulse_L})
+      ASSERT_TRUE(std::isfinite(x));
+  EXPECT_EQ(sim.overlaps(), 0);
+  for (const Grain& g : sim.grains()) {
+    EXPECT_GE(g.position.z(), 0.5 - 1e-9);  // at a period start the bottom is at Z = 0
+    EXPECT_LE(g.position.z(), s.box.height - 0.5 + 1e-9);
+  }
+}
+}  // namespace
+
+TEST(SimulationExtremes, BoxOnlyOnePercentTallerThanAGrainRunsSoundly) {
+  // L_z = 1.01 sigma: a gap of 0.01 sigma, ~100 plate impacts per horizontal diameter.
+  expect_sound_run(load_scene(SHALLOWBOX_MODELS_DIR "/S1.toml", {"box.height=1.01", "species.light.count=300",
+                                                                 "species.heavy.count=150"}),
+                   20);
+}
+
+TEST(SimulationExtremes, MassRatioOfAThousandRunsSoundly) {
+  expect_sound_run(load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.mass=1000"}), 20);
+}

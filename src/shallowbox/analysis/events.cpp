@@ -1,0 +1,47 @@
+#include "shallowbox/analysis/events.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace shallowbox::analysis {
+
+BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o) {
+  if (!(o.hysteresis > 0.0) || o.threshold < o.hysteresis)
+    throw std::invalid_argument("detect_bursts: expected 0 < hysteresis <= threshold");
+  BurstDetection d;
+  d.quiescent.assign(x.size(), 1);
+  if (x.empty()) return d;
+  std::vector<double> sorted(x);
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  d.baseline = sorted[sorted.size() / 2];
+  const double on = o.threshold * d.baseline, off = o.hysteresis * d.baseline;
+  const long n = static_cast<long>(x.size());
+  for (long t = 0; t < n;) {
+    if (!(x[t] > on)) {
+      ++t;
+      continue;
+    }
+    Burst b;
+    b.start = t;
+    while (b.start > 0 && x[b.start - 1] > off) --b.start;  // it began where it left the off level
+    long e = t;
+    while (e < n && x[e] >= off) ++e;
+    b.end = e;
+    if (!d.bursts.empty() && b.start - d.bursts.back().end < o.min_gap) {
+      b.start = d.bursts.back().start;
+      d.bursts.pop_back();
+    }
+    b.peak = b.start;
+    for (long k = b.start; k < b.end; ++k) {
+      if (x[k] > x[b.peak]) b.peak = k;
+      b.size += x[k] - d.baseline;
+      d.quiescent[k] = 0;
+    }
+    b.peak_value = x[b.peak];
+    d.bursts.push_back(b);
+    t = e;
+  }
+  return d;
+}
+
+}  // namespace shallowbox::analysis

@@ -1,0 +1,34 @@
+#pragma once
+// Burst detection in a time series such as E_Hh (one sample per period T): a burst starts
+// when x rises above threshold x baseline and ends when it falls back below hysteresis x
+// baseline, the baseline being the series' median (robust to the bursts themselves).
+// Units: indices are sample numbers (periods); size is the integral of (x - baseline) over
+// the burst, in x units x samples.
+
+#include <cstdint>
+#include <vector>
+
+namespace shallowbox::analysis {
+
+struct BurstOptions {
+  double threshold = 5.0;   // x > threshold * baseline starts a burst
+  double hysteresis = 2.0;  // x < hysteresis * baseline ends it (hysteresis <= threshold)
+  long min_gap = 0;         // bursts closer than this many samples are merged
+};
+
+struct Burst {
+  long start = 0, peak = 0, end = 0;  // end: first sample back below the hysteresis level
+  double peak_value = 0, size = 0;
+};
+
+struct BurstDetection {
+  double baseline = 0;
+  std::vector<Burst> bursts;
+  // Samples outside every burst (the quiescent, fixed-point phases).
+  std::vector<std::uint8_t> quiescent;  // 1 outside every burst
+};
+
+// Throws std::invalid_argument for threshold < hysteresis or hysteresis <= 0.
+BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& options = {});
+
+}  // namespace shallowbox::analysis

@@ -1,0 +1,59 @@
+#pragma once
+// Power spectral density by Welch's method (GSL's mixed-radix real FFT) and its dominant
+// peak: period, quality factor Q = f0 / FWHM, and significance against AR(1) surrogates
+// (red noise with the series' own lag-1 autocorrelation and variance).
+//
+// Units: the series is sampled every `sample_interval` (1 for one row per period T);
+// frequencies in cycles per sample_interval unit, power in x^2 per frequency unit.
+// Normalisation (one-sided): sum_k P_k df = variance of the detrended segments, so
+// Parseval holds for the window-corrected average.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shallowbox::analysis {
+
+enum class Window { hann, rectangular };
+
+struct WelchOptions {
+  long segment = 4096;     // samples per segment (shortened to the series if longer)
+  double overlap = 0.5;    // fraction of a segment shared with the next, [0, 1)
+  Window window = Window::hann;
+};
+
+struct Spectrum {
+  std::vector<double> frequency;  // k / (segment * dt), k = 0 .. segment/2
+  std::vector<double> power;
+  long segment = 0, segments = 0;
+  double resolution() const { return frequency.size() > 1 ? frequency[1] - frequency[0] : 0.0; }
+};
+
+// Throws std::invalid_argument if the series has fewer than 8 samples.
+Spectrum welch_psd(const std::vector<double>& x, double sample_interval, const WelchOptions& options = {});
+
+struct SpectralPeak {
+  bool found = false;
+  double frequency = 0, period = 0, power = 0;
+  double q = 0;              // f0 / full width at half maximum
+  double surrogate_p = 1;    // fraction of AR(1) surrogates with at least this power at f0
+  double surrogate_95 = 0;   // their 95th percentile at f0
+  int surrogates = 0;
+  std::string message;
+};
+
+struct PeakOptions {
+  double min_frequency = 0;   // ignore lower frequencies (default: the second bin)
+  int surrogates = 200;
+  std::uint64_t seed = 1;
+};
+
+// The highest bin above min_frequency, its Q from the half-power crossings (linear
+// interpolation), and its significance against AR(1) surrogates of x.
+SpectralPeak find_peak(const Spectrum& s, const std::vector<double>& x, double sample_interval,
+                       const WelchOptions& welch, const PeakOptions& options = {});
+
+// Normalised cross-correlation r(lag) = corr(x_t, y_{t+lag}) for lag = -max_lag .. max_lag.
+std::vector<double> cross_correlation(const std::vector<double>& x, const std::vector<double>& y, long max_lag);
+
+}  // namespace shallowbox::analysis

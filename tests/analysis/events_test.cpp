@@ -1,0 +1,42 @@
+#include "shallowbox/analysis/events.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace shallowbox::analysis;
+
+TEST(BurstDetection, FindsEverySyntheticBurstWithItsStartPeakAndEnd) {
+  // A noisy baseline near 1 with bursts of height 20-40 decaying over 30 samples.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0.8, 1.2);
+  std::vector<double> x(20000);
+  for (double& v : x) v = U(rng);
+  std::vector<long> starts;
+  for (long s = 300; s + 100 < 20000; s += 250 + static_cast<long>(U(rng) * 200)) starts.push_back(s);
+  for (long s : starts) {
+    const double height = 20.0 + 20.0 * U(rng);
+    for (long k = 0; k < 30; ++k) x[s + k] += height * std::exp(-static_cast<double>(k) / 8.0);
+  }
+  const BurstDetection d = detect_bursts(x);
+  EXPECT_NEAR(d.baseline, 1.0, 0.05);
+  ASSERT_EQ(d.bursts.size(), starts.size());
+  for (std::size_t b = 0; b < starts.size(); ++b) {
+    EXPECT_EQ(d.bursts[b].start, starts[b]) << "previous sample " << x[starts[b] - 1];
+    EXPECT_EQ(d.bursts[b].peak, starts[b]);
+    EXPECT_GT(d.bursts[b].end, starts[b] + 5);
+    EXPECT_LE(d.bursts[b].end, starts[b] + 30);
+    EXPECT_GT(d.bursts[b].size, 20.0);
+    EXPECT_FALSE(d.quiescent[starts[b] + 1]);
+  }
+  EXPECT_TRUE(d.quiescent[10]);
+}
+
+TEST(BurstDetection, QuietSeriesHasNoBurstsAndBadLevelsAreRejected) {
+  const std::vector<double> flat(1000, 2.0);
+  EXPECT_TRUE(detect_bursts(flat).bursts.empty());
+  BurstOptions o;
+  o.threshold = 1.5;
+  o.hysteresis = 2.0;
+  EXPECT_THROW(detect_bursts(flat, o), std::invalid_argument);
+}
