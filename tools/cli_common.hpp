@@ -45,5 +45,6 @@ void register_continue(CLI::App& app, CommandRunner& run);
 void register_scan(CLI::App& app, CommandRunner& run);
 void register_simulate(CLI::App& app, CommandRunner& run);
 void register_picture(CLI::App& app, CommandRunner& run);
+void register_analyze(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   register_scan(app, run);
   register_simulate(app, run);
   register_picture(app, run);
+  register_analyze(app, run);
   if (argc > 1 && argv[1][0] != '-') {  // name an unknown command instead of "subcommand required"
     const std::string name = argv[1];
     bool known = false;
