@@ -5,8 +5,8 @@
 // update(i, keys).  O(log_d N) per update; top() is the particle with the earliest event.
 //
 // Arity by measurement (bench/edmd_gas_bench.cpp, docs/PERFORMANCE.md, "Event queue"):
-// one entry per particle keeps the queue O(N) and cache-resident; arity 4 makes the tree
-// half as deep as the binary heap for the same few comparisons per level and was fastest.
+// one entry per particle keeps the queue O(N); arities 2, 4 and 8 are within ~10 % of each
+// other, 4 is as good as 8 at the scenes' sizes (<= 10^4) with half the binary depth.
 
 #include <vector>
 
