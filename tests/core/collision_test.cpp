@@ -207,3 +207,28 @@ TEST(CollisionLaw, WallCollisionIsThePairLawWithAnInfinitelyHeavyPartner) {
     ASSERT_LE((grain.spin - p.i.spin).norm(), 1e-9 * (1.0 + grain.spin.norm()));
   }
 }
+
+TEST(CollisionLaw, SmoothLimitEqualsTheFullLawWithoutFriction) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const ContactCoefficients smooth{0.3 + 0.35 * (U(rng) + 1.0), U(rng), 0.0, 0.0};
+    const Vec3 n = Vec3(U(rng), U(rng), U(rng)).normalized();
+    const double mi = 1.0 + 5.0 * (U(rng) + 1.0), mj = 1.0;
+    GrainMotion a{Vec3(U(rng), U(rng), U(rng)), Vec3::Zero()}, b{Vec3(U(rng), U(rng), U(rng)), Vec3::Zero()};
+    Vec3 va = a.velocity, vb = b.velocity;
+    const CollisionImpulse J = collide_pair(smooth, mi, mj, a, b, n);
+    const Vec3 Js = collide_pair_smooth(smooth.normal_restitution, mi, mj, va, vb, n);
+    EXPECT_LT((J.normal + J.tangential - Js).norm(), 1e-14);
+    EXPECT_LT((a.velocity - va).norm(), 1e-14);
+    EXPECT_LT((b.velocity - vb).norm(), 1e-14);
+    EXPECT_EQ(a.spin, Vec3::Zero());
+    const Vec3 wall(0.0, 0.0, U(rng));
+    GrainMotion g{Vec3(U(rng), U(rng), U(rng)), Vec3::Zero()};
+    Vec3 vg = g.velocity;
+    const CollisionImpulse Jw = collide_with_wall(smooth, mi, g, wall, n);
+    const Vec3 Jws = collide_with_wall_smooth(smooth.normal_restitution, mi, vg, wall, n);
+    EXPECT_LT((Jw.normal + Jw.tangential - Jws).norm(), 1e-14);
+    EXPECT_LT((g.velocity - vg).norm(), 1e-14);
+  }
+}

@@ -121,3 +121,41 @@ TEST(SimulationExtremes, BoxOnlyOnePercentTallerThanAGrainRunsSoundly) {
 TEST(SimulationExtremes, MassRatioOfAThousandRunsSoundly) {
   expect_sound_run(load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.mass=1000"}), 20);
 }
+
+TEST(SimulationVariants, EachSceneGetsTheEngineThatDoesOnlyWhatItDeclares) {
+  EXPECT_EQ(Simulation(s2(), 1).engine_variant(), "biparabolic, rough, bowl");
+  const std::vector<std::string> smooth_flat{"box.bottom=flat", "species.heavy.static_friction=0",
+                                             "species.heavy.dynamic_friction=0", "species.light.static_friction=0",
+                                             "species.light.dynamic_friction=0"};
+  const Scene sf = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", smooth_flat);
+  EXPECT_EQ(Simulation(sf, 1).engine_variant(), "biparabolic, smooth, flat");
+  EXPECT_EQ(Simulation(load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.bottom=flat"}), 1).engine_variant(),
+            "biparabolic, rough, flat");
+  SimulationOptions general;
+  general.general_engine = true;
+  EXPECT_EQ(Simulation(sf, 1, general).engine_variant(), "biparabolic, rough, bowl");
+  // Rough variants refuse nothing; the smooth one refuses friction.
+  EXPECT_THROW((ShallowBox<BiparabolicDrive, false, true>(s2(), {})), std::invalid_argument);
+  EXPECT_THROW((ShallowBox<BiparabolicDrive, true, false>(s2(), {})), std::invalid_argument);  // S2 has a bowl
+}
+
+TEST(SimulationVariants, SmoothFlatEngineRunsTheSamePhysicsAsTheGeneralOne) {
+  // Same scene, same seed: the specialised and the general engine agree until round-off
+  // differences (1e-16 per collision) are amplified by the dynamics; over the first
+  // period they agree to 1e-9.
+  const Scene sf = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml",
+                              {"box.bottom=flat", "species.heavy.static_friction=0", "species.heavy.dynamic_friction=0",
+                               "species.light.static_friction=0", "species.light.dynamic_friction=0"});
+  SimulationOptions general;
+  general.general_engine = true;
+  Simulation fast(sf, 4), slow(sf, 4, general);
+  fast.run_period();
+  slow.run_period();
+  const PeriodObservables &a = fast.observables()[0], &b = slow.observables()[0];
+  EXPECT_NEAR(a.E_Hv, b.E_Hv, 1e-9 * b.E_Hv);
+  EXPECT_NEAR(a.E_Lh, b.E_Lh, 1e-9 * b.E_Lh);
+  EXPECT_NEAR(a.impulse_H, b.impulse_H, 1e-9 * std::abs(b.impulse_H));
+  EXPECT_EQ(a.pair_collisions, b.pair_collisions);
+  EXPECT_EQ(a.E_rot, 0.0);
+  EXPECT_EQ(b.E_rot, 0.0);
+}

@@ -67,6 +67,23 @@ CollisionImpulse collide_with_wall(const ContactCoefficients& c, double mass, Gr
   return J;
 }
 
+Vec3 collide_pair_smooth(double alpha, double mass_i, double mass_j, Vec3& vi, Vec3& vj, const Vec3& normal) {
+  const double gn = (vi - vj).dot(normal);
+  if (!(gn < 0.0)) return Vec3::Zero();
+  const Vec3 J = -(1.0 + alpha) * (mass_i * mass_j / (mass_i + mass_j)) * gn * normal;
+  vi += J / mass_i;
+  vj -= J / mass_j;
+  return J;
+}
+
+Vec3 collide_with_wall_smooth(double alpha, double mass, Vec3& v, const Vec3& wall_velocity, const Vec3& normal) {
+  const double gn = (v - wall_velocity).dot(normal);
+  if (!(gn < 0.0)) return Vec3::Zero();
+  const Vec3 J = -(1.0 + alpha) * mass * gn * normal;
+  v += J / mass;
+  return J;
+}
+
 double kinetic_energy(double mass, const GrainMotion& grain) {
   return 0.5 * mass * grain.velocity.squaredNorm() +
          0.5 * moment_of_inertia(mass) * grain.spin.squaredNorm();

@@ -62,6 +62,15 @@ CollisionImpulse collide_pair(const ContactCoefficients& c, double mass_i, doubl
 CollisionImpulse collide_with_wall(const ContactCoefficients& c, double mass, GrainMotion& grain,
                                    const Vec3& wall_velocity, const Vec3& normal);
 
+// The smooth limit of the same law (mu_s = mu_d = 0): no tangential impulse, spins
+// untouched, so only velocities are needed; returns the impulse on i (on the grain).  Equal
+// to collide_pair / collide_with_wall with zero friction (tested), for engines that know
+// statically that a scene is frictionless.
+Vec3 collide_pair_smooth(double restitution, double mass_i, double mass_j, Vec3& velocity_i, Vec3& velocity_j,
+                         const Vec3& normal);
+Vec3 collide_with_wall_smooth(double restitution, double mass, Vec3& velocity, const Vec3& wall_velocity,
+                              const Vec3& normal);
+
 // Kinetic energy, translational + rotational, in m_L (sigma omega)^2.
 double kinetic_energy(double mass, const GrainMotion& grain);
 

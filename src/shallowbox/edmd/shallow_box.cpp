@@ -15,8 +15,8 @@ constexpr double never = std::numeric_limits<double>::infinity();
 inline int wrap(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
 }  // namespace
 
-template <class Drive>
-ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options)
+template <class Drive, bool Rough, bool Bowl>
+ShallowBox<Drive, Rough, Bowl>::ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options)
     : drive_(scene.drive.amplitude),
       gravity_(scene.drive.gravity_acceleration()),
       height_(scene.box.height),
@@ -27,7 +27,13 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
       grain_(std::move(grains)) {
   periodic_ = scene.box.boundaries == HorizontalBoundary::periodic;
   collapse_ = scene.collapse;
-  if (scene.box.bottom == BottomShape::bowl) bowl_ = scene.box.bowl();
+  if (!scene.box.has_plates()) throw std::invalid_argument("ShallowBox needs a shallow box with plates");
+  if (scene.box.bottom == BottomShape::bowl) {
+    if constexpr (!Bowl) throw std::invalid_argument("engine variant without a bowl given a bowl-bottom scene");
+    bowl_ = scene.box.bowl();
+  }
+  if constexpr (!Rough)
+    if (!scene_is_smooth(scene)) throw std::invalid_argument("smooth engine variant given a scene with friction");
   cells_x_ = static_cast<int>(std::floor(length_x_));
   cells_y_ = static_cast<int>(std::floor(length_y_));
   if (cells_x_ < 3 || cells_y_ < 3) throw std::invalid_argument("box side < 3 sigma: too small for the cell lists");
@@ -55,7 +61,7 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
     Grain& g = grain_[i];
     if (g.species < 0 || g.species >= n_species_) throw std::invalid_argument("grain with an unknown species index");
     double bottom = drive_.position(0.0) + grain_radius;
-    if (bowl_) {
+    if (Bowl && bowl_) {
       const double dx = g.position.x() - bowl_->centre_x, dy = g.position.y() - bowl_->centre_y;
       bottom += bowl_->curvature * (dx * dx + dy * dy);
     }
@@ -75,8 +81,8 @@ ShallowBox<Drive>::ShallowBox(const Scene& scene, std::vector<Grain> grains, con
   heap_.build(event_time_);
 }
 
-template <class Drive>
-ContactCoefficients ShallowBox<Drive>::law_for(const ContactCoefficients& law, int i, int k, double approach_speed) {
+template <class Drive, bool Rough, bool Bowl>
+ContactCoefficients ShallowBox<Drive, Rough, Bowl>::law_for(const ContactCoefficients& law, int i, int k, double approach_speed) {
   bool elastic = false;
   if (collapse_.model == CollapseModel::tc)
     elastic = now_ - last_collision_[i] < collapse_.tc_time || (k >= 0 && now_ - last_collision_[k] < collapse_.tc_time);
@@ -89,8 +95,8 @@ ContactCoefficients ShallowBox<Drive>::law_for(const ContactCoefficients& law, i
   return ContactCoefficients{1.0, -1.0, 0.0, 0.0};  // elastic and smooth
 }
 
-template <class Drive>
-void ShallowBox<Drive>::next_period() {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::next_period() {
   // The drive is 2 pi periodic: shifting every stored time by -2 pi changes nothing but
   // keeps them small.  Event order is unchanged (a uniform shift), so the heap stands.
   now_ -= drive_period;
@@ -103,23 +109,23 @@ void ShallowBox<Drive>::next_period() {
   ++periods_;
 }
 
-template <class Drive>
-Vec3 ShallowBox<Drive>::position_at(int i, double t) const {
+template <class Drive, bool Rough, bool Bowl>
+Vec3 ShallowBox<Drive, Rough, Bowl>::position_at(int i, double t) const {
   const double dt = t - updated_[i];
   Vec3 r = grain_[i].position + grain_[i].velocity * dt;
   r.z() -= 0.5 * gravity_ * dt * dt;
   return r;
 }
 
-template <class Drive>
-Vec3 ShallowBox<Drive>::velocity_at(int i, double t) const {
+template <class Drive, bool Rough, bool Bowl>
+Vec3 ShallowBox<Drive, Rough, Bowl>::velocity_at(int i, double t) const {
   Vec3 v = grain_[i].velocity;
   v.z() -= gravity_ * (t - updated_[i]);
   return v;
 }
 
-template <class Drive>
-void ShallowBox<Drive>::synchronise(int i) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::synchronise(int i) {
   const double dt = now_ - updated_[i];
   if (dt > 0.0) {  // kinetic energy integrals over the free flight, exact
     const Grain& g = grain_[i];
@@ -127,22 +133,22 @@ void ShallowBox<Drive>::synchronise(int i) {
     EnergyIntegrals& e = energy_integral_[g.species];
     e.horizontal += 0.5 * m * (g.velocity.x() * g.velocity.x() + g.velocity.y() * g.velocity.y()) * dt;
     e.vertical += 0.5 * m * dt * (vz * vz - vz * gravity_ * dt + gravity_ * gravity_ * dt * dt / 3.0);
-    e.rotational += 0.5 * 0.4 * m * grain_radius * grain_radius * g.spin.squaredNorm() * dt;
+    if constexpr (Rough) e.rotational += 0.5 * 0.4 * m * grain_radius * grain_radius * g.spin.squaredNorm() * dt;
   }
   grain_[i].position = position_at(i, now_);
   grain_[i].velocity = velocity_at(i, now_);
   updated_[i] = now_;
 }
 
-template <class Drive>
-int ShallowBox<Drive>::cell_of(const Vec3& r) const {
+template <class Drive, bool Rough, bool Bowl>
+int ShallowBox<Drive, Rough, Bowl>::cell_of(const Vec3& r) const {
   const int cx = std::clamp(static_cast<int>(r.x() / cell_x_), 0, cells_x_ - 1);
   const int cy = std::clamp(static_cast<int>(r.y() / cell_y_), 0, cells_y_ - 1);
   return cy * cells_x_ + cx;
 }
 
-template <class Drive>
-void ShallowBox<Drive>::insert_in_cell(int i, int cell) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::insert_in_cell(int i, int cell) {
   cell_[i] = cell;
   prev_[i] = -1;
   next_[i] = head_[cell];
@@ -150,16 +156,16 @@ void ShallowBox<Drive>::insert_in_cell(int i, int cell) {
   head_[cell] = i;
 }
 
-template <class Drive>
-void ShallowBox<Drive>::remove_from_cell(int i) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::remove_from_cell(int i) {
   if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
   else head_[cell_[i]] = next_[i];
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
 
-template <class Drive>
+template <class Drive, bool Rough, bool Bowl>
 template <class F>
-void ShallowBox<Drive>::for_each_neighbour(int i, F&& f) const {
+void ShallowBox<Drive, Rough, Bowl>::for_each_neighbour(int i, F&& f) const {
   const int cx = cell_[i] % cells_x_, cy = cell_[i] / cells_x_;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
@@ -172,8 +178,8 @@ void ShallowBox<Drive>::for_each_neighbour(int i, F&& f) const {
     }
 }
 
-template <class Drive>
-void ShallowBox<Drive>::predict(int i) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::predict(int i) {
   Event best;
   double best_time = now_ + options_.horizon;  // re-predict then if nothing comes first
   const Vec3 r = position_at(i, now_), v = velocity_at(i, now_);
@@ -197,7 +203,7 @@ void ShallowBox<Drive>::predict(int i) {
     }
   }
   // Plates: core's first-contact solver, statically specialised to the drive.
-  const PlateGap bottom = bowl_ ? bottom_gap_bowl(now_, r.x(), r.y(), r.z(), v.x(), v.y(), v.z(), gravity_, *bowl_)
+  const PlateGap bottom = Bowl && bowl_ ? bottom_gap_bowl(now_, r.x(), r.y(), r.z(), v.x(), v.y(), v.z(), gravity_, *bowl_)
                                 : bottom_gap(now_, r.z(), v.z(), gravity_);
   const ContactResult b = first_plate_contact(drive_, bottom, best_time, options_.contact);
   if (b.status == ContactStatus::contact && b.time < best_time) best_time = b.time, best = {-1, 0, 0, EventType::bottom};
@@ -220,8 +226,27 @@ void ShallowBox<Drive>::predict(int i) {
   event_time_[i] = best_time;
 }
 
-template <class Drive>
-void ShallowBox<Drive>::process_top() {
+template <class Drive, bool Rough, bool Bowl>
+Vec3 ShallowBox<Drive, Rough, Bowl>::collide_with_plate_or_wall(int i, const Vec3& normal) {
+  Grain& g = grain_[i];
+  const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
+  if constexpr (Rough) {
+    GrainMotion m{g.velocity, g.spin};
+    const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
+    const CollisionImpulse J =
+        collide_with_wall(law_for(wall_law_[g.species], i, -1, approach), mass_[g.species], m, wall_velocity, normal);
+    g.velocity = m.velocity;
+    g.spin = m.spin;
+    return J.normal + J.tangential;
+  } else {
+    const double approach = -(g.velocity - wall_velocity).dot(normal);
+    return collide_with_wall_smooth(law_for(wall_law_[g.species], i, -1, approach).normal_restitution,
+                                    mass_[g.species], g.velocity, wall_velocity, normal);
+  }
+}
+
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::process_top() {
   const int i = heap_.top();
   const Event e = event_[i];
   const double t = event_time_[i];
@@ -266,13 +291,7 @@ void ShallowBox<Drive>::process_top() {
       synchronise(i);
       Vec3 normal = Vec3::Zero();
       normal(e.partner) = -static_cast<double>(e.direction);  // into the grain
-      GrainMotion m{grain_[i].velocity, grain_[i].spin};
-      const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
-      const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
-      collide_with_wall(law_for(wall_law_[grain_[i].species], i, -1, approach), mass_[grain_[i].species], m,
-                        wall_velocity, normal);
-      grain_[i].velocity = m.velocity;
-      grain_[i].spin = m.spin;
+      collide_with_plate_or_wall(i, normal);
       ++collision_count_[i];
       ++wall_collisions_;
       break;
@@ -282,21 +301,15 @@ void ShallowBox<Drive>::process_top() {
       synchronise(i);
       const bool lid = e.type == EventType::lid;
       Vec3 normal(0.0, 0.0, lid ? -1.0 : 1.0);
-      if (bowl_ && !lid) {  // the bowl's surface normal, (-dz/dx, -dz/dy, 1) normalised
+      if (Bowl && bowl_ && !lid) {  // the bowl's surface normal, (-dz/dx, -dz/dy, 1) normalised
         const double c2 = 2.0 * bowl_->curvature;
         normal = Vec3(-c2 * (grain_[i].position.x() - bowl_->centre_x), -c2 * (grain_[i].position.y() - bowl_->centre_y), 1.0)
                      .normalized();
       }
-      GrainMotion m{grain_[i].velocity, grain_[i].spin};
-      const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
-      const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
-      const CollisionImpulse J = collide_with_wall(law_for(wall_law_[grain_[i].species], i, -1, approach),
-                                                   mass_[grain_[i].species], m, wall_velocity, normal);
-      grain_[i].velocity = m.velocity;
-      grain_[i].spin = m.spin;
+      const Vec3 J = collide_with_plate_or_wall(i, normal);
       ++collision_count_[i];
       ++plate_collisions_;
-      if (on_plate_impact) on_plate_impact({i, lid, periods_, now_, m.velocity.z(), (J.normal + J.tangential).z()});
+      if (on_plate_impact) on_plate_impact({i, lid, periods_, now_, grain_[i].velocity.z(), J.z()});
       break;
     }
     case EventType::pair: {
@@ -312,14 +325,20 @@ void ShallowBox<Drive>::process_top() {
         else if (dr.y() < -0.5 * length_y_) dr.y() += length_y_;
       }
       const int si = grain_[i].species, sk = grain_[k].species;
-      GrainMotion a{grain_[i].velocity, grain_[i].spin}, b{grain_[k].velocity, grain_[k].spin};
       const Vec3 n = dr.normalized();
-      const double approach = -pair_contact_velocity(a, b, n).dot(n);
-      collide_pair(law_for(pair_law_[si * n_species_ + sk], i, k, approach), mass_[si], mass_[sk], a, b, n);
-      grain_[i].velocity = a.velocity;
-      grain_[i].spin = a.spin;
-      grain_[k].velocity = b.velocity;
-      grain_[k].spin = b.spin;
+      if constexpr (Rough) {
+        GrainMotion a{grain_[i].velocity, grain_[i].spin}, b{grain_[k].velocity, grain_[k].spin};
+        const double approach = -pair_contact_velocity(a, b, n).dot(n);
+        collide_pair(law_for(pair_law_[si * n_species_ + sk], i, k, approach), mass_[si], mass_[sk], a, b, n);
+        grain_[i].velocity = a.velocity;
+        grain_[i].spin = a.spin;
+        grain_[k].velocity = b.velocity;
+        grain_[k].spin = b.spin;
+      } else {  // no spin work: core's smooth limit of the same law
+        const double approach = -(grain_[i].velocity - grain_[k].velocity).dot(n);
+        collide_pair_smooth(law_for(pair_law_[si * n_species_ + sk], i, k, approach).normal_restitution, mass_[si],
+                            mass_[sk], grain_[i].velocity, grain_[k].velocity, n);
+      }
       ++collision_count_[i];
       ++collision_count_[k];
       ++pair_collisions_;
@@ -336,8 +355,8 @@ void ShallowBox<Drive>::process_top() {
 #endif
 }
 
-template <class Drive>
-void ShallowBox<Drive>::check_no_overlap(int i) const {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::check_no_overlap(int i) const {
   const Vec3 ri = position_at(i, now_);
   for_each_neighbour(i, [&](int k, const Vec3& shift) {
     const double d = (ri - position_at(k, now_) - shift).norm();
@@ -350,8 +369,8 @@ void ShallowBox<Drive>::check_no_overlap(int i) const {
   });
 }
 
-template <class Drive>
-void ShallowBox<Drive>::run_until(double t) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::run_until(double t) {
   while (true) {
     // The target in local time; at each period boundary, rebase and go on.
     const double local_target = std::min(t - static_cast<double>(periods_) * drive_period, drive_period);
@@ -365,15 +384,15 @@ void ShallowBox<Drive>::run_until(double t) {
   }
 }
 
-template <class Drive>
-void ShallowBox<Drive>::run_to_local_time(double t) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::run_to_local_time(double t) {
   SB_ASSERT(t >= now_ && t < drive_period, "run_to_local_time outside the current period");
   while (!heap_.empty() && event_time_[heap_.top()] <= t) process_top();
   now_ = std::max(now_, t);
 }
 
-template <class Drive>
-void ShallowBox<Drive>::run_periods(std::int64_t n) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::run_periods(std::int64_t n) {
   const std::int64_t target = periods_ + n;
   while (periods_ < target) {
     while (!heap_.empty() && event_time_[heap_.top()] <= drive_period) process_top();
@@ -382,14 +401,14 @@ void ShallowBox<Drive>::run_periods(std::int64_t n) {
   }
 }
 
-template <class Drive>
-const std::vector<Grain>& ShallowBox<Drive>::grains() {
+template <class Drive, bool Rough, bool Bowl>
+const std::vector<Grain>& ShallowBox<Drive, Rough, Bowl>::grains() {
   for (int i = 0; i < static_cast<int>(grain_.size()); ++i) synchronise(i);
   return grain_;
 }
 
-template <class Drive>
-std::int64_t ShallowBox<Drive>::overlaps(double tolerance) {
+template <class Drive, bool Rough, bool Bowl>
+std::int64_t ShallowBox<Drive, Rough, Bowl>::overlaps(double tolerance) {
   grains();
   std::int64_t count = 0;
   const double limit = (1.0 - tolerance) * (1.0 - tolerance);
@@ -400,8 +419,8 @@ std::int64_t ShallowBox<Drive>::overlaps(double tolerance) {
   return count;
 }
 
-template <class Drive>
-typename ShallowBox<Drive>::State ShallowBox<Drive>::state() {
+template <class Drive, bool Rough, bool Bowl>
+typename ShallowBox<Drive, Rough, Bowl>::State ShallowBox<Drive, Rough, Bowl>::state() {
   SB_ASSERT(now_ == 0.0, "state() between periods");
   State st;
   st.periods = periods_;
@@ -415,8 +434,8 @@ typename ShallowBox<Drive>::State ShallowBox<Drive>::state() {
   return st;
 }
 
-template <class Drive>
-void ShallowBox<Drive>::restore(const State& st) {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
   if (st.grains.size() != grain_.size() || st.last_collision.size() != grain_.size())
     throw std::invalid_argument("checkpoint holds a different number of grains");
   for (int i = 0; i < static_cast<int>(grain_.size()); ++i) remove_from_cell(i);
@@ -435,8 +454,8 @@ void ShallowBox<Drive>::restore(const State& st) {
   rebuild_events();
 }
 
-template <class Drive>
-void ShallowBox<Drive>::rebuild_events() {
+template <class Drive, bool Rough, bool Bowl>
+void ShallowBox<Drive, Rough, Bowl>::rebuild_events() {
   grains();
   std::fill(collision_count_.begin(), collision_count_.end(), 0);
   last_instant_ = -1.0;
@@ -445,7 +464,22 @@ void ShallowBox<Drive>::rebuild_events() {
   heap_.build(event_time_);
 }
 
-template class ShallowBox<SineDrive>;
-template class ShallowBox<BiparabolicDrive>;
+bool scene_is_smooth(const Scene& scene) {
+  for (std::size_t a = 0; a < scene.species.size(); ++a) {
+    if (scene.species[a].coefficients.static_friction > 0.0) return false;
+    for (std::size_t b = 0; b < scene.species.size(); ++b)
+      if (scene.pair_coefficients(static_cast<int>(a), static_cast<int>(b)).static_friction > 0.0) return false;
+  }
+  return true;
+}
+
+template class ShallowBox<SineDrive, true, true>;
+template class ShallowBox<SineDrive, true, false>;
+template class ShallowBox<SineDrive, false, true>;
+template class ShallowBox<SineDrive, false, false>;
+template class ShallowBox<BiparabolicDrive, true, true>;
+template class ShallowBox<BiparabolicDrive, true, false>;
+template class ShallowBox<BiparabolicDrive, false, true>;
+template class ShallowBox<BiparabolicDrive, false, false>;
 
 }  // namespace shallowbox::edmd

@@ -3,7 +3,8 @@
 // and lid moving as Z(t), gravity, rough spheres (core's collision law with spin), several
 // species, periodic sides or hard side walls moving with the box, flat or bowl bottom.
 // Templated on the drive type so a biparabolic scene does no iterative root finding and a
-// sine scene no piece bookkeeping.  The scene's inelastic-collapse rule (physics.md) makes a
+// sine scene no piece bookkeeping, and on whether grains are rough (spin) and the bottom
+// may be a bowl, so a frictionless or flat scene pays nothing for those.  The scene's inelastic-collapse rule (physics.md) makes a
 // collision elastic and smooth (alpha = 1, no tangential impulse) when either grain collided
 // less than t_c ago (TC model) or the normal approach is slower than the cutoff; each use is
 // counted.  Time is kept as whole periods plus a local time in [0, 2 pi): every period all
@@ -72,7 +73,15 @@ struct ShallowBoxOptions {
   std::int64_t max_events_at_one_instant = 100000;  // more is an inelastic collapse: stop
 };
 
-template <class Drive>
+// True when no contact of the scene has friction (mu_s = 0 for every species and pair):
+// such a scene can run on the smooth engine variant (no spin work).
+bool scene_is_smooth(const Scene& scene);
+
+// Rough: friction and spin (core's full law) or the smooth limit only.  Bowl: the bowl
+// bottom is possible, or the scene is known flat.  The general variant <Drive, true, true>
+// runs any shallow scene; the others refuse a scene they cannot run (std::invalid_argument)
+// and cost nothing for what they leave out (PERFORMANCE.md measures the difference).
+template <class Drive, bool Rough = true, bool Bowl = true>
 class ShallowBox {
  public:
   // Throws std::invalid_argument for grains outside the box or overlapping, or an unknown
@@ -129,6 +138,8 @@ class ShallowBox {
   // Debug builds (SHALLOWBOX_CHECKS), after every event: throws std::runtime_error naming
   // the pair if grain i overlaps a neighbour.
   void check_no_overlap(int i) const;
+  // A side wall or plate (normal into the grain) hits grain i; returns the impulse on it.
+  Vec3 collide_with_plate_or_wall(int i, const Vec3& normal);
   void predict(int i);
   void process_top();
   template <class F>
@@ -164,7 +175,13 @@ class ShallowBox {
   std::int64_t pair_collisions_ = 0, plate_collisions_ = 0, wall_collisions_ = 0, events_ = 0;
 };
 
-extern template class ShallowBox<SineDrive>;
-extern template class ShallowBox<BiparabolicDrive>;
+extern template class ShallowBox<SineDrive, true, true>;
+extern template class ShallowBox<SineDrive, true, false>;
+extern template class ShallowBox<SineDrive, false, true>;
+extern template class ShallowBox<SineDrive, false, false>;
+extern template class ShallowBox<BiparabolicDrive, true, true>;
+extern template class ShallowBox<BiparabolicDrive, true, false>;
+extern template class ShallowBox<BiparabolicDrive, false, true>;
+extern template class ShallowBox<BiparabolicDrive, false, false>;
 
 }  // namespace shallowbox::edmd

@@ -48,15 +48,33 @@ std::vector<Grain> random_mixture(const Scene& scene, std::uint64_t seed) {
   return grains;
 }
 
-Simulation::Engine Simulation::make_engine(const Scene& scene, std::vector<Grain> grains) {
-  if (scene.drive.waveform == WaveformKind::sine)
-    return Engine(std::in_place_type<ShallowBox<SineDrive>>, scene, std::move(grains));
-  return Engine(std::in_place_type<ShallowBox<BiparabolicDrive>>, scene, std::move(grains));
+namespace {
+template <class Drive>
+Simulation::Engine engine_for(const Scene& scene, std::vector<Grain> grains, bool rough, bool bowl) {
+  using E = Simulation::Engine;
+  if (rough && bowl) return E(std::in_place_type<ShallowBox<Drive, true, true>>, scene, std::move(grains));
+  if (rough) return E(std::in_place_type<ShallowBox<Drive, true, false>>, scene, std::move(grains));
+  if (bowl) return E(std::in_place_type<ShallowBox<Drive, false, true>>, scene, std::move(grains));
+  return E(std::in_place_type<ShallowBox<Drive, false, false>>, scene, std::move(grains));
+}
+}  // namespace
+
+Simulation::Engine Simulation::make_engine(const Scene& scene, std::vector<Grain> grains, bool general) {
+  const bool rough = general || !scene_is_smooth(scene), bowl = general || scene.box.bottom == BottomShape::bowl;
+  if (scene.drive.waveform == WaveformKind::sine) return engine_for<SineDrive>(scene, std::move(grains), rough, bowl);
+  return engine_for<BiparabolicDrive>(scene, std::move(grains), rough, bowl);
+}
+
+std::string Simulation::engine_variant() const {
+  static const char* names[] = {"sine, rough, bowl",        "sine, rough, flat",        "sine, smooth, bowl",
+                                "sine, smooth, flat",       "biparabolic, rough, bowl", "biparabolic, rough, flat",
+                                "biparabolic, smooth, bowl", "biparabolic, smooth, flat"};
+  return names[engine_->index()];
 }
 
 Simulation::Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options)
     : scene_(scene), options_(options), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
-  engine_.emplace(make_engine(scene, random_mixture(scene, seed)));
+  engine_.emplace(make_engine(scene, random_mixture(scene, seed), options.general_engine));
   attach();
 }
 
@@ -230,7 +248,7 @@ Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoi
   rows_.resize(rows);
   for (auto& r : rows_) get(in, r);
   if (!in) fail("truncated checkpoint");
-  engine_.emplace(make_engine(scene, st.grains));
+  engine_.emplace(make_engine(scene, st.grains, options.general_engine));
   std::visit([&](auto& e) { e.restore(st); }, *engine_);
   attach();
 }

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct PeriodObservables {
 
 struct SimulationOptions {
   std::int64_t checkpoint_every = 100;  // periods
+  // Run the general engine variant (rough grains, bowl possible) even for a smooth or flat
+  // scene; the result is the same physics, only slower (for benchmarks and cross-checks).
+  bool general_engine = false;
 };
 
 class Simulation {
@@ -51,9 +55,17 @@ class Simulation {
   std::int64_t overlaps();
   const std::vector<Grain>& grains();
 
+  // The drive, rough or smooth grains, bowl or flat bottom: each scene gets the variant
+  // that does only what it declares.
+  using Engine = std::variant<ShallowBox<SineDrive, true, true>, ShallowBox<SineDrive, true, false>,
+                              ShallowBox<SineDrive, false, true>, ShallowBox<SineDrive, false, false>,
+                              ShallowBox<BiparabolicDrive, true, true>, ShallowBox<BiparabolicDrive, true, false>,
+                              ShallowBox<BiparabolicDrive, false, true>, ShallowBox<BiparabolicDrive, false, false>>;
+  // Which engine variant runs this simulation, e.g. "biparabolic, rough, bowl".
+  std::string engine_variant() const;
+
  private:
-  using Engine = std::variant<ShallowBox<SineDrive>, ShallowBox<BiparabolicDrive>>;
-  static Engine make_engine(const Scene& scene, std::vector<Grain> grains);
+  static Engine make_engine(const Scene& scene, std::vector<Grain> grains, bool general);
   void attach();
   Scene scene_;
   SimulationOptions options_;
