@@ -32,4 +32,22 @@ int species_or_throw(const Scene& scene, const std::string& name) {
   throw BadInput("--species " + name + ": expected a species of the scene (" + names + ")");
 }
 
+maps::ScanAxis parse_scan_axis(const std::string& text) {
+  const auto eq = text.find('=');
+  maps::ScanAxis a;
+  if (eq != std::string::npos) {
+    a.key = text.substr(0, eq);
+    double from = 0, to = 0;
+    int n = 0;
+    char tail = 0;
+    if (std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &n, &tail) == 3 && n >= 1 && n <= 100000) {
+      a.from = from;
+      a.to = to;
+      a.count = n;
+      return a;
+    }
+  }
+  throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT, e.g. drive.amplitude=0.02:0.2:1000 (1 <= COUNT <= 100000)");
+}
+
 }  // namespace shallowbox::cli

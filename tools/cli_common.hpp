@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "shallowbox/core/scene.hpp"
+#include "shallowbox/maps/scan.hpp"
 
 namespace shallowbox::cli {
 
@@ -37,6 +38,9 @@ std::string number_text(double x);
 // saying that a periodic_3d scene has no plates for the maps tier).
 int species_or_throw(const Scene& scene, const std::string& name);
 
+// A scan axis KEY=FROM:TO:COUNT (1 <= COUNT <= 100000), or BadInput saying so.
+maps::ScanAxis parse_scan_axis(const std::string& text);
+
 // Each command registers itself with a callback that returns the exit status.
 using CommandRunner = std::function<int()>;
 void register_check(CLI::App& app, CommandRunner& run);
@@ -46,5 +50,7 @@ void register_scan(CLI::App& app, CommandRunner& run);
 void register_simulate(CLI::App& app, CommandRunner& run);
 void register_picture(CLI::App& app, CommandRunner& run);
 void register_analyze(CLI::App& app, CommandRunner& run);
+void register_lattice(CLI::App& app, CommandRunner& run);
+void register_lattice_scan(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -2,5 +2,6 @@
 add_subdirectory(core)
 add_subdirectory(maps)
 add_subdirectory(edmd)
+add_subdirectory(lattice)
 add_subdirectory(analysis)
-# lattice, calibration: added by their issues (#6, #7).
+# calibration: added by its issue (#7).

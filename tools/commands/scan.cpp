@@ -12,29 +12,6 @@
 namespace shallowbox::cli {
 
 
-namespace {
-
-maps::ScanAxis parse_axis(const std::string& text) {
-  // KEY=a:b:n
-  const auto eq = text.find('=');
-  maps::ScanAxis a;
-  if (eq != std::string::npos) {
-    a.key = text.substr(0, eq);
-    double from = 0, to = 0;
-    int n = 0;
-    char tail = 0;
-    if (std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &n, &tail) == 3 && n >= 1 && n <= 100000) {
-      a.from = from;
-      a.to = to;
-      a.count = n;
-      return a;
-    }
-  }
-  throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT, e.g. drive.amplitude=0.02:0.2:1000 (1 <= COUNT <= 100000)");
-}
-
-}  // namespace
-
 void register_scan(CLI::App& app, CommandRunner& run) {
   auto* cmd = app.add_subcommand(
       "scan",
@@ -80,7 +57,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       if (a->basins.empty() && (a->params.empty() || a->params.size() > 2))
         throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT (or --basins)");
       std::vector<maps::ScanAxis> axes;
-      for (const auto& p : a->params) axes.push_back(parse_axis(p));
+      for (const auto& p : a->params) axes.push_back(parse_scan_axis(p));
       Progress progress("scan");
       std::vector<maps::Attractor> cells;
       std::ostringstream csv;

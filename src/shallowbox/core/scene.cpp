@@ -191,6 +191,25 @@ std::string to_toml(const Scene& s) {
     w.header("[lattice]");
     w.key("seed", std::to_string(s.lattice->seed));
     w.key("periods", std::to_string(s.lattice->periods), "T");
+    const LatticeSettings& l = *s.lattice;
+    if (l.sites) w.key("sites", std::to_string(*l.sites));
+    else w.comment("sites: derived, the count of species \"heavy\"");
+    w.key("impurity_fraction", num(l.impurity_fraction));
+    w.key("hole_fraction", num(l.hole_fraction));
+    w.key("edge_trigger", num(l.edge_trigger), "per period");
+    w.key("impurity_trigger", num(l.impurity_trigger), "per period and impurity neighbour");
+    w.key("propagation", num(l.propagation));
+    w.key("compaction_threshold", num(l.compaction_threshold));
+    w.key("compaction_width", num(l.compaction_width));
+    w.key("impurity_damping", num(l.impurity_damping));
+    w.key("expansion", num(l.expansion));
+    w.key("recompression_rate", num(l.recompression_rate), "per period");
+    if (l.relaxation_rate) w.key("relaxation_rate", num(*l.relaxation_rate), "per period");
+    else w.comment("relaxation_rate: derived, 1 - |transverse multiplier| of the heavy fixed point");
+    if (l.excitation_energy) w.key("excitation_energy", num(*l.excitation_energy), "m_L (sigma omega)^2");
+    else w.comment("excitation_energy: derived, the heavy fixed point's energy (maps tier)");
+    if (l.quiescent_energy) w.key("quiescent_energy", num(*l.quiescent_energy), "m_L (sigma omega)^2");
+    else w.comment("quiescent_energy: derived, 1% of excitation_energy");
   }
   if (s.simulation) {
     w.header("[simulation]");

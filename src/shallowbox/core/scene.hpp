@@ -99,9 +99,21 @@ struct MapsSettings {
   int phase_samples = 64;  // starting phases scanned for fixed points
   bool operator==(const MapsSettings&) const = default;
 };
+// The lattice chain-reaction model (docs/lattice.md).  Unset optionals are derived from the
+// scene: sites = count of the species "heavy"; excitation_energy = that species' stable
+// fixed-point energy (maps tier); relaxation_rate = 1 - |its transverse multiplier|.
 struct LatticeSettings {
   std::uint64_t seed = 1;
   long periods = 10000;
+  std::optional<long> sites;
+  double impurity_fraction = 0.02, hole_fraction = 0.0;
+  double edge_trigger = 1e-4, impurity_trigger = 1e-4;  // per period
+  double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05, impurity_damping = 0.5;
+  double expansion = 0.5, recompression_rate = 5e-3;  // recompression per period
+  std::optional<double> relaxation_rate, excitation_energy;
+  // E_Hh of a locked cluster, m_L (sigma omega)^2; unset: 1% of excitation_energy, so that
+  // the analysis' burst threshold (5x baseline) means ~5% of the cluster excited.
+  std::optional<double> quiescent_energy;
   bool operator==(const LatticeSettings&) const = default;
 };
 struct SimulationSettings {

@@ -442,6 +442,30 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   LatticeSettings l;
   l.seed = read_seed(r, l.seed);
   l.periods = r.integer("periods", l.periods, 1, "drive periods T to run");
+  if (r.has("sites")) l.sites = r.integer("sites", std::nullopt, 7, "lattice sites of the cluster");
+  const Bound fraction = closed_interval(0.0, 1.0);
+  l.impurity_fraction = r.number("impurity_fraction", l.impurity_fraction, fraction, "share of sites holding light grains");
+  l.hole_fraction = r.number("hole_fraction", l.hole_fraction, fraction, "share of empty sites");
+  l.edge_trigger = r.number("edge_trigger", l.edge_trigger, fraction, "excitation probability per period of an edge grain");
+  l.impurity_trigger = r.number("impurity_trigger", l.impurity_trigger, fraction,
+                                "excitation probability per period and impurity neighbour");
+  l.propagation = r.number("propagation", l.propagation, fraction, "front passing probability at full compaction");
+  l.compaction_threshold = r.number("compaction_threshold", l.compaction_threshold, fraction,
+                                    "compaction at which passing is half as likely");
+  l.compaction_width = r.number("compaction_width", l.compaction_width, greater_than(0.0), "width of that step");
+  l.impurity_damping = r.number("impurity_damping", l.impurity_damping, fraction, "passing lost per impurity neighbour");
+  l.expansion = r.number("expansion", l.expansion, fraction, "compaction lost by a site when its grain is excited");
+  l.recompression_rate = r.number("recompression_rate", l.recompression_rate, fraction, "per period");
+  if (r.has("relaxation_rate"))
+    l.relaxation_rate = r.number("relaxation_rate", std::nullopt, fraction, "excited grains relaxing per period");
+  if (r.has("excitation_energy"))
+    l.excitation_energy = r.number("excitation_energy", std::nullopt, greater_than(0.0),
+                                   "horizontal energy of an excited grain, m_L (sigma omega)^2");
+  if (r.has("quiescent_energy"))
+    l.quiescent_energy = r.number("quiescent_energy", std::nullopt, at_least(0.0), "E_Hh of a locked cluster");
+  if (l.impurity_fraction + l.hole_fraction >= 1.0)
+    errors.add(errors.where(t.source()) + ": lattice.impurity_fraction + lattice.hole_fraction = " +
+               detail::toml_float(l.impurity_fraction + l.hole_fraction) + ": expected < 1 (some heavy grains)");
   r.finish();
   return l;
 }

@@ -1,0 +1,220 @@
+#include "shallowbox/lattice/chain_reaction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace shallowbox::lattice {
+
+namespace {
+void require(bool ok, const char* name, double value, const char* range) {
+  if (!ok) throw std::invalid_argument(std::string("lattice.") + name + " = " + std::to_string(value) + ": expected " + range);
+}
+// splitmix64, to seed xoshiro256** from one number (Vigna's recommendation).
+std::uint64_t splitmix(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+}  // namespace
+
+double ChainReaction::uniform() {
+  // xoshiro256** (Blackman & Vigna 2018): the model draws ~10^8 numbers per second, which
+  // std::mt19937_64 would make the bottleneck; Debian 12's Boost (1.74) has no xoshiro.
+  const std::uint64_t result = rotl(rng_[1] * 5, 7) * 9, t = rng_[1] << 17;
+  rng_[2] ^= rng_[0], rng_[3] ^= rng_[1], rng_[1] ^= rng_[2], rng_[0] ^= rng_[3], rng_[2] ^= t;
+  rng_[3] = rotl(rng_[3], 45);
+  return static_cast<double>(result >> 11) * 0x1.0p-53;
+}
+
+ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
+  require(p.sites >= 7, "sites", static_cast<double>(p.sites), ">= 7");
+  require(p.impurity_fraction >= 0 && p.hole_fraction >= 0 && p.impurity_fraction + p.hole_fraction < 1, "impurity_fraction",
+          p.impurity_fraction, "impurity_fraction, hole_fraction >= 0 with sum < 1");
+  for (auto [name, v] : {std::pair{"edge_trigger", p.edge_trigger}, {"impurity_trigger", p.impurity_trigger},
+                         {"propagation", p.propagation}, {"impurity_damping", p.impurity_damping},
+                         {"expansion", p.expansion}, {"recompression_rate", p.recompression_rate},
+                         {"relaxation_rate", p.relaxation_rate}, {"compaction_threshold", p.compaction_threshold}})
+    require(v >= 0 && v <= 1, name, v, "a probability or fraction in [0, 1]");
+  require(p.compaction_width > 0, "compaction_width", p.compaction_width, "> 0");
+  require(p.excitation_energy > 0, "excitation_energy", p.excitation_energy, "> 0");
+  require(p.quiescent_energy >= 0, "quiescent_energy", p.quiescent_energy, ">= 0");
+  std::uint64_t s = p.seed;
+  for (auto& r : rng_) r = splitmix(s);
+  // The `sites` triangular-lattice points nearest the centre (ties by angle: deterministic).
+  const long R = static_cast<long>(std::ceil(std::sqrt(static_cast<double>(p.sites)))) + 2;
+  struct Point {
+    long i, j;
+    double x, y, r2, angle;
+  };
+  std::vector<Point> pts;
+  for (long i = -R; i <= R; ++i)
+    for (long j = -R; j <= R; ++j) {
+      const double x = static_cast<double>(i) + 0.5 * static_cast<double>(j), y = std::sqrt(3.0) / 2 * static_cast<double>(j);
+      pts.push_back({i, j, x, y, x * x + y * y, std::atan2(y, x)});
+    }
+  std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) {
+    return a.r2 != b.r2 ? a.r2 < b.r2 - 1e-9 : a.angle < b.angle;
+  });
+  pts.resize(static_cast<std::size_t>(p.sites));
+  const long n = p.sites;
+  std::vector<long> index(static_cast<std::size_t>((2 * R + 1) * (2 * R + 1)), -1);
+  auto key = [&](long i, long j) { return static_cast<std::size_t>((i + R) * (2 * R + 1) + (j + R)); };
+  for (long k = 0; k < n; ++k) index[key(pts[k].i, pts[k].j)] = k;
+  neighbour_.assign(static_cast<std::size_t>(6 * n), -1);
+  const long di[6] = {1, -1, 0, 0, 1, -1}, dj[6] = {0, 0, 1, -1, -1, 1};
+  for (long k = 0; k < n; ++k) {
+    x_.push_back(pts[k].x), y_.push_back(pts[k].y);
+    for (int d = 0; d < 6; ++d) {
+      const long i = pts[k].i + di[d], j = pts[k].j + dj[d];
+      if (std::abs(i) <= R && std::abs(j) <= R) neighbour_[6 * k + d] = static_cast<std::int32_t>(index[key(i, j)]);
+    }
+  }
+  // Impurities and holes at random sites (seeded), heavy grains elsewhere.
+  kind_.assign(static_cast<std::size_t>(n), heavy);
+  std::vector<long> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0L);
+  for (long k = n - 1; k > 0; --k) std::swap(order[k], order[static_cast<long>(uniform() * static_cast<double>(k + 1))]);
+  const long impurities = std::lround(p.impurity_fraction * static_cast<double>(n)),
+             holes = std::lround(p.hole_fraction * static_cast<double>(n));
+  for (long k = 0; k < impurities + holes && k < n; ++k) kind_[order[k]] = k < impurities ? impurity : hole;
+  heavy_ = static_cast<long>(std::count(kind_.begin(), kind_.end(), heavy));
+  impurity_neighbours_.assign(static_cast<std::size_t>(n), 0);
+  trigger_probability_.assign(static_cast<std::size_t>(n), 0.0);
+  double cx = 0, cy = 0;
+  for (long k = 0; k < n; ++k)
+    if (kind_[k] == heavy) cx += x_[k], cy += y_[k];
+  cx /= static_cast<double>(std::max(1L, heavy_)), cy /= static_cast<double>(std::max(1L, heavy_));
+  double r2 = 0;
+  for (long k = 0; k < n; ++k) {
+    if (kind_[k] != heavy) continue;
+    r2 += (x_[k] - cx) * (x_[k] - cx) + (y_[k] - cy) * (y_[k] - cy);
+    bool edge = false;
+    for (int d = 0; d < 6; ++d) {
+      const int m = neighbour_[6 * k + d];
+      if (m < 0) edge = true;
+      else if (kind_[m] == impurity) ++impurity_neighbours_[k];
+    }
+    double quiet = edge ? 1.0 - p.edge_trigger : 1.0;
+    quiet *= std::pow(1.0 - p.impurity_trigger, impurity_neighbours_[k]);
+    trigger_probability_[k] = 1.0 - quiet;
+    if (trigger_probability_[k] > 0) edge_or_impurity_.push_back(static_cast<std::int32_t>(k));
+  }
+  delta0_ = std::sqrt(r2 / static_cast<double>(std::max(1L, heavy_)));
+  compaction_.assign(static_cast<std::size_t>(n), 1.0);
+  excited_.assign(static_cast<std::size_t>(n), 0);
+  reached_.assign(static_cast<std::size_t>(n), 0);
+}
+
+long ChainReaction::edge_sites() const {
+  long e = 0;
+  for (std::size_t k = 0; k < kind_.size(); ++k) {
+    if (kind_[k] != heavy) continue;
+    for (int d = 0; d < 6; ++d)
+      if (neighbour_[6 * k + d] < 0) {
+        ++e;
+        break;
+      }
+  }
+  return e;
+}
+
+void ChainReaction::step() {
+  next_active_.clear();
+  std::int64_t fresh = 0;
+  auto excite = [&](int k) {
+    excited_[k] = 1;
+    compaction_[k] *= 1.0 - p_.expansion;
+    reached_[k] = 1;
+    next_active_.push_back(k);
+    ++fresh;
+  };
+  // 4. relaxation of the grains excited before this step (the newly excited wait a step)
+  std::size_t kept = 0;
+  for (int k : excited_list_) {
+    if (uniform() < p_.relaxation_rate) excited_[k] = 0;
+    else excited_list_[kept++] = k;
+  }
+  excited_list_.resize(kept);
+  // 1. triggers
+  for (int k : edge_or_impurity_)
+    if (!excited_[k] && uniform() < trigger_probability_[k]) excite(k);
+  // 2.-3. fronts: a grain passes its excitation on once, in the step after its own
+  const double damping = 1.0 - p_.impurity_damping;
+  for (int k : active_) {
+    for (int d = 0; d < 6; ++d) {
+      const int m = neighbour_[6 * k + d];
+      if (m < 0 || kind_[m] != heavy || excited_[m]) continue;
+      double prob = p_.propagation / (1.0 + std::exp(-(compaction_[m] - p_.compaction_threshold) / p_.compaction_width));
+      for (int q = 0; q < impurity_neighbours_[m]; ++q) prob *= damping;
+      if (uniform() < prob) excite(m);
+    }
+  }
+  excited_list_.insert(excited_list_.end(), next_active_.begin(), next_active_.end());
+  // 5. recompression of every site not excited (vectorisable: one FMA per site)
+  const std::size_t n = compaction_.size();
+  const double r = p_.recompression_rate;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double grow = excited_[k] ? 0.0 : r;
+    compaction_[k] += grow * (1.0 - compaction_[k]);
+  }
+  std::swap(active_, next_active_);
+  ++periods_;
+  site_updates_ += static_cast<std::int64_t>(n);
+  // Observables
+  double c = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (kind_[k] == heavy) c += compaction_[k];
+  const double h = static_cast<double>(std::max(1L, heavy_));
+  last_.excited_fraction = static_cast<double>(excited_list_.size()) / h;
+  last_.mean_compaction = c / h;
+  last_.E_Hh = last_.excited_fraction * p_.excitation_energy + p_.quiescent_energy;
+  last_.E_Hv = (1.0 - last_.excited_fraction) * p_.excitation_energy;
+  last_.delta = delta0_ / std::sqrt(std::max(last_.mean_compaction, 1e-6));
+  last_.sigma_Hz = last_.excited_fraction * 0.5 * p_.gap;
+  last_.newly_excited = fresh;
+}
+
+void ChainReaction::run(long periods, std::vector<LatticeObservables>* rows) {
+  for (long t = 0; t < periods; ++t) {
+    step();
+    if (rows) rows->push_back(last_);
+  }
+}
+
+double ChainReaction::reached_fraction() const {
+  return static_cast<double>(std::count(reached_.begin(), reached_.end(), std::uint8_t{1})) /
+         static_cast<double>(std::max(1L, heavy_));
+}
+
+bool ChainReaction::front_spanned() const {
+  // Reached sites touching the leftmost and the rightmost heavy columns (within one spacing).
+  double lo = 1e300, hi = -1e300;
+  for (std::size_t k = 0; k < kind_.size(); ++k)
+    if (kind_[k] == heavy) lo = std::min(lo, x_[k]), hi = std::max(hi, x_[k]);
+  bool left = false, right = false;
+  for (std::size_t k = 0; k < kind_.size(); ++k)
+    if (reached_[k]) left = left || x_[k] < lo + 1.0, right = right || x_[k] > hi - 1.0;
+  return left && right;
+}
+
+void ChainReaction::seed_front_at_left() {
+  long best = -1;
+  for (std::size_t k = 0; k < kind_.size(); ++k)
+    if (kind_[k] == heavy && !excited_[k] &&
+        (best < 0 || x_[k] < x_[best] - 1e-9 || (std::abs(x_[k] - x_[best]) < 1e-9 && std::abs(y_[k]) < std::abs(y_[best]))))
+      best = static_cast<long>(k);
+  if (best < 0) return;
+  excited_[best] = 1;
+  reached_[best] = 1;
+  compaction_[best] *= 1.0 - p_.expansion;
+  active_.push_back(static_cast<std::int32_t>(best));
+  excited_list_.push_back(static_cast<std::int32_t>(best));
+}
+
+void ChainReaction::reset_reached() { std::fill(reached_.begin(), reached_.end(), std::uint8_t{0}); }
+
+}  // namespace shallowbox::lattice

@@ -1,0 +1,92 @@
+#pragma once
+// The lattice chain-reaction model of energy bursts in a heavy-grain cluster (issue 6;
+// equations and assumptions in docs/lattice.md).
+//
+// A triangular lattice (spacing sigma) holds the cluster: the `sites` sites nearest its
+// centre are heavy grains, light-grain impurities or holes.  A heavy grain is quiescent (on
+// the vertical fixed point) or excited (its vertical energy turned horizontal); each site
+// has a compaction c in [0, 1].  One step is one drive period T:
+//   1. triggers: a quiescent heavy grain on the cluster edge is excited with probability
+//      edge_trigger, one next to k impurities with 1 - (1 - impurity_trigger)^k;
+//   2. fronts: every grain excited at the last step (once: a front passes, it does not
+//      linger) excites each quiescent heavy neighbour
+//      j with probability  propagation * (1 - impurity_damping)^(impurities next to j) /
+//      (1 + exp(-(c_j - compaction_threshold) / compaction_width));  impurities and holes
+//      pass nothing on;
+//   3. a newly excited grain expands its site: c -> (1 - expansion) c;
+//   4. an excited grain relaxes back to the fixed point with probability relaxation_rate
+//      per period (checked from the step after its excitation);
+//   5. every non-excited site recompresses: c -> c + recompression_rate (1 - c).
+// Observables per step, named as the simulator's: E_Hh = excited fraction x
+// excitation_energy + quiescent_energy, E_Hv = quiescent fraction x excitation_energy,
+// delta = delta_0 / sqrt(mean heavy compaction), sigma_Hz = excited fraction x
+// (L_z - sigma)/2.
+//
+// Units: periods T, energies m_L (sigma omega)^2, lengths sigma.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shallowbox::lattice {
+
+struct ChainReactionParameters {
+  long sites = 170;
+  double impurity_fraction = 0.02, hole_fraction = 0.0;
+  double edge_trigger = 1e-4, impurity_trigger = 1e-4;           // per period
+  double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05;
+  double impurity_damping = 0.5;
+  double expansion = 0.5, recompression_rate = 5e-3, relaxation_rate = 0.06;  // per period
+  double excitation_energy = 0.32;  // horizontal energy of an excited grain, m_L (sigma omega)^2
+  double quiescent_energy = 1e-5;   // E_Hh of a locked cluster (sets the burst baseline)
+  double gap = 0.78;                // L_z - sigma, for the sigma_Hz proxy
+  std::uint64_t seed = 1;
+};
+
+struct LatticeObservables {
+  double E_Hh = 0, E_Hv = 0, delta = 0, sigma_Hz = 0;
+  double excited_fraction = 0, mean_compaction = 0;
+  std::int64_t newly_excited = 0;
+};
+
+class ChainReaction {
+ public:
+  // Throws std::invalid_argument naming a parameter outside its range.
+  explicit ChainReaction(const ChainReactionParameters& p);
+  void step();  // one period
+  void run(long periods, std::vector<LatticeObservables>* rows = nullptr);
+  long periods() const { return periods_; }
+  std::int64_t site_updates() const { return site_updates_; }
+  const LatticeObservables& last() const { return last_; }
+  long heavy_sites() const { return heavy_; }
+  long edge_sites() const;
+  // Largest cluster of sites ever excited since `reset_reached()`, as a fraction of heavy
+  // sites, and whether it touches opposite sides (a spanning front).
+  double reached_fraction() const;
+  bool front_spanned() const;
+  void reset_reached();
+  // Excite the heavy site nearest the cluster's left end (smallest x, then |y|): the start
+  // of a single front for percolation checks.
+  void seed_front_at_left();
+
+  enum Site : std::uint8_t { hole, heavy, impurity };
+  const std::vector<Site>& site_kind() const { return kind_; }
+
+ private:
+  double uniform();
+  ChainReactionParameters p_;
+  std::vector<Site> kind_;
+  std::vector<std::int32_t> neighbour_;  // 6 per site, -1 outside the cluster
+  std::vector<std::uint8_t> impurity_neighbours_, excited_, reached_;
+  std::vector<double> compaction_, x_, y_;
+  // Excited at the last step (they pass it on now), all excited, trigger candidates.
+  std::vector<std::int32_t> active_, next_active_, excited_list_, edge_or_impurity_;
+  std::vector<double> trigger_probability_;
+  long heavy_ = 0, periods_ = 0;
+  std::int64_t site_updates_ = 0;
+  double delta0_ = 0;
+  std::uint64_t rng_[4];
+  LatticeObservables last_;
+};
+
+}  // namespace shallowbox::lattice

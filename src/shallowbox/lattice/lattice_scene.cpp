@@ -1,0 +1,77 @@
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+
+#include "shallowbox/maps/periodic_orbit.hpp"
+#include "shallowbox/maps/single_grain.hpp"
+
+namespace shallowbox::lattice {
+
+DerivedParameters lattice_parameters(const Scene& scene) {
+  const LatticeSettings l = scene.lattice.value_or(LatticeSettings{});
+  DerivedParameters d;
+  ChainReactionParameters& p = d.parameters;
+  p.seed = l.seed;
+  p.impurity_fraction = l.impurity_fraction;
+  p.hole_fraction = l.hole_fraction;
+  p.edge_trigger = l.edge_trigger;
+  p.impurity_trigger = l.impurity_trigger;
+  p.propagation = l.propagation;
+  p.compaction_threshold = l.compaction_threshold;
+  p.compaction_width = l.compaction_width;
+  p.impurity_damping = l.impurity_damping;
+  p.expansion = l.expansion;
+  p.recompression_rate = l.recompression_rate;
+  p.gap = scene.box.has_plates() ? scene.box.gap() : 0.0;
+  const int heavy = scene.species_index("heavy");
+  if (l.sites) {
+    p.sites = *l.sites;
+    d.sites_source = "scene";
+  } else if (heavy >= 0) {
+    p.sites = scene.species[heavy].count;
+    d.sites_source = "count of species heavy";
+  } else {
+    throw std::invalid_argument("lattice.sites: not set and the scene has no species named heavy to derive it from");
+  }
+  const bool need_maps = !l.excitation_energy || !l.relaxation_rate;
+  std::optional<maps::PeriodicOrbit> fixed_point;
+  if (need_maps) {
+    if (heavy < 0 || !scene.box.has_plates())
+      throw std::invalid_argument(
+          "lattice.excitation_energy and lattice.relaxation_rate: not set, and the scene has no heavy species in a "
+          "shallow box to derive them from");
+    const maps::SingleGrainModel model = maps::single_grain_model(scene, heavy, scene.drive.gravity);
+    maps::OrbitOptions options;
+    if (scene.maps) options.tolerance = scene.maps->tolerance, options.max_iterations = scene.maps->max_iterations;
+    for (auto& o : maps::find_periodic_orbits(model, 1, options, {"bt"}))
+      if (o.stable()) {
+        fixed_point = o;
+        break;
+      }
+    if (!fixed_point)
+      throw std::invalid_argument(
+          "lattice.excitation_energy and lattice.relaxation_rate: the heavy grains have no stable period-1 fixed point "
+          "here; set both in [lattice]");
+  }
+  if (l.excitation_energy) {
+    p.excitation_energy = *l.excitation_energy;
+    d.excitation_energy_source = "scene";
+  } else {
+    p.excitation_energy = fixed_point->vertical_energy;
+    d.excitation_energy_source = "heavy fixed point's vertical energy (maps tier)";
+  }
+  if (l.relaxation_rate) {
+    p.relaxation_rate = *l.relaxation_rate;
+    d.relaxation_source = "scene";
+  } else {
+    const double lambda = std::max(std::abs(fixed_point->transverse.multipliers[0]), std::abs(fixed_point->transverse.multipliers[1]));
+    p.relaxation_rate = std::clamp(1.0 - lambda, 0.0, 1.0);
+    d.relaxation_source = "1 - |transverse multiplier| of the heavy fixed point (maps tier)";
+  }
+  p.quiescent_energy = l.quiescent_energy ? *l.quiescent_energy : 0.01 * p.excitation_energy;
+  return d;
+}
+
+}  // namespace shallowbox::lattice

@@ -1,0 +1,149 @@
+#include "shallowbox/lattice/chain_reaction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "shallowbox/analysis/events.hpp"
+#include "shallowbox/analysis/statistics.hpp"
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+using namespace shallowbox;
+using namespace shallowbox::lattice;
+
+namespace {
+// CV and count of the bursts of a run (the analysis library's detection, default levels).
+analysis::IntervalStatistics burst_statistics(ChainReaction& m, long periods) {
+  std::vector<LatticeObservables> rows;
+  m.run(periods, &rows);
+  std::vector<double> e;
+  for (const auto& r : rows) e.push_back(r.E_Hh);
+  std::vector<double> t;
+  for (const auto& b : analysis::detect_bursts(e).bursts) t.push_back(static_cast<double>(b.peak));
+  return analysis::interval_statistics(t);
+}
+ChainReactionParameters quasi_periodic() {
+  ChainReactionParameters p;
+  p.impurity_fraction = 0.0;
+  p.edge_trigger = 1e-3;
+  p.compaction_width = 0.01;
+  p.quiescent_energy = 0.01 * p.excitation_energy;
+  return p;
+}
+// Does a single front started at the left end reach the right end?
+bool single_front_spans(double impurities, long sites, std::uint64_t seed) {
+  ChainReactionParameters p;
+  p.sites = sites;
+  p.impurity_fraction = impurities;
+  p.edge_trigger = p.impurity_trigger = 0.0;
+  p.propagation = 1.0;
+  p.impurity_damping = 0.0;
+  p.compaction_threshold = 0.0;  // fully compact: every heavy neighbour is passed the front
+  p.expansion = 0.0;
+  p.relaxation_rate = 0.0;
+  p.seed = seed;
+  ChainReaction m(p);
+  m.seed_front_at_left();
+  m.run(4 * static_cast<long>(std::sqrt(static_cast<double>(sites))) + 50);
+  return m.front_spanned();
+}
+}  // namespace
+
+TEST(ChainReaction, WithoutImpuritiesAndPromptTriggersBurstsAreQuasiPeriodicAndFrontsSpan) {
+  ChainReaction m(quasi_periodic());
+  const auto s = burst_statistics(m, 100000);
+  EXPECT_GT(s.events, 200);
+  EXPECT_LT(s.cv, 0.35);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) EXPECT_TRUE(single_front_spans(0.0, 2000, seed));
+}
+
+TEST(ChainReaction, RareTriggersMakeBurstsPoissonLike) {
+  ChainReactionParameters p = quasi_periodic();
+  p.edge_trigger = 1e-5;
+  ChainReaction m(p);
+  const auto s = burst_statistics(m, 400000);
+  EXPECT_GT(s.events, 30);
+  EXPECT_GT(s.cv, 0.8);
+}
+
+TEST(ChainReaction, ImpuritiesAboveTheSitePercolationThresholdStopEveryFront) {
+  // Triangular-lattice site percolation threshold: 1/2.  Heavy share 0.4: no spanning front;
+  // heavy share 0.85: fronts span.
+  int spanned_low = 0, spanned_high = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    spanned_low += single_front_spans(0.6, 2000, seed);
+    spanned_high += single_front_spans(0.15, 2000, seed);
+  }
+  EXPECT_EQ(spanned_low, 0);
+  EXPECT_GE(spanned_high, 15);
+}
+
+TEST(ChainReaction, StatisticsConvergeAsRunsLengthen) {
+  // The spread of the CV over independent seeds falls roughly as 1/sqrt(length).
+  auto spread = [](long periods) {
+    std::vector<double> cv;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      ChainReactionParameters p;
+      p.seed = seed;
+      p.quiescent_energy = 0.01 * p.excitation_energy;
+      ChainReaction m(p);
+      cv.push_back(burst_statistics(m, periods).cv);
+    }
+    double mean = 0, var = 0;
+    for (double c : cv) mean += c / 8.0;
+    for (double c : cv) var += (c - mean) * (c - mean) / 7.0;
+    return std::sqrt(var);
+  };
+  const double short_run = spread(20000), long_run = spread(160000);
+  EXPECT_LT(long_run, 0.6 * short_run) << short_run << " -> " << long_run;
+}
+
+TEST(ChainReaction, SameSeedSameRun) {
+  auto run = [] {
+    ChainReaction m(ChainReactionParameters{});
+    std::vector<LatticeObservables> rows;
+    m.run(20000, &rows);
+    return rows;
+  };
+  const auto a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(std::memcmp(&a[k], &b[k], sizeof(LatticeObservables)), 0) << k;
+  ChainReactionParameters other;
+  other.seed = 2;
+  ChainReaction m(other);
+  std::vector<LatticeObservables> c;
+  m.run(20000, &c);
+  double diff = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) diff += std::abs(c[k].E_Hh - a[k].E_Hh);
+  EXPECT_GT(diff, 0.0);
+}
+
+TEST(ChainReaction, BadParametersAreNamed) {
+  ChainReactionParameters p;
+  p.impurity_fraction = 0.7;
+  p.hole_fraction = 0.4;
+  try {
+    ChainReaction m(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lattice.impurity_fraction = 0.7"), std::string::npos) << e.what();
+  }
+  p = {};
+  p.propagation = 1.5;
+  EXPECT_THROW(ChainReaction{p}, std::invalid_argument);
+}
+
+TEST(LatticeScene, UnsetParametersComeFromTheScenesHeavyFixedPoint) {
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const DerivedParameters d = lattice_parameters(s);
+  EXPECT_EQ(d.parameters.sites, 170);
+  EXPECT_NEAR(d.parameters.excitation_energy, 0.322, 1e-3);  // the maps tier's E_v
+  EXPECT_NEAR(d.parameters.relaxation_rate, 0.06, 1e-6);      // 1 - |transverse multiplier| = 1 - beta0
+  EXPECT_NEAR(d.parameters.quiescent_energy, 0.01 * d.parameters.excitation_energy, 1e-15);
+  const Scene only = load_scene(SHALLOWBOX_MODELS_DIR "/lattice/cluster_only.toml");
+  const DerivedParameters e = lattice_parameters(only);
+  EXPECT_EQ(e.excitation_energy_source, "scene");
+  EXPECT_EQ(e.relaxation_source, "scene");
+  EXPECT_EQ(e.parameters.sites, *only.lattice->sites);
+}

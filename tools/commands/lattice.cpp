@@ -1,0 +1,248 @@
+// shallowbox lattice SCENE --periods N --out DIR   and   shallowbox lattice-scan SCENE --param ... --out FILE
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <sstream>
+
+#include "../cli_common.hpp"
+#include "../progress.hpp"
+#include "../run_files.hpp"
+#include "shallowbox/analysis/events.hpp"
+#include "shallowbox/analysis/spectrum.hpp"
+#include "shallowbox/analysis/statistics.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+namespace shallowbox::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+lattice::DerivedParameters parameters_or_throw(const Scene& scene) {
+  try {
+    return lattice::lattice_parameters(scene);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(e.what());
+  }
+}
+
+lattice::ChainReaction model_or_throw(const lattice::ChainReactionParameters& p) {
+  try {
+    return lattice::ChainReaction(p);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(e.what());
+  }
+}
+
+std::vector<Column> table(const std::vector<lattice::LatticeObservables>& rows) {
+  using R = lattice::LatticeObservables;
+  std::vector<Column> c;
+  auto real = [&](const char* name, const char* units, const char* meaning, double R::*field) {
+    Column col{name, units, meaning, {}, {}};
+    for (const R& r : rows) col.real.push_back(r.*field);
+    c.push_back(std::move(col));
+  };
+  constexpr const char* energy = "m_L (sigma omega)^2";
+  real("E_Hh", energy, "lattice model: excited fraction x excitation energy + quiescent energy, per heavy grain", &R::E_Hh);
+  real("E_Hv", energy, "lattice model: quiescent fraction x excitation energy, per heavy grain", &R::E_Hv);
+  real("delta", "sigma", "lattice model: cluster radius delta_0 / sqrt(mean compaction)", &R::delta);
+  real("sigma_Hz", "sigma", "lattice model proxy: excited fraction x (L_z - sigma) / 2", &R::sigma_Hz);
+  real("excited_fraction", "1", "heavy grains excited at the end of the period", &R::excited_fraction);
+  real("mean_compaction", "1", "mean compaction of the heavy sites", &R::mean_compaction);
+  Column fresh{"newly_excited", "count", "heavy grains excited in the period", {}, {}};
+  for (const R& r : rows) fresh.count.push_back(r.newly_excited);
+  c.push_back(std::move(fresh));
+  return c;
+}
+
+// Regularity of a run: bursts in E_Hh with the scene's analysis settings, their interval
+// statistics, the PSD peak.
+struct Regularity {
+  long bursts = 0;
+  analysis::IntervalStatistics intervals;
+  analysis::SpectralPeak peak;
+};
+Regularity regularity(const Scene& scene, const std::vector<lattice::LatticeObservables>& rows, int surrogates) {
+  const AnalysisSettings s = scene.analysis.value_or(AnalysisSettings{});
+  std::vector<double> e;
+  for (const auto& r : rows) e.push_back(r.E_Hh);
+  analysis::BurstOptions bo;
+  bo.threshold = s.burst_threshold;
+  bo.hysteresis = s.burst_hysteresis;
+  const auto d = analysis::detect_bursts(e, bo);
+  std::vector<double> t;
+  for (const auto& b : d.bursts) t.push_back(static_cast<double>(b.peak));
+  Regularity g;
+  g.bursts = static_cast<long>(d.bursts.size());
+  g.intervals = analysis::interval_statistics(t);
+  analysis::WelchOptions w;
+  w.segment = std::min<long>(s.welch_segment, std::max<long>(8, static_cast<long>(e.size()) / 4));
+  analysis::PeakOptions po;
+  po.surrogates = surrogates;
+  g.peak = analysis::find_peak(analysis::welch_psd(e, 1.0, w), e, 1.0, w, po);
+  return g;
+}
+}  // namespace
+
+void register_lattice(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "lattice",
+      "The lattice chain-reaction model of bursts (docs/lattice.md) on the scene's heavy cluster:\n"
+      "fronts of excitation on a triangular lattice, gated by compaction, blocked by light-grain\n"
+      "impurities. Parameters from the [lattice] section; unset ones derived from the scene (cluster\n"
+      "size = count of heavy grains, excitation energy and relaxation rate from the heavy fixed point\n"
+      "of the maps tier). Writes DIR/scene.toml, DIR/observables.h5 (one row per period T, the\n"
+      "simulator's names E_Hh, E_Hv, delta, sigma_Hz, plus excited_fraction, mean_compaction,\n"
+      "newly_excited; units as attributes) and DIR/summary.json with bursts, mean period and CV.\n"
+      "'shallowbox analyze DIR' analyses it like a simulator run.");
+  struct Args {
+    SceneArguments scene;
+    std::string out;
+    long periods = 0;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_option("--periods", a->periods, "Periods T to run (default [lattice] periods)")->check(CLI::PositiveNumber);
+  cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)")->required();
+  cmd->callback([&run, a] {
+    run = [a] {
+      Scene scene = a->scene.load();
+      if (!scene.lattice) scene.lattice = LatticeSettings{};
+      if (a->periods > 0) scene.lattice->periods = a->periods;
+      const fs::path dir(a->out);
+      if (fs::exists(dir) && !fs::is_empty(dir)) throw BadInput("--out " + dir.string() + ": exists and is not empty");
+      const lattice::DerivedParameters d = parameters_or_throw(scene);
+      lattice::ChainReaction model = model_or_throw(d.parameters);
+      fs::create_directories(dir);
+      write_resolved_scene(dir, scene);
+      std::vector<lattice::LatticeObservables> rows;
+      rows.reserve(static_cast<std::size_t>(scene.lattice->periods));
+      const auto start = std::chrono::steady_clock::now();
+      Progress progress("lattice");
+      const long total = scene.lattice->periods, chunk = std::max(1L, total / 100);
+      for (long done = 0; done < total;) {
+        const long n = std::min(chunk, total - done);
+        model.run(n, &rows);
+        done += n;
+        progress(done, total);
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      write_table(dir / "observables.h5", table(rows),
+                  {{"time_unit", "one row per drive period T = 2 pi / omega"}, {"model", "lattice chain reaction"}});
+      const Regularity g = regularity(scene, rows, 100);
+      const auto& p = d.parameters;
+      const nlohmann::json summary = {
+          {"model", "lattice chain reaction"},
+          {"periods", model.periods()},
+          {"sites", p.sites},
+          {"heavy_sites", model.heavy_sites()},
+          {"edge_sites", model.edge_sites()},
+          {"site_updates", model.site_updates()},
+          {"wall_seconds", wall},
+          {"site_updates_per_second", static_cast<double>(model.site_updates()) / std::max(wall, 1e-9)},
+          {"bursts", g.bursts},
+          {"mean_period", g.intervals.events >= 3 ? nlohmann::json(g.intervals.mean) : nlohmann::json(nullptr)},
+          {"cv", g.intervals.events >= 3 ? nlohmann::json(g.intervals.cv) : nlohmann::json(nullptr)},
+          {"psd_peak_period", g.peak.found ? nlohmann::json(g.peak.period) : nlohmann::json(nullptr)},
+          {"psd_peak_q", g.peak.found ? nlohmann::json(g.peak.q) : nlohmann::json(nullptr)},
+          {"parameters",
+           {{"excitation_energy", p.excitation_energy}, {"excitation_energy_source", d.excitation_energy_source},
+            {"relaxation_rate", p.relaxation_rate}, {"relaxation_rate_source", d.relaxation_source},
+            {"sites_source", d.sites_source}, {"impurity_fraction", p.impurity_fraction},
+            {"recompression_rate", p.recompression_rate}, {"compaction_threshold", p.compaction_threshold}}},
+          {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
+      write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+      std::printf("%ld periods, %lld bursts, mean period %s T, CV %s, %.3g site updates/s: %s\n", model.periods(),
+                  static_cast<long long>(g.bursts), summary["mean_period"].dump().c_str(), summary["cv"].dump().c_str(),
+                  summary["site_updates_per_second"].get<double>(), dir.c_str());
+      return exit_ok;
+    };
+  });
+}
+
+void register_lattice_scan(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "lattice-scan",
+      "Regularity phase diagram of the lattice model: on a grid of one or two scene keys (e.g.\n"
+      "lattice.impurity_fraction=0:0.3:16, lattice.recompression_rate=0.001:0.02:16,\n"
+      "lattice.compaction_threshold=0.5:0.95:10), run the model for --periods (default [lattice]\n"
+      "periods) with the scene's seed in every cell (common random numbers) and write one CSV row\n"
+      "per cell: bursts, mean period [T], CV, Lv, PSD peak period [T] and Q. Every cell is\n"
+      "validated like the scene file. Parallel (OpenMP; identical results for any thread count),\n"
+      "progress and ETA on a terminal.");
+  struct Args {
+    SceneArguments scene;
+    std::vector<std::string> params;
+    std::string out;
+    long periods = 0;
+    int threads = 0;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice), a scene key")->required();
+  cmd->add_option("--periods", a->periods, "Periods T per cell (default [lattice] periods)")->check(CLI::PositiveNumber);
+  cmd->add_option("--out", a->out, "Output CSV file")->required();
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->callback([&run, a] {
+    run = [a] {
+      const Scene base = a->scene.load();
+      if (a->params.size() > 2) throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT");
+      std::vector<maps::ScanAxis> axes;
+      for (const auto& p : a->params) axes.push_back(parse_scan_axis(p));
+      if (axes.empty()) throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT");
+      const maps::ScanAxis first = axes.front();
+      const int n1 = first.count, n2 = axes.size() > 1 ? axes.back().count : 1;
+      // Every cell's scene, validated up front like the file (bad values fail before any run).
+      std::vector<Scene> scenes;
+      std::vector<lattice::ChainReactionParameters> params;
+      const std::string text = to_toml(base);
+      for (int i = 0; i < n1; ++i)
+        for (int j = 0; j < n2; ++j) {
+          std::vector<std::string> set{axes[0].key + "=" + number_text(axes[0].value(i))};
+          if (axes.size() > 1) set.push_back(axes[1].key + "=" + number_text(axes[1].value(j)));
+          Scene s = parse_scene(text, a->scene.path, set);
+          if (!s.lattice) s.lattice = LatticeSettings{};
+          if (a->periods > 0) s.lattice->periods = a->periods;
+          params.push_back(parameters_or_throw(s).parameters);
+          model_or_throw(params.back());
+          scenes.push_back(std::move(s));
+        }
+      if (a->threads > 0) omp_set_num_threads(a->threads);
+      const long cells = static_cast<long>(scenes.size());
+      std::vector<Regularity> result(static_cast<std::size_t>(cells));
+      Progress progress("lattice-scan");
+      long done = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+      for (long c = 0; c < cells; ++c) {
+        lattice::ChainReaction model(params[c]);
+        std::vector<lattice::LatticeObservables> rows;
+        model.run(scenes[c].lattice->periods, &rows);
+        result[c] = regularity(scenes[c], rows, 0);
+#pragma omp critical
+        progress(++done, cells);
+      }
+      std::ostringstream csv;
+      csv << "# lattice-scan of " << a->scene.path << "; times in periods T; empty: not enough bursts\n";
+      csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "")
+          << "bursts,mean_period[T],cv,lv,psd_peak_period[T],psd_peak_q\n";
+      for (long c = 0; c < cells; ++c) {
+        const int i = static_cast<int>(c / n2), j = static_cast<int>(c % n2);
+        const Regularity& g = result[c];
+        const bool stats = g.intervals.events >= 3;
+        csv << number_text(axes[0].value(i)) << "," << (axes.size() > 1 ? number_text(axes[1].value(j)) + "," : "")
+            << g.bursts << "," << (stats ? number_text(g.intervals.mean) : "") << ","
+            << (stats ? number_text(g.intervals.cv) : "") << "," << (g.intervals.events >= 4 ? number_text(g.intervals.lv) : "")
+            << "," << (g.peak.found ? number_text(g.peak.period) : "") << "," << (g.peak.found ? number_text(g.peak.q) : "")
+            << "\n";
+      }
+      write_file_atomically(a->out, csv.str());
+      fs::path spath(a->out);
+      write_file_atomically(spath.replace_extension(".scene.toml"), text);
+      std::printf("%ld cells written to %s\n", cells, a->out.c_str());
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli
