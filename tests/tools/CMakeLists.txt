@@ -165,3 +165,28 @@ shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cl
 shallowbox_cli_test(analyze_refuses_a_gas_run 2 NO_STDOUT ARGS analyze ${sim}/gas STDERR "periodic_3d gas run has no bursts")
 set_tests_properties(cli.analyze_refuses_a_gas_run PROPERTIES DEPENDS cli.simulate_gas)
 shallowbox_cli_test(analyze_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS analyze ${m} STDERR "no observables.h5")
+
+# The lattice model: a run analysed like a simulator run; a regularity scan (thread-independent).
+shallowbox_cli_test(lattice_run 0 ARGS lattice ${m}/S2_A0.062.toml --periods 20000 --out ${sim}/lattice
+  STDOUT "20000 periods, [0-9]+ bursts, mean period [0-9.]+ T, CV 0\\.[0-9]+")
+set_tests_properties(cli.lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_cli_test(analyze_a_lattice_run 0 ARGS analyze ${sim}/lattice --json --no-plots --surrogates 10
+  STDOUT "\"bursts\": [1-9][0-9]*,.*\"cv\": 0\\.[0-9]+,.*\"mean_period\": [0-9.]+,")
+set_tests_properties(cli.analyze_a_lattice_run PROPERTIES DEPENDS cli.lattice_run)
+shallowbox_cli_test(lattice_only_scene_runs 0 ARGS lattice ${m}/lattice/cluster_only.toml --periods 5000 --out ${sim}/cluster
+  STDOUT "5000 periods")
+set_tests_properties(cli.lattice_only_scene_runs PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_cli_test(lattice_scan_one_thread 0 ARGS lattice-scan ${m}/S2_A0.062.toml --param lattice.impurity_fraction=0:0.4:3
+  --param lattice.recompression_rate=0.002:0.01:2 --periods 20000 --threads 1 --out ${sim}/lscan1.csv STDOUT "6 cells")
+shallowbox_cli_test(lattice_scan_two_threads 0 ARGS lattice-scan ${m}/S2_A0.062.toml --param lattice.impurity_fraction=0:0.4:3
+  --param lattice.recompression_rate=0.002:0.01:2 --periods 20000 --threads 2 --out ${sim}/lscan2.csv STDOUT "6 cells")
+set_tests_properties(cli.lattice_scan_one_thread cli.lattice_scan_two_threads PROPERTIES FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.lattice_scan_is_identical_for_any_thread_count COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/lscan1.csv ${sim}/lscan2.csv)
+set_tests_properties(cli.lattice_scan_is_identical_for_any_thread_count PROPERTIES LABELS fast
+                     DEPENDS "cli.lattice_scan_one_thread;cli.lattice_scan_two_threads")
+shallowbox_file_test(lattice_scan_writes_one_row_per_cell ${sim}/lscan1.csv cli.lattice_scan_one_thread
+  "-DREGEX=lattice.impurity_fraction,lattice.recompression_rate,bursts,mean_period\\[T\\],cv,lv,psd_peak_period\\[T\\],psd_peak_q\n0,0.002,[0-9]+,.*\n0.4,0.01,[0-9]+,")
+shallowbox_cli_test(lattice_scan_bad_value_exits_2 2 NO_STDOUT ARGS lattice-scan ${m}/S2_A0.062.toml
+  --param lattice.impurity_fraction=0:1.5:3 --out ${sim}/bad.csv STDERR "lattice.impurity_fraction = 1.5: expected 0 <= lattice.impurity_fraction <= 1")
+shallowbox_cli_test(lattice_bad_set_exits_2 2 NO_STDOUT ARGS lattice ${m}/S2_A0.062.toml --set lattice.propagation=2
+  --out ${sim}/bad_lattice STDERR "lattice.propagation = 2: expected 0 <= lattice.propagation <= 1")
