@@ -10,3 +10,5 @@ target_link_libraries(bench_edmd_gas PRIVATE shallowbox::edmd benchmark::benchma
 add_executable(bench_edmd_box edmd_box_bench.cpp)
 target_link_libraries(bench_edmd_box PRIVATE shallowbox::edmd benchmark::benchmark shallowbox_warnings)
 target_compile_definitions(bench_edmd_box PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_executable(bench_lattice lattice_bench.cpp)
+target_link_libraries(bench_lattice PRIVATE shallowbox::lattice shallowbox::analysis benchmark::benchmark shallowbox_warnings)
