@@ -59,7 +59,7 @@ case "$mode" in
     say "tests (Release, all but the 'slow' label)"
     ctest --test-dir "$build" -j "$jobs" --output-on-failure -LE slow
     if [ "${SB_SKIP_ASAN:-0}" != 1 ]; then
-      configure_and_build "$asan_build" Sanitize
+      configure_and_build "$asan_build" Sanitize -DSHALLOWBOX_BENCHMARKS=OFF  # benchmarks: Release only
       say "fast tests under AddressSanitizer + UndefinedBehaviorSanitizer"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         ctest --test-dir "$asan_build" -j "$jobs" --output-on-failure -L fast
