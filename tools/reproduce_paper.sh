@@ -2,7 +2,7 @@
 # The runs behind docs/REPRODUCTION.md: S2 at both amplitudes with and without the bowl,
 # S2 at the paper's packing fraction, beta0 and collapse-rule variants, and S1; each
 # simulated and analysed into runs/NAME (observables.h5, snapshots/, analysis.json, PNGs).
-# About 40 min on one core (S1 alone ~15 min); two at a time with -j2:
+# About 8 min on one core (S1 alone ~4 min, each S2 15-50 s); two at a time with -j2:
 #   tools/reproduce_paper.sh [-j2]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -27,7 +27,8 @@ one() {
   local name=$1; shift
   rm -rf "runs/$name"
   "$sb" simulate "$@" --out "runs/$name" > "runs/$name.log"
-  "$sb" analyze "runs/$name" > "runs/$name.analysis.txt"
+  # Levels for E_Hh's four decades (docs/REPRODUCTION.md, "Burst levels"); the mixing transient left out.
+  "$sb" analyze "runs/$name" --skip 1000 --threshold 100 --hysteresis 10 --min-gap 500 > "runs/$name.analysis.txt"
   echo "$name: $(head -1 "runs/$name.analysis.txt")"
 }
 export -f one

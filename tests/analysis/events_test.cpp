@@ -40,3 +40,14 @@ TEST(BurstDetection, QuietSeriesHasNoBurstsAndBadLevelsAreRejected) {
   o.hysteresis = 2.0;
   EXPECT_THROW(detect_bursts(flat, o), std::invalid_argument);
 }
+
+TEST(BurstDetection, AMostlyZeroSeriesUsesItsQuietestNonzeroLevel) {
+  std::vector<double> x(1000, 0.0);
+  for (int k = 100; k < 900; k += 2) x[k] = 1e-8;  // a locked cluster's round-off agitation
+  for (int k = 0; k < 10; ++k) x[500 + k] = 1e-3;  // one burst
+  const BurstDetection d = detect_bursts(x);
+  EXPECT_EQ(d.baseline, 1e-8);
+  ASSERT_EQ(d.bursts.size(), 1u);
+  EXPECT_EQ(d.bursts[0].start, 500);
+  EXPECT_TRUE(detect_bursts(std::vector<double>(50, 0.0)).bursts.empty());
+}

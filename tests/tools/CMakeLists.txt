@@ -161,7 +161,7 @@ shallowbox_cli_test(analyze_json_has_the_documented_fields 0 ARGS analyze ${sim}
   STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_peak_period\": [0-9.]+,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"xcorr_lag\": -?[0-9]+")
 set_tests_properties(cli.analyze_json_has_the_documented_fields PROPERTIES DEPENDS cli.simulate_s2)
 shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cli.analyze_json_has_the_documented_fields
-  "-DREGEX=^# Welch PSD of E_Hh: frequency in 1/T.*\nfrequency,power\n0,")
+  "-DREGEX=^# Welch PSD of E_Hh and of delta: frequency in 1/T.*\nfrequency,power,power_delta\n0,")
 shallowbox_cli_test(analyze_refuses_a_gas_run 2 NO_STDOUT ARGS analyze ${sim}/gas STDERR "periodic_3d gas run has no bursts")
 set_tests_properties(cli.analyze_refuses_a_gas_run PROPERTIES DEPENDS cli.simulate_gas)
 shallowbox_cli_test(analyze_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS analyze ${m} STDERR "no observables.h5")

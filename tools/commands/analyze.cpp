@@ -39,7 +39,8 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       "Summarise a run directory of 'shallowbox simulate': energy bursts in E_Hh (start when\n"
       "E_Hh > burst_threshold x its median, end below burst_hysteresis x median; [analysis]\n"
       "section of the run's scene), their mean period, CV, local variation Lv and Fano factor,\n"
-      "the Welch PSD of E_Hh with its peak period, quality factor Q and significance against\n"
+      "the Welch PSD of E_Hh (and of delta, as the paper's Figure 3) with its peak period,\n"
+      "quality factor Q and significance against\n"
       "AR(1) surrogates, the lag of the E_Hh - sigma_Hz cross-correlation maximum, E_Hv between\n"
       "bursts beside the maps tier's fixed-point energy of the heavy grains, a power-law fit of\n"
       "burst sizes, and the segregation index of every snapshot. Times in periods T, energies in\n"
@@ -50,11 +51,20 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
     std::string dir;
     bool json = false, no_plots = false;
     int surrogates = 200;
+    double threshold = 0, hysteresis = 0;
+    long min_gap = 0, skip = 0;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate")->required();
   cmd->add_flag("--json", a->json, "Print the analysis as JSON");
   cmd->add_flag("--no-plots", a->no_plots, "Do not draw the PNG figures");
+  cmd->add_option("--threshold", a->threshold, "Burst start level, x median E_Hh (default: the scene's burst_threshold)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--hysteresis", a->hysteresis, "Burst end level, x median E_Hh (default: the scene's burst_hysteresis)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--skip", a->skip, "Leave out the first SKIP periods (the mixing transient); times stay absolute")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for the PSD peak's significance (default 200)")
       ->check(CLI::Range(0, 100000));
   cmd->callback([&run, a] {
@@ -64,23 +74,34 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       const Scene scene = load_scene(dir / "scene.toml");
       if (!scene.box.has_plates()) throw BadInput(a->dir + ": a periodic_3d gas run has no bursts to analyse");
       const AnalysisSettings settings = scene.analysis.value_or(AnalysisSettings{});
-      const std::vector<double> Ehh = read_column(table, "E_Hh"), Ehv = read_column(table, "E_Hv"),
-                                sz = read_column(table, "sigma_Hz"), delta = read_column(table, "delta");
-      const long n = static_cast<long>(Ehh.size());
+      auto column = [&](const char* name) {
+        std::vector<double> v = read_column(table, name);
+        if (a->skip >= static_cast<long>(v.size()))
+          throw BadInput("--skip " + std::to_string(a->skip) + ": the run has only " + std::to_string(v.size()) + " periods");
+        v.erase(v.begin(), v.begin() + a->skip);
+        return v;
+      };
+      const std::vector<double> Ehh = column("E_Hh"), Ehv = column("E_Hv"), sz = column("sigma_Hz"), delta = column("delta");
+      const long n = static_cast<long>(Ehh.size()), skip = a->skip;
       if (n < 16) throw BadInput(a->dir + ": " + std::to_string(n) + " periods: at least 16 are needed for an analysis");
-      nlohmann::json out = {{"run", a->dir}, {"periods", n},
+      nlohmann::json out = {{"run", a->dir}, {"periods", n}, {"skipped_periods", skip},
                             {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}, {"length", "sigma"}}}};
 
       analysis::BurstOptions bo;
-      bo.threshold = settings.burst_threshold;
-      bo.hysteresis = settings.burst_hysteresis;
+      bo.threshold = a->threshold > 0 ? a->threshold : settings.burst_threshold;
+      bo.hysteresis = a->hysteresis > 0 ? a->hysteresis : settings.burst_hysteresis;
+      bo.min_gap = a->min_gap;
+      if (bo.hysteresis > bo.threshold)
+        throw BadInput("--hysteresis " + number_text(bo.hysteresis) + ": expected at most the threshold " +
+                       number_text(bo.threshold));
       const analysis::BurstDetection bursts = analysis::detect_bursts(Ehh, bo);
       std::vector<double> times, sizes;
       nlohmann::json list = nlohmann::json::array();
       for (const auto& b : bursts.bursts) {
-        times.push_back(static_cast<double>(b.peak));
+        times.push_back(static_cast<double>(b.peak + skip));
         sizes.push_back(b.size);
-        list.push_back({{"start", b.start}, {"peak", b.peak}, {"end", b.end}, {"peak_E_Hh", b.peak_value}, {"size", b.size}});
+        list.push_back({{"start", b.start + skip}, {"peak", b.peak + skip}, {"end", b.end + skip}, {"peak_E_Hh", b.peak_value},
+                        {"size", b.size}});
       }
       const analysis::IntervalStatistics st = analysis::interval_statistics(times);
       out["bursts"] = static_cast<long>(bursts.bursts.size());
@@ -88,6 +109,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       out["E_Hh_baseline"] = bursts.baseline;
       out["burst_threshold"] = bo.threshold;
       out["burst_hysteresis"] = bo.hysteresis;
+      out["burst_min_gap"] = bo.min_gap;
       out["mean_period"] = st.events >= 3 ? nlohmann::json(st.mean) : nlohmann::json(nullptr);
       out["cv"] = st.events >= 3 ? nlohmann::json(st.cv) : nlohmann::json(nullptr);
       out["lv"] = st.events >= 4 ? nlohmann::json(st.lv) : nlohmann::json(nullptr);
@@ -108,9 +130,17 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       out["psd_peak_significant"] = peak.found && peak.surrogate_p < 0.05;
       out["psd_note"] = "E_Hh, Hann window, 50% overlap; p-value against " + std::to_string(po.surrogates) +
                         " AR(1) surrogates with the series' lag-1 autocorrelation";
+      // The paper's Figure 3 is the PSD of delta/sigma: the same analysis on delta.
+      const analysis::Spectrum psd_delta = analysis::welch_psd(delta, 1.0, w);
+      const analysis::SpectralPeak peak_delta = analysis::find_peak(psd_delta, delta, 1.0, w, po);
+      out["psd_delta_peak_period"] = peak_delta.found ? nlohmann::json(peak_delta.period) : nlohmann::json(nullptr);
+      out["psd_delta_peak_q"] = peak_delta.found ? nlohmann::json(peak_delta.q) : nlohmann::json(nullptr);
+      out["psd_delta_peak_p_value"] = peak_delta.found ? nlohmann::json(peak_delta.surrogate_p) : nlohmann::json(nullptr);
       std::ostringstream csv;
-      csv << "# Welch PSD of E_Hh: frequency in 1/T, power in (m_L (sigma omega)^2)^2 T\nfrequency,power\n";
-      for (std::size_t k = 0; k < psd.power.size(); ++k) csv << psd.frequency[k] << ',' << psd.power[k] << '\n';
+      csv << "# Welch PSD of E_Hh and of delta: frequency in 1/T, power in (m_L (sigma omega)^2)^2 T and sigma^2 T\n"
+             "frequency,power,power_delta\n";
+      for (std::size_t k = 0; k < psd.power.size(); ++k)
+        csv << psd.frequency[k] << ',' << psd.power[k] << ',' << psd_delta.power[k] << '\n';
       write_file_atomically(dir / "spectrum.csv", csv.str());
 
       const long max_lag = std::min<long>(200, n / 4);
@@ -182,8 +212,9 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       auto show = [&](const char* key) { return out[key].is_null() ? std::string("-") : out[key].dump(); };
       std::printf("%s: %ld periods, %s bursts\n", a->dir.c_str(), n, show("bursts").c_str());
       std::printf("  mean period %s T, CV %s, Lv %s\n", show("mean_period").c_str(), show("cv").c_str(), show("lv").c_str());
-      std::printf("  PSD peak period %s T, Q %s, p %s\n", show("psd_peak_period").c_str(), show("psd_peak_q").c_str(),
-                  show("psd_peak_p_value").c_str());
+      std::printf("  PSD peak period %s T, Q %s, p %s (E_Hh); %s T, Q %s, p %s (delta)\n", show("psd_peak_period").c_str(),
+                  show("psd_peak_q").c_str(), show("psd_peak_p_value").c_str(), show("psd_delta_peak_period").c_str(),
+                  show("psd_delta_peak_q").c_str(), show("psd_delta_peak_p_value").c_str());
       std::printf("  E_Hh-sigma_Hz cross-correlation maximum at lag %s T (r = %s)\n", show("xcorr_lag").c_str(),
                   show("xcorr_max").c_str());
       std::printf("  E_Hv between bursts %s, fixed point %s m_L (sigma omega)^2\n", show("E_Hv_between_bursts").c_str(),

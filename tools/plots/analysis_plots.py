@@ -1,8 +1,8 @@
 """Figures of 'shallowbox analyze' (run by it; Debian's /usr/bin/python3 with matplotlib, h5py).
 
 timeseries.png: E_Hh, E_Hv (with the maps tier's fixed-point energy) and sigma_Hz against
-time in periods T, bursts shaded (the paper's Figure 2).  spectrum.png: the Welch PSD of
-E_Hh with its peak (Figure 3).  Reads DIR/observables.h5, DIR/analysis.json,
+time in periods T, bursts shaded (the paper's Figure 2).  spectrum.png: the Welch PSDs of
+delta (the paper's Figure 3) and E_Hh with their peaks.  Reads DIR/observables.h5, DIR/analysis.json,
 DIR/spectrum.csv; computes nothing the toolkit has not already computed.
 """
 import json
@@ -40,14 +40,15 @@ ax[0].set_title(f"{run}: {a['bursts']} bursts (shaded)")
 fig.tight_layout()
 fig.savefig(f"{run}/timeseries.png", dpi=110)
 
-f, p = np.loadtxt(f"{run}/spectrum.csv", delimiter=",", skiprows=2, unpack=True)
-fig, ax = plt.subplots(figsize=(7, 4.5))
-ax.loglog(f[1:], p[1:], lw=1)
-if a.get("psd_peak_period"):
-    ax.axvline(1 / a["psd_peak_period"], color="r", ls=":",
-               label=f"peak {a['psd_peak_period']:.0f} T, Q {a['psd_peak_q']:.1f}, p {a['psd_peak_p_value']:.3f}")
-    ax.legend()
-ax.set_xlabel("frequency [1/T]")
-ax.set_ylabel(r"PSD of $E_{Hh}$")
+f, p, pd = np.loadtxt(f"{run}/spectrum.csv", delimiter=",", skiprows=2, unpack=True)
+fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+for ax, power, key, what in [(axes[0], pd, "psd_delta_peak", r"$\delta/\sigma$"), (axes[1], p, "psd_peak", r"$E_{Hh}$")]:
+    ax.loglog(f[1:], power[1:], lw=1)
+    if a.get(key + "_period"):
+        ax.axvline(1 / a[key + "_period"], color="r", ls=":",
+                   label=f"peak {a[key + '_period']:.0f} T, Q {a[key + '_q']:.2f}, p {a[key + '_p_value']:.3f}")
+        ax.legend()
+    ax.set_xlabel("frequency [1/T]")
+    ax.set_ylabel(f"PSD of {what}")
 fig.tight_layout()
 fig.savefig(f"{run}/spectrum.png", dpi=110)

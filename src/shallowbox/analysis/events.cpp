@@ -14,6 +14,15 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
   std::vector<double> sorted(x);
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
   d.baseline = sorted[sorted.size() / 2];
+  if (!(d.baseline > 0.0)) {
+    // A series that is mostly exactly zero (a perfectly locked cluster): its quietest
+    // nonzero level is the baseline; without one there is nothing to detect.
+    double quietest = 0.0;
+    for (double v : x)
+      if (v > 0.0 && (quietest == 0.0 || v < quietest)) quietest = v;
+    if (quietest == 0.0) return d;
+    d.baseline = quietest;
+  }
   const double on = o.threshold * d.baseline, off = o.hysteresis * d.baseline;
   const long n = static_cast<long>(x.size());
   for (long t = 0; t < n;) {
