@@ -5,7 +5,11 @@ add_library(shallowbox_maps
   stability.cpp
   periodic_orbit.cpp
   continuation.cpp
-  scan.cpp)
+  scan.cpp
+  soft_contact.cpp)
 add_library(shallowbox::maps ALIAS shallowbox_maps)
 find_package(OpenMP REQUIRED)
-target_link_libraries(shallowbox_maps PUBLIC shallowbox::core PRIVATE OpenMP::OpenMP_CXX shallowbox_warnings)
+find_package(SUNDIALS REQUIRED CONFIG)
+find_package(Boost REQUIRED)
+target_link_libraries(shallowbox_maps PUBLIC shallowbox::core
+                      PRIVATE OpenMP::OpenMP_CXX SUNDIALS::cvode_shared Boost::headers shallowbox_warnings)
