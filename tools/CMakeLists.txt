@@ -10,7 +10,8 @@ add_executable(shallowbox
   commands/simulate.cpp
   commands/picture.cpp
   commands/analyze.cpp
-  commands/lattice.cpp)
+  commands/lattice.cpp
+  commands/ladder.cpp)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)

@@ -52,5 +52,6 @@ void register_picture(CLI::App& app, CommandRunner& run);
 void register_analyze(CLI::App& app, CommandRunner& run);
 void register_lattice(CLI::App& app, CommandRunner& run);
 void register_lattice_scan(CLI::App& app, CommandRunner& run);
+void register_ladder(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   register_analyze(app, run);
   register_lattice(app, run);
   register_lattice_scan(app, run);
+  register_ladder(app, run);
   if (argc > 1 && argv[1][0] != '-') {  // name an unknown command instead of "subcommand required"
     const std::string name = argv[1];
     bool known = false;

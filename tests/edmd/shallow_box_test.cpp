@@ -235,3 +235,16 @@ TEST(ShallowBox, PeriodAveragedEnergiesAreExactTimeIntegrals) {
     EXPECT_NEAR(exact[sp].horizontal / horizontal[sp], 1.0, 2e-3) << s.species[sp].name;
   }
 }
+
+TEST(ShallowBox, LoneGrainAtTheCentreHasTheMapsFixedPointEnergyExactly) {
+  // The simulator's rung of the ladder against the impact map: two exact hard-sphere
+  // computations of the same orbit (event times, exact energy integrals vs Newton).
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const int heavy = s.species_index("heavy");
+  const maps::SingleGrainModel m = maps::single_grain_model(s, heavy, true);
+  double map_energy = 0;
+  for (const auto& o : maps::find_periodic_orbits(m, 1, {}, {"bt"}))
+    if (o.stable()) map_energy = o.vertical_energy;
+  ASSERT_GT(map_energy, 0.0);
+  EXPECT_NEAR(lone_grain_vertical_energy(s, heavy, 300, 100) / map_energy, 1.0, 1e-9);
+}

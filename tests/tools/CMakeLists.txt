@@ -190,3 +190,12 @@ shallowbox_cli_test(lattice_scan_bad_value_exits_2 2 NO_STDOUT ARGS lattice-scan
   --param lattice.impurity_fraction=0:1.5:3 --out ${sim}/bad.csv STDERR "lattice.impurity_fraction = 1.5: expected 0 <= lattice.impurity_fraction <= 1")
 shallowbox_cli_test(lattice_bad_set_exits_2 2 NO_STDOUT ARGS lattice ${m}/S2_A0.062.toml --set lattice.propagation=2
   --out ${sim}/bad_lattice STDERR "lattice.propagation = 2: expected 0 <= lattice.propagation <= 1")
+
+# The ladder: every tier on the fixed-point question, the lattice on regularity; CSV with units.
+shallowbox_cli_test(ladder_prints_every_tier 0 ARGS ladder ${m}/S2_A0.062.toml --out ${sim}/ladder.csv
+  STDOUT "closed form, no gravity.*impact map, no gravity.*impact map, gravity \\(reference\\).*soft contact, Odeint, K = 10000.*soft contact, CVODE, K = 1000000.*event-driven simulator, one grain .* 0.32201762.*lattice model, 1000000 T")
+set_tests_properties(cli.ladder_prints_every_tier PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.simulate_s2)
+shallowbox_file_test(ladder_writes_its_table ${sim}/ladder.csv cli.ladder_prints_every_tier
+  "-DREGEX=^# shallowbox ladder .*energies in m_L \\(sigma omega\\)\\^2.*\nquestion,tier,quantity,answer,wall_seconds,relative_error,note\n")
+shallowbox_cli_test(ladder_against_a_missing_analysis_exits_2 2 NO_STDOUT ARGS ladder ${m}/S2_A0.062.toml --against ${m}
+  STDERR "no analysis.json")

@@ -65,6 +65,30 @@ Simulation::Engine Simulation::make_engine(const Scene& scene, std::vector<Grain
   return engine_for<BiparabolicDrive>(scene, std::move(grains), rough, bowl);
 }
 
+namespace {
+template <class Drive>
+double lone_grain(const Scene& one, int species, int transient, int average) {
+  Grain g;
+  g.species = species;
+  g.position = Vec3(0.5 * one.box.length_x, 0.5 * one.box.length_y, 0.5 * one.box.height);
+  ShallowBox<Drive> box(one, {g});
+  box.run_periods(transient);
+  box.grains();
+  box.reset_energy_integrals();
+  box.run_periods(average);
+  box.grains();
+  return box.energy_integrals()[species].vertical / (drive_period * average);
+}
+}  // namespace
+
+double lone_grain_vertical_energy(const Scene& scene, int species, int transient, int average) {
+  Scene one = scene;
+  for (auto& s : one.species) s.count = 0;
+  one.species.at(species).count = 1;
+  if (scene.drive.waveform == WaveformKind::sine) return lone_grain<SineDrive>(one, species, transient, average);
+  return lone_grain<BiparabolicDrive>(one, species, transient, average);
+}
+
 std::string Simulation::engine_variant() const {
   static const char* names[] = {"sine, rough, bowl",        "sine, rough, flat",        "sine, smooth, bowl",
                                 "sine, smooth, flat",       "biparabolic, rough, bowl", "biparabolic, rough, flat",

@@ -76,6 +76,11 @@ class Simulation {
   std::optional<Engine> engine_;
 };
 
+// One grain of `species` alone at the centre of the scene's box (where a bowl is flat),
+// dropped from mid-gap at rest: its exact period-averaged vertical energy over `average`
+// periods after `transient` (m_L (sigma omega)^2).  The simulator's rung of the ladder.
+double lone_grain_vertical_energy(const Scene& scene, int species, int transient, int average);
+
 // Random mixing: grains on a jittered square lattice of pitch >= 1.01 sigma in the
 // horizontal plane, at random heights between the plates, species shuffled, velocities
 // random (|v| ~ 0.1 sigma omega), no spin.  Throws std::invalid_argument if they do not fit.
