@@ -3,8 +3,7 @@
 // grain of the engine.
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <unistd.h>
+#include "resident_memory.hpp"
 
 #include "shallowbox/edmd/simulation.hpp"
 
@@ -40,12 +39,6 @@ void BM_SmoothFlatS2(benchmark::State& state, bool general) {
   state.counters["events_per_second"] = benchmark::Counter(static_cast<double>(sim.events() - e0), benchmark::Counter::kIsRate);
 }
 
-double resident_bytes() {
-  std::ifstream statm("/proc/self/statm");
-  double pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return resident * static_cast<double>(::sysconf(_SC_PAGESIZE));
-}
 
 void BM_MemoryPerGrain(benchmark::State& state) {
   const Scene s = load_scene(std::string(SHALLOWBOX_MODELS_DIR) + "/S1.toml",

@@ -3,8 +3,7 @@
 // arities (the measurement behind event_heap.hpp's choice), and resident memory per sphere.
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <unistd.h>
+#include "resident_memory.hpp"
 
 #include "shallowbox/edmd/periodic_hard_spheres.hpp"
 
@@ -28,12 +27,6 @@ void BM_ElasticGas(benchmark::State& state) {
       benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-double resident_bytes() {
-  std::ifstream statm("/proc/self/statm");
-  double pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return resident * static_cast<double>(::sysconf(_SC_PAGESIZE));
-}
 
 // Resident memory of the engine per sphere (the gas state's own vectors excluded: they are
 // measured before the engine is built), N = 46^3 ~ 10^5 at packing fraction 0.2 (the

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "shallowbox/core/output.hpp"
+#include "shallowbox/edmd/checkpoint_format.hpp"
 
 namespace shallowbox::edmd {
 
@@ -59,19 +60,12 @@ double GasSimulation::enskog_mean_free_time() const { return 1.0 / enskog_collis
 namespace {
 constexpr char magic[4] = {'S', 'B', 'G', 'C'};
 constexpr std::uint32_t version = 1;
-template <class T>
-void put(std::string& out, const T& x) {
-  out.append(reinterpret_cast<const char*>(&x), sizeof x);
-}
-template <class T>
-void get(std::istream& in, T& x) {
-  in.read(reinterpret_cast<char*>(&x), sizeof x);
-}
+using checkpoint::get;
+using checkpoint::put;
 }  // namespace
 
 void GasSimulation::write_checkpoint(const std::filesystem::path& path) {
-  std::string out(magic, 4);
-  put(out, version);
+  std::string out = checkpoint::header(magic, version);
   const std::vector<Vec3> r = engine_->positions(), v = engine_->velocities();
   put(out, engine_->time());
   put(out, engine_->collisions());
@@ -89,11 +83,7 @@ GasSimulation::GasSimulation(const Scene& scene, const std::filesystem::path& ch
   std::ifstream in(checkpoint, std::ios::binary);
   auto fail = [&](const std::string& why) { throw std::runtime_error(checkpoint.string() + ": " + why); };
   if (!in) fail("cannot open checkpoint");
-  char m[4];
-  std::uint32_t v = 0;
-  in.read(m, 4);
-  get(in, v);
-  if (!in || std::memcmp(m, magic, 4) != 0 || v != version) fail("not a shallowbox gas checkpoint (version 1)");
+  if (!checkpoint::read_header(in, magic, version)) fail("not a shallowbox gas checkpoint (version 1)");
   double time = 0;
   std::int64_t collisions = 0, events = 0;
   std::uint64_t n = 0;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "shallowbox/core/output.hpp"
+#include "shallowbox/edmd/checkpoint_format.hpp"
 
 namespace shallowbox::edmd {
 
@@ -206,19 +207,12 @@ const std::vector<Grain>& Simulation::grains() {
 namespace {
 constexpr char magic[4] = {'S', 'B', 'C', 'K'};
 constexpr std::uint32_t version = 1;
-template <class T>
-void put(std::string& out, const T& x) {
-  out.append(reinterpret_cast<const char*>(&x), sizeof x);
-}
-template <class T>
-void get(std::istream& in, T& x) {
-  in.read(reinterpret_cast<char*>(&x), sizeof x);
-}
+using checkpoint::get;
+using checkpoint::put;
 }  // namespace
 
 void Simulation::write_checkpoint(const std::filesystem::path& path) {
-  std::string out(magic, 4);
-  put(out, version);
+  std::string out = checkpoint::header(magic, version);
   std::visit(
       [&](auto& e) {
         const auto st = e.state();
@@ -244,11 +238,7 @@ Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoi
   std::ifstream in(checkpoint, std::ios::binary);
   auto fail = [&](const std::string& why) { throw std::runtime_error(checkpoint.string() + ": " + why); };
   if (!in) fail("cannot open checkpoint");
-  char m[4];
-  std::uint32_t v = 0;
-  in.read(m, 4);
-  get(in, v);
-  if (!in || std::memcmp(m, magic, 4) != 0 || v != version) fail("not a shallowbox checkpoint (version 1)");
+  if (!checkpoint::read_header(in, magic, version)) fail("not a shallowbox checkpoint (version 1)");
   EngineState st;
   std::uint64_t n = 0;
   get(in, st.periods);
