@@ -178,6 +178,23 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
   return overlaps == 0 ? exit_ok : exit_failure;
 }
 
+// Builds the simulation (bad scenes become BadInput), checks --periods against a resumed
+// run, writes the resolved scene and runs.
+template <class Sim, class Make>
+int start(const Scene& scene, const fs::path& dir, long target, bool resuming, Make make) {
+  std::optional<Sim> sim;
+  try {
+    make(sim);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(e.what());
+  }
+  if (resuming && sim->periods() > target)
+    throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
+  fs::create_directories(dir);
+  write_resolved_scene(dir, scene);
+  return run(*sim, scene, dir, target, resuming);
+}
+
 }  // namespace
 
 void register_simulate(CLI::App& app, CommandRunner& run_command) {
@@ -227,34 +244,20 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       if (!resuming && fs::exists(dir) && !fs::is_empty(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
       const std::int64_t every = scene.simulation->checkpoint_every;
+      const std::uint64_t seed = scene.simulation->seed;
+      const fs::path checkpoint = dir / "checkpoint.bin";
       if (scene.box.has_plates()) {
         edmd::SimulationOptions options;
         options.checkpoint_every = every;
-        std::optional<edmd::Simulation> sim;
-        try {
-          if (resuming) sim.emplace(scene, dir / "checkpoint.bin", options);
-          else sim.emplace(scene, scene.simulation->seed, options);
-        } catch (const std::invalid_argument& e) {
-          throw BadInput(e.what());
-        }
-        if (resuming && sim->periods() > target)
-          throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
-        fs::create_directories(dir);
-        write_resolved_scene(dir, scene);
-        return run(*sim, scene, dir, target, resuming);
+        return start<edmd::Simulation>(scene, dir, target, resuming, [&](std::optional<edmd::Simulation>& sim) {
+          if (resuming) sim.emplace(scene, checkpoint, options);
+          else sim.emplace(scene, seed, options);
+        });
       }
-      std::optional<edmd::GasSimulation> gas;
-      try {
-        if (resuming) gas.emplace(scene, dir / "checkpoint.bin", every);
-        else gas.emplace(scene, scene.simulation->seed, every);
-      } catch (const std::invalid_argument& e) {
-        throw BadInput(e.what());
-      }
-      if (resuming && gas->periods() > target)
-        throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(gas->periods()));
-      fs::create_directories(dir);
-      write_resolved_scene(dir, scene);
-      return run(*gas, scene, dir, target, resuming);
+      return start<edmd::GasSimulation>(scene, dir, target, resuming, [&](std::optional<edmd::GasSimulation>& sim) {
+        if (resuming) sim.emplace(scene, checkpoint, every);
+        else sim.emplace(scene, seed, every);
+      });
     };
   });
 }
