@@ -4,4 +4,4 @@ add_subdirectory(maps)
 add_subdirectory(edmd)
 add_subdirectory(lattice)
 add_subdirectory(analysis)
-# calibration: added by its issue (#7).
+add_subdirectory(calibration)

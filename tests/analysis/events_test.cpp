@@ -51,3 +51,18 @@ TEST(BurstDetection, AMostlyZeroSeriesUsesItsQuietestNonzeroLevel) {
   EXPECT_EQ(d.bursts[0].start, 500);
   EXPECT_TRUE(detect_bursts(std::vector<double>(50, 0.0)).bursts.empty());
 }
+
+TEST(BurstDetection, AGivenBaselineReplacesTheMedian) {
+  // Mostly excited (median high): against its own median nothing stands out, against the
+  // quiet level 1e-3 the whole excited stretch is one burst.
+  std::vector<double> x(100, 0.5);
+  for (int t = 0; t < 20; ++t) x[static_cast<std::size_t>(t)] = 1e-3;
+  EXPECT_TRUE(detect_bursts(x).bursts.empty());
+  BurstOptions o;
+  o.baseline = 1e-3;
+  const auto d = detect_bursts(x, o);
+  EXPECT_EQ(d.baseline, 1e-3);
+  ASSERT_EQ(d.bursts.size(), 1u);
+  EXPECT_EQ(d.bursts[0].start, 20);
+  EXPECT_EQ(d.bursts[0].end, 100);
+}

@@ -11,6 +11,10 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
   BurstDetection d;
   d.quiescent.assign(x.size(), 1);
   if (x.empty()) return d;
+  if (o.baseline < 0) throw std::invalid_argument("detect_bursts: expected baseline >= 0");
+  if (o.baseline > 0) {
+    d.baseline = o.baseline;
+  } else {
   std::vector<double> sorted(x);
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
   d.baseline = sorted[sorted.size() / 2];
@@ -22,6 +26,7 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
       if (v > 0.0 && (quietest == 0.0 || v < quietest)) quietest = v;
     if (quietest == 0.0) return d;
     d.baseline = quietest;
+  }
   }
   const double on = o.threshold * d.baseline, off = o.hysteresis * d.baseline;
   const long n = static_cast<long>(x.size());

@@ -14,6 +14,9 @@ struct BurstOptions {
   double threshold = 5.0;   // x > threshold * baseline starts a burst
   double hysteresis = 2.0;  // x < hysteresis * baseline ends it (hysteresis <= threshold)
   long min_gap = 0;         // bursts closer than this many samples are merged
+  // > 0: this baseline instead of the series' median (e.g. a model judged against the
+  // quiescent level of the run it is fitted to, whatever fraction of time it bursts).
+  double baseline = 0;
 };
 
 struct Burst {

@@ -1,0 +1,421 @@
+#include "shallowbox/calibration/lattice_calibration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlopt.hpp>
+#include <stdexcept>
+
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+namespace shallowbox::calibration {
+
+namespace {
+
+struct KeyRange {
+  double min, max;
+  bool min_open;
+};
+
+// Each fittable key, its allowed range (as the scene schema checks it) and its field.
+struct FittableKey {
+  const char* key;
+  KeyRange range;
+};
+constexpr FittableKey fittable[] = {
+    {"edge_trigger", {0, 1, false}},       {"impurity_trigger", {0, 1, false}},
+    {"propagation", {0, 1, false}},        {"compaction_threshold", {0, 1, false}},
+    {"compaction_width", {0, 1e9, true}},  {"impurity_damping", {0, 1, false}},
+    {"expansion", {0, 1, false}},          {"recompression_rate", {0, 1, false}},
+    {"impurity_fraction", {0, 1, false}},  {"hole_fraction", {0, 1, false}},
+    {"relaxation_rate", {0, 1, false}},    {"excitation_share", {0, 1, true}},
+};
+
+const FittableKey& find_key(const std::string& key) {
+  for (const auto& f : fittable)
+    if (key == f.key) return f;
+  std::string names;
+  for (const auto& f : fittable) names += (names.empty() ? "" : ", ") + std::string(f.key);
+  throw std::invalid_argument("lattice." + key + ": not a fittable lattice parameter; fittable: " + names);
+}
+
+double* field(LatticeSettings& l, const std::string& key) {
+  if (key == "edge_trigger") return &l.edge_trigger;
+  if (key == "impurity_trigger") return &l.impurity_trigger;
+  if (key == "propagation") return &l.propagation;
+  if (key == "compaction_threshold") return &l.compaction_threshold;
+  if (key == "compaction_width") return &l.compaction_width;
+  if (key == "impurity_damping") return &l.impurity_damping;
+  if (key == "expansion") return &l.expansion;
+  if (key == "recompression_rate") return &l.recompression_rate;
+  if (key == "impurity_fraction") return &l.impurity_fraction;
+  if (key == "hole_fraction") return &l.hole_fraction;
+  if (key == "excitation_share") return &l.excitation_share;
+  return nullptr;
+}
+
+std::string text(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+}  // namespace
+
+std::vector<FreeParameter> default_free_parameters() {
+  return {{"edge_trigger", 1e-6, 1e-2, true},
+          {"recompression_rate", 1e-4, 0.05, true},
+          {"propagation", 0.3, 1.0, false},
+          {"expansion", 0.02, 0.9, false},
+          {"excitation_share", 0.005, 1.0, true}};
+}
+
+const std::vector<std::string>& fittable_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& f : fittable) k.emplace_back(f.key);
+    return k;
+  }();
+  return keys;
+}
+
+double lattice_value(const LatticeSettings& l, const std::string& key) {
+  find_key(key);
+  if (key == "relaxation_rate") return l.relaxation_rate.value_or(std::nan(""));
+  return *field(const_cast<LatticeSettings&>(l), key);
+}
+
+void set_lattice_value(LatticeSettings& l, const std::string& key, double value) {
+  find_key(key);
+  if (key == "relaxation_rate") l.relaxation_rate = value;
+  else *field(l, key) = value;
+}
+
+void finish_target(CalibrationTarget& t) {
+  t.value = summarize(t.samples);
+  t.error = bootstrap_errors(t.samples);
+}
+
+LatticeObjective::LatticeObjective(std::vector<CalibrationTarget> targets, std::vector<FreeParameter> free,
+                                   ObjectiveOptions options)
+    : targets_(std::move(targets)), free_(std::move(free)), options_(options) {
+  if (targets_.empty()) throw std::invalid_argument("calibration: no target run");
+  if (free_.empty()) throw std::invalid_argument("calibration: no free parameter");
+  if (options_.replicates < 1) throw std::invalid_argument("calibration: replicates must be >= 1");
+  for (std::size_t i = 0; i < free_.size(); ++i) {
+    const FreeParameter& f = free_[i];
+    const KeyRange r = find_key(f.key).range;
+    for (std::size_t j = 0; j < i; ++j)
+      if (free_[j].key == f.key) throw std::invalid_argument("lattice." + f.key + ": given twice as a free parameter");
+    const std::string where = "lattice." + f.key + " bounds " + text(f.lower) + ":" + text(f.upper);
+    if (!(f.lower < f.upper)) throw std::invalid_argument(where + ": expected lower < upper");
+    if ((r.min_open ? f.lower <= r.min : f.lower < r.min) || f.upper > r.max)
+      throw std::invalid_argument(where + ": outside the key's range " + text(r.min) + (r.min_open ? " < " : " <= ") +
+                                  f.key + " <= " + text(r.max));
+    if (f.log_scale && f.lower <= 0) throw std::invalid_argument(where + ": a logarithmic search needs lower > 0");
+  }
+  for (std::size_t t = 0; t < targets_.size(); ++t) {
+    if (targets_[t].samples.bursts() < 3)
+      throw std::invalid_argument(targets_[t].name + ": " + std::to_string(targets_[t].samples.bursts()) +
+                                  " bursts; calibration needs at least 3 in every run");
+    lattice::lattice_parameters(scene_with(t, to_values(std::vector<double>(free_.size(), 0.5))));  // throws if not derivable
+  }
+}
+
+std::vector<double> LatticeObjective::to_values(const std::vector<double>& u) const {
+  std::vector<double> v(u.size());
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const FreeParameter& f = free_[i];
+    const double x = std::clamp(u[i], 0.0, 1.0);
+    v[i] = f.log_scale ? f.lower * std::pow(f.upper / f.lower, x) : f.lower + x * (f.upper - f.lower);
+  }
+  return v;
+}
+
+std::vector<double> LatticeObjective::to_unit(const std::vector<double>& values) const {
+  std::vector<double> u(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const FreeParameter& f = free_[i];
+    const double x = std::clamp(values[i], f.lower, f.upper);
+    u[i] = f.log_scale ? std::log(x / f.lower) / std::log(f.upper / f.lower) : (x - f.lower) / (f.upper - f.lower);
+  }
+  return u;
+}
+
+Scene LatticeObjective::scene_with(std::size_t t, const std::vector<double>& values) const {
+  const CalibrationTarget& target = targets_[t];
+  Scene s = target.scene;
+  if (!s.lattice) s.lattice = LatticeSettings{};
+  for (std::size_t i = 0; i < free_.size(); ++i) set_lattice_value(*s.lattice, free_[i].key, values[i]);
+  s.lattice->quiescent_energy = target.baseline;
+  s.lattice->periods = options_.periods > 0 ? options_.periods : target.samples.periods;
+  return s;
+}
+
+LatticeObjective LatticeObjective::with(std::vector<CalibrationTarget> targets, std::uint64_t seed) const {
+  LatticeObjective o = *this;
+  o.targets_ = std::move(targets);
+  o.options_.seed = seed;
+  return o;
+}
+
+Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
+  const std::vector<double> values = to_values(u);
+  const long jobs = static_cast<long>(targets_.size()) * options_.replicates;
+  std::vector<BurstSamples> samples(static_cast<std::size_t>(jobs));
+  std::vector<lattice::ChainReactionParameters> parameters;
+  std::vector<long> periods;
+  for (std::size_t t = 0; t < targets_.size(); ++t) {
+    const Scene s = scene_with(t, values);
+    parameters.push_back(lattice::lattice_parameters(s).parameters);
+    periods.push_back(s.lattice->periods);
+  }
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long j = 0; j < jobs; ++j) {
+    const std::size_t t = static_cast<std::size_t>(j / options_.replicates);
+    lattice::ChainReactionParameters p = parameters[t];
+    p.seed = options_.seed + static_cast<std::uint64_t>(j % options_.replicates);
+    lattice::ChainReaction model(p);
+    std::vector<lattice::LatticeObservables> rows;
+    model.run(periods[t], &rows);
+    std::vector<double> e(rows.size()), d(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, d[k] = rows[k].delta;
+    BurstStatisticsOptions so = options_.statistics;
+    so.bursts.baseline = targets_[t].baseline;  // judged against the run's quiet level
+    samples[static_cast<std::size_t>(j)] = burst_samples(e, d, so);
+  }
+  Evaluation ev;
+  std::vector<double> r;
+  for (std::size_t t = 0; t < targets_.size(); ++t) {
+    BurstSamples pooled;
+    for (int k = 0; k < options_.replicates; ++k) pooled.append(samples[t * static_cast<std::size_t>(options_.replicates) + k]);
+    const StatisticVector m = summarize(pooled);
+    ev.model.push_back(m);
+    ev.model_bursts.push_back(pooled.bursts());
+    const CalibrationTarget& target = targets_[t];
+    for (int k = 0; k < statistic_count; ++k) {
+      if (!options_.use[k] || !std::isfinite(target.value[k])) continue;
+      const double se = std::hypot(std::isfinite(target.error[k]) ? target.error[k] : 0.0,
+                                   options_.relative_floor * target.value[k]);
+      r.push_back(std::isfinite(m[k]) ? (m[k] - target.value[k]) / std::max(se, 1e-300) : options_.undefined_penalty);
+    }
+  }
+  ev.residuals = Eigen::Map<Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+  ev.chi2 = ev.residuals.squaredNorm();
+  return ev;
+}
+
+Method method_from_string(const std::string& name) {
+  if (name == "bobyqa") return Method::bobyqa;
+  if (name == "neldermead") return Method::nelder_mead;
+  if (name == "crs2") return Method::crs2;
+  if (name == "direct") return Method::direct;
+  throw std::invalid_argument("method " + name + ": expected bobyqa, neldermead (local) or crs2, direct (global)");
+}
+
+std::string to_string(Method m) {
+  switch (m) {
+    case Method::bobyqa: return "bobyqa";
+    case Method::nelder_mead: return "neldermead";
+    case Method::crs2: return "crs2";
+    case Method::direct: return "direct";
+  }
+  return "?";
+}
+
+namespace {
+
+nlopt::algorithm algorithm_of(Method m) {
+  switch (m) {
+    case Method::bobyqa: return nlopt::LN_BOBYQA;
+    case Method::nelder_mead: return nlopt::LN_NELDERMEAD;
+    case Method::crs2: return nlopt::GN_CRS2_LM;
+    case Method::direct: return nlopt::GN_DIRECT_L;
+  }
+  return nlopt::LN_NELDERMEAD;
+}
+
+std::string result_text(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "objective below the stop value";
+    case nlopt::FTOL_REACHED: return "objective converged (ftol)";
+    case nlopt::XTOL_REACHED: return "parameters converged (xtol)";
+    case nlopt::MAXEVAL_REACHED: return "evaluation budget used up";
+    case nlopt::MAXTIME_REACHED: return "time budget used up";
+    case nlopt::ROUNDOFF_LIMITED: return "stopped by round-off";
+    case nlopt::FORCED_STOP: return "stopped";
+    default: return "failure";
+  }
+}
+
+// Minimise over the unit cube from u (in place); returns NLopt's status text.
+struct Minimiser {
+  Minimiser(const LatticeObjective& o, const CalibrationProgress* p)
+      : objective(o), progress(p), dimension(static_cast<std::size_t>(o.dimension())) {}
+  const LatticeObjective& objective;
+  int evaluations = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_u;
+  const CalibrationProgress* progress = nullptr;
+
+  double operator()(const std::vector<double>& u) {
+    const double f = objective.evaluate_unit(u).chi2;
+    ++evaluations;
+    if (f < best) best = f, best_u = u;
+    if (progress && *progress) (*progress)(evaluations, best);
+    return f;
+  }
+  std::string run(Method m, std::vector<double>& u, int max_evaluations, double xtol) {
+    const unsigned n = static_cast<unsigned>(u.size());
+    nlopt::opt opt(algorithm_of(m), n);
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_maxeval(max_evaluations);
+    opt.set_xtol_rel(xtol);
+    if (m == Method::bobyqa || m == Method::nelder_mead) opt.set_initial_step(std::vector<double>(n, 0.15));
+    opt.set_min_objective(
+        [](unsigned, const double* x, double*, void* data) {
+          auto* self = static_cast<Minimiser*>(data);
+          return (*self)(std::vector<double>(x, x + self->dimension));
+        },
+        this);
+    double f = 0;
+    std::string status;
+    try {
+      status = result_text(opt.optimize(u, f));
+    } catch (const nlopt::roundoff_limited&) {
+      status = "stopped by round-off";
+    } catch (const std::exception& e) {
+      status = std::string("NLopt failure: ") + e.what();
+    }
+    if (!best_u.empty()) u = best_u;
+    return status;
+  }
+  std::size_t dimension;
+};
+
+}  // namespace
+
+CalibrationResult calibrate(const LatticeObjective& objective, const CalibrationOptions& options,
+                            const CalibrationProgress& progress) {
+  const auto start_time = std::chrono::steady_clock::now();
+  const int n = objective.dimension();
+  CalibrationResult result;
+  std::vector<double> start_values = options.start;
+  if (start_values.empty()) {
+    const Scene& s = objective.targets().front().scene;
+    const LatticeSettings l = s.lattice.value_or(LatticeSettings{});
+    for (const auto& f : objective.free()) {
+      double v = lattice_value(l, f.key);
+      if (!std::isfinite(v)) v = f.log_scale ? std::sqrt(f.lower * f.upper) : 0.5 * (f.lower + f.upper);
+      start_values.push_back(v);
+    }
+  }
+  if (static_cast<int>(start_values.size()) != n) throw std::invalid_argument("calibrate: start has the wrong size");
+  std::vector<double> u = objective.to_unit(start_values);
+  Minimiser minimiser(objective, &progress);
+  result.chi2_start = minimiser(u);
+  const bool global = options.method == Method::crs2 || options.method == Method::direct;
+  result.status = minimiser.run(options.method, u, options.max_evaluations, options.relative_tolerance);
+  // A local simplex or trust region collapses in the curved, slightly rough valleys of a
+  // stochastic objective: restart it from the best point while that still pays and the
+  // budget lasts.
+  for (int restart = 0; !global && restart < options.restarts; ++restart) {
+    const double before = minimiser.best;
+    const int left = options.max_evaluations - minimiser.evaluations;
+    if (left < 4 * n) break;
+    minimiser.run(options.method, u, left, options.relative_tolerance);
+    if (!(minimiser.best < before * (1 - 1e-3))) break;
+    result.status += "; restarted";
+  }
+  if (global && options.polish) {
+    result.status += "; polished by neldermead: " +
+                     minimiser.run(Method::nelder_mead, u, options.polish_evaluations, options.relative_tolerance);
+  }
+  u = minimiser.best_u;
+  result.best = objective.evaluate_unit(u);
+  result.evaluations = minimiser.evaluations;
+  result.degrees_of_freedom = static_cast<int>(result.best.residuals.size()) - n;
+
+  // Gauss-Newton covariance in the unit cube from central differences of the residuals.
+  const Eigen::Index m = result.best.residuals.size();
+  Eigen::MatrixXd J(m, n);
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> up = u, down = u;
+    up[i] = std::min(1.0, u[i] + options.difference_step);
+    down[i] = std::max(0.0, u[i] - options.difference_step);
+    J.col(i) = (objective.evaluate_unit(up).residuals - objective.evaluate_unit(down).residuals) / (up[i] - down[i]);
+    result.evaluations += 2;
+  }
+  const Eigen::MatrixXd H = J.transpose() * J;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+  const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  std::vector<bool> unfixed(static_cast<std::size_t>(n), false);
+  for (int k = 0; k < n; ++k) {
+    const double lambda = eig.eigenvalues()(k);
+    const Eigen::VectorXd v = eig.eigenvectors().col(k);
+    if (lambda > 1e-10 * largest && lambda > 0) cov += v * v.transpose() / lambda;
+    else
+      for (int i = 0; i < n; ++i)
+        if (std::abs(v(i)) > 0.1) unfixed[static_cast<std::size_t>(i)] = true;
+  }
+  result.correlation = Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j && cov(i, i) > 0 && cov(j, j) > 0) result.correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
+
+  const std::vector<double> values = objective.to_values(u);
+  for (int i = 0; i < n; ++i) {
+    const FreeParameter& f = objective.free()[static_cast<std::size_t>(i)];
+    ParameterEstimate e{f.key, values[static_cast<std::size_t>(i)], f.lower, f.upper, 0, 0, 0};
+    const double se_u = std::sqrt(std::max(0.0, cov(i, i)));
+    const double scale = f.log_scale ? e.value * std::log(f.upper / f.lower) : f.upper - f.lower;
+    e.standard_error = unfixed[static_cast<std::size_t>(i)] ? std::numeric_limits<double>::infinity() : se_u * scale;
+    e.bootstrap_low = e.bootstrap_high = e.value;
+    result.parameters.push_back(e);
+  }
+
+  // Bootstrap: resampled targets, fresh common random numbers, a short local refit.
+  if (options.bootstrap > 0) {
+    std::vector<std::vector<double>> draws(static_cast<std::size_t>(n));
+    for (int b = 0; b < options.bootstrap; ++b) {
+      std::vector<CalibrationTarget> resampled = objective.targets();
+      for (auto& t : resampled) {
+        t.samples = resample(t.samples, 1000 + static_cast<std::uint64_t>(b));
+        t.value = summarize(t.samples);  // errors kept: the same weights
+      }
+      const LatticeObjective o = objective.with(std::move(resampled), objective.options().seed + 7919 * (b + 1));
+      Minimiser refit(o, nullptr);
+      std::vector<double> ub = u;
+      refit(ub);
+      refit.run(Method::nelder_mead, ub, options.bootstrap_evaluations, options.relative_tolerance);
+      result.evaluations += refit.evaluations;
+      const std::vector<double> vb = o.to_values(refit.best_u);
+      for (int i = 0; i < n; ++i) draws[static_cast<std::size_t>(i)].push_back(vb[static_cast<std::size_t>(i)]);
+      ++result.bootstrap_done;
+      if (progress) progress(result.evaluations, minimiser.best);
+    }
+    for (int i = 0; i < n; ++i) {
+      auto& d = draws[static_cast<std::size_t>(i)];
+      std::sort(d.begin(), d.end());
+      auto quantile = [&d](double q) {
+        const double pos = q * static_cast<double>(d.size() - 1);
+        const std::size_t k = static_cast<std::size_t>(pos);
+        const double w = pos - static_cast<double>(k);
+        return k + 1 < d.size() ? (1 - w) * d[k] + w * d[k + 1] : d[k];
+      };
+      result.parameters[static_cast<std::size_t>(i)].bootstrap_low = quantile(0.16);
+      result.parameters[static_cast<std::size_t>(i)].bootstrap_high = quantile(0.84);
+    }
+  }
+  result.message = "chi2 " + text(result.chi2_start) + " -> " + text(result.best.chi2) + " in " +
+                   std::to_string(result.evaluations) + " evaluations (" + to_string(options.method) + ")";
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return result;
+}
+
+}  // namespace shallowbox::calibration

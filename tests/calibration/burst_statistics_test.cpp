@@ -1,0 +1,77 @@
+#include "shallowbox/calibration/burst_statistics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace shallowbox::calibration;
+
+namespace {
+// A quiet series (E_Hh = 1e-3, delta = 2) with rectangular bursts of `height` lasting
+// `length` periods starting at `starts`; delta rises to 2 (1 + jump) during a burst.
+void series(const std::vector<long>& starts, long length, double height, double jump, long n, std::vector<double>& e,
+            std::vector<double>& d) {
+  e.assign(static_cast<std::size_t>(n), 1e-3);
+  d.assign(static_cast<std::size_t>(n), 2.0);
+  for (long s : starts)
+    for (long t = s; t < s + length; ++t) e[static_cast<std::size_t>(t)] = height, d[static_cast<std::size_t>(t)] = 2.0 * (1 + jump);
+}
+}  // namespace
+
+TEST(BurstStatistics, RectangularBurstsGiveTheirPeriodSizePeakAndJump) {
+  std::vector<double> e, d;
+  series({100, 300, 500, 700, 900}, 10, 0.05, 0.25, 1000, e, d);
+  const BurstSamples s = burst_samples(e, d);
+  ASSERT_EQ(s.bursts(), 5);
+  const StatisticVector v = summarize(s);
+  EXPECT_DOUBLE_EQ(v[0], 200.0);                  // mean period
+  EXPECT_NEAR(v[1], 0.0, 1e-12);                  // cv: periodic
+  EXPECT_NEAR(v[2], 10 * (0.05 - 1e-3), 1e-12);   // size: integral above the baseline
+  EXPECT_NEAR(v[3], 0.0, 1e-12);                  // all the same size
+  EXPECT_DOUBLE_EQ(v[4], 0.05);                   // peak
+  EXPECT_NEAR(v[5], 0.25, 1e-12);                 // delta jump
+}
+
+TEST(BurstStatistics, IntervalSpreadIsTheSampleCoefficientOfVariation) {
+  std::vector<double> e, d;
+  series({100, 200, 400, 500, 700}, 5, 0.05, 0.1, 1000, e, d);  // intervals 100, 200, 100, 200
+  const StatisticVector v = summarize(burst_samples(e, d));
+  EXPECT_DOUBLE_EQ(v[0], 150.0);
+  EXPECT_NEAR(v[1], std::sqrt(4 * 2500.0 / 3) / 150.0, 1e-12);
+}
+
+TEST(BurstStatistics, WithoutBurstsThePeriodIsARateEstimateAndTheRestUndefined) {
+  std::vector<double> e, d;
+  series({}, 5, 0.05, 0.1, 1000, e, d);
+  const StatisticVector v = summarize(burst_samples(e, d));
+  EXPECT_DOUBLE_EQ(v[0], 2000.0);  // 1000 / (0 + 1/2): longer than the run
+  for (int k = 1; k < statistic_count; ++k) EXPECT_TRUE(std::isnan(v[k])) << statistic_names[k];
+}
+
+TEST(BurstStatistics, BootstrapErrorOfTheMeanPeriodIsTheStandardError) {
+  // Intervals alternating 100 and 300: sd 100.5 (sample), n = 40 intervals.
+  std::vector<long> starts{50};
+  for (int k = 0; k < 40; ++k) starts.push_back(starts.back() + (k % 2 ? 300 : 100));
+  std::vector<double> e, d;
+  series(starts, 5, 0.05, 0.1, starts.back() + 100, e, d);
+  const BurstSamples s = burst_samples(e, d);
+  ASSERT_EQ(s.intervals.size(), 40u);
+  const StatisticVector se = bootstrap_errors(s, 2000);
+  const double expected = 100.0 / std::sqrt(40.0);  // population sd / sqrt(n), as the bootstrap estimates
+  EXPECT_NEAR(se[0], expected, 0.1 * expected);
+  EXPECT_EQ(bootstrap_errors(s, 2000)[0], se[0]);  // fixed seed: reproducible
+}
+
+TEST(BurstStatistics, PoolingAppendsBurstsButNotIntervalsAcrossSeries) {
+  std::vector<double> e, d;
+  series({100, 300, 500}, 10, 0.05, 0.1, 600, e, d);
+  BurstSamples pooled = burst_samples(e, d);
+  pooled.append(burst_samples(e, d));
+  EXPECT_EQ(pooled.bursts(), 6);
+  EXPECT_EQ(pooled.intervals.size(), 4u);
+  EXPECT_EQ(pooled.periods, 1200);
+}
+
+TEST(BurstStatistics, UnequalSeriesAreRejected) {
+  EXPECT_THROW(burst_samples(std::vector<double>(10, 1.0), std::vector<double>(9, 1.0)), std::invalid_argument);
+}

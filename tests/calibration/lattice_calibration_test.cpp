@@ -1,0 +1,142 @@
+#include "shallowbox/calibration/lattice_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+using namespace shallowbox;
+using namespace shallowbox::calibration;
+
+namespace {
+// A lattice-only scene (every parameter explicit, no maps needed) with a small cluster.
+Scene small_cluster() {
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/lattice/cluster_only.toml",
+                       {"lattice.sites=300", "lattice.impurity_fraction=0", "lattice.compaction_width=0.02"});
+  return s;
+}
+
+// A "measured" run: the lattice itself at known parameters, seed 99 (the fits use 1, 2, ...).
+CalibrationTarget synthetic_target(double edge_trigger, double recompression_rate, long periods) {
+  CalibrationTarget t;
+  t.name = "synthetic";
+  t.scene = small_cluster();
+  t.scene.lattice->edge_trigger = edge_trigger;
+  t.scene.lattice->recompression_rate = recompression_rate;
+  lattice::ChainReactionParameters p = lattice::lattice_parameters(t.scene).parameters;
+  p.seed = 99;
+  lattice::ChainReaction m(p);
+  std::vector<lattice::LatticeObservables> rows;
+  m.run(periods, &rows);
+  std::vector<double> e, d;
+  for (const auto& r : rows) e.push_back(r.E_Hh), d.push_back(r.delta);
+  t.samples = burst_samples(e, d);
+  t.baseline = p.quiescent_energy;
+  finish_target(t);
+  return t;
+}
+}  // namespace
+
+TEST(LatticeCalibration, RecoversTheParametersOfASyntheticRunWithinItsUncertainty) {
+  const double edge = 3e-4, recompression = 4e-3;
+  CalibrationTarget target = synthetic_target(edge, recompression, 60000);
+  ASSERT_GE(target.samples.bursts(), 30);
+  // Start the fit elsewhere: the scene's own values are 1e-4 and 5e-3.
+  ObjectiveOptions oo;
+  oo.replicates = 2;
+  oo.use = {true, true, false, false, false, false};  // period and CV fix these two rates
+  const LatticeObjective objective({target}, {{"edge_trigger", 1e-5, 1e-2, true}, {"recompression_rate", 1e-4, 0.05, true}}, oo);
+  CalibrationOptions co;
+  co.max_evaluations = 80;
+  co.start = {3e-5, 1.5e-2};
+  const CalibrationResult r = calibrate(objective, co);
+  ASSERT_EQ(r.parameters.size(), 2u);
+  EXPECT_LT(r.best.chi2, r.chi2_start);
+  EXPECT_LT(r.best.chi2, 6.0);  // 2 residuals: a good fit has chi2 ~ 1
+  for (const auto& p : r.parameters) {
+    const double truth = p.key == "edge_trigger" ? edge : recompression;
+    ASSERT_TRUE(std::isfinite(p.standard_error)) << p.key;
+    EXPECT_GT(p.standard_error, 0.0) << p.key;
+    EXPECT_LT(std::abs(std::log(p.value / truth)), 0.4) << p.key << " = " << p.value << " vs " << truth;
+    EXPECT_LT(std::abs(p.value - truth), 4 * p.standard_error + 0.1 * truth) << p.key;
+  }
+  EXPECT_NEAR(r.best.model[0][0], target.value[0], 3 * std::hypot(target.error[0], 0.05 * target.value[0]));
+}
+
+TEST(LatticeCalibration, CommonRandomNumbersMakeTheObjectiveDeterministic) {
+  CalibrationTarget target = synthetic_target(3e-4, 4e-3, 20000);
+  ObjectiveOptions oo;
+  oo.replicates = 2;
+  oo.periods = 20000;
+  const LatticeObjective objective({target}, {{"recompression_rate", 1e-4, 0.05, true}}, oo);
+  const Evaluation a = objective.evaluate_unit({0.4}), b = objective.evaluate_unit({0.4});
+  EXPECT_EQ(a.chi2, b.chi2);
+  EXPECT_NE(objective.with({target}, 17).evaluate_unit({0.4}).chi2, a.chi2);  // other seeds, other draw
+}
+
+TEST(LatticeCalibration, GlobalMethodThenPolishReachesTheSameMinimumRegion) {
+  CalibrationTarget target = synthetic_target(3e-4, 4e-3, 40000);
+  ObjectiveOptions oo;
+  oo.replicates = 2;
+  oo.use = {true, false, false, false, false, false};
+  const LatticeObjective objective({target}, {{"recompression_rate", 1e-4, 0.05, true}}, oo);
+  CalibrationOptions co;
+  co.method = Method::direct;
+  co.max_evaluations = 30;
+  co.polish_evaluations = 20;
+  const CalibrationResult r = calibrate(objective, co);
+  EXPECT_LT(std::abs(std::log(r.parameters[0].value / 4e-3)), 0.4) << r.parameters[0].value;
+  EXPECT_NE(r.status.find("polished"), std::string::npos);
+}
+
+TEST(LatticeCalibration, BootstrapIntervalBracketsTheEstimate) {
+  CalibrationTarget target = synthetic_target(3e-4, 4e-3, 30000);
+  ObjectiveOptions oo;
+  oo.replicates = 2;
+  oo.use = {true, false, false, false, false, false};
+  const LatticeObjective objective({target}, {{"recompression_rate", 1e-4, 0.05, true}}, oo);
+  CalibrationOptions co;
+  co.max_evaluations = 40;
+  co.bootstrap = 6;
+  co.bootstrap_evaluations = 20;
+  const CalibrationResult r = calibrate(objective, co);
+  EXPECT_EQ(r.bootstrap_done, 6);
+  const ParameterEstimate& p = r.parameters[0];
+  EXPECT_LT(p.bootstrap_low, p.bootstrap_high);
+  EXPECT_LT(p.bootstrap_low, 1.5 * p.value);
+  EXPECT_GT(p.bootstrap_high, p.value / 1.5);
+}
+
+TEST(LatticeCalibration, BadParametersAndBoundsAreNamed) {
+  CalibrationTarget target = synthetic_target(3e-4, 4e-3, 20000);
+  auto message = [&](std::vector<FreeParameter> f) {
+    try {
+      LatticeObjective({target}, std::move(f), {});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message({{"speed", 0, 1, false}}).find("lattice.speed: not a fittable lattice parameter; fittable: edge_trigger"),
+            std::string::npos);
+  EXPECT_NE(message({{"propagation", 0.5, 1.5, false}}).find("lattice.propagation bounds 0.5:1.5: outside the key's range"),
+            std::string::npos);
+  EXPECT_NE(message({{"propagation", 0.5, 0.2, false}}).find("expected lower < upper"), std::string::npos);
+  EXPECT_NE(message({{"edge_trigger", 0, 0.1, true}}).find("logarithmic search needs lower > 0"), std::string::npos);
+  EXPECT_NE(message({{"expansion", 0.1, 0.9, false}, {"expansion", 0.1, 0.9, false}}).find("given twice"), std::string::npos);
+  CalibrationTarget quiet = target;
+  quiet.samples = BurstSamples{};
+  EXPECT_THROW(LatticeObjective({quiet}, default_free_parameters(), {}), std::invalid_argument);
+}
+
+TEST(LatticeCalibration, UnitCubeMapsBoundsLinearlyOrLogarithmically) {
+  CalibrationTarget target = synthetic_target(3e-4, 4e-3, 20000);
+  const LatticeObjective o({target}, {{"edge_trigger", 1e-6, 1e-2, true}, {"propagation", 0.3, 1.0, false}}, {});
+  const std::vector<double> v = o.to_values({0.5, 0.5});
+  EXPECT_NEAR(v[0], 1e-4, 1e-16);
+  EXPECT_NEAR(v[1], 0.65, 1e-15);
+  const std::vector<double> u = o.to_unit(v);
+  EXPECT_NEAR(u[0], 0.5, 1e-14);
+  EXPECT_NEAR(u[1], 0.5, 1e-14);
+}
