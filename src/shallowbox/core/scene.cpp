@@ -207,9 +207,14 @@ std::string to_toml(const Scene& s) {
     if (l.relaxation_rate) w.key("relaxation_rate", num(*l.relaxation_rate), "per period");
     else w.comment("relaxation_rate: derived, 1 - |transverse multiplier| of the heavy fixed point");
     if (l.excitation_energy) w.key("excitation_energy", num(*l.excitation_energy), "m_L (sigma omega)^2");
-    else w.comment("excitation_energy: derived, the heavy fixed point's energy (maps tier)");
+    else w.comment("excitation_energy: derived, excitation_share x the heavy fixed point's energy (maps tier)");
+    w.key("excitation_share", num(l.excitation_share));
     if (l.quiescent_energy) w.key("quiescent_energy", num(*l.quiescent_energy), "m_L (sigma omega)^2");
-    else w.comment("quiescent_energy: derived, 1% of excitation_energy");
+    else w.comment("quiescent_energy: derived, quiescent_share x excitation_energy");
+    w.key("quiescent_share", num(l.quiescent_share));
+    if (!l.calibration.empty()) w.key("calibration", toml_string(l.calibration));
+    if (l.expected_period_error) w.key("expected_period_error", num(*l.expected_period_error), "relative");
+    if (l.expected_cv_error) w.key("expected_cv_error", num(*l.expected_cv_error), "relative");
   }
   if (s.simulation) {
     w.header("[simulation]");

@@ -114,6 +114,16 @@ struct LatticeSettings {
   // E_Hh of a locked cluster, m_L (sigma omega)^2; unset: 1% of excitation_energy, so that
   // the analysis' burst threshold (5x baseline) means ~5% of the cluster excited.
   std::optional<double> quiescent_energy;
+  // When excitation_energy is derived: excitation_share x the heavy fixed point's vertical
+  // energy (the share of it an excited grain carries horizontally; fitted by calibrate).
+  double excitation_share = 1.0;
+  // When quiescent_energy is unset: quiescent_share x excitation_energy.
+  double quiescent_share = 0.01;
+  // Written by `shallowbox calibrate` / docs/VALIDATION.md: where the values come from and
+  // the relative error of the predicted mean burst period and CV on held-out scenes
+  // (unset: uncalibrated, error unknown).
+  std::string calibration;
+  std::optional<double> expected_period_error, expected_cv_error;
   bool operator==(const LatticeSettings&) const = default;
 };
 struct SimulationSettings {

@@ -463,6 +463,16 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
                                    "horizontal energy of an excited grain, m_L (sigma omega)^2");
   if (r.has("quiescent_energy"))
     l.quiescent_energy = r.number("quiescent_energy", std::nullopt, at_least(0.0), "E_Hh of a locked cluster");
+  l.excitation_share = r.number("excitation_share", l.excitation_share, Bound{0.0, 1.0, true, false},
+                                "share of the fixed point's vertical energy an excited grain carries horizontally");
+  l.quiescent_share = r.number("quiescent_share", l.quiescent_share, at_least(0.0),
+                               "E_Hh of a locked cluster per excitation energy");
+  if (auto c = r.string("calibration", "where the calibrated values come from")) l.calibration = *c;
+  if (r.has("expected_period_error"))
+    l.expected_period_error =
+        r.number("expected_period_error", std::nullopt, at_least(0.0), "relative error of the predicted mean burst period");
+  if (r.has("expected_cv_error"))
+    l.expected_cv_error = r.number("expected_cv_error", std::nullopt, at_least(0.0), "relative error of the predicted CV");
   if (l.impurity_fraction + l.hole_fraction >= 1.0)
     errors.add(errors.where(t.source()) + ": lattice.impurity_fraction + lattice.hole_fraction = " +
                detail::toml_float(l.impurity_fraction + l.hole_fraction) + ": expected < 1 (some heavy grains)");

@@ -59,8 +59,9 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     p.excitation_energy = *l.excitation_energy;
     d.excitation_energy_source = "scene";
   } else {
-    p.excitation_energy = fixed_point->vertical_energy;
-    d.excitation_energy_source = "heavy fixed point's vertical energy (maps tier)";
+    p.excitation_energy = l.excitation_share * fixed_point->vertical_energy;
+    d.excitation_energy_source = l.excitation_share == 1.0 ? "heavy fixed point's vertical energy (maps tier)"
+                                                           : "excitation_share x heavy fixed point's vertical energy (maps tier)";
   }
   if (l.relaxation_rate) {
     p.relaxation_rate = *l.relaxation_rate;
@@ -70,7 +71,7 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     p.relaxation_rate = std::clamp(1.0 - lambda, 0.0, 1.0);
     d.relaxation_source = "1 - |transverse multiplier| of the heavy fixed point (maps tier)";
   }
-  p.quiescent_energy = l.quiescent_energy ? *l.quiescent_energy : 0.01 * p.excitation_energy;
+  p.quiescent_energy = l.quiescent_energy ? *l.quiescent_energy : l.quiescent_share * p.excitation_energy;
   return d;
 }
 
