@@ -11,11 +11,15 @@ add_executable(shallowbox
   commands/picture.cpp
   commands/analyze.cpp
   commands/lattice.cpp
-  commands/ladder.cpp)
+  commands/ladder.cpp
+  commands/calibrate.cpp
+  commands/predict.cpp
+  mpi_ranks.cpp)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
-target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shallowbox::edmd shallowbox::analysis shallowbox::lattice hdf5::hdf5 CLI11::CLI11 nlohmann_json::nlohmann_json
-                      OpenMP::OpenMP_CXX
+find_package(MPI REQUIRED COMPONENTS CXX)
+target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shallowbox::edmd shallowbox::analysis shallowbox::lattice shallowbox::calibration hdf5::hdf5 CLI11::CLI11 nlohmann_json::nlohmann_json
+                      OpenMP::OpenMP_CXX MPI::MPI_CXX
                       shallowbox_warnings)
 target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}" SHALLOWBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -53,5 +53,7 @@ void register_analyze(CLI::App& app, CommandRunner& run);
 void register_lattice(CLI::App& app, CommandRunner& run);
 void register_lattice_scan(CLI::App& app, CommandRunner& run);
 void register_ladder(CLI::App& app, CommandRunner& run);
+void register_calibrate(CLI::App& app, CommandRunner& run);
+void register_predict(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -3,9 +3,14 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "mpi_ranks.hpp"
 
 int main(int argc, char** argv) {
   using namespace shallowbox::cli;
+  MpiRanks ranks(&argc, &argv);  // one rank unless launched by mpirun
+  set_mpi_ranks(&ranks);
+  // Under mpirun only rank 0 speaks (every rank finds the same bad input).
+  if (!ranks.root()) std::cerr.setstate(std::ios::failbit);
   CLI::App app{
       "shallowbox " SHALLOWBOX_VERSION
       ": vibrated shallow granular mixtures (Rivas et al., PRL 106, 088001, 2011).\n"
@@ -26,6 +31,8 @@ int main(int argc, char** argv) {
   register_lattice(app, run);
   register_lattice_scan(app, run);
   register_ladder(app, run);
+  register_calibrate(app, run);
+  register_predict(app, run);
   if (argc > 1 && argv[1][0] != '-') {  // name an unknown command instead of "subcommand required"
     const std::string name = argv[1];
     bool known = false;
@@ -51,6 +58,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "shallowbox: " << e.what() << "\n(run 'shallowbox --help' or 'shallowbox COMMAND --help')\n";
     return exit_bad_input;
+  }
+  if (ranks.size() > 1) {
+    bool split = false;
+    for (const char* name : {"scan", "lattice-scan"}) split = split || app.got_subcommand(name);
+    if (!split) {
+      std::cerr << "shallowbox: under mpirun only 'scan' and 'lattice-scan' split their work across ranks; run this "
+                   "command without mpirun\n";
+      return exit_bad_input;
+    }
   }
   try {
     return run ? run() : exit_ok;

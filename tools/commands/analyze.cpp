@@ -52,7 +52,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
     bool json = false, no_plots = false;
     int surrogates = 200;
     double threshold = 0, hysteresis = 0;
-    long min_gap = 0, skip = 0;
+    long min_gap = -1, skip = 0;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate")->required();
@@ -64,7 +64,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--skip", a->skip, "Leave out the first SKIP periods (the mixing transient); times stay absolute")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default 0)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for the PSD peak's significance (default 200)")
       ->check(CLI::Range(0, 100000));
   cmd->callback([&run, a] {
@@ -90,7 +90,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       analysis::BurstOptions bo;
       bo.threshold = a->threshold > 0 ? a->threshold : settings.burst_threshold;
       bo.hysteresis = a->hysteresis > 0 ? a->hysteresis : settings.burst_hysteresis;
-      bo.min_gap = a->min_gap;
+      bo.min_gap = a->min_gap >= 0 ? a->min_gap : settings.burst_min_gap;
       if (bo.hysteresis > bo.threshold)
         throw BadInput("--hysteresis " + number_text(bo.hysteresis) + ": expected at most the threshold " +
                        number_text(bo.threshold));

@@ -26,6 +26,8 @@ nlohmann::json eigenvector_list(const Eigen::Matrix2cd& v) {
   return out;
 }
 
+}  // namespace
+
 nlohmann::json orbit_json(const maps::PeriodicOrbit& o) {
   nlohmann::json impacts = nlohmann::json::array();
   for (std::size_t k = 0; k < o.impacts.size(); ++k)
@@ -49,7 +51,6 @@ nlohmann::json orbit_json(const maps::PeriodicOrbit& o) {
           {"impacts", impacts}};
 }
 
-}  // namespace
 
 maps::OrbitOptions orbit_options(const Scene& scene) {
   maps::OrbitOptions o;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "../cli_common.hpp"
+#include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "../run_files.hpp"
 #include "shallowbox/analysis/events.hpp"
@@ -70,6 +71,7 @@ Regularity regularity(const Scene& scene, const std::vector<lattice::LatticeObse
   analysis::BurstOptions bo;
   bo.threshold = s.burst_threshold;
   bo.hysteresis = s.burst_hysteresis;
+  bo.min_gap = s.burst_min_gap;
   const auto d = analysis::detect_bursts(e, bo);
   std::vector<double> t;
   for (const auto& b : d.bursts) t.push_back(static_cast<double>(b.peak));
@@ -210,32 +212,38 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         }
       if (a->threads > 0) omp_set_num_threads(a->threads);
       const long cells = static_cast<long>(scenes.size());
+      // Under mpirun each rank runs its block of cells; rank 0 gathers and writes.
+      const MpiRanks& ranks = mpi_ranks();
+      const auto [begin, end] = ranks.block(cells);
       std::vector<Regularity> result(static_cast<std::size_t>(cells));
-      Progress progress("lattice-scan");
+      Progress progress(ranks.size() > 1 ? "lattice-scan (rank 0's block)" : "lattice-scan");
       long done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
-      for (long c = 0; c < cells; ++c) {
+      for (long c = begin; c < end; ++c) {
         lattice::ChainReaction model(params[c]);
         std::vector<lattice::LatticeObservables> rows;
         model.run(scenes[c].lattice->periods, &rows);
         result[c] = regularity(scenes[c], rows, 0);
 #pragma omp critical
-        progress(++done, cells);
+        if (ranks.root()) progress(++done, end - begin);
       }
       std::ostringstream csv;
       csv << "# lattice-scan of " << a->scene.path << "; times in periods T; empty: not enough bursts\n";
       csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "")
           << "bursts,mean_period[T],cv,lv,psd_peak_period[T],psd_peak_q\n";
-      for (long c = 0; c < cells; ++c) {
+      std::ostringstream block;
+      for (long c = begin; c < end; ++c) {
         const int i = static_cast<int>(c / n2), j = static_cast<int>(c % n2);
         const Regularity& g = result[c];
         const bool stats = g.intervals.events >= 3;
-        csv << number_text(axes[0].value(i)) << "," << (axes.size() > 1 ? number_text(axes[1].value(j)) + "," : "")
+        block << number_text(axes[0].value(i)) << "," << (axes.size() > 1 ? number_text(axes[1].value(j)) + "," : "")
             << g.bursts << "," << (stats ? number_text(g.intervals.mean) : "") << ","
             << (stats ? number_text(g.intervals.cv) : "") << "," << (g.intervals.events >= 4 ? number_text(g.intervals.lv) : "")
             << "," << (g.peak.found ? number_text(g.peak.period) : "") << "," << (g.peak.found ? number_text(g.peak.q) : "")
             << "\n";
       }
+      csv << ranks.gather(block.str());
+      if (!ranks.root()) return exit_ok;
       write_file_atomically(a->out, csv.str());
       fs::path spath(a->out);
       write_file_atomically(spath.replace_extension(".scene.toml"), text);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "../cli_common.hpp"
+#include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/maps/scan.hpp"
@@ -58,8 +59,13 @@ void register_scan(CLI::App& app, CommandRunner& run) {
         throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT (or --basins)");
       std::vector<maps::ScanAxis> axes;
       for (const auto& p : a->params) axes.push_back(parse_scan_axis(p));
-      Progress progress("scan");
+      const MpiRanks& ranks = mpi_ranks();
+      Progress progress(ranks.size() > 1 ? "scan (rank 0's block)" : "scan");
+      auto report = [&](long done, long total) {
+        if (ranks.root()) progress(done, total);
+      };
       std::vector<maps::Attractor> cells;
+      long begin = 0;
       std::ostringstream csv;
       std::vector<std::string> first, second;
       if (!a->basins.empty()) {
@@ -69,7 +75,9 @@ void register_scan(CLI::App& app, CommandRunner& run) {
         if (std::sscanf(a->basins.c_str(), "%d:%lf:%lf:%d%c", &np, &lo, &hi, &nv, &tail) != 4 || np < 1 || nv < 1 || lo <= 0 || hi < lo)
           throw BadInput("--basins " + a->basins + ": expected NPHASE:VLO:VHI:NVEL with 0 < VLO <= VHI, e.g. 200:0.01:1:200");
         const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, gravity);
-        cells = maps::basin_scan(model, np, lo, hi, nv, a->attractor, std::ref(progress));
+        const auto [b, e] = ranks.block(static_cast<long>(np) * nv);
+        begin = b;
+        cells = maps::basin_scan(model, np, lo, hi, nv, a->attractor, report, {b, e});
         csv << "launch_phase[rad],launch_relative_velocity[sigma*omega],";
         for (int i = 0; i < np; ++i)
           for (int j = 0; j < nv; ++j) {
@@ -78,9 +86,11 @@ void register_scan(CLI::App& app, CommandRunner& run) {
           }
       } else {
         try {
+          const auto [b, e] = ranks.block(static_cast<long>(axes[0].count) * (axes.size() > 1 ? axes[1].count : 1));
+          begin = b;
           cells = maps::stability_scan(scene, sp, gravity, axes[0], axes.size() > 1 ? std::optional(axes[1]) : std::nullopt,
-                                       {a->initial_phase, a->initial_velocity, maps::Plate::bottom}, a->attractor,
-                                       std::ref(progress));
+                                       {a->initial_phase, a->initial_velocity, maps::Plate::bottom}, a->attractor, report,
+                                       {b, e});
         } catch (const std::invalid_argument& e) {
           throw BadInput(e.what());
         }
@@ -94,21 +104,27 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       }
       csv << "status,period[T],sequence,vertical_energy[m_L*(sigma*omega)^2],bottom_impact_phase[rad],"
              "bottom_impact_velocity[sigma*omega]\n";
-      for (std::size_t k = 0; k < cells.size(); ++k) {
-        const auto& c = cells[k];
-        csv << first[k] << "," << (second.empty() ? "" : second[k] + ",") << maps::to_string(c.status) << "," << c.period
+      std::ostringstream rows;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        const auto& c = cells[i];
+        const std::size_t k = static_cast<std::size_t>(begin) + i;
+        rows << first[k] << "," << (second.empty() ? "" : second[k] + ",") << maps::to_string(c.status) << "," << c.period
             << "," << c.sequence << "," << number_text(c.vertical_energy) << "," << number_text(c.bottom_impact_phase) << ","
             << number_text(c.bottom_impact_velocity) << "\n";
       }
+      // Rank 0 gathers every rank's rows (rank order = cell order) and writes the one file.
+      csv << ranks.gather(rows.str());
+      long periodic = 0;
+      for (const auto& c : cells) periodic += c.status == maps::AttractorStatus::periodic;
+      periodic = ranks.sum(periodic);
+      if (!ranks.root()) return exit_ok;
       const std::filesystem::path out(a->out);
       write_file_atomically(out, csv.str());
       Scene resolved = scene;
       if (!resolved.maps) resolved.maps = MapsSettings{};
       std::filesystem::path spath = out;
       write_file_atomically(spath.replace_extension(".scene.toml"), to_toml(resolved));
-      long periodic = 0;
-      for (const auto& c : cells) periodic += c.status == maps::AttractorStatus::periodic;
-      std::printf("%zu cells (%ld periodic) written to %s\n", cells.size(), periodic, a->out.c_str());
+      std::printf("%zu cells (%ld periodic) written to %s\n", first.size(), periodic, a->out.c_str());
       return exit_ok;
     };
   });

@@ -31,6 +31,7 @@ constexpr FittableKey fittable[] = {
     {"expansion", {0, 1, false}},          {"recompression_rate", {0, 1, false}},
     {"impurity_fraction", {0, 1, false}},  {"hole_fraction", {0, 1, false}},
     {"relaxation_rate", {0, 1, false}},    {"excitation_share", {0, 1, true}},
+    {"trigger_gating", {0, 1, false}},
 };
 
 const FittableKey& find_key(const std::string& key) {
@@ -53,6 +54,7 @@ double* field(LatticeSettings& l, const std::string& key) {
   if (key == "impurity_fraction") return &l.impurity_fraction;
   if (key == "hole_fraction") return &l.hole_fraction;
   if (key == "excitation_share") return &l.excitation_share;
+  if (key == "trigger_gating") return &l.trigger_gating;
   return nullptr;
 }
 

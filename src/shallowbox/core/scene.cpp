@@ -204,6 +204,7 @@ std::string to_toml(const Scene& s) {
     w.key("impurity_damping", num(l.impurity_damping));
     w.key("expansion", num(l.expansion));
     w.key("recompression_rate", num(l.recompression_rate), "per period");
+    w.key("trigger_gating", num(l.trigger_gating), "0: triggers ignore compaction, 1: gated like fronts");
     if (l.relaxation_rate) w.key("relaxation_rate", num(*l.relaxation_rate), "per period");
     else w.comment("relaxation_rate: derived, 1 - |transverse multiplier| of the heavy fixed point");
     if (l.excitation_energy) w.key("excitation_energy", num(*l.excitation_energy), "m_L (sigma omega)^2");
@@ -228,6 +229,7 @@ std::string to_toml(const Scene& s) {
     w.key("burst_threshold", num(s.analysis->burst_threshold), "x baseline E_Hh");
     w.key("burst_hysteresis", num(s.analysis->burst_hysteresis), "x baseline E_Hh");
     w.key("welch_segment", std::to_string(s.analysis->welch_segment), "T");
+    w.key("burst_min_gap", std::to_string(s.analysis->burst_min_gap), "T");
   }
   return w.str();
 }

@@ -110,6 +110,7 @@ struct LatticeSettings {
   double edge_trigger = 1e-4, impurity_trigger = 1e-4;  // per period
   double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05, impurity_damping = 0.5;
   double expansion = 0.5, recompression_rate = 5e-3;  // recompression per period
+  double trigger_gating = 0.0;  // triggers gated by compaction like fronts (0: not, 1: fully)
   std::optional<double> relaxation_rate, excitation_energy;
   // E_Hh of a locked cluster, m_L (sigma omega)^2; unset: 1% of excitation_energy, so that
   // the analysis' burst threshold (5x baseline) means ~5% of the cluster excited.
@@ -137,6 +138,7 @@ struct AnalysisSettings {
   double burst_threshold = 5.0;   // E_Hh above this many times its baseline starts a burst
   double burst_hysteresis = 2.0;  // ... and below this many times ends it
   long welch_segment = 4096;      // periods per Welch segment
+  long burst_min_gap = 0;         // bursts closer than this many periods are one
   bool operator==(const AnalysisSettings&) const = default;
 };
 

@@ -456,6 +456,7 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   l.impurity_damping = r.number("impurity_damping", l.impurity_damping, fraction, "passing lost per impurity neighbour");
   l.expansion = r.number("expansion", l.expansion, fraction, "compaction lost by a site when its grain is excited");
   l.recompression_rate = r.number("recompression_rate", l.recompression_rate, fraction, "per period");
+  l.trigger_gating = r.number("trigger_gating", l.trigger_gating, fraction, "how far triggers are gated by compaction");
   if (r.has("relaxation_rate"))
     l.relaxation_rate = r.number("relaxation_rate", std::nullopt, fraction, "excited grains relaxing per period");
   if (r.has("excitation_energy"))
@@ -502,6 +503,7 @@ AnalysisSettings read_analysis(const toml::table& t, Errors& errors) {
     if (const toml::node* n = t.get("burst_hysteresis"))
       errors.bad_value(*n, "analysis.burst_hysteresis", "<= analysis.burst_threshold");
   a.welch_segment = r.integer("welch_segment", a.welch_segment, 8, "periods per Welch segment");
+  a.burst_min_gap = r.integer("burst_min_gap", a.burst_min_gap, 0, "periods: closer bursts are merged");
   r.finish();
   return a;
 }

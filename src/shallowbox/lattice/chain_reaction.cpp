@@ -37,7 +37,8 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
   for (auto [name, v] : {std::pair{"edge_trigger", p.edge_trigger}, {"impurity_trigger", p.impurity_trigger},
                          {"propagation", p.propagation}, {"impurity_damping", p.impurity_damping},
                          {"expansion", p.expansion}, {"recompression_rate", p.recompression_rate},
-                         {"relaxation_rate", p.relaxation_rate}, {"compaction_threshold", p.compaction_threshold}})
+                         {"relaxation_rate", p.relaxation_rate}, {"compaction_threshold", p.compaction_threshold},
+                         {"trigger_gating", p.trigger_gating}})
     require(v >= 0 && v <= 1, name, v, "a probability or fraction in [0, 1]");
   require(p.compaction_width > 0, "compaction_width", p.compaction_width, "> 0");
   require(p.excitation_energy > 0, "excitation_energy", p.excitation_energy, "> 0");
@@ -140,15 +141,20 @@ void ChainReaction::step() {
   }
   excited_list_.resize(kept);
   // 1. triggers
-  for (int k : edge_or_impurity_)
-    if (!excited_[k] && uniform() < trigger_probability_[k]) excite(k);
+  auto gate = [this](int k) { return 1.0 / (1.0 + std::exp(-(compaction_[k] - p_.compaction_threshold) / p_.compaction_width)); };
+  const double g = p_.trigger_gating;
+  for (int k : edge_or_impurity_) {
+    if (excited_[k]) continue;
+    const double u = uniform();
+    if (u < trigger_probability_[k] && (g == 0.0 || u < trigger_probability_[k] * (1.0 - g + g * gate(k)))) excite(k);
+  }
   // 2.-3. fronts: a grain passes its excitation on once, in the step after its own
   const double damping = 1.0 - p_.impurity_damping;
   for (int k : active_) {
     for (int d = 0; d < 6; ++d) {
       const int m = neighbour_[6 * k + d];
       if (m < 0 || kind_[m] != heavy || excited_[m]) continue;
-      double prob = p_.propagation / (1.0 + std::exp(-(compaction_[m] - p_.compaction_threshold) / p_.compaction_width));
+      double prob = p_.propagation * gate(m);
       for (int q = 0; q < impurity_neighbours_[m]; ++q) prob *= damping;
       if (uniform() < prob) excite(m);
     }

@@ -7,7 +7,8 @@
 // the vertical fixed point) or excited (its vertical energy turned horizontal); each site
 // has a compaction c in [0, 1].  One step is one drive period T:
 //   1. triggers: a quiescent heavy grain on the cluster edge is excited with probability
-//      edge_trigger, one next to k impurities with 1 - (1 - impurity_trigger)^k;
+//      edge_trigger, one next to k impurities with 1 - (1 - impurity_trigger)^k; times
+//      (1 - trigger_gating + trigger_gating s(c_k)), s the compaction gate of step 2;
 //   2. fronts: every grain excited at the last step (once: a front passes, it does not
 //      linger) excites each quiescent heavy neighbour
 //      j with probability  propagation * (1 - impurity_damping)^(impurities next to j) /
@@ -36,6 +37,9 @@ struct ChainReactionParameters {
   double edge_trigger = 1e-4, impurity_trigger = 1e-4;           // per period
   double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05;
   double impurity_damping = 0.5;
+  // 0: triggers act whatever the compaction; 1: a trigger is gated like a front (a loose
+  // grain has room and is not kicked off its fixed point).  Probability x (1 - g + g s(c)).
+  double trigger_gating = 0.0;
   double expansion = 0.5, recompression_rate = 5e-3, relaxation_rate = 0.06;  // per period
   double excitation_energy = 0.32;  // horizontal energy of an excited grain, m_L (sigma omega)^2
   double quiescent_energy = 1e-5;   // E_Hh of a locked cluster (sets the burst baseline)

@@ -24,6 +24,7 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   p.impurity_damping = l.impurity_damping;
   p.expansion = l.expansion;
   p.recompression_rate = l.recompression_rate;
+  p.trigger_gating = l.trigger_gating;
   p.gap = scene.box.has_plates() ? scene.box.gap() : 0.0;
   const int heavy = scene.species_index("heavy");
   if (l.sites) {

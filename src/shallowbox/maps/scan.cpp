@@ -1,5 +1,6 @@
 #include "shallowbox/maps/scan.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -96,12 +97,14 @@ Attractor attractor(const Drive& drive, const SingleGrainModel& m, ImpactPoint x
 }
 
 template <class Cell>
-std::vector<Attractor> parallel_cells(long total, const Cell& cell, const ScanProgress& progress) {
+std::vector<Attractor> parallel_cells(long all, const Cell& cell, const ScanProgress& progress, const CellRange& range) {
+  const long begin = std::clamp(range.begin, 0L, all), end = range.end < 0 ? all : std::clamp(range.end, begin, all);
+  const long total = end - begin;
   std::vector<Attractor> out(static_cast<std::size_t>(total));
   std::atomic<long> done{0};
 #pragma omp parallel for schedule(dynamic, 16)
   for (long k = 0; k < total; ++k) {
-    out[static_cast<std::size_t>(k)] = cell(k);
+    out[static_cast<std::size_t>(k)] = cell(begin + k);
     const long d = ++done;
     if (progress && (d % 256 == 0 || d == total)) {
 #pragma omp critical(shallowbox_scan_progress)
@@ -119,7 +122,7 @@ Attractor find_attractor(const SingleGrainModel& model, const ImpactPoint& initi
 
 std::vector<Attractor> stability_scan(const Scene& scene, int species, bool gravity, const ScanAxis& axis1,
                                       const std::optional<ScanAxis>& axis2, const ImpactPoint& initial,
-                                      const AttractorOptions& options, const ScanProgress& progress) {
+                                      const AttractorOptions& options, const ScanProgress& progress, const CellRange& range) {
   const SingleGrainModel base = single_grain_model(scene, species, gravity);
   const ModelParameter p1(axis1.key, scene, species);
   const std::optional<ModelParameter> p2 = axis2 ? std::optional<ModelParameter>(ModelParameter(axis2->key, scene, species))
@@ -144,11 +147,11 @@ std::vector<Attractor> stability_scan(const Scene& scene, int species, bool grav
         x.velocity = velocity(m.drive(), x.time) + initial.velocity;
         return find_attractor(m, x, options);
       },
-      progress);
+      progress, range);
 }
 
 std::vector<Attractor> basin_scan(const SingleGrainModel& model, int phases, double v_lo, double v_hi, int velocities,
-                                  const AttractorOptions& options, const ScanProgress& progress) {
+                                  const AttractorOptions& options, const ScanProgress& progress, const CellRange& range) {
   const Waveform drive = model.drive();
   return parallel_cells(
       static_cast<long>(phases) * velocities,
@@ -158,7 +161,7 @@ std::vector<Attractor> basin_scan(const SingleGrainModel& model, int phases, dou
         const double w = velocities == 1 ? v_lo : v_lo + (v_hi - v_lo) * j / (velocities - 1);
         return find_attractor(model, {phase, velocity(drive, phase) + w, Plate::bottom}, options);
       },
-      progress);
+      progress, range);
 }
 
 }  // namespace shallowbox::maps

@@ -56,17 +56,26 @@ struct ScanAxis {
 // Progress: called now and then with (cells done, cells total), from one thread at a time.
 using ScanProgress = std::function<void(long, long)>;
 
+// A block of a scan's cells, [begin, end) in row-major order (end < 0: to the last cell):
+// what one MPI rank computes.  Every cell is independent of the others, so any split gives
+// the cells of the whole scan.
+struct CellRange {
+  long begin = 0, end = -1;
+};
+
 // Cells in row-major order: axis1 outer, axis2 inner (a single axis: count2 = 1).  Every
 // cell starts from `initial`: its time, plate, and its velocity taken *relative* to the
 // plate (so the same launch at every amplitude).
 // Throws std::invalid_argument for an unknown key or a value outside its range.
 std::vector<Attractor> stability_scan(const Scene& scene, int species, bool gravity, const ScanAxis& axis1,
                                       const std::optional<ScanAxis>& axis2, const ImpactPoint& initial,
-                                      const AttractorOptions& options, const ScanProgress& progress = {});
+                                      const AttractorOptions& options, const ScanProgress& progress = {},
+                                      const CellRange& range = {});
 
 // Basins: the attractor from each initial condition just after a bottom impact, on a grid
 // of phases (-pi, pi] x relative velocities [v_lo, v_hi] (sigma omega), at fixed parameters.
 std::vector<Attractor> basin_scan(const SingleGrainModel& model, int phases, double v_lo, double v_hi, int velocities,
-                                  const AttractorOptions& options, const ScanProgress& progress = {});
+                                  const AttractorOptions& options, const ScanProgress& progress = {},
+                                  const CellRange& range = {});
 
 }  // namespace shallowbox::maps

@@ -1,0 +1,301 @@
+// shallowbox calibrate SCENE --against RUN_DIR... --out DIR: the lattice model's free
+// parameters fitted to simulator runs (src/shallowbox/calibration, docs/calibration.md).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <sstream>
+
+#include "../cli_common.hpp"
+#include "../progress.hpp"
+#include "../run_files.hpp"
+#include "shallowbox/calibration/lattice_calibration.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+namespace shallowbox::cli {
+
+namespace {
+namespace fs = std::filesystem;
+using namespace shallowbox::calibration;
+
+// KEY=LO:HI or KEY=LO:HI:log (KEY with or without "lattice.").
+FreeParameter parse_free(const std::string& text) {
+  const auto eq = text.find('=');
+  const std::string bad = "--free " + text + ": expected KEY=LOWER:UPPER or KEY=LOWER:UPPER:log (e.g. edge_trigger=1e-6:1e-2:log)";
+  if (eq == std::string::npos) throw BadInput(bad);
+  FreeParameter f;
+  f.key = text.substr(0, eq);
+  if (f.key.rfind("lattice.", 0) == 0) f.key = f.key.substr(8);
+  std::vector<std::string> parts;
+  std::stringstream ss(text.substr(eq + 1));
+  for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
+  if (parts.size() < 2 || parts.size() > 3 || (parts.size() == 3 && parts[2] != "log")) throw BadInput(bad);
+  try {
+    std::size_t used = 0;
+    f.lower = std::stod(parts[0], &used);
+    if (used != parts[0].size()) throw BadInput(bad);
+    f.upper = std::stod(parts[1], &used);
+    if (used != parts[1].size()) throw BadInput(bad);
+  } catch (const std::logic_error&) {
+    throw BadInput(bad);
+  }
+  f.log_scale = parts.size() == 3;
+  return f;
+}
+
+// A simulator run as a calibration target: its scene with `lattice` as the [lattice]
+// section (the scene being calibrated supplies the model), its bursts after `skip` periods.
+CalibrationTarget load_calibration_target(const std::string& run_dir, const std::optional<LatticeSettings>& lattice,
+                                          long skip, const BurstStatisticsOptions& options) {
+  const fs::path dir(run_dir), table = dir / "observables.h5";
+  if (!fs::exists(table) || !fs::exists(dir / "scene.toml"))
+    throw BadInput("--against " + run_dir + ": no observables.h5 and scene.toml (not a simulate run directory?)");
+  CalibrationTarget t;
+  t.name = run_dir;
+  t.scene = load_scene(dir / "scene.toml");
+  if (!t.scene.box.has_plates()) throw BadInput("--against " + run_dir + ": a periodic_3d gas run has no bursts");
+  t.scene.lattice = lattice;
+  std::vector<double> e = read_column(table, "E_Hh"), d = read_column(table, "delta");
+  if (skip + 100 > static_cast<long>(e.size()))
+    throw BadInput("--skip " + std::to_string(skip) + ": " + run_dir + " has only " + std::to_string(e.size()) + " periods");
+  e.erase(e.begin(), e.begin() + skip);
+  d.erase(d.begin(), d.begin() + skip);
+  analysis::BurstOptions median_only = options.bursts;
+  median_only.baseline = 0;
+  BurstStatisticsOptions o = options;
+  o.bursts.baseline = 0;
+  t.baseline = analysis::detect_bursts(e, median_only).baseline;
+  t.samples = burst_samples(e, d, o);
+  if (t.samples.bursts() < 3)
+    throw BadInput("--against " + run_dir + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
+                   " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " + number_text(t.baseline) +
+                   "); calibration needs at least 3 in every run: run it longer or lower --threshold");
+  finish_target(t);
+  return t;
+}
+
+}  // namespace
+
+void register_calibrate(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "calibrate",
+      "Fit the lattice model's free parameters to simulator runs (docs/calibration.md). Each\n"
+      "RUN_DIR (from 'shallowbox simulate') gives its bursts in E_Hh after --skip periods and six\n"
+      "statistics with bootstrap errors: mean period [T], CV, mean size [m_L (sigma omega)^2 T],\n"
+      "size CV, mean peak E_Hh [m_L (sigma omega)^2], delta jump. For every trial parameter set the\n"
+      "lattice model runs --replicates times on each run's own scene (fixed point energies from\n"
+      "the maps tier follow the scene) with the same seeds every time (common random numbers),\n"
+      "and chi2 = sum ((model - run) / error)^2 is minimised with NLopt: bobyqa or neldermead\n"
+      "(local, restarted from the best point), crs2 or direct (global, then polished by\n"
+      "neldermead), within the --free bounds. Uncertainty: Gauss-Newton standard errors and\n"
+      "correlations, and with --bootstrap B a bootstrap (bursts resampled, fresh seeds, refit).\n"
+      "Writes DIR/scene.toml (SCENE with the fitted [lattice] values; its quiescent_share set to\n"
+      "the runs' median E_Hh) and DIR/calibration.json (the fit report); prints a table.");
+  struct Args {
+    SceneArguments scene;
+    std::vector<std::string> against, free, statistics;
+    std::string out, method = "bobyqa";
+    int evaluations = 150, replicates = 4, bootstrap = 0, threads = 0;
+    long periods = 0, skip = 1000, min_gap = -1, jump_window = 50;
+    double threshold = 0, hysteresis = 0, floor = 0.05;
+    std::uint64_t seed = 1;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_option("--against", a->against, "Simulator run directories to match (one or more)")->required()->expected(1, -1);
+  cmd->add_option("--out", a->out, "Output directory (created; must be empty or absent)")->required();
+  cmd->add_option("--free", a->free,
+                  "A free parameter KEY=LOWER:UPPER[:log] (repeatable); default edge_trigger=1e-6:1e-2:log,\n"
+                  "recompression_rate=1e-4:0.05:log, propagation=0.3:1, expansion=0.02:0.9,\n"
+                  "excitation_share=0.005:1:log");
+  cmd->add_option("--method", a->method, "bobyqa (default), neldermead, crs2 or direct")
+      ->check(CLI::IsMember({"bobyqa", "neldermead", "crs2", "direct"}));
+  cmd->add_option("--evaluations", a->evaluations, "Objective evaluations (default 150)")->check(CLI::Range(4, 1000000));
+  cmd->add_option("--replicates", a->replicates, "Lattice runs per target and evaluation (default 4)")->check(CLI::Range(1, 10000));
+  cmd->add_option("--periods", a->periods, "Periods T per lattice run (default: as long as the run)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", a->seed, "First seed of the common random numbers (default 1)");
+  cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap refits for the uncertainty (default 0: Gauss-Newton only)")
+      ->check(CLI::Range(0, 10000));
+  cmd->add_option("--statistics", a->statistics,
+                  "Statistics to match (default all): mean_period cv mean_size size_cv mean_peak delta_jump")
+      ->check(CLI::IsMember({"mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump"}));
+  cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threshold", a->threshold, "Burst start, x the run's median E_Hh (default: the scene's burst_threshold)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--hysteresis", a->hysteresis, "Burst end, x median (default: the scene's burst_hysteresis)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--jump-window", a->jump_window, "Periods before/after a burst for the delta jump (default 50)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--error-floor", a->floor, "Relative error floor of every statistic (default 0.05)")->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores; results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  cmd->callback([&run, a] {
+    run = [a] {
+      Scene scene = a->scene.load();
+      if (!scene.lattice) scene.lattice = LatticeSettings{};
+      const fs::path dir(a->out);
+      if (fs::exists(dir) && !fs::is_empty(dir)) throw BadInput("--out " + dir.string() + ": exists and is not empty");
+      const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
+      ObjectiveOptions oo;
+      oo.replicates = a->replicates;
+      oo.periods = a->periods;
+      oo.seed = a->seed;
+      oo.relative_floor = a->floor;
+      oo.statistics.bursts.threshold = a->threshold > 0 ? a->threshold : as.burst_threshold;
+      oo.statistics.bursts.hysteresis = a->hysteresis > 0 ? a->hysteresis : as.burst_hysteresis;
+      oo.statistics.bursts.min_gap = a->min_gap >= 0 ? a->min_gap : as.burst_min_gap;
+      oo.statistics.jump_window = a->jump_window;
+      if (oo.statistics.bursts.hysteresis > oo.statistics.bursts.threshold)
+        throw BadInput("--hysteresis " + number_text(oo.statistics.bursts.hysteresis) + ": expected at most the threshold " +
+                       number_text(oo.statistics.bursts.threshold));
+      if (!a->statistics.empty()) {
+        oo.use.fill(false);
+        for (const auto& s : a->statistics)
+          for (int k = 0; k < statistic_count; ++k)
+            if (statistic_names[k] == s) oo.use[k] = true;
+      }
+      std::vector<FreeParameter> free;
+      for (const auto& f : a->free) free.push_back(parse_free(f));
+      if (free.empty()) {
+        for (const auto& f : default_free_parameters())
+          if (f.key != "excitation_share" || !scene.lattice->excitation_energy) free.push_back(f);
+      }
+      std::vector<CalibrationTarget> targets;
+      for (const auto& r : a->against) targets.push_back(load_calibration_target(r, scene.lattice, a->skip, oo.statistics));
+      if (a->threads > 0) omp_set_num_threads(a->threads);
+      std::optional<LatticeObjective> objective;
+      try {
+        objective.emplace(targets, free, oo);
+      } catch (const std::invalid_argument& e) {
+        throw BadInput(e.what());
+      }
+      CalibrationOptions co;
+      co.method = method_from_string(a->method);
+      co.max_evaluations = a->evaluations;
+      co.bootstrap = a->bootstrap;
+      Progress progress("calibrate");
+      const long total = a->evaluations + 2L * static_cast<long>(free.size()) +
+                         (co.method == Method::crs2 || co.method == Method::direct ? co.polish_evaluations : 0) +
+                         static_cast<long>(a->bootstrap) * (co.bootstrap_evaluations + 1);
+      const CalibrationResult result =
+          calibrate(*objective, co, [&](int done, double) { progress(std::min<long>(done, total - 1), total); });
+      progress(total, total);
+
+      // The calibrated scene: fitted values and the runs' quiet level relative to the excitation.
+      Scene calibrated = scene;
+      std::vector<double> values;
+      for (const auto& p : result.parameters) values.push_back(p.value);
+      for (std::size_t i = 0; i < free.size(); ++i) set_lattice_value(*calibrated.lattice, free[i].key, values[i]);
+      std::vector<double> shares;
+      for (std::size_t t = 0; t < targets.size(); ++t) {
+        const double excitation = lattice::lattice_parameters(objective->scene_with(t, values)).parameters.excitation_energy;
+        shares.push_back(targets[t].baseline / excitation);
+      }
+      std::sort(shares.begin(), shares.end());
+      if (!calibrated.lattice->quiescent_energy) calibrated.lattice->quiescent_share = shares[shares.size() / 2];
+      std::string runs;
+      for (const auto& r : a->against) runs += (runs.empty() ? "" : ", ") + r;
+      const std::time_t now = std::time(nullptr);
+      char date[16];
+      std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+      calibrated.lattice->calibration = "shallowbox calibrate (" + a->method + ", chi2 " + number_text(result.best.chi2) +
+                                        " for " + std::to_string(result.degrees_of_freedom) + " dof) against " + runs + ", " + date;
+      // The detection the statistics were matched with, so predictions use the same.
+      AnalysisSettings detection = as;
+      detection.burst_threshold = oo.statistics.bursts.threshold;
+      detection.burst_hysteresis = oo.statistics.bursts.hysteresis;
+      detection.burst_min_gap = oo.statistics.bursts.min_gap;
+      calibrated.analysis = detection;
+      calibrated.lattice->expected_period_error.reset();  // set only by held-out validation
+      calibrated.lattice->expected_cv_error.reset();
+      const std::string text = to_toml(calibrated);
+      parse_scene(text, (dir / "scene.toml").string());  // what is written must load
+
+      nlohmann::json params = nlohmann::json::array();
+      for (std::size_t i = 0; i < free.size(); ++i) {
+        const ParameterEstimate& p = result.parameters[i];
+        nlohmann::json j = {{"key", "lattice." + p.key}, {"value", p.value},        {"lower", p.lower},
+                            {"upper", p.upper},          {"log_scale", free[i].log_scale},
+                            {"standard_error", std::isfinite(p.standard_error) ? nlohmann::json(p.standard_error) : nlohmann::json("unbounded")}};
+        if (result.bootstrap_done > 0) j["bootstrap_16_84"] = {p.bootstrap_low, p.bootstrap_high};
+        params.push_back(j);
+      }
+      nlohmann::json corr = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
+        nlohmann::json row = nlohmann::json::array();
+        for (Eigen::Index j = 0; j < result.correlation.cols(); ++j) row.push_back(result.correlation(i, j));
+        corr.push_back(row);
+      }
+      nlohmann::json tj = nlohmann::json::array();
+      for (std::size_t t = 0; t < targets.size(); ++t) {
+        nlohmann::json stats = nlohmann::json::object();
+        for (int k = 0; k < statistic_count; ++k) {
+          auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+          stats[std::string(statistic_names[k])] = {{"run", num(targets[t].value[k])},
+                                                    {"error", num(targets[t].error[k])},
+                                                    {"model", num(result.best.model[t][k])},
+                                                    {"matched", oo.use[k]},
+                                                    {"units", std::string(statistic_units[k])}};
+        }
+        tj.push_back({{"run", targets[t].name},
+                      {"periods_analysed", targets[t].samples.periods},
+                      {"bursts", targets[t].samples.bursts()},
+                      {"model_bursts", result.best.model_bursts[t]},
+                      {"baseline_E_Hh", targets[t].baseline},
+                      {"statistics", stats}});
+      }
+      const nlohmann::json report = {
+          {"scene", a->scene.path},
+          {"method", a->method},
+          {"status", result.status},
+          {"message", result.message},
+          {"evaluations", result.evaluations},
+          {"wall_seconds", result.wall_seconds},
+          {"chi2_start", result.chi2_start},
+          {"chi2", result.best.chi2},
+          {"degrees_of_freedom", result.degrees_of_freedom},
+          {"parameters", params},
+          {"correlation", corr},
+          {"bootstrap_refits", result.bootstrap_done},
+          {"targets", tj},
+          {"options",
+           {{"replicates", oo.replicates},
+            {"periods", oo.periods},
+            {"seed", oo.seed},
+            {"skip", a->skip},
+            {"threshold", oo.statistics.bursts.threshold},
+            {"hysteresis", oo.statistics.bursts.hysteresis},
+            {"min_gap", oo.statistics.bursts.min_gap},
+            {"jump_window", oo.statistics.jump_window},
+            {"error_floor", oo.relative_floor}}},
+          {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
+      fs::create_directories(dir);
+      write_file_atomically(dir / "calibration.json", report.dump(2) + "\n");
+      write_file_atomically(dir / "scene.toml", text);
+
+      std::printf("%s; %s\n", result.message.c_str(), result.status.c_str());
+      std::printf("  %-28s %12s %12s   %s\n", "parameter", "value", "std. error", "bounds");
+      for (const auto& p : result.parameters) {
+        char se[32] = "unbounded";
+        if (std::isfinite(p.standard_error)) std::snprintf(se, sizeof se, "%.4g", p.standard_error);
+        std::printf("  %-28s %12.5g %12s   [%g, %g]", ("lattice." + p.key).c_str(), p.value, se, p.lower, p.upper);
+        if (result.bootstrap_done > 0) std::printf("  bootstrap 16-84%%: %.4g - %.4g", p.bootstrap_low, p.bootstrap_high);
+        std::printf("\n");
+      }
+      for (std::size_t t = 0; t < targets.size(); ++t) {
+        std::printf("  %s: %ld bursts\n", targets[t].name.c_str(), targets[t].samples.bursts());
+        for (int k = 0; k < statistic_count; ++k)
+          std::printf("    %-12s run %10.4g +- %-10.3g model %10.4g%s\n", std::string(statistic_names[k]).c_str(),
+                      targets[t].value[k], targets[t].error[k], result.best.model[t][k], oo.use[k] ? "" : "  (not matched)");
+      }
+      std::printf("  written: %s, %s\n", (dir / "scene.toml").c_str(), (dir / "calibration.json").c_str());
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli

@@ -1,0 +1,246 @@
+// shallowbox predict SCENE [--json]: the user's questions about a scene answered by the
+// fast tiers, each answer with the tier that gave it and its expected error.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "../cli_common.hpp"
+#include "maps_common.hpp"
+#include "shallowbox/analysis/spectrum.hpp"
+#include "shallowbox/calibration/burst_statistics.hpp"
+#include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/maps/single_grain.hpp"
+
+namespace shallowbox::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+double largest_modulus(const std::array<std::complex<double>, 2>& z) { return std::max(std::abs(z[0]), std::abs(z[1])); }
+
+double mean(const std::vector<double>& x) {
+  double s = 0;
+  for (double v : x) s += v;
+  return x.empty() ? std::nan("") : s / static_cast<double>(x.size());
+}
+double standard_error(const std::vector<double>& x) {
+  if (x.size() < 2) return std::nan("");
+  const double m = mean(x);
+  double s = 0;
+  for (double v : x) s += (v - m) * (v - m);
+  return std::sqrt(s / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
+}
+}  // namespace
+
+void register_predict(CLI::App& app, CommandRunner& run) {
+  auto* cmd = app.add_subcommand(
+      "predict",
+      "Answer a scene's questions from the fast tiers, in seconds: (1) each species' vertical fixed\n"
+      "point (the stable period-1 bottom-lid orbit of one grain, maps tier, with gravity if the\n"
+      "scene has it): energy [m_L (sigma omega)^2], impact phase, multipliers, classification;\n"
+      "(2) whether the heavy cluster bursts, the expected mean burst period [T], its CV and the\n"
+      "PSD peak of E_Hh, from the lattice model with the scene's [lattice] values (calibrated by\n"
+      "'shallowbox calibrate' when its calibration key says so) over --replicates runs of --periods.\n"
+      "Every answer names its tier and its expected error: the statistical error of the replicates\n"
+      "and, for a calibrated scene, the model error measured on held-out scenes (the [lattice]\n"
+      "expected_period_error / expected_cv_error keys, docs/VALIDATION.md). --json prints JSON.");
+  struct Args {
+    SceneArguments scene;
+    bool json = false;
+    long periods = 100000;
+    int replicates = 8;
+  };
+  auto a = std::make_shared<Args>();
+  a->scene.add_to(*cmd);
+  cmd->add_flag("--json", a->json, "Print the answers as JSON");
+  cmd->add_option("--periods", a->periods, "Periods T per lattice run (default 100000)")->check(CLI::Range(100L, 100000000L));
+  cmd->add_option("--replicates", a->replicates, "Lattice runs with seeds 1..R (default 8)")->check(CLI::Range(1, 100000));
+  cmd->callback([&run, a] {
+    run = [a] {
+      const auto start = std::chrono::steady_clock::now();
+      const Scene scene = a->scene.load();
+      if (!scene.box.has_plates()) throw BadInput(a->scene.path + ": a periodic_3d gas has no plates, fixed points or bursts");
+      nlohmann::json out = {{"scene", a->scene.path},
+                            {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}, {"phase", "rad, drive phase"}}}};
+
+      // (1) Fixed points, maps tier.
+      nlohmann::json fps = nlohmann::json::array();
+      bool heavy_locks = false;
+      double heavy_energy = std::nan("");
+      for (std::size_t s = 0; s < scene.species.size(); ++s) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const maps::SingleGrainModel model = maps::single_grain_model(scene, static_cast<int>(s), scene.drive.gravity);
+        const auto orbits = maps::find_periodic_orbits(model, 1, orbit_options(scene), {"bt"});
+        const maps::PeriodicOrbit* chosen = nullptr;
+        for (const auto& o : orbits)
+          if (!chosen || (o.stable() && !chosen->stable())) chosen = &o;
+        nlohmann::json f = {{"species", scene.species[s].name},
+                            {"tier", std::string("impact map") + (scene.drive.gravity ? " with gravity" : " without gravity")},
+                            {"expected_error", "Newton residual <= " + number_text(orbit_options(scene).tolerance) +
+                                                   "; the simulator's lone grain agrees to 1e-14 (shallowbox ladder)"}};
+        if (!chosen) {
+          f["found"] = false;
+          f["note"] = "no period-1 bottom-lid orbit at these parameters";
+        } else {
+          f["found"] = true;
+          f["stable"] = chosen->stable();
+          f["vertical_energy"] = chosen->vertical_energy;
+          f["bottom_impact_phase"] = chosen->bottom_impact_phase();
+          f["bottom_impact_velocity"] = chosen->impacts[0].velocity;
+          f["classification"] = maps::to_string(chosen->vertical.type);
+          f["transverse_classification"] = maps::to_string(chosen->transverse.type);
+          f["largest_multiplier"] = largest_modulus(chosen->vertical.multipliers);
+          f["largest_transverse_multiplier"] = largest_modulus(chosen->transverse.multipliers);
+          f["orbits_found"] = orbits.size();
+          if (scene.species[s].name == "heavy" && chosen->stable()) heavy_locks = true, heavy_energy = chosen->vertical_energy;
+        }
+        f["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        fps.push_back(f);
+      }
+      out["fixed_points"] = fps;
+
+      // (2) Bursts, lattice tier.
+      nlohmann::json b;
+      const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
+      const bool calibrated = !ls.calibration.empty();
+      if (scene.species_index("heavy") < 0) {
+        b = {{"occur", nullptr}, {"tier", "none"}, {"note", "the scene has no species named heavy: no cluster to burst"}};
+      } else if (!heavy_locks && !ls.excitation_energy) {
+        b = {{"occur", false},
+             {"tier", "impact map"},
+             {"note", "the heavy grains have no stable vertical fixed point to lock into: no locked cluster, no bursts"}};
+      } else {
+        const auto t0 = std::chrono::steady_clock::now();
+        lattice::DerivedParameters d;
+        try {
+          d = lattice::lattice_parameters(scene);
+        } catch (const std::invalid_argument& e) {
+          throw BadInput(e.what());
+        }
+        const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
+        calibration::BurstStatisticsOptions so;
+        so.bursts.threshold = as.burst_threshold;
+        so.bursts.hysteresis = as.burst_hysteresis;
+        so.bursts.min_gap = as.burst_min_gap;
+        const int R = a->replicates;
+        std::vector<calibration::BurstSamples> samples(static_cast<std::size_t>(R));
+        std::vector<analysis::Spectrum> spectra(static_cast<std::size_t>(R));
+        std::vector<std::vector<double>> first_series(1);
+        analysis::WelchOptions w;
+        w.segment = std::min<long>(as.welch_segment, std::max<long>(8, a->periods / 4));
+        long site_updates = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : site_updates)
+        for (int r = 0; r < R; ++r) {
+          lattice::ChainReactionParameters p = d.parameters;
+          p.seed = ls.seed + static_cast<std::uint64_t>(r);
+          lattice::ChainReaction m(p);
+          std::vector<lattice::LatticeObservables> rows;
+          m.run(a->periods, &rows);
+          std::vector<double> e(rows.size()), dl(rows.size());
+          for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, dl[k] = rows[k].delta;
+          samples[static_cast<std::size_t>(r)] = calibration::burst_samples(e, dl, so);
+          spectra[static_cast<std::size_t>(r)] = analysis::welch_psd(e, 1.0, w);
+          if (r == 0) first_series[0] = std::move(e);
+          site_updates += m.site_updates();
+        }
+        calibration::BurstSamples pooled;
+        std::vector<double> periods_r, cv_r;
+        for (const auto& s : samples) {
+          pooled.append(s);
+          const calibration::StatisticVector v = calibration::summarize(s);
+          if (s.intervals.size() >= 2) periods_r.push_back(v[0]), cv_r.push_back(v[1]);
+        }
+        const calibration::StatisticVector v = calibration::summarize(pooled);
+        analysis::Spectrum mean_psd = spectra[0];
+        for (int r = 1; r < R; ++r)
+          for (std::size_t k = 0; k < mean_psd.power.size(); ++k) mean_psd.power[k] += spectra[static_cast<std::size_t>(r)].power[k];
+        for (double& p : mean_psd.power) p /= R;
+        analysis::PeakOptions po;
+        po.surrogates = 0;
+        const analysis::SpectralPeak peak = analysis::find_peak(mean_psd, first_series[0], 1.0, w, po);
+        const long total = pooled.periods;
+        const bool occur = pooled.bursts() >= 3;
+        b = {{"occur", occur},
+             {"tier", std::string("lattice chain reaction, ") +
+                          (calibrated ? "calibrated: " + ls.calibration : "uncalibrated (defaults and [lattice] values; run shallowbox calibrate)")},
+             {"bursts_found", pooled.bursts()},
+             {"periods_simulated", total},
+             {"replicates", R},
+             {"site_updates", site_updates}};
+        if (occur) {
+          const double se_period = standard_error(periods_r), se_cv = standard_error(cv_r);
+          b["mean_period"] = v[0];
+          b["cv"] = number_or_null(v[1]);
+          b["statistical_error"] = {{"mean_period", number_or_null(se_period)}, {"cv", number_or_null(se_cv)},
+                                    {"note", "standard error over the replicates"}};
+          b["psd_peak_period"] = peak.found ? nlohmann::json(peak.period) : nlohmann::json(nullptr);
+          b["psd_peak_q"] = peak.found ? nlohmann::json(peak.q) : nlohmann::json(nullptr);
+          b["regularity"] = !std::isfinite(v[1]) ? "unknown" : v[1] < 0.3 ? "almost periodic" : v[1] < 0.7 ? "irregular" : "random (Poisson-like)";
+          b["mean_peak_E_Hh"] = number_or_null(v[4]);
+          b["delta_jump"] = number_or_null(v[5]);
+        } else {
+          b["mean_period_lower_bound"] = static_cast<double>(total) / (static_cast<double>(pooled.bursts()) + 1.0);
+          b["note"] = "fewer than 3 bursts in " + std::to_string(total) + " periods: bursts are rare or absent";
+        }
+        if (ls.expected_period_error || ls.expected_cv_error)
+          b["expected_model_error"] = {{"mean_period", number_or_null(ls.expected_period_error.value_or(std::nan("")))},
+                                       {"cv", number_or_null(ls.expected_cv_error.value_or(std::nan("")))},
+                                       {"relative", true},
+                                       {"source", "held-out scenes against the simulator (docs/VALIDATION.md)"}};
+        else
+          b["expected_model_error"] = {{"mean_period", nullptr}, {"cv", nullptr},
+                                       {"source", "unknown: no held-out validation recorded in [lattice] expected_*_error"}};
+        b["detection"] = {{"threshold", so.bursts.threshold}, {"hysteresis", so.bursts.hysteresis}, {"min_gap", so.bursts.min_gap}};
+        b["excitation_energy"] = d.parameters.excitation_energy;
+        b["relaxation_rate"] = d.parameters.relaxation_rate;
+        b["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        (void)heavy_energy;
+      }
+      out["bursts"] = b;
+      out["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (a->json) {
+        std::cout << out.dump(2) << "\n";
+        return exit_ok;
+      }
+      std::printf("%s\n", a->scene.path.c_str());
+      std::printf("Fixed points (%s):\n", fps.empty() ? "-" : fps.front()["tier"].get<std::string>().c_str());
+      for (const auto& f : fps) {
+        if (!f["found"].get<bool>()) {
+          std::printf("  %-8s none (%s)\n", f["species"].get<std::string>().c_str(), f["note"].get<std::string>().c_str());
+          continue;
+        }
+        std::printf("  %-8s E_v = %.6g m_L (sigma omega)^2, bottom impact at phase %.4f rad, %s, %s (|lambda| %.3g, transverse %.3g)\n",
+                    f["species"].get<std::string>().c_str(), f["vertical_energy"].get<double>(),
+                    f["bottom_impact_phase"].get<double>(), f["stable"].get<bool>() ? "stable" : "unstable",
+                    f["classification"].get<std::string>().c_str(), f["largest_multiplier"].get<double>(),
+                    f["largest_transverse_multiplier"].get<double>());
+      }
+      std::printf("Bursts (%s):\n", b["tier"].get<std::string>().c_str());
+      if (b["occur"].is_boolean() && b["occur"].get<bool>()) {
+        auto pct = [](const nlohmann::json& rel) {
+          return rel.is_number() ? " +- " + number_text(std::round(1000 * rel.get<double>()) / 10) + "% (held out)" : std::string();
+        };
+        const auto& se = b["statistical_error"];
+        std::printf("  yes: mean period %.4g T (+- %.2g statistical)%s, CV %.3g (+- %.2g)%s, %s\n", b["mean_period"].get<double>(),
+                    se["mean_period"].is_number() ? se["mean_period"].get<double>() : 0.0,
+                    pct(b["expected_model_error"]["mean_period"]).c_str(), b["cv"].is_number() ? b["cv"].get<double>() : 0.0,
+                    se["cv"].is_number() ? se["cv"].get<double>() : 0.0, pct(b["expected_model_error"]["cv"]).c_str(),
+                    b["regularity"].get<std::string>().c_str());
+        if (b["psd_peak_period"].is_number())
+          std::printf("  PSD peak of E_Hh at %.4g T (Q %.2g)\n", b["psd_peak_period"].get<double>(), b["psd_peak_q"].get<double>());
+        if (!b["expected_model_error"]["mean_period"].is_number())
+          std::printf("  expected model error: %s\n", b["expected_model_error"]["source"].get<std::string>().c_str());
+      } else {
+        std::printf("  %s%s\n", b["occur"].is_boolean() ? "no: " : "", b["note"].get<std::string>().c_str());
+      }
+      std::printf("Answered in %.2f s.\n", out["wall_seconds"].get<double>());
+      return exit_ok;
+    };
+  });
+}
+
+}  // namespace shallowbox::cli
