@@ -199,3 +199,66 @@ shallowbox_file_test(ladder_writes_its_table ${sim}/ladder.csv cli.ladder_prints
   "-DREGEX=^# shallowbox ladder .*energies in m_L \\(sigma omega\\)\\^2.*\nquestion,tier,quantity,answer,wall_seconds,relative_error,note\n")
 shallowbox_cli_test(ladder_against_a_missing_analysis_exits_2 2 NO_STDOUT ARGS ladder ${m}/S2_A0.062.toml --against ${m}
   STDERR "no analysis.json")
+
+# Calibration end to end: the lattice's own run as the "measured" target (its parameters are
+# known: the scene's), a one-parameter fit, the calibrated scene loading again and predicting.
+shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice --skip 0
+  --free recompression_rate=1e-4:0.05:log --statistics mean_period cv --replicates 2 --evaluations 25 --out ${sim}/calibrated
+  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(bobyqa\\).*lattice.recompression_rate +0\\.00[3-7][0-9]* +[0-9.e-]+ +\\[0.0001, 0.05\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
+set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.lattice_run)
+shallowbox_file_test(calibrate_writes_its_report ${sim}/calibrated/calibration.json cli.calibrate_against_a_lattice_run
+  "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.recompression_rate\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
+shallowbox_file_test(calibrate_writes_a_calibrated_scene ${sim}/calibrated/scene.toml cli.calibrate_against_a_lattice_run
+  "-DREGEX=recompression_rate = 0\\.00[3-7].*quiescent_share = .*calibration = \"shallowbox calibrate \\(bobyqa, chi2 .*\\[analysis\\].*burst_min_gap = 0")
+shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 20000
+  STDOUT "Bursts \\(lattice chain reaction, calibrated: shallowbox calibrate.*yes: mean period [0-9.]+ T")
+set_tests_properties(cli.predict_from_a_calibrated_scene PROPERTIES DEPENDS cli.calibrate_against_a_lattice_run)
+shallowbox_cli_test(calibrate_refuses_a_run_without_bursts 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/straight
+  --skip 0 --threshold 1e6 --hysteresis 10 --out ${sim}/cal_bad STDERR "0 bursts after 0 periods .*calibration needs at least 3 in every run")
+set_tests_properties(cli.calibrate_refuses_a_run_without_bursts PROPERTIES DEPENDS cli.simulate_s2)
+shallowbox_cli_test(calibrate_names_a_bad_free_parameter 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice
+  --skip 0 --free speed=0:1 --out ${sim}/cal_bad2 STDERR "lattice.speed: not a fittable lattice parameter; fittable: edge_trigger")
+set_tests_properties(cli.calibrate_names_a_bad_free_parameter PROPERTIES DEPENDS cli.lattice_run)
+shallowbox_cli_test(calibrate_names_bounds_outside_the_range 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice
+  --skip 0 --free propagation=0.5:2 --out ${sim}/cal_bad3 STDERR "lattice.propagation bounds 0.5:2: outside the key's range 0 <= propagation <= 1")
+set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEPENDS cli.lattice_run)
+shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
+  --against ${m} --out ${sim}/cal_bad4 STDERR "--against .*models: no observables.h5 and scene.toml")
+
+# Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
+shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9.]+ T \\(\\+- [0-9.]+ statistical\\).*CV 0\\.[0-9]+.*Answered in [0-9.]+ s")
+shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {.*\"mean_period\": [0-9.]+,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
+  --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
+shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")
+
+# MPI: a maps scan and a lattice scan on 2 ranks give the single-process bytes (label mpi:
+# the default run has it, the sanitizer run does not start MPI).
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
+if(MPIEXEC_PROGRAM)
+  set(mpienv "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  set(scanargs scan ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.03:0.1:24 --param species.heavy.restitution=0.5:0.99:10)
+  add_test(NAME cli.mpi_scan_serial COMMAND shallowbox ${scanargs} --out ${sim}/mpi_serial.csv)
+  add_test(NAME cli.mpi_scan_two_ranks COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> ${scanargs}
+           --out ${sim}/mpi_ranks.csv)
+  add_test(NAME cli.mpi_scan_two_ranks_equals_serial COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/mpi_serial.csv ${sim}/mpi_ranks.csv)
+  set(lscanargs lattice-scan ${m}/S2_A0.062.toml --param lattice.recompression_rate=0.001:0.02:5 --periods 5000)
+  add_test(NAME cli.mpi_lattice_scan_serial COMMAND shallowbox ${lscanargs} --out ${sim}/mpi_lserial.csv)
+  add_test(NAME cli.mpi_lattice_scan_two_ranks COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> ${lscanargs}
+           --out ${sim}/mpi_lranks.csv)
+  add_test(NAME cli.mpi_lattice_scan_two_ranks_equals_serial COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/mpi_lserial.csv
+           ${sim}/mpi_lranks.csv)
+  set_tests_properties(cli.mpi_scan_serial cli.mpi_scan_two_ranks cli.mpi_lattice_scan_serial cli.mpi_lattice_scan_two_ranks
+                       PROPERTIES LABELS mpi FIXTURES_REQUIRED sim_clean ENVIRONMENT "${mpienv}")
+  set_tests_properties(cli.mpi_scan_two_ranks_equals_serial PROPERTIES LABELS mpi DEPENDS "cli.mpi_scan_serial;cli.mpi_scan_two_ranks")
+  set_tests_properties(cli.mpi_lattice_scan_two_ranks_equals_serial PROPERTIES LABELS mpi
+                       DEPENDS "cli.mpi_lattice_scan_serial;cli.mpi_lattice_scan_two_ranks")
+  add_test(NAME cli.mpi_other_commands_refuse_to_run_on_ranks
+           COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> check ${m}/S1.toml)
+  set_tests_properties(cli.mpi_other_commands_refuse_to_run_on_ranks PROPERTIES LABELS mpi ENVIRONMENT "${mpienv}"
+                       PASS_REGULAR_EXPRESSION "under mpirun only 'scan' and 'lattice-scan' split their work")
+else()
+  message(WARNING "no mpirun: the MPI scan tests are left out (install openmpi-bin)")
+endif()

@@ -59,7 +59,7 @@ CalibrationTarget load_calibration_target(const std::string& run_dir, const std:
   if (!t.scene.box.has_plates()) throw BadInput("--against " + run_dir + ": a periodic_3d gas run has no bursts");
   t.scene.lattice = lattice;
   std::vector<double> e = read_column(table, "E_Hh"), d = read_column(table, "delta");
-  if (skip + 100 > static_cast<long>(e.size()))
+  if (skip + 16 > static_cast<long>(e.size()))
     throw BadInput("--skip " + std::to_string(skip) + ": " + run_dir + " has only " + std::to_string(e.size()) + " periods");
   e.erase(e.begin(), e.begin() + skip);
   d.erase(d.begin(), d.begin() + skip);
