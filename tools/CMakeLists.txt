@@ -14,6 +14,7 @@ add_executable(shallowbox
   commands/ladder.cpp
   commands/calibrate.cpp
   commands/predict.cpp
+  commands/validate.cpp
   mpi_ranks.cpp)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)

@@ -55,5 +55,6 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run);
 void register_ladder(CLI::App& app, CommandRunner& run);
 void register_calibrate(CLI::App& app, CommandRunner& run);
 void register_predict(CLI::App& app, CommandRunner& run);
+void register_validate(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -135,12 +135,21 @@ TEST(ChainReaction, BadParametersAreNamed) {
 }
 
 TEST(LatticeScene, UnsetParametersComeFromTheScenesHeavyFixedPoint) {
-  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  s.lattice.reset();  // every default
   const DerivedParameters d = lattice_parameters(s);
   EXPECT_EQ(d.parameters.sites, 170);
   EXPECT_NEAR(d.parameters.excitation_energy, 0.322, 1e-3);  // the maps tier's E_v
   EXPECT_NEAR(d.parameters.relaxation_rate, 0.06, 1e-6);      // 1 - |transverse multiplier| = 1 - beta0
   EXPECT_NEAR(d.parameters.quiescent_energy, 0.01 * d.parameters.excitation_energy, 1e-15);
+  // The calibrated shares scale what the maps tier gives.
+  s.lattice = LatticeSettings{};
+  s.lattice->excitation_share = 0.25;
+  s.lattice->quiescent_share = 1e-3;
+  const DerivedParameters shared = lattice_parameters(s);
+  EXPECT_NEAR(shared.parameters.excitation_energy, 0.25 * d.parameters.excitation_energy, 1e-15);
+  EXPECT_NEAR(shared.parameters.quiescent_energy, 1e-3 * shared.parameters.excitation_energy, 1e-18);
+  EXPECT_NE(shared.excitation_energy_source.find("excitation_share"), std::string::npos);
   const Scene only = load_scene(SHALLOWBOX_MODELS_DIR "/lattice/cluster_only.toml");
   const DerivedParameters e = lattice_parameters(only);
   EXPECT_EQ(e.excitation_energy_source, "scene");

@@ -202,34 +202,40 @@ shallowbox_cli_test(ladder_against_a_missing_analysis_exits_2 2 NO_STDOUT ARGS l
 
 # Calibration end to end: the lattice's own run as the "measured" target (its parameters are
 # known: the scene's), a one-parameter fit, the calibrated scene loading again and predicting.
-shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice --skip 0
-  --free recompression_rate=1e-4:0.05:log --statistics mean_period cv --replicates 2 --evaluations 25 --out ${sim}/calibrated
-  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(bobyqa\\).*lattice.recompression_rate +0\\.00[3-7][0-9]* +[0-9.e-]+ +\\[0.0001, 0.05\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
-set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.lattice_run)
+shallowbox_cli_test(lattice_run_for_calibration 0 ARGS lattice ${m}/S2_A0.062.toml --periods 100000 --out ${sim}/lattice_long
+  STDOUT "100000 periods")
+set_tests_properties(cli.lattice_run_for_calibration PROPERTIES FIXTURES_REQUIRED sim_clean)
+# The run's recompression rate is the scene's 5.03e-4; the fit starts at 3e-3 (globally: the
+# period does not depend on the rate there, a local method would see a flat objective).
+shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --set lattice.recompression_rate=3e-3
+  --against ${sim}/lattice_long --skip 0 --free recompression_rate=1e-4:0.05:log --statistics mean_period cv --replicates 2
+  --method direct --evaluations 25 --out ${sim}/calibrated
+  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(direct\\).*lattice.recompression_rate +0\\.000[4-6][0-9]* +[0-9.e-]+ +\\[0.0001, 0.05\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
+set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.lattice_run_for_calibration)
 shallowbox_file_test(calibrate_writes_its_report ${sim}/calibrated/calibration.json cli.calibrate_against_a_lattice_run
   "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.recompression_rate\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
 shallowbox_file_test(calibrate_writes_a_calibrated_scene ${sim}/calibrated/scene.toml cli.calibrate_against_a_lattice_run
-  "-DREGEX=recompression_rate = 0\\.00[3-7].*quiescent_share = .*calibration = \"shallowbox calibrate \\(bobyqa, chi2 .*\\[analysis\\].*burst_min_gap = 0")
-shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 20000
+  "-DREGEX=recompression_rate = 0\\.000[4-6].*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_min_gap = 500")
+shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 50000
   STDOUT "Bursts \\(lattice chain reaction, calibrated: shallowbox calibrate.*yes: mean period [0-9.]+ T")
 set_tests_properties(cli.predict_from_a_calibrated_scene PROPERTIES DEPENDS cli.calibrate_against_a_lattice_run)
 shallowbox_cli_test(calibrate_refuses_a_run_without_bursts 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/straight
   --skip 0 --threshold 1e6 --hysteresis 10 --out ${sim}/cal_bad STDERR "0 bursts after 0 periods .*calibration needs at least 3 in every run")
 set_tests_properties(cli.calibrate_refuses_a_run_without_bursts PROPERTIES DEPENDS cli.simulate_s2)
-shallowbox_cli_test(calibrate_names_a_bad_free_parameter 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice
+shallowbox_cli_test(calibrate_names_a_bad_free_parameter 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice_long
   --skip 0 --free speed=0:1 --out ${sim}/cal_bad2 STDERR "lattice.speed: not a fittable lattice parameter; fittable: edge_trigger")
-set_tests_properties(cli.calibrate_names_a_bad_free_parameter PROPERTIES DEPENDS cli.lattice_run)
-shallowbox_cli_test(calibrate_names_bounds_outside_the_range 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice
+set_tests_properties(cli.calibrate_names_a_bad_free_parameter PROPERTIES DEPENDS cli.lattice_run_for_calibration)
+shallowbox_cli_test(calibrate_names_bounds_outside_the_range 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice_long
   --skip 0 --free propagation=0.5:2 --out ${sim}/cal_bad3 STDERR "lattice.propagation bounds 0.5:2: outside the key's range 0 <= propagation <= 1")
-set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEPENDS cli.lattice_run)
+set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
   --against ${m} --out ${sim}/cal_bad4 STDERR "--against .*models: no observables.h5 and scene.toml")
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9.]+ T \\(\\+- [0-9.]+ statistical\\).*CV 0\\.[0-9]+.*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9.]+ T \\(\\+- [0-9.]+ statistical\\) \\+- 19% \\(held out\\), CV 0\\.[0-9]+ .*\\+- 38% \\(held out\\).*Answered in [0-9.]+ s")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {.*\"mean_period\": [0-9.]+,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.38,\n *\"mean_period\": 0.19,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")
@@ -262,3 +268,13 @@ if(MPIEXEC_PROGRAM)
 else()
   message(WARNING "no mpirun: the MPI scan tests are left out (install openmpi-bin)")
 endif()
+
+# Validation: a calibrated scene carried to a run's scene; here the run is the lattice's own at
+# the same parameters (other seeds), so the prediction must agree within its noise.
+shallowbox_cli_test(validate_against_a_run 0 ARGS validate ${m}/S2_A0.062.toml --against ${sim}/lattice_long --skip 0
+  --replicates 2 --periods 50000 --out ${sim}/validation.csv
+  STDOUT "lattice_long +held-out +[0-9]+ +[0-9]+ .*held-out runs compared: 1; RMS relative error: mean period 0\\.[0-2][0-9]*, CV 0\\.[0-3].*agrees in 1 of 1")
+set_tests_properties(cli.validate_against_a_run PROPERTIES DEPENDS cli.lattice_run_for_calibration)
+shallowbox_file_test(validate_writes_its_table ${sim}/validation.csv cli.validate_against_a_run
+  "-DREGEX=^# shallowbox validate .*\nrun,role,sim_periods,sim_bursts,sim_mean_period,sim_mean_period_se,sim_cv,sim_cv_se,model_periods,model_bursts,model_mean_period,model_mean_period_se,model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds,model_wall_seconds,speedup\n.*lattice_long,held-out,100000,")
+shallowbox_cli_test(validate_needs_a_calibrated_scene 2 NO_STDOUT ARGS validate ${m}/S1.toml --against ${m} STDERR "no \\[lattice\\] section")

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "../cli_common.hpp"
 #include "../progress.hpp"
 #include "../run_files.hpp"
+#include "run_bursts.hpp"
 #include "shallowbox/calibration/lattice_calibration.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
@@ -46,29 +48,42 @@ FreeParameter parse_free(const std::string& text) {
   return f;
 }
 
-// A simulator run as a calibration target: its scene with `lattice` as the [lattice]
-// section (the scene being calibrated supplies the model), its bursts after `skip` periods.
-CalibrationTarget load_calibration_target(const std::string& run_dir, const std::optional<LatticeSettings>& lattice,
-                                          long skip, const BurstStatisticsOptions& options) {
+}  // namespace
+
+RunBursts read_run_bursts(const std::string& run_dir, long skip, const BurstStatisticsOptions& options) {
   const fs::path dir(run_dir), table = dir / "observables.h5";
   if (!fs::exists(table) || !fs::exists(dir / "scene.toml"))
     throw BadInput("--against " + run_dir + ": no observables.h5 and scene.toml (not a simulate run directory?)");
-  CalibrationTarget t;
-  t.name = run_dir;
-  t.scene = load_scene(dir / "scene.toml");
-  if (!t.scene.box.has_plates()) throw BadInput("--against " + run_dir + ": a periodic_3d gas run has no bursts");
-  t.scene.lattice = lattice;
+  RunBursts r;
+  r.scene = load_scene(dir / "scene.toml");
+  if (!r.scene.box.has_plates()) throw BadInput("--against " + run_dir + ": a periodic_3d gas run has no bursts");
   std::vector<double> e = read_column(table, "E_Hh"), d = read_column(table, "delta");
   if (skip + 16 > static_cast<long>(e.size()))
     throw BadInput("--skip " + std::to_string(skip) + ": " + run_dir + " has only " + std::to_string(e.size()) + " periods");
   e.erase(e.begin(), e.begin() + skip);
   d.erase(d.begin(), d.begin() + skip);
-  analysis::BurstOptions median_only = options.bursts;
-  median_only.baseline = 0;
   BurstStatisticsOptions o = options;
-  o.bursts.baseline = 0;
-  t.baseline = analysis::detect_bursts(e, median_only).baseline;
-  t.samples = burst_samples(e, d, o);
+  o.bursts.baseline = 0;  // the run's own median
+  r.baseline = analysis::detect_bursts(e, o.bursts).baseline;
+  r.samples = burst_samples(e, d, o);
+  std::ifstream in(dir / "summary.json");
+  if (in) r.wall_seconds = nlohmann::json::parse(in).value("wall_seconds", 0.0);
+  return r;
+}
+
+namespace {
+
+// A simulator run as a calibration target: its scene with `lattice` as the [lattice]
+// section (the scene being calibrated supplies the model), its bursts after `skip` periods.
+CalibrationTarget load_calibration_target(const std::string& run_dir, const std::optional<LatticeSettings>& lattice,
+                                          long skip, const BurstStatisticsOptions& options) {
+  RunBursts r = read_run_bursts(run_dir, skip, options);
+  CalibrationTarget t;
+  t.name = run_dir;
+  t.scene = std::move(r.scene);
+  t.scene.lattice = lattice;
+  t.baseline = r.baseline;
+  t.samples = std::move(r.samples);
   if (t.samples.bursts() < 3)
     throw BadInput("--against " + run_dir + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
                    " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " + number_text(t.baseline) +

@@ -9,8 +9,7 @@
 #include "../cli_common.hpp"
 #include "maps_common.hpp"
 #include "shallowbox/analysis/spectrum.hpp"
-#include "shallowbox/calibration/burst_statistics.hpp"
-#include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/maps/single_grain.hpp"
 
 namespace shallowbox::cli {
@@ -22,18 +21,6 @@ nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::js
 
 double largest_modulus(const std::array<std::complex<double>, 2>& z) { return std::max(std::abs(z[0]), std::abs(z[1])); }
 
-double mean(const std::vector<double>& x) {
-  double s = 0;
-  for (double v : x) s += v;
-  return x.empty() ? std::nan("") : s / static_cast<double>(x.size());
-}
-double standard_error(const std::vector<double>& x) {
-  if (x.size() < 2) return std::nan("");
-  const double m = mean(x);
-  double s = 0;
-  for (double v : x) s += (v - m) * (v - m);
-  return std::sqrt(s / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
-}
 }  // namespace
 
 void register_predict(CLI::App& app, CommandRunner& run) {
@@ -50,6 +37,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       "expected_period_error / expected_cv_error keys, docs/VALIDATION.md). --json prints JSON.");
   struct Args {
     SceneArguments scene;
+    std::string calibration;
     bool json = false;
     long periods = 100000;
     int replicates = 8;
@@ -57,20 +45,23 @@ void register_predict(CLI::App& app, CommandRunner& run) {
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_flag("--json", a->json, "Print the answers as JSON");
+  cmd->add_option("--calibration", a->calibration,
+                  "A calibrated scene (from shallowbox calibrate) whose [lattice] and [analysis] to use for SCENE");
   cmd->add_option("--periods", a->periods, "Periods T per lattice run (default 100000)")->check(CLI::Range(100L, 100000000L));
   cmd->add_option("--replicates", a->replicates, "Lattice runs with seeds 1..R (default 8)")->check(CLI::Range(1, 100000));
   cmd->callback([&run, a] {
     run = [a] {
       const auto start = std::chrono::steady_clock::now();
-      const Scene scene = a->scene.load();
+      Scene scene = a->scene.load();
+      if (!a->calibration.empty()) scene = calibration::with_calibration(scene, load_scene(a->calibration));
       if (!scene.box.has_plates()) throw BadInput(a->scene.path + ": a periodic_3d gas has no plates, fixed points or bursts");
       nlohmann::json out = {{"scene", a->scene.path},
+                            {"calibration_file", a->calibration.empty() ? nlohmann::json(nullptr) : nlohmann::json(a->calibration)},
                             {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}, {"phase", "rad, drive phase"}}}};
 
       // (1) Fixed points, maps tier.
       nlohmann::json fps = nlohmann::json::array();
       bool heavy_locks = false;
-      double heavy_energy = std::nan("");
       for (std::size_t s = 0; s < scene.species.size(); ++s) {
         const auto t0 = std::chrono::steady_clock::now();
         const maps::SingleGrainModel model = maps::single_grain_model(scene, static_cast<int>(s), scene.drive.gravity);
@@ -96,7 +87,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
           f["largest_multiplier"] = largest_modulus(chosen->vertical.multipliers);
           f["largest_transverse_multiplier"] = largest_modulus(chosen->transverse.multipliers);
           f["orbits_found"] = orbits.size();
-          if (scene.species[s].name == "heavy" && chosen->stable()) heavy_locks = true, heavy_energy = chosen->vertical_energy;
+          if (scene.species[s].name == "heavy" && chosen->stable()) heavy_locks = true;
         }
         f["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fps.push_back(f);
@@ -114,77 +105,33 @@ void register_predict(CLI::App& app, CommandRunner& run) {
              {"tier", "impact map"},
              {"note", "the heavy grains have no stable vertical fixed point to lock into: no locked cluster, no bursts"}};
       } else {
-        const auto t0 = std::chrono::steady_clock::now();
-        lattice::DerivedParameters d;
+        calibration::BurstPrediction pr;
         try {
-          d = lattice::lattice_parameters(scene);
+          pr = calibration::predict_bursts(scene, {a->periods, a->replicates});
         } catch (const std::invalid_argument& e) {
           throw BadInput(e.what());
         }
-        const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
-        calibration::BurstStatisticsOptions so;
-        so.bursts.threshold = as.burst_threshold;
-        so.bursts.hysteresis = as.burst_hysteresis;
-        so.bursts.min_gap = as.burst_min_gap;
-        const int R = a->replicates;
-        std::vector<calibration::BurstSamples> samples(static_cast<std::size_t>(R));
-        std::vector<analysis::Spectrum> spectra(static_cast<std::size_t>(R));
-        std::vector<std::vector<double>> first_series(1);
-        analysis::WelchOptions w;
-        w.segment = std::min<long>(as.welch_segment, std::max<long>(8, a->periods / 4));
-        long site_updates = 0;
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : site_updates)
-        for (int r = 0; r < R; ++r) {
-          lattice::ChainReactionParameters p = d.parameters;
-          p.seed = ls.seed + static_cast<std::uint64_t>(r);
-          lattice::ChainReaction m(p);
-          std::vector<lattice::LatticeObservables> rows;
-          m.run(a->periods, &rows);
-          std::vector<double> e(rows.size()), dl(rows.size());
-          for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, dl[k] = rows[k].delta;
-          samples[static_cast<std::size_t>(r)] = calibration::burst_samples(e, dl, so);
-          spectra[static_cast<std::size_t>(r)] = analysis::welch_psd(e, 1.0, w);
-          if (r == 0) first_series[0] = std::move(e);
-          site_updates += m.site_updates();
-        }
-        calibration::BurstSamples pooled;
-        std::vector<double> periods_r, cv_r;
-        for (const auto& s : samples) {
-          pooled.append(s);
-          const calibration::StatisticVector v = calibration::summarize(s);
-          if (s.intervals.size() >= 2) periods_r.push_back(v[0]), cv_r.push_back(v[1]);
-        }
-        const calibration::StatisticVector v = calibration::summarize(pooled);
-        analysis::Spectrum mean_psd = spectra[0];
-        for (int r = 1; r < R; ++r)
-          for (std::size_t k = 0; k < mean_psd.power.size(); ++k) mean_psd.power[k] += spectra[static_cast<std::size_t>(r)].power[k];
-        for (double& p : mean_psd.power) p /= R;
-        analysis::PeakOptions po;
-        po.surrogates = 0;
-        const analysis::SpectralPeak peak = analysis::find_peak(mean_psd, first_series[0], 1.0, w, po);
-        const long total = pooled.periods;
-        const bool occur = pooled.bursts() >= 3;
-        b = {{"occur", occur},
+        const calibration::StatisticVector& v = pr.value;
+        b = {{"occur", pr.occur},
              {"tier", std::string("lattice chain reaction, ") +
                           (calibrated ? "calibrated: " + ls.calibration : "uncalibrated (defaults and [lattice] values; run shallowbox calibrate)")},
-             {"bursts_found", pooled.bursts()},
-             {"periods_simulated", total},
-             {"replicates", R},
-             {"site_updates", site_updates}};
-        if (occur) {
-          const double se_period = standard_error(periods_r), se_cv = standard_error(cv_r);
+             {"bursts_found", pr.bursts},
+             {"periods_simulated", pr.periods},
+             {"replicates", a->replicates},
+             {"site_updates", pr.site_updates}};
+        if (pr.occur) {
           b["mean_period"] = v[0];
           b["cv"] = number_or_null(v[1]);
-          b["statistical_error"] = {{"mean_period", number_or_null(se_period)}, {"cv", number_or_null(se_cv)},
+          b["statistical_error"] = {{"mean_period", number_or_null(pr.period_error)}, {"cv", number_or_null(pr.cv_error)},
                                     {"note", "standard error over the replicates"}};
-          b["psd_peak_period"] = peak.found ? nlohmann::json(peak.period) : nlohmann::json(nullptr);
-          b["psd_peak_q"] = peak.found ? nlohmann::json(peak.q) : nlohmann::json(nullptr);
+          b["psd_peak_period"] = pr.peak.found ? nlohmann::json(pr.peak.period) : nlohmann::json(nullptr);
+          b["psd_peak_q"] = pr.peak.found ? nlohmann::json(pr.peak.q) : nlohmann::json(nullptr);
           b["regularity"] = !std::isfinite(v[1]) ? "unknown" : v[1] < 0.3 ? "almost periodic" : v[1] < 0.7 ? "irregular" : "random (Poisson-like)";
           b["mean_peak_E_Hh"] = number_or_null(v[4]);
           b["delta_jump"] = number_or_null(v[5]);
         } else {
-          b["mean_period_lower_bound"] = static_cast<double>(total) / (static_cast<double>(pooled.bursts()) + 1.0);
-          b["note"] = "fewer than 3 bursts in " + std::to_string(total) + " periods: bursts are rare or absent";
+          b["mean_period_lower_bound"] = static_cast<double>(pr.periods) / (static_cast<double>(pr.bursts) + 1.0);
+          b["note"] = "fewer than 3 bursts in " + std::to_string(pr.periods) + " periods: bursts are rare or absent";
         }
         if (ls.expected_period_error || ls.expected_cv_error)
           b["expected_model_error"] = {{"mean_period", number_or_null(ls.expected_period_error.value_or(std::nan("")))},
@@ -194,11 +141,11 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         else
           b["expected_model_error"] = {{"mean_period", nullptr}, {"cv", nullptr},
                                        {"source", "unknown: no held-out validation recorded in [lattice] expected_*_error"}};
-        b["detection"] = {{"threshold", so.bursts.threshold}, {"hysteresis", so.bursts.hysteresis}, {"min_gap", so.bursts.min_gap}};
-        b["excitation_energy"] = d.parameters.excitation_energy;
-        b["relaxation_rate"] = d.parameters.relaxation_rate;
-        b["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        (void)heavy_energy;
+        const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
+        b["detection"] = {{"threshold", as.burst_threshold}, {"hysteresis", as.burst_hysteresis}, {"min_gap", as.burst_min_gap}};
+        b["excitation_energy"] = pr.excitation_energy;
+        b["relaxation_rate"] = pr.relaxation_rate;
+        b["wall_seconds"] = pr.wall_seconds;
       }
       out["bursts"] = b;
       out["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

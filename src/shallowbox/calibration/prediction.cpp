@@ -1,0 +1,89 @@
+#include "shallowbox/calibration/prediction.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+namespace shallowbox::calibration {
+
+namespace {
+double standard_error(const std::vector<double>& x) {
+  if (x.size() < 2) return std::nan("");
+  double m = 0;
+  for (double v : x) m += v;
+  m /= static_cast<double>(x.size());
+  double s = 0;
+  for (double v : x) s += (v - m) * (v - m);
+  return std::sqrt(s / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
+}
+}  // namespace
+
+BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const lattice::DerivedParameters d = lattice::lattice_parameters(scene);
+  const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
+  const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
+  BurstStatisticsOptions so;
+  so.bursts.threshold = as.burst_threshold;
+  so.bursts.hysteresis = as.burst_hysteresis;
+  so.bursts.min_gap = as.burst_min_gap;
+  const int R = options.replicates;
+  std::vector<BurstSamples> samples(static_cast<std::size_t>(R));
+  std::vector<analysis::Spectrum> spectra(static_cast<std::size_t>(R));
+  std::vector<double> first;
+  analysis::WelchOptions w;
+  w.segment = std::min<long>(as.welch_segment, std::max<long>(8, options.periods / 4));
+  long long updates = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : updates)
+  for (int r = 0; r < R; ++r) {
+    lattice::ChainReactionParameters p = d.parameters;
+    p.seed = ls.seed + static_cast<std::uint64_t>(r);
+    lattice::ChainReaction m(p);
+    std::vector<lattice::LatticeObservables> rows;
+    m.run(options.periods, &rows);
+    std::vector<double> e(rows.size()), dl(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, dl[k] = rows[k].delta;
+    samples[static_cast<std::size_t>(r)] = burst_samples(e, dl, so);
+    spectra[static_cast<std::size_t>(r)] = analysis::welch_psd(e, 1.0, w);
+    if (r == 0) first = std::move(e);
+    updates += m.site_updates();
+  }
+  BurstPrediction out;
+  BurstSamples pooled;
+  std::vector<double> periods, cvs;
+  for (const auto& s : samples) {
+    pooled.append(s);
+    if (s.intervals.size() >= 2) {
+      const StatisticVector v = summarize(s);
+      periods.push_back(v[0]), cvs.push_back(v[1]);
+    }
+  }
+  out.value = summarize(pooled);
+  out.bursts = pooled.bursts();
+  out.periods = pooled.periods;
+  out.occur = out.bursts >= 3;
+  out.period_error = standard_error(periods);
+  out.cv_error = standard_error(cvs);
+  analysis::Spectrum mean = spectra[0];
+  for (int r = 1; r < R; ++r)
+    for (std::size_t k = 0; k < mean.power.size(); ++k) mean.power[k] += spectra[static_cast<std::size_t>(r)].power[k];
+  for (double& p : mean.power) p /= R;
+  analysis::PeakOptions po;
+  po.surrogates = 0;
+  out.peak = analysis::find_peak(mean, first, 1.0, w, po);
+  out.excitation_energy = d.parameters.excitation_energy;
+  out.relaxation_rate = d.parameters.relaxation_rate;
+  out.site_updates = updates;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+Scene with_calibration(const Scene& target, const Scene& calibrated) {
+  Scene s = target;
+  s.lattice = calibrated.lattice;
+  s.analysis = calibrated.analysis;
+  return s;
+}
+
+}  // namespace shallowbox::calibration

@@ -1,0 +1,38 @@
+#pragma once
+// Burst predictions from the lattice tier (issue 7): what `shallowbox predict` and
+// `shallowbox validate` answer for a scene.  The lattice model with the scene's [lattice]
+// values (and what lattice_parameters derives from the maps tier) runs `replicates` times
+// with seeds seed..seed+R-1; bursts are detected with the scene's [analysis] levels; the
+// answer is the pooled statistics with the replicates' standard errors and the mean PSD.
+
+#include "shallowbox/analysis/spectrum.hpp"
+#include "shallowbox/calibration/burst_statistics.hpp"
+#include "shallowbox/core/scene.hpp"
+
+namespace shallowbox::calibration {
+
+struct PredictionOptions {
+  long periods = 100000;  // per replicate
+  int replicates = 8;
+};
+
+struct BurstPrediction {
+  bool occur = false;      // at least 3 bursts pooled
+  long bursts = 0, periods = 0;
+  StatisticVector value{};                 // pooled (summarize)
+  double period_error = 0, cv_error = 0;   // standard errors over the replicates (NaN: too few)
+  analysis::SpectralPeak peak;             // of the replicates' mean Welch PSD of E_Hh
+  double excitation_energy = 0, relaxation_rate = 0;
+  long long site_updates = 0;
+  double wall_seconds = 0;
+};
+
+// Throws std::invalid_argument when the lattice parameters cannot be derived.
+BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options = {});
+
+// `target`'s physics with `calibrated`'s [lattice] and [analysis] sections: a calibration
+// carried to another scene (cluster size, fixed-point energy and relaxation are derived
+// again from the target's own physics unless the calibrated scene fixed them).
+Scene with_calibration(const Scene& target, const Scene& calibrated);
+
+}  // namespace shallowbox::calibration
