@@ -130,10 +130,17 @@ cutoff_velocity = 1e-7
 tolerance = 1e-13
 [lattice]
 seed = 12345678901
+trigger_gating = 0.5
+excitation_share = 0.25
+quiescent_share = 1e-6
+calibration = "fitted \"here\""
+expected_period_error = 0.2
+expected_cv_error = 0.4
 [simulation]
 periods = 7
 [analysis]
 burst_threshold = 3.5
+burst_min_gap = 250
 )";
   const Scene s = parse_scene(full, "full.toml");
   ASSERT_TRUE(s.maps && s.lattice && s.simulation && s.analysis);
@@ -141,7 +148,28 @@ burst_threshold = 3.5
   EXPECT_DOUBLE_EQ(s.pair_coefficients(0, 1).normal_restitution, 0.3333333333333333);
   // Unset override keys come from the mixing rule (geometric mean of the frictions).
   EXPECT_DOUBLE_EQ(s.pair_coefficients(0, 1).static_friction, 0.0);
+  EXPECT_EQ(s.lattice->calibration, "fitted \"here\"");
+  EXPECT_EQ(s.lattice->expected_cv_error, 0.4);
+  EXPECT_EQ(s.analysis->burst_min_gap, 250);
   EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
+}
+
+TEST(Scene, CalibrationKeysAreValidated) {
+  auto message = [](const std::string& line) {
+    try {
+      parse_scene(minimal + "[lattice]\n" + line + "\n", "c.toml");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("excitation_share = 0").find("lattice.excitation_share = 0: expected 0 < lattice.excitation_share <= 1"),
+            std::string::npos);
+  EXPECT_NE(message("trigger_gating = 1.5").find("lattice.trigger_gating = 1.5: expected 0 <= lattice.trigger_gating <= 1"),
+            std::string::npos);
+  EXPECT_NE(message("expected_cv_error = -0.1").find("lattice.expected_cv_error = -0.1: expected lattice.expected_cv_error >= 0"),
+            std::string::npos);
+  EXPECT_NE(message("calibration = 3").find("lattice.calibration"), std::string::npos);
 }
 
 TEST(Scene, SectionsATierDoesNotUseStayOut) {
