@@ -51,8 +51,8 @@ case "$mode" in
   demo)
     install_deps
     configure_and_build "$build" Release
-    say "main job: shallowbox check models/S2_A0.062.toml"
-    "$build/tools/shallowbox" check models/S2_A0.062.toml ;;
+    say "main job: shallowbox predict models/S2_A0.062.toml (fixed points, bursts, expected errors)"
+    "$build/tools/shallowbox" predict models/S2_A0.062.toml ;;
   test)
     install_deps
     configure_and_build "$build" Release
