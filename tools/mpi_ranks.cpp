@@ -1,5 +1,6 @@
 #include "mpi_ranks.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mpi.h>
 #include <vector>
@@ -58,6 +59,18 @@ std::string MpiRanks::gather(const std::string& mine) const {
       MPI_Send(mine.data() + off, n, MPI_CHAR, 0, 7, MPI_COMM_WORLD);
     }
   }
+  return all;
+}
+
+std::string MpiRanks::all_gather(const std::string& mine) const {
+  if (!started_ || size_ == 1) return mine;
+  std::string all = gather(mine);
+  long long n = static_cast<long long>(all.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  all.resize(static_cast<std::size_t>(n));
+  constexpr long long piece = 1LL << 30;
+  for (long long off = 0; off < n; off += piece)
+    MPI_Bcast(all.data() + off, static_cast<int>(std::min<long long>(piece, n - off)), MPI_CHAR, 0, MPI_COMM_WORLD);
   return all;
 }
 

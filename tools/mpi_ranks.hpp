@@ -24,6 +24,8 @@ class MpiRanks {
   std::pair<long, long> block(long total) const;
   // Every rank's text concatenated in rank order, on rank 0 ("" elsewhere).
   std::string gather(const std::string& mine) const;
+  // Every rank's text concatenated in rank order, on every rank.
+  std::string all_gather(const std::string& mine) const;
   // The sum over the ranks, on every rank.
   long sum(long mine) const;
 

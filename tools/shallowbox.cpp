@@ -10,7 +10,10 @@ int main(int argc, char** argv) {
   MpiRanks ranks(&argc, &argv);  // one rank unless launched by mpirun
   set_mpi_ranks(&ranks);
   // Under mpirun only rank 0 speaks (every rank finds the same bad input).
-  if (!ranks.root()) std::cerr.setstate(std::ios::failbit);
+  if (!ranks.root()) {
+    std::cerr.setstate(std::ios::failbit);
+    if (!std::freopen("/dev/null", "w", stdout)) return exit_failure;
+  }
   CLI::App app{
       "shallowbox " SHALLOWBOX_VERSION
       ": vibrated shallow granular mixtures (Rivas et al., PRL 106, 088001, 2011).\n"
@@ -62,10 +65,10 @@ int main(int argc, char** argv) {
   }
   if (ranks.size() > 1) {
     bool split = false;
-    for (const char* name : {"scan", "lattice-scan"}) split = split || app.got_subcommand(name);
+    for (const char* name : {"scan", "lattice-scan", "simulate", "calibrate"}) split = split || app.got_subcommand(name);
     if (!split) {
-      std::cerr << "shallowbox: under mpirun only 'scan' and 'lattice-scan' split their work across ranks; run this "
-                   "command without mpirun\n";
+      std::cerr << "shallowbox: under mpirun only scan, lattice-scan, simulate --seeds and calibrate split their work "
+                   "across ranks; run this command without mpirun\n";
       return exit_bad_input;
     }
   }

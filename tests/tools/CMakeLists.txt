@@ -240,7 +240,7 @@ shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")
 
-# MPI: a maps scan and a lattice scan on 2 ranks give the single-process bytes (label mpi:
+# MPI: scans, an ensemble and a calibration on 2 ranks give the single-process bytes (label mpi:
 # the default run has it, the sanitizer run does not start MPI).
 find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
 if(MPIEXEC_PROGRAM)
@@ -261,10 +261,33 @@ if(MPIEXEC_PROGRAM)
   set_tests_properties(cli.mpi_scan_two_ranks_equals_serial PROPERTIES LABELS mpi DEPENDS "cli.mpi_scan_serial;cli.mpi_scan_two_ranks")
   set_tests_properties(cli.mpi_lattice_scan_two_ranks_equals_serial PROPERTIES LABELS mpi
                        DEPENDS "cli.mpi_lattice_scan_serial;cli.mpi_lattice_scan_two_ranks")
+  # A simulator ensemble: seed 3 runs on rank 1 and must equal its single-process run.
+  set(ensargs simulate ${m}/S2_A0.062.toml --periods 20 --seeds 1:3)
+  add_test(NAME cli.mpi_ensemble_serial COMMAND shallowbox ${ensargs} --out ${sim}/ens_serial)
+  add_test(NAME cli.mpi_ensemble_two_ranks COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> ${ensargs}
+           --out ${sim}/ens_ranks)
+  add_test(NAME cli.mpi_ensemble_two_ranks_equals_serial COMMAND ${CMAKE_COMMAND} -E compare_files
+           ${sim}/ens_serial/seed_3/checkpoint.bin ${sim}/ens_ranks/seed_3/checkpoint.bin)
+  # Calibration replicates split across ranks: the same fit, the same calibrated scene.
+  set(calargs calibrate ${m}/S2_A0.062.toml --set lattice.recompression_rate=3e-3 --against ${sim}/lattice_long --skip 0
+      --free recompression_rate=1e-4:0.05:log --statistics mean_period cv --replicates 3 --periods 30000 --evaluations 10)
+  add_test(NAME cli.mpi_calibrate_serial COMMAND shallowbox ${calargs} --out ${sim}/cal_serial)
+  add_test(NAME cli.mpi_calibrate_two_ranks COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> ${calargs}
+           --out ${sim}/cal_ranks)
+  add_test(NAME cli.mpi_calibrate_two_ranks_equals_serial COMMAND ${CMAKE_COMMAND} -E compare_files
+           ${sim}/cal_serial/scene.toml ${sim}/cal_ranks/scene.toml)
+  set_tests_properties(cli.mpi_ensemble_serial cli.mpi_ensemble_two_ranks PROPERTIES LABELS mpi FIXTURES_REQUIRED sim_clean
+                       ENVIRONMENT "${mpienv}")
+  set_tests_properties(cli.mpi_calibrate_serial cli.mpi_calibrate_two_ranks PROPERTIES LABELS mpi FIXTURES_REQUIRED sim_clean
+                       ENVIRONMENT "${mpienv}" DEPENDS cli.lattice_run_for_calibration)
+  set_tests_properties(cli.mpi_ensemble_two_ranks_equals_serial PROPERTIES LABELS mpi
+                       DEPENDS "cli.mpi_ensemble_serial;cli.mpi_ensemble_two_ranks")
+  set_tests_properties(cli.mpi_calibrate_two_ranks_equals_serial PROPERTIES LABELS mpi
+                       DEPENDS "cli.mpi_calibrate_serial;cli.mpi_calibrate_two_ranks")
   add_test(NAME cli.mpi_other_commands_refuse_to_run_on_ranks
            COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> check ${m}/S1.toml)
   set_tests_properties(cli.mpi_other_commands_refuse_to_run_on_ranks PROPERTIES LABELS mpi ENVIRONMENT "${mpienv}"
-                       PASS_REGULAR_EXPRESSION "under mpirun only 'scan' and 'lattice-scan' split their work")
+                       PASS_REGULAR_EXPRESSION "under mpirun only scan, lattice-scan, simulate --seeds and calibrate split their work")
 else()
   message(WARNING "no mpirun: the MPI scan tests are left out (install openmpi-bin)")
 endif()
@@ -278,3 +301,15 @@ set_tests_properties(cli.validate_against_a_run PROPERTIES DEPENDS cli.lattice_r
 shallowbox_file_test(validate_writes_its_table ${sim}/validation.csv cli.validate_against_a_run
   "-DREGEX=^# shallowbox validate .*\nrun,role,sim_periods,sim_bursts,sim_mean_period,sim_mean_period_se,sim_cv,sim_cv_se,model_periods,model_bursts,model_mean_period,model_mean_period_se,model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds,model_wall_seconds,speedup\n.*lattice_long,held-out,100000,")
 shallowbox_cli_test(validate_needs_a_calibrated_scene 2 NO_STDOUT ARGS validate ${m}/S1.toml --against ${m} STDERR "no \\[lattice\\] section")
+
+# Ensembles: one run per seed, ensemble.json merging their summaries; rerunning resumes.
+shallowbox_cli_test(simulate_an_ensemble 0 ARGS simulate ${m}/S2_A0.062.toml --periods 10 --seeds 4:5 --out ${sim}/ensemble
+  STDOUT "10 periods, .*seed_4\n10 periods, .*seed_5\nensemble of 2 runs \\(seeds 4-5, 1 ranks\\)")
+set_tests_properties(cli.simulate_an_ensemble PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_cli_test(simulate_an_ensemble_again_extends_it 0 ARGS simulate ${m}/S2_A0.062.toml --periods 20 --seeds 4:5
+  --out ${sim}/ensemble STDOUT "20 periods, .*seed_4\n20 periods, .*seed_5\nensemble of 2 runs")
+set_tests_properties(cli.simulate_an_ensemble_again_extends_it PROPERTIES DEPENDS cli.simulate_an_ensemble)
+shallowbox_file_test(simulate_ensemble_merges_the_summaries ${sim}/ensemble/ensemble.json cli.simulate_an_ensemble_again_extends_it
+  "-DREGEX=\"overlaps\": 0,\n  \"periods\": 20,.*\"seed\": 4,.*\"seed\": 5,.*\"seeds\": \\[\n    4,\n    5\n  \\]")
+shallowbox_cli_test(simulate_bad_seeds_exit_2 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --seeds 5:4 --out ${sim}/ens_bad
+  STDERR "--seeds 5:4: expected FIRST:LAST with 0 <= FIRST <= LAST")

@@ -2,6 +2,7 @@
 // parameters fitted to simulator runs (src/shallowbox/calibration, docs/calibration.md).
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "../cli_common.hpp"
+#include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "../run_files.hpp"
 #include "run_bursts.hpp"
@@ -22,6 +24,40 @@ namespace shallowbox::cli {
 namespace {
 namespace fs = std::filesystem;
 using namespace shallowbox::calibration;
+
+// The objective's lattice runs split across MPI ranks: each rank runs its block of jobs
+// (OpenMP within), the bursts travel as doubles, every rank gets all of them in job order,
+// so every rank's optimiser sees the same chi2 and takes the same steps.
+JobRunner mpi_job_runner(const MpiRanks& ranks) {
+  return [&ranks](long jobs, const std::function<BurstSamples(long)>& job) {
+    const auto [begin, end] = ranks.block(jobs);
+    const std::vector<BurstSamples> mine = run_jobs_here(end - begin, [&](long k) { return job(begin + k); });
+    std::vector<double> flat;
+    auto put = [&flat](const std::vector<double>& v) {
+      flat.push_back(static_cast<double>(v.size()));
+      flat.insert(flat.end(), v.begin(), v.end());
+    };
+    for (const auto& s : mine) {
+      flat.push_back(static_cast<double>(s.periods));
+      put(s.intervals), put(s.sizes), put(s.peaks), put(s.jumps);
+    }
+    const std::string all = ranks.all_gather(std::string(reinterpret_cast<const char*>(flat.data()), flat.size() * sizeof(double)));
+    std::vector<double> in(all.size() / sizeof(double));
+    std::memcpy(in.data(), all.data(), in.size() * sizeof(double));
+    std::vector<BurstSamples> out(static_cast<std::size_t>(jobs));
+    std::size_t at = 0;
+    auto get = [&](std::vector<double>& v) {
+      const auto n = static_cast<std::size_t>(in.at(at++));
+      v.assign(in.begin() + static_cast<long>(at), in.begin() + static_cast<long>(at + n));
+      at += n;
+    };
+    for (auto& s : out) {
+      s.periods = static_cast<long>(in.at(at++));
+      get(s.intervals), get(s.sizes), get(s.peaks), get(s.jumps);
+    }
+    return out;
+  };
+}
 
 // KEY=LO:HI or KEY=LO:HI:log (KEY with or without "lattice.").
 FreeParameter parse_free(const std::string& text) {
@@ -108,7 +144,9 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       "neldermead), within the --free bounds. Uncertainty: Gauss-Newton standard errors and\n"
       "correlations, and with --bootstrap B a bootstrap (bursts resampled, fresh seeds, refit).\n"
       "Writes DIR/scene.toml (SCENE with the fitted [lattice] values; its quiescent_share set to\n"
-      "the runs' median E_Hh) and DIR/calibration.json (the fit report); prints a table.");
+      "the runs' median E_Hh) and DIR/calibration.json (the fit report); prints a table.\n"
+      "Under 'mpirun -np K' the lattice runs of every evaluation are split across the ranks (the\n"
+      "result is the single-process one; rank 0 writes it).");
   struct Args {
     SceneArguments scene;
     std::vector<std::string> against, free, statistics;
@@ -160,6 +198,8 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       oo.periods = a->periods;
       oo.seed = a->seed;
       oo.relative_floor = a->floor;
+      const MpiRanks& ranks = mpi_ranks();
+      if (ranks.size() > 1) oo.runner = mpi_job_runner(ranks);
       oo.statistics.bursts.threshold = a->threshold > 0 ? a->threshold : as.burst_threshold;
       oo.statistics.bursts.hysteresis = a->hysteresis > 0 ? a->hysteresis : as.burst_hysteresis;
       oo.statistics.bursts.min_gap = a->min_gap >= 0 ? a->min_gap : as.burst_min_gap;
@@ -197,8 +237,10 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
                          (co.method == Method::crs2 || co.method == Method::direct ? co.polish_evaluations : 0) +
                          static_cast<long>(a->bootstrap) * (co.bootstrap_evaluations + 1);
       const CalibrationResult result =
-          calibrate(*objective, co, [&](int done, double) { progress(std::min<long>(done, total - 1), total); });
-      progress(total, total);
+          calibrate(*objective, co, [&](int done, double) {
+            if (ranks.root()) progress(std::min<long>(done, total - 1), total);
+          });
+      if (ranks.root()) progress(total, total);
 
       // The calibrated scene: fitted values and the runs' quiet level relative to the excitation.
       Scene calibrated = scene;
@@ -288,6 +330,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
             {"jump_window", oo.statistics.jump_window},
             {"error_floor", oo.relative_floor}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
+      if (!ranks.root()) return exit_ok;  // every rank has the same result; rank 0 writes it
       fs::create_directories(dir);
       write_file_atomically(dir / "calibration.json", report.dump(2) + "\n");
       write_file_atomically(dir / "scene.toml", text);

@@ -1,10 +1,13 @@
 // shallowbox simulate SCENE --periods N --out DIR   |   shallowbox simulate --resume DIR --periods N
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "../cli_common.hpp"
+#include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "../run_files.hpp"
 #include "shallowbox/core/output.hpp"
@@ -195,6 +198,87 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, M
   return run(*sim, scene, dir, target, resuming);
 }
 
+// One simulation of `scene` into `dir` (fresh, or resumed from its checkpoint).
+int simulate_one(Scene scene, const fs::path& dir, bool resuming) {
+  if (!scene.simulation) scene.simulation = SimulationSettings{};
+  const long target = scene.simulation->periods;
+  const std::int64_t every = scene.simulation->checkpoint_every;
+  const std::uint64_t seed = scene.simulation->seed;
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  if (scene.box.has_plates()) {
+    edmd::SimulationOptions options;
+    options.checkpoint_every = every;
+    return start<edmd::Simulation>(scene, dir, target, resuming, [&](std::optional<edmd::Simulation>& sim) {
+      if (resuming) sim.emplace(scene, checkpoint, options);
+      else sim.emplace(scene, seed, options);
+    });
+  }
+  return start<edmd::GasSimulation>(scene, dir, target, resuming, [&](std::optional<edmd::GasSimulation>& sim) {
+    if (resuming) sim.emplace(scene, checkpoint, every);
+    else sim.emplace(scene, seed, every);
+  });
+}
+
+struct SimulateArguments {
+  SceneArguments scene;
+  std::string out, resume, seeds;
+  long periods = 0;
+};
+
+int run_ensemble(const SimulateArguments& a) {
+  if (a.scene.path.empty() || !a.resume.empty()) throw BadInput("--seeds: give SCENE --out DIR (rerun the same command to resume)");
+  long first = 0, last = 0;
+  char tail = 0;
+  if (std::sscanf(a.seeds.c_str(), "%ld:%ld%c", &first, &last, &tail) != 2 || first < 0 || last < first)
+    throw BadInput("--seeds " + a.seeds + ": expected FIRST:LAST with 0 <= FIRST <= LAST, e.g. 1:32");
+  Scene scene = a.scene.load();
+  if (!scene.simulation) scene.simulation = SimulationSettings{};
+  if (a.periods > 0) scene.simulation->periods = a.periods;
+  const long target = scene.simulation->periods;
+  const fs::path dir(a.out);
+  const MpiRanks& ranks = mpi_ranks();
+  const auto [begin, end] = ranks.block(last - first + 1);
+  int status = exit_ok;
+  nlohmann::json mine = nlohmann::json::array();
+  for (long k = begin; k < end; ++k) {
+    const long seed = first + k;
+    const fs::path run_dir = dir / ("seed_" + std::to_string(seed));
+    Scene s = scene;
+    s.simulation->seed = static_cast<std::uint64_t>(seed);
+    nlohmann::json done;
+    if (std::ifstream in(run_dir / "summary.json"); in) done = nlohmann::json::parse(in);
+    if (!(done.is_object() && done.value("periods", 0L) >= target)) {
+      const bool resume = fs::exists(run_dir / "checkpoint.bin");
+      if (!resume && fs::exists(run_dir) && !fs::is_empty(run_dir)) fs::remove_all(run_dir);  // killed before its first checkpoint
+      Scene to_run = resume ? load_scene(run_dir / "scene.toml") : s;
+      to_run.simulation->periods = target;
+      status = std::max(status, simulate_one(to_run, run_dir, resume));
+      std::ifstream in(run_dir / "summary.json");
+      done = nlohmann::json::parse(in);
+    }
+    done["seed"] = seed;
+    done["run"] = run_dir.string();
+    mine.push_back(done);
+  }
+  // Rank 0 merges every rank's summaries (one JSON array per rank, in rank order).
+  const std::string text = ranks.gather(mine.dump() + "\n");
+  if (!ranks.root()) return status;
+  nlohmann::json runs = nlohmann::json::array();
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty())
+      for (auto& r : nlohmann::json::parse(line)) runs.push_back(r);
+  std::int64_t events = 0, overlaps = 0;
+  for (const auto& r : runs) events += r.value("events", 0LL), overlaps += r.value("overlaps", 0LL);
+  const nlohmann::json ensemble = {{"scene", a.scene.path},     {"periods", target},  {"seeds", {first, last}},
+                                   {"runs", runs},              {"ranks", ranks.size()}, {"events", events},
+                                   {"overlaps", overlaps},      {"time_unit", "T = 2 pi / omega"}};
+  write_file_atomically(dir / "ensemble.json", ensemble.dump(2) + "\n");
+  std::printf("ensemble of %zu runs (seeds %ld-%ld, %d ranks): %s\n", runs.size(), first, last, ranks.size(),
+              (dir / "ensemble.json").c_str());
+  return overlaps == 0 ? status : exit_failure;
+}
+
 }  // namespace
 
 void register_simulate(CLI::App& app, CommandRunner& run_command) {
@@ -212,13 +296,12 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       "total, bitwise as if uninterrupted. A box.kind = \"periodic_3d\" scene (e.g.\n"
       "models/validation/hard_sphere_gas.toml) runs the fully periodic hard-sphere gas: a\n"
       "period is then one time unit sigma sqrt(m_L/kT) and summary.json has mean_free_time.\n"
-      "Progress (period, events/s, ETA) on a terminal.");
-  struct Args {
-    SceneArguments scene;
-    std::string out, resume;
-    long periods = 0;
-  };
-  auto a = std::make_shared<Args>();
+      "Progress (period, events/s, ETA) on a terminal.\n"
+      "Ensembles: --seeds FIRST:LAST runs one simulation per seed into DIR/seed_K (a run already\n"
+      "complete is kept, one with a checkpoint is resumed: rerun the same command after a kill)\n"
+      "and writes DIR/ensemble.json with every run's summary; under 'mpirun -np K' the seeds are\n"
+      "split across the ranks (each run identical to a single-process one) and rank 0 writes it.");
+  auto a = std::make_shared<SimulateArguments>();
   cmd->add_option("scene", a->scene.path, "Scene file (TOML); not with --resume");
   cmd->add_option("--set", a->scene.overrides, "Override a scene key (as for check); not with --resume")
       ->type_name("KEY=VALUE")
@@ -227,10 +310,13 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)");
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
+  cmd->add_option("--seeds", a->seeds, "An ensemble FIRST:LAST of [simulation] seeds into DIR/seed_K (with --out)");
   cmd->callback([&run_command, a] {
     run_command = [a] {
       const bool resuming = !a->resume.empty();
       if (resuming == !a->out.empty()) throw BadInput("give either SCENE --out DIR or --resume DIR");
+      if (!a->seeds.empty()) return run_ensemble(*a);
+      if (mpi_ranks().size() > 1) throw BadInput("under mpirun, simulate runs an ensemble: give --seeds FIRST:LAST");
       if (resuming && (!a->scene.path.empty() || !a->scene.overrides.empty()))
         throw BadInput("--resume takes the run's own scene.toml: no SCENE or --set");
       if (!resuming && a->scene.path.empty()) throw BadInput("SCENE is required (or --resume DIR)");
@@ -240,24 +326,9 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       Scene scene = resuming ? load_scene(dir / "scene.toml") : a->scene.load();
       if (!scene.simulation) scene.simulation = SimulationSettings{};
       if (a->periods > 0) scene.simulation->periods = a->periods;
-      const long target = scene.simulation->periods;
       if (!resuming && fs::exists(dir) && !fs::is_empty(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
-      const std::int64_t every = scene.simulation->checkpoint_every;
-      const std::uint64_t seed = scene.simulation->seed;
-      const fs::path checkpoint = dir / "checkpoint.bin";
-      if (scene.box.has_plates()) {
-        edmd::SimulationOptions options;
-        options.checkpoint_every = every;
-        return start<edmd::Simulation>(scene, dir, target, resuming, [&](std::optional<edmd::Simulation>& sim) {
-          if (resuming) sim.emplace(scene, checkpoint, options);
-          else sim.emplace(scene, seed, options);
-        });
-      }
-      return start<edmd::GasSimulation>(scene, dir, target, resuming, [&](std::optional<edmd::GasSimulation>& sim) {
-        if (resuming) sim.emplace(scene, checkpoint, every);
-        else sim.emplace(scene, seed, every);
-      });
+      return simulate_one(scene, dir, resuming);
     };
   });
 }

@@ -163,10 +163,16 @@ LatticeObjective LatticeObjective::with(std::vector<CalibrationTarget> targets, 
   return o;
 }
 
+std::vector<BurstSamples> run_jobs_here(long jobs, const std::function<BurstSamples(long)>& job) {
+  std::vector<BurstSamples> out(static_cast<std::size_t>(jobs));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long j = 0; j < jobs; ++j) out[static_cast<std::size_t>(j)] = job(j);
+  return out;
+}
+
 Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
   const std::vector<double> values = to_values(u);
   const long jobs = static_cast<long>(targets_.size()) * options_.replicates;
-  std::vector<BurstSamples> samples(static_cast<std::size_t>(jobs));
   std::vector<lattice::ChainReactionParameters> parameters;
   std::vector<long> periods;
   for (std::size_t t = 0; t < targets_.size(); ++t) {
@@ -174,8 +180,7 @@ Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
     parameters.push_back(lattice::lattice_parameters(s).parameters);
     periods.push_back(s.lattice->periods);
   }
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long j = 0; j < jobs; ++j) {
+  const std::vector<BurstSamples> samples = options_.runner(jobs, [&](long j) {
     const std::size_t t = static_cast<std::size_t>(j / options_.replicates);
     lattice::ChainReactionParameters p = parameters[t];
     p.seed = options_.seed + static_cast<std::uint64_t>(j % options_.replicates);
@@ -186,8 +191,8 @@ Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
     for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, d[k] = rows[k].delta;
     BurstStatisticsOptions so = options_.statistics;
     so.bursts.baseline = targets_[t].baseline;  // judged against the run's quiet level
-    samples[static_cast<std::size_t>(j)] = burst_samples(e, d, so);
-  }
+    return burst_samples(e, d, so);
+  });
   Evaluation ev;
   std::vector<double> r;
   for (std::size_t t = 0; t < targets_.size(); ++t) {

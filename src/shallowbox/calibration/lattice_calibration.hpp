@@ -50,6 +50,12 @@ struct CalibrationTarget {
 // Fills value and error from samples (bootstrap).
 void finish_target(CalibrationTarget& target);
 
+// Runs the objective's independent lattice runs (jobs 0..n-1: targets x replicates) and
+// returns every job's bursts, in job order, wherever the caller is.  The default runs them
+// all here with OpenMP; tools/mpi_ranks supplies one that splits them across MPI ranks.
+using JobRunner = std::function<std::vector<BurstSamples>(long jobs, const std::function<BurstSamples(long)>& job)>;
+std::vector<BurstSamples> run_jobs_here(long jobs, const std::function<BurstSamples(long)>& job);
+
 struct ObjectiveOptions {
   int replicates = 4;                  // lattice runs per target and evaluation
   long periods = 0;                    // per replicate; 0: as long as the target's analysed run
@@ -58,6 +64,7 @@ struct ObjectiveOptions {
   double relative_floor = 0.05;        // error floor, relative to the target value
   double undefined_penalty = 3.0;      // residual of a statistic the model leaves undefined
   BurstStatisticsOptions statistics;   // the same detection as the targets'
+  JobRunner runner = run_jobs_here;
 };
 
 struct Evaluation {
