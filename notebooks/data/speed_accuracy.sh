@@ -2,7 +2,8 @@
 # Data of notebooks/speed_accuracy.ipynb: the ladder of S2 (A/sigma = 0.062), with a short
 # simulator run as the regularity reference (about 15 s):
 #   notebooks/data/speed_accuracy.sh [SHALLOWBOX [OUTDIR]]
-# For the figure of docs with a real reference, pass a long run: ladder ... --against runs/s2_062_beta05.
+# For a real reference, pass a long run: ladder models/S2_A0.062.toml --against runs/validation/train_062
+# (tools/validation.sh makes it).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 sb=${1:-build/release/tools/shallowbox}

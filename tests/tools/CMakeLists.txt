@@ -197,8 +197,8 @@ shallowbox_cli_test(ladder_prints_every_tier 0 ARGS ladder ${m}/S2_A0.062.toml -
 set_tests_properties(cli.ladder_prints_every_tier PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.simulate_s2)
 shallowbox_file_test(ladder_writes_its_table ${sim}/ladder.csv cli.ladder_prints_every_tier
   "-DREGEX=^# shallowbox ladder .*energies in m_L \\(sigma omega\\)\\^2.*\nquestion,tier,quantity,answer,wall_seconds,relative_error,note\n")
-shallowbox_cli_test(ladder_against_a_missing_analysis_exits_2 2 NO_STDOUT ARGS ladder ${m}/S2_A0.062.toml --against ${m}
-  STDERR "no analysis.json")
+shallowbox_cli_test(ladder_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS ladder ${m}/S2_A0.062.toml --against ${m}
+  STDERR "no observables.h5 and scene.toml")
 
 # Calibration end to end: the lattice's own run as the "measured" target (its parameters are
 # known: the scene's), a one-parameter fit, the calibrated scene loading again and predicting.

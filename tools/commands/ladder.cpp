@@ -2,17 +2,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "../cli_common.hpp"
-#include "shallowbox/analysis/events.hpp"
-#include "shallowbox/analysis/statistics.hpp"
+#include "run_bursts.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/simulation.hpp"
-#include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/maps/closed_form.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
 #include "shallowbox/maps/soft_contact.hpp"
@@ -52,19 +50,21 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       "--species (m_L (sigma omega)^2): closed form (no gravity), impact map without and with\n"
       "gravity (the reference), soft-contact grains (spring-dashpot matched to alpha) with\n"
       "SUNDIALS CVODE and Boost.Odeint at several stiffnesses, one grain in the event-driven\n"
-      "simulator. (2) Burst regularity (mean period in T and CV): the lattice model at several\n"
-      "run lengths, against a simulator run given with --against RUN_DIR (its analysis.json,\n"
-      "from 'shallowbox analyze'). Prints a table; --out FILE.csv writes it (units in the\n"
-      "header), --json prints JSON.");
+      "simulator. (2) Burst regularity (mean period in T and CV, bursts found with the scene's\n"
+      "[analysis] levels): the lattice model (the scene's [lattice], calibrated or not) at several\n"
+      "run lengths on the scene of a simulator run given with --against RUN_DIR, against that\n"
+      "run. Prints a table; --out FILE.csv writes it (units in the header), --json prints JSON.");
   struct Args {
     SceneArguments scene;
     std::string species = "heavy", out, against;
     bool json = false;
+    long skip = 1000;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_option("--species", a->species, "Species of the fixed-point question (default heavy)");
-  cmd->add_option("--against", a->against, "A simulate run directory analysed by 'shallowbox analyze' (regularity reference)");
+  cmd->add_option("--against", a->against, "A simulate run directory (regularity reference; its bursts are measured here)");
+  cmd->add_option("--skip", a->skip, "Periods of the --against run left out (default 1000)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", a->out, "CSV file for the table");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {
@@ -122,51 +122,43 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       for (auto& r : rungs)
         if (std::isfinite(r.answer)) r.error = (r.answer - reference) / reference;
 
-      // Question 2: regularity.
+      // Question 2: regularity, measured with the scene's [analysis] levels on both sides.
+      const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
+      calibration::BurstStatisticsOptions so;
+      so.bursts.threshold = as.burst_threshold;
+      so.bursts.hysteresis = as.burst_hysteresis;
+      so.bursts.min_gap = as.burst_min_gap;
       double ref_period = std::nan(""), ref_cv = std::nan("");
       std::string ref_note = "no --against run: errors not computed";
+      Scene lattice_scene = scene;
       if (!a->against.empty()) {
-        const fs::path aj = fs::path(a->against) / "analysis.json";
-        std::ifstream in(aj);
-        if (!in) throw BadInput("--against " + a->against + ": no analysis.json (run 'shallowbox analyze' on it first)");
-        const nlohmann::json j = nlohmann::json::parse(in);
-        if (j["mean_period"].is_number()) ref_period = j["mean_period"];
-        if (j["cv"].is_number()) ref_cv = j["cv"];
-        double wall = 0;
-        std::ifstream sin(fs::path(a->against) / "summary.json");
-        if (sin) wall = nlohmann::json::parse(sin).value("wall_seconds", 0.0);
+        const RunBursts r = read_run_bursts(a->against, a->skip, so);
+        const calibration::StatisticVector v = calibration::summarize(r.samples);
+        if (r.samples.bursts() >= 3) ref_period = v[0], ref_cv = v[1];
         Rung s{"burst regularity", "event-driven simulator (" + a->against + ")", "mean period [T]"};
         s.answer = ref_period;
-        s.wall = wall;
+        s.wall = r.wall_seconds;
         s.error = 0;
         s.note = "CV " + (std::isfinite(ref_cv) ? number_text(ref_cv) : std::string("-")) + ", " +
-                 std::to_string(j.value("bursts", 0)) + " bursts in " + std::to_string(j.value("periods", 0)) + " T";
+                 std::to_string(r.samples.bursts()) + " bursts in " + std::to_string(r.samples.periods) + " T";
         rungs.push_back(s);
         ref_note = "reference: " + a->against;
+        // The lattice on the run's own scene with this scene's [lattice] and [analysis].
+        lattice_scene = calibration::with_calibration(r.scene, scene);
       }
-      lattice::DerivedParameters d;
-      try {
-        d = lattice::lattice_parameters(scene);
-      } catch (const std::invalid_argument& e) {
-        throw BadInput(e.what());
-      }
+      const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
       for (long periods : {10000L, 100000L, 1000000L}) {
         Rung l{"burst regularity", "lattice model, " + std::to_string(periods) + " T", "mean period [T]"};
-        analysis::IntervalStatistics st;
-        long bursts = 0;
-        l.wall = timed([&] {
-          lattice::ChainReaction m(d.parameters);
-          std::vector<lattice::LatticeObservables> rows;
-          m.run(periods, &rows);
-          std::vector<double> e, t;
-          for (const auto& r : rows) e.push_back(r.E_Hh);
-          for (const auto& b : analysis::detect_bursts(e).bursts) t.push_back(static_cast<double>(b.peak));
-          bursts = static_cast<long>(t.size());
-          st = analysis::interval_statistics(t);
-        });
-        l.answer = st.events >= 3 ? st.mean : std::nan("");
-        l.note = "CV " + (st.events >= 3 ? number_text(st.cv) : std::string("-")) + ", " + std::to_string(bursts) +
-                 " bursts; parameters not calibrated (issue 7)";
+        calibration::BurstPrediction p;
+        try {
+          p = calibration::predict_bursts(lattice_scene, {periods, 1});
+        } catch (const std::invalid_argument& e) {
+          throw BadInput(e.what());
+        }
+        l.wall = p.wall_seconds;
+        l.answer = p.bursts >= 3 ? p.value[0] : std::nan("");
+        l.note = "CV " + (std::isfinite(p.value[1]) ? number_text(p.value[1]) : std::string("-")) + ", " + std::to_string(p.bursts) +
+                 " bursts; " + (ls.calibration.empty() ? "parameters not calibrated" : "calibrated [lattice]");
         if (std::isfinite(ref_period) && std::isfinite(l.answer)) l.error = (l.answer - ref_period) / ref_period;
         rungs.push_back(l);
       }
