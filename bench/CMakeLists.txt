@@ -12,3 +12,8 @@ target_link_libraries(bench_edmd_box PRIVATE shallowbox::edmd benchmark::benchma
 target_compile_definitions(bench_edmd_box PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_executable(bench_lattice lattice_bench.cpp)
 target_link_libraries(bench_lattice PRIVATE shallowbox::lattice shallowbox::analysis benchmark::benchmark shallowbox_warnings)
+add_executable(bench_calibration calibration_bench.cpp)
+find_package(OpenMP REQUIRED)
+target_link_libraries(bench_calibration PRIVATE shallowbox::calibration shallowbox::lattice OpenMP::OpenMP_CXX benchmark::benchmark
+                      shallowbox_warnings)
+target_compile_definitions(bench_calibration PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
