@@ -3,13 +3,21 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# GoogleTest and Eigen parsed once for every test executable (build time).
+# (Every test is built with OpenMP so that all share the header's compile flags.)
+find_package(OpenMP REQUIRED)
+add_library(shallowbox_test_pch OBJECT test_pch.cpp)
+target_link_libraries(shallowbox_test_pch PRIVATE GTest::gtest Eigen3::Eigen OpenMP::OpenMP_CXX shallowbox_warnings)
+target_precompile_headers(shallowbox_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <cmath> <string> <vector>)
+
 function(shallowbox_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL fast)
   endif()
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main shallowbox_warnings)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main OpenMP::OpenMP_CXX shallowbox_warnings)
+  target_precompile_headers(${name} REUSE_FROM shallowbox_test_pch)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${T_LABEL})
 endfunction()
 

@@ -26,11 +26,17 @@ target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shall
 target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}" SHALLOWBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Build time: every command includes CLI11 and nlohmann::json (header-only, ~45 % of a
 # command's compile time is parsing them), so they are parsed once.
-target_precompile_headers(shallowbox PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense> <filesystem> <string> <vector>)
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  target_precompile_headers(shallowbox PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense> <filesystem> <string> <vector>)
+endif()
 # The commands only parse, call the libraries and write: optimising them lightly halves their
 # compile time and costs nothing at run time (the libraries keep -O3). At -O1 g++ 12 reports
 # null dereferences inside libstdc++'s std::string that are not there.
+# In the sanitizer build they are not optimised (still instrumented) and not precompiled (g++
+# refuses an optimised precompiled header in an -O0 compile): the fastest way to build them there.
+get_target_property(shallowbox_sources shallowbox SOURCES)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  get_target_property(shallowbox_sources shallowbox SOURCES)
   set_source_files_properties(${shallowbox_sources} PROPERTIES COMPILE_OPTIONS "-O1;-Wno-null-dereference")
+elseif(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  set_source_files_properties(${shallowbox_sources} PROPERTIES COMPILE_OPTIONS "-O0")
 endif()
