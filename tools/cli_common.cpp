@@ -1,8 +1,12 @@
 #include "cli_common.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace shallowbox::cli {
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 void SceneArguments::add_to(CLI::App& command) {
   command.add_option("scene", path, "Scene file (TOML), e.g. models/S2_A0.062.toml")->required();

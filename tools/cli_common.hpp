@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct SceneArguments {
 
 // A number for CSV and messages: 12 significant digits, no trailing zeros.
 std::string number_text(double x);
+// A number for JSON output: null when it is not finite (NaN marks "undefined" throughout).
+nlohmann::json number_or_null(double x);
 
 // The index of species `name` in the scene, or BadInput naming the scene's species (or
 // saying that a periodic_3d scene has no plates for the maps tier).

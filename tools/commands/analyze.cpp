@@ -30,7 +30,6 @@ double mean_over(const std::vector<double>& x, const std::vector<std::uint8_t>& 
   return n > 0 ? s / static_cast<double>(n) : std::nan("");
 }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 }  // namespace
 
 void register_analyze(CLI::App& app, CommandRunner& run) {

@@ -17,7 +17,6 @@ namespace shallowbox::cli {
 namespace {
 namespace fs = std::filesystem;
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 double largest_modulus(const std::array<std::complex<double>, 2>& z) { return std::max(std::abs(z[0]), std::abs(z[1])); }
 

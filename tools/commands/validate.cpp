@@ -15,7 +15,6 @@
 namespace shallowbox::cli {
 
 namespace {
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 std::string cell(double x) { return std::isfinite(x) ? number_text(x) : ""; }
 }  // namespace
 
