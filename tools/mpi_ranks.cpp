@@ -74,6 +74,10 @@ std::string MpiRanks::all_gather(const std::string& mine) const {
   return all;
 }
 
+void MpiRanks::abort(int status) const {
+  if (started_ && size_ > 1) MPI_Abort(MPI_COMM_WORLD, status);
+}
+
 long MpiRanks::sum(long mine) const {
   if (!started_ || size_ == 1) return mine;
   long all = 0;

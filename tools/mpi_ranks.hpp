@@ -26,6 +26,8 @@ class MpiRanks {
   std::string gather(const std::string& mine) const;
   // Every rank's text concatenated in rank order, on every rank.
   std::string all_gather(const std::string& mine) const;
+  // Ends every rank of the job with this status (MPI_Abort); a no-op for one rank.
+  void abort(int status) const;
   // The sum over the ranks, on every rank.
   long sum(long mine) const;
 

@@ -72,16 +72,24 @@ int main(int argc, char** argv) {
       return exit_bad_input;
     }
   }
-  try {
-    return run ? run() : exit_ok;
-  } catch (const shallowbox::SceneError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const BadInput& e) {
-    std::cerr << "shallowbox: " << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "shallowbox: error: " << e.what() << "\n";
-    return exit_failure;
-  }
+  const int status = [&] {
+    try {
+      return run ? run() : exit_ok;
+    } catch (const shallowbox::SceneError& e) {
+      std::cerr << e.what() << "\n";
+      return exit_bad_input;
+    } catch (const BadInput& e) {
+      std::cerr << "shallowbox: " << e.what() << "\n";
+      return exit_bad_input;
+    } catch (const std::exception& e) {
+      // A run-time failure may hit one rank only: every rank says it.
+      std::cerr.clear();
+      std::cerr << "shallowbox" << (ranks.size() > 1 ? " (rank " + std::to_string(ranks.rank()) + ")" : std::string())
+                << ": error: " << e.what() << "\n";
+      return exit_failure;
+    }
+  }();
+  // A failed rank must not wait in MPI_Finalize for ranks waiting for it.
+  if (status != exit_ok && ranks.size() > 1) ranks.abort(status);
+  return status;
 }
