@@ -84,7 +84,10 @@ shallowbox_cli_test(fixed_point_bad_guess_exits_2 2 NO_STDOUT
 # Simulator front end: a short S2 run, a run interrupted and resumed (bitwise equal).
 set(sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
 add_test(NAME cli.simulate_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${sim})
+# ... and made again, empty: tests that write a file straight into it need it to exist.
+add_test(NAME cli.simulate_clean_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${sim})
 set_tests_properties(cli.simulate_clean PROPERTIES FIXTURES_SETUP sim_clean LABELS fast)
+set_tests_properties(cli.simulate_clean_dir PROPERTIES FIXTURES_SETUP sim_clean LABELS fast DEPENDS cli.simulate_clean)
 shallowbox_cli_test(simulate_s2 0 ARGS simulate ${m}/S2_A0.062.toml --periods 40 --set simulation.checkpoint_every=20
   --set simulation.snapshot_every=20 --out ${sim}/straight STDOUT "40 periods, [0-9]+ events, .* 0 overlaps")
 shallowbox_cli_test(simulate_s2_first_half 0 ARGS simulate ${m}/S2_A0.062.toml --periods 20 --set simulation.checkpoint_every=20
