@@ -207,7 +207,8 @@ shallowbox_cli_test(ladder_against_a_directory_without_a_run_exits_2 2 NO_STDOUT
 # known: the scene's), a one-parameter fit, the calibrated scene loading again and predicting.
 shallowbox_cli_test(lattice_run_for_calibration 0 ARGS lattice ${m}/S2_A0.062.toml --periods 100000 --out ${sim}/lattice_long
   STDOUT "100000 periods")
-set_tests_properties(cli.lattice_run_for_calibration PROPERTIES FIXTURES_REQUIRED sim_clean)
+# (label mpi too: the MPI calibration tests use its run, and 'ctest -L mpi' should run alone)
+set_tests_properties(cli.lattice_run_for_calibration PROPERTIES FIXTURES_REQUIRED sim_clean LABELS "fast;mpi")
 # The run's recompression rate is the scene's 5.03e-4; the fit starts at 3e-3 (globally: the
 # period does not depend on the rate there, a local method would see a flat objective).
 shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --set lattice.recompression_rate=3e-3
