@@ -123,11 +123,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
         if (std::isfinite(r.answer)) r.error = (r.answer - reference) / reference;
 
       // Question 2: regularity, measured with the scene's [analysis] levels on both sides.
-      const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
-      calibration::BurstStatisticsOptions so;
-      so.bursts.threshold = as.burst_threshold;
-      so.bursts.hysteresis = as.burst_hysteresis;
-      so.bursts.min_gap = as.burst_min_gap;
+      const calibration::BurstStatisticsOptions so = calibration::burst_statistics_options(scene);
       double ref_period = std::nan(""), ref_cv = std::nan("");
       std::string ref_note = "no --against run: errors not computed";
       Scene lattice_scene = scene;

@@ -48,11 +48,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
     run = [a] {
       const Scene calibrated = load_scene(a->calibrated);
       if (!calibrated.lattice) throw BadInput(a->calibrated + ": no [lattice] section: not a calibrated scene");
-      const AnalysisSettings as = calibrated.analysis.value_or(AnalysisSettings{});
-      calibration::BurstStatisticsOptions so;
-      so.bursts.threshold = as.burst_threshold;
-      so.bursts.hysteresis = as.burst_hysteresis;
-      so.bursts.min_gap = as.burst_min_gap;
+      const calibration::BurstStatisticsOptions so = calibration::burst_statistics_options(calibrated);
       nlohmann::json rows = nlohmann::json::array();
       std::ostringstream csv;
       csv << "# shallowbox validate " << a->calibrated << ": lattice tier vs simulator; times in T, wall times in s, "

@@ -19,15 +19,21 @@ double standard_error(const std::vector<double>& x) {
 }
 }  // namespace
 
-BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const lattice::DerivedParameters d = lattice::lattice_parameters(scene);
-  const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
+BurstStatisticsOptions burst_statistics_options(const Scene& scene) {
   const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
   BurstStatisticsOptions so;
   so.bursts.threshold = as.burst_threshold;
   so.bursts.hysteresis = as.burst_hysteresis;
   so.bursts.min_gap = as.burst_min_gap;
+  return so;
+}
+
+BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const lattice::DerivedParameters d = lattice::lattice_parameters(scene);
+  const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
+  const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
+  const BurstStatisticsOptions so = burst_statistics_options(scene);
   const int R = options.replicates;
   std::vector<BurstSamples> samples(static_cast<std::size_t>(R));
   std::vector<analysis::Spectrum> spectra(static_cast<std::size_t>(R));

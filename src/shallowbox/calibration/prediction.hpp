@@ -27,6 +27,9 @@ struct BurstPrediction {
   double wall_seconds = 0;
 };
 
+// Burst detection with the scene's [analysis] levels (threshold, hysteresis, min gap).
+BurstStatisticsOptions burst_statistics_options(const Scene& scene);
+
 // Throws std::invalid_argument when the lattice parameters cannot be derived.
 BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options = {});
 
