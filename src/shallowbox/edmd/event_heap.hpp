@@ -1,13 +1,17 @@
 #pragma once
-// Indexed d-ary min-heap over particles: one entry per particle, ordered by a key the
-// caller owns (the particle's next event time) and passes in, so the heap holds no pointer
-// into its owner (which may be moved).  After changing a particle's key, call
-// update(i, keys).  O(log_d N) per update; top() is the particle with the earliest event.
+// Indexed d-ary min-heap over particles: one entry per particle, ordered by its next event
+// time.  The caller owns the times (keys[i] for particle i) and, after changing one, calls
+// update(i, keys); the heap keeps a copy of each key next to the particle's index in its
+// nodes, so that a sift reads one contiguous run of Arity nodes per level (for Arity 4,
+// one cache line) instead of Arity scattered keys: the difference between a heap that
+// stays in cache and one that does not at 10^5 particles.  O(log_d N) per update; top()
+// is the particle with the earliest event.
 //
 // Arity by measurement (bench/edmd_gas_bench.cpp, docs/PERFORMANCE.md, "Event queue"):
 // one entry per particle keeps the queue O(N); arities 2, 4 and 8 are within ~10 % of each
 // other, 4 is as good as 8 at the scenes' sizes (<= 10^4) with half the binary depth.
 
+#include <cstdint>
 #include <vector>
 
 namespace shallowbox::edmd {
@@ -20,55 +24,65 @@ class BasicEventHeap {
   // keys[i] is particle i's event time.
   void build(const std::vector<double>& keys) {
     const int n = static_cast<int>(keys.size());
-    heap_.resize(n);
+    node_.resize(n);
     pos_.resize(n);
-    for (int i = 0; i < n; ++i) heap_[i] = pos_[i] = i;
-    for (int p = n / Arity; p >= 0; --p) sift_down(p, keys.data());
+    for (int i = 0; i < n; ++i) node_[i] = {keys[i], i}, pos_[i] = i;
+    for (int p = n / Arity; p >= 0; --p) sift_down(p);
   }
-  bool empty() const { return heap_.empty(); }
-  int top() const { return heap_[0]; }
+  bool empty() const { return node_.empty(); }
+  int top() const { return node_[0].particle; }
+  double top_time() const { return node_[0].key; }
   void update(int i, const std::vector<double>& keys) {
     const int p = pos_[i];
-    if (p > 0 && keys[i] < keys[heap_[(p - 1) / Arity]]) sift_up(p, keys.data());
-    else sift_down(p, keys.data());
+    node_[p].key = keys[i];
+    if (p > 0 && keys[i] < node_[(p - 1) / Arity].key) sift_up(p);
+    else sift_down(p);
+  }
+  // Every key shifted by the same amount (the caller shifts its own the same way, so the
+  // copies stay bitwise equal).  Rounding is monotone: the heap order stands.
+  void shift_keys(double delta) {
+    for (Node& n : node_) n.key += delta;
   }
 
  private:
-  void sift_up(int p, const double* key) {
-    const int i = heap_[p];
-    const double t = key[i];
+  struct Node {
+    double key;
+    std::int32_t particle;
+  };
+  void sift_up(int p) {
+    const Node moving = node_[p];
     while (p > 0) {
       const int parent = (p - 1) / Arity;
-      if (key[heap_[parent]] <= t) break;
-      place(p, heap_[parent]);
+      if (node_[parent].key <= moving.key) break;
+      place(p, node_[parent]);
       p = parent;
     }
-    place(p, i);
+    place(p, moving);
   }
-  void sift_down(int p, const double* key) {
-    const int n = static_cast<int>(heap_.size());
+  void sift_down(int p) {
+    const int n = static_cast<int>(node_.size());
     if (n == 0) return;
-    const int i = heap_[p];
-    const double t = key[i];
+    const Node moving = node_[p];
     while (true) {
       const int first = Arity * p + 1;
       if (first >= n) break;
       const int last = first + Arity < n ? first + Arity : n;
       int child = first;
-      double best = key[heap_[first]];
+      double best = node_[first].key;
       for (int c = first + 1; c < last; ++c)
-        if (key[heap_[c]] < best) best = key[heap_[child = c]];
-      if (best >= t) break;
-      place(p, heap_[child]);
+        if (node_[c].key < best) best = node_[child = c].key;
+      if (best >= moving.key) break;
+      place(p, node_[child]);
       p = child;
     }
-    place(p, i);
+    place(p, moving);
   }
-  void place(int p, int i) {
-    heap_[p] = i;
-    pos_[i] = p;
+  void place(int p, const Node& n) {
+    node_[p] = n;
+    pos_[n.particle] = p;
   }
-  std::vector<int> heap_, pos_;
+  std::vector<Node> node_;
+  std::vector<int> pos_;
 };
 
 using EventHeap = BasicEventHeap<4>;

@@ -64,8 +64,9 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
   capacity_ = static_cast<int>(std::floor(std::pow(widest + 1.0, 3) / (pi / 6.0)));
   SB_ASSERT(capacity_ >= 4 && capacity_ <= 32, "cell capacity outside the candidate buffer's design");
   const std::size_t cell_count = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
-  stride_ = capacity_ + 1;
-  members_.assign(cell_count * stride_, 0);
+  members_.assign(cell_count * cell_stride, 0);
+  spill_stride_ = capacity_ - inline_slots;
+  spill_.assign(cell_count * spill_stride_, 0);
   body_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     body_[i].r = positions[i];
@@ -85,7 +86,6 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
 
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::rebuild_events() {
-  for (std::size_t c = 0; c < members_.size(); c += stride_) members_[c] = 0;
   const std::size_t n = body_.size();
   std::vector<std::int32_t> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -99,8 +99,17 @@ void BasicPeriodicHardSpheres<Heap>::rebuild_events() {
     }
     cell[i] = cell_of(b);
   }
-  // Spheres in cell order, so that neighbours in space are
-  // neighbours in memory: this keeps the cost per event flat in N (PERFORMANCE.md).
+  into_cell_order(cell);
+  next_sort_ = events_ + sort_every_;
+  for (std::size_t i = 0; i < body_.size(); ++i) predict(static_cast<int>(i));
+  heap_.build(event_time_);
+}
+
+template <class Heap>
+std::vector<std::int32_t> BasicPeriodicHardSpheres<Heap>::into_cell_order(const std::vector<std::int32_t>& cell) {
+  // Spheres in cell order, so that neighbours in space are neighbours in memory: this keeps
+  // the cost per event from growing with N (PERFORMANCE.md).
+  const std::size_t n = body_.size();
   std::vector<std::int32_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   // Ties by the caller's index: the order follows from the state alone, as resumes need.
@@ -113,28 +122,47 @@ void BasicPeriodicHardSpheres<Heap>::rebuild_events() {
   permute(id_);
   permute(species_);
   permute(collision_count_);
+  permute(prediction_);
+  permute(event_time_);
+  for (std::size_t c = 0; c < members_.size(); c += cell_stride) members_[c] = 0;
   for (std::size_t i = 0; i < n; ++i) insert_in_cell(static_cast<int>(i));
-  next_sort_ = events_ + sort_every_;
-  for (std::size_t i = 0; i < body_.size(); ++i) predict(static_cast<int>(i));
+  return order;
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::resort() {
+  // The same order without touching the dynamics: every prediction stays valid and moves
+  // with its sphere (its partner renumbered), so a re-sort costs no re-prediction.
+  const std::size_t n = body_.size();
+  std::vector<std::int32_t> cell(n);
+  for (std::size_t i = 0; i < n; ++i) cell[i] = cell_of(body_[i]);
+  const std::vector<std::int32_t> order = into_cell_order(cell);
+  std::vector<std::int32_t> place(n);
+  for (std::size_t i = 0; i < n; ++i) place[static_cast<std::size_t>(order[i])] = static_cast<std::int32_t>(i);
+  for (Prediction& p : prediction_)
+    if (p.partner >= 0) p.partner = place[static_cast<std::size_t>(p.partner)];
   heap_.build(event_time_);
+  next_sort_ = events_ + sort_every_;
 }
 
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::insert_in_cell(int i) {
   Body& b = body_[i];
-  std::int32_t* block = &members_[static_cast<std::size_t>(cell_of(b)) * stride_];
+  const int cell = cell_of(b);
+  std::int32_t* block = &members_[static_cast<std::size_t>(cell) * cell_stride];
   const int slot = block[0];
   if (slot >= capacity_) throw std::runtime_error("cell list overflow: spheres overlap (engine inconsistency)");
-  block[1 + slot] = i;
+  member(cell, slot) = i;
   b.slot = static_cast<std::uint8_t>(slot);
   block[0] = slot + 1;
 }
 
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::remove_from_cell(int i) {
-  std::int32_t* block = &members_[static_cast<std::size_t>(cell_of(body_[i])) * stride_];
-  const int moved = block[block[0]--];
-  block[1 + body_[i].slot] = moved;
+  const int cell = cell_of(body_[i]);
+  std::int32_t* block = &members_[static_cast<std::size_t>(cell) * cell_stride];
+  const int moved = member(cell, --block[0]);
+  member(cell, body_[i].slot) = moved;
   body_[moved].slot = body_[i].slot;
 }
 
@@ -174,13 +202,15 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
     for (int b = 0; b < ny; ++b)
       for (int c = 0; c < nx; ++c) {
         const int cell = cell_index(x[c], y[b], z[a]);
-        const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * stride_];
-        const std::int32_t* member = block + 1;
+        const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * cell_stride];
         const int count = block[0];
         const auto code = static_cast<std::uint8_t>((a * 3 + b) * 3 + c);
-        // Copy four unconditionally (capacity_ >= 4), advance by the true count.
-        for (int s = 0; s < 4; ++s) candidate[n + s] = member[s], image[n + s] = code;
-        for (int s = 4; s < count; ++s) candidate[n + s] = member[s], image[n + s] = code;
+        // Copy the inline slots unconditionally, advance by the true count.
+        for (int s = 0; s < inline_slots; ++s) candidate[n + s] = block[1 + s], image[n + s] = code;
+        if (count > inline_slots) [[unlikely]] {
+          const std::int32_t* spill = &spill_[static_cast<std::size_t>(cell) * spill_stride_];
+          for (int s = inline_slots; s < count; ++s) candidate[n + s] = spill[s - inline_slots], image[n + s] = code;
+        }
         n += count;
       }
   const Vec3 ri = bi.r + bi.v * (now_ - bi.t);
@@ -218,20 +248,21 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
 
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::predict_cell(int i, Prediction& p) const {
+  // Branch-free: the signs of the velocity components are random, so branches on them are
+  // mispredicted half the time.
   const Body& b = body_[i];
-  p.cell_time = never;
+  double t[3];
   for (int d = 0; d < 3; ++d) {
     const double v = b.v(d);
-    if (v == 0.0) continue;
     const double r = b.r(d) + v * (now_ - b.t);
-    const double wall = (v > 0.0 ? b.c[d] + 1 : b.c[d]) * cell_size_[d];
-    const double t = now_ + std::max(0.0, (wall - r) / v);
-    if (t < p.cell_time) {
-      p.cell_time = t;
-      p.axis = static_cast<std::int8_t>(d);
-      p.direction = v > 0.0 ? 1 : -1;
-    }
+    const double wall = (b.c[d] + (v > 0.0 ? 1 : 0)) * cell_size_[d];
+    const double dt = std::max(0.0, (wall - r) / v);
+    t[d] = v != 0.0 ? dt : never;
   }
+  const int axis = t[1] < t[0] ? (t[2] < t[1] ? 2 : 1) : (t[2] < t[0] ? 2 : 0);
+  p.cell_time = now_ + t[axis];
+  p.axis = static_cast<std::int8_t>(axis);
+  p.direction = b.v(axis) > 0.0 ? 1 : -1;
 }
 
 template <class Heap>
@@ -305,7 +336,7 @@ template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::run_until(double t) {
   while (!heap_.empty() && event_time_[heap_.top()] <= t) {
     process_top();
-    if (events_ >= next_sort_) rebuild_events();
+    if (events_ >= next_sort_) resort();
   }
   now_ = std::max(now_, t);
   for (std::size_t i = 0; i < body_.size(); ++i) synchronise(static_cast<int>(i));
@@ -316,7 +347,7 @@ void BasicPeriodicHardSpheres<Heap>::run_collisions(std::int64_t n) {
   const std::int64_t target = collisions_ + n;
   while (collisions_ < target && !heap_.empty() && std::isfinite(event_time_[heap_.top()])) {
     process_top();
-    if (events_ >= next_sort_) rebuild_events();
+    if (events_ >= next_sort_) resort();
   }
 }
 
@@ -370,9 +401,8 @@ std::int64_t BasicPeriodicHardSpheres<Heap>::overlaps(double tolerance) {
             else if (c[d] >= cells_[d]) c[d] -= cells_[d], shift(d) = box_(d);
           }
           const int cell = cell_index(c[0], c[1], c[2]);
-          const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * stride_];
-          for (int s = 0; s < block[0]; ++s) {
-            const int k = block[1 + s];
+          for (int s = 0; s < members_[static_cast<std::size_t>(cell) * cell_stride]; ++s) {
+            const int k = member(cell, s);
             if (k > i && (bi.r - body_[k].r - shift).squaredNorm() < limit) ++count;
           }
         }

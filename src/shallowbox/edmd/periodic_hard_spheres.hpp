@@ -52,7 +52,8 @@ class BasicPeriodicHardSpheres {
   // Synchronise every sphere, re-sort them in cell order (memory locality) and predict
   // every event afresh from the state alone, as a run restored from that state does: a
   // run that calls this at its checkpoints is bitwise equal to one resumed from them.
-  // Also done automatically every 16 N + 1000 events (counted from the last call).
+  // (Between calls the spheres are re-sorted every 16 N + 1000 events, keeping their
+  // predictions: the same in a resumed run, which counts from the same call.)
   void rebuild_events();
 
   // After restoring a state: the counters of the run it came from (and the re-sort
@@ -94,6 +95,10 @@ class BasicPeriodicHardSpheres {
   };
 
   void setup(std::vector<Vec3> positions, std::vector<Vec3> velocities);
+  // Permutes the spheres (and everything per sphere) into the order of `cell`, ties by the
+  // caller's index, and refills the cells; returns the order (new place -> old index).
+  std::vector<std::int32_t> into_cell_order(const std::vector<std::int32_t>& cell);
+  void resort();
   void synchronise(int i);
   // Earliest collision of i with the spheres of cells (cx+dx, cy+dy, cz+dz) for the
   // offsets given, improving p's pair prediction.
@@ -119,8 +124,17 @@ class BasicPeriodicHardSpheres {
   std::vector<std::int32_t> id_, species_;  // per body: the caller's index, its species
   std::int64_t sort_every_ = 0, next_sort_ = 0;  // events between re-sorts (rebuild_events)
   std::vector<std::int64_t> collision_count_;
-  int stride_ = 0;                     // capacity_ + 1
-  std::vector<std::int32_t> members_;  // per cell: [count, sphere, sphere, ...], stride_ ints
+  // Cells: a count and the first inline_slots spheres in 16 bytes, four cells to a cache
+  // line (a cell holds 0.4-0.9 spheres at packing fractions 0.2-0.45, so a row of three
+  // neighbour cells is one or two lines); the rest, up to capacity_, in spill_.
+  static constexpr int inline_slots = 3, cell_stride = inline_slots + 1;
+  std::vector<std::int32_t> members_;  // per cell: [count, sphere, sphere, sphere]
+  int spill_stride_ = 0;               // capacity_ - inline_slots
+  std::vector<std::int32_t> spill_;    // per cell: its spheres beyond the inline slots
+  std::int32_t& member(int cell, int s) {
+    return s < inline_slots ? members_[static_cast<std::size_t>(cell) * cell_stride + 1 + s]
+                            : spill_[static_cast<std::size_t>(cell) * spill_stride_ + (s - inline_slots)];
+  }
   std::vector<Prediction> prediction_;
   std::vector<double> event_time_;  // min(pair_time, cell_time): the heap's keys
   Heap heap_;

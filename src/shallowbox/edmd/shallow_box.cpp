@@ -105,6 +105,7 @@ void ShallowBox<Drive, Rough, Bowl>::next_period() {
     event_time_[i] -= drive_period;
     last_collision_[i] -= drive_period;
   }
+  heap_.shift_keys(-drive_period);
   last_instant_ -= drive_period;
   ++periods_;
 }
