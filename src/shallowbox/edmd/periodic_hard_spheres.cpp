@@ -50,7 +50,6 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
     if (!(m > 0.0)) throw std::invalid_argument("composition: masses must be > 0");
   for (double a : composition_.restitution)
     if (!(a > 0.0 && a <= 1.0)) throw std::invalid_argument("composition: restitution must be in (0, 1]");
-  for (double a : composition_.restitution) law_.push_back({a, -1.0, 0.0, 0.0});
   double widest = 0.0;
   for (int d = 0; d < 3; ++d) {
     if (!(box_(d) >= 3.0) || !std::isfinite(box_(d)))
@@ -232,7 +231,13 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
     // Approaching (bb < 0; i itself has bb = 0), not missing (disc >= 0).
     const double D = best - now_;
     const double lhs = gap + D * bb;
-    const bool hit = (bb < 0.0) & (disc >= 0.0) & ((gap <= 0.0) | (lhs < 0.0) | (lhs * lhs < D * D * disc));
+    unsigned hit = static_cast<unsigned>(bb < 0.0) & static_cast<unsigned>(disc >= 0.0) &
+                   (static_cast<unsigned>(gap <= 0.0) | static_cast<unsigned>(lhs < 0.0) |
+                    static_cast<unsigned>(lhs * lhs < D * D * disc));
+    // Materialise the whole condition before the one branch on it: split into partial
+    // branches (as the compiler otherwise does) it is mispredicted on about half the
+    // candidates, while a real hit is rare and predictable.
+    asm("" : "+r"(hit));
     if (hit) {
       // Cancellation-free root; a pair already touching (gap <= 0, approaching) collides now.
       const double t = now_ + (gap <= 0.0 ? 0.0 : gap / (-bb + std::sqrt(disc)));
@@ -319,10 +324,9 @@ void BasicPeriodicHardSpheres<Heap>::process_top() {
   }
   const Vec3 normal = dr.normalized();
   const int si = species_[i], sk = species_[k];
-  GrainMotion a{body_[i].v, Vec3::Zero()}, b{body_[k].v, Vec3::Zero()};
-  collide_pair(law_[si * composition_.masses.size() + sk], composition_.masses[si], composition_.masses[sk], a, b, normal);
-  body_[i].v = a.velocity;
-  body_[k].v = b.velocity;
+  // Core's law for smooth spheres (no tangential impulse, no spin).
+  collide_pair_smooth(composition_.restitution[si * composition_.masses.size() + sk], composition_.masses[si],
+                      composition_.masses[sk], body_[i].v, body_[k].v, normal);
   ++collision_count_[i];
   ++collision_count_[k];
   ++collisions_;

@@ -14,7 +14,7 @@
 // lower bound of the true next event, so nothing is missed).  A cell crossing keeps the
 // pair prediction and scans only the 9 cells that became neighbours.  Periodic images come
 // from the neighbour cell's wrap, never from remainder()/fmod.  The collision law is core's
-// (collide_pair, smooth: no tangential impulse).
+// (collide_pair_smooth: no tangential impulse, no spin).
 //
 // Units: sigma, masses in the caller's unit m, time in whatever the initial velocities
 // imply (sigma sqrt(m/kT) for kT = 1).
@@ -117,7 +117,6 @@ class BasicPeriodicHardSpheres {
   double cell_size_[3] = {0, 0, 0};
   int capacity_ = 0;  // spheres a cell can hold
   GasComposition composition_;
-  std::vector<ContactCoefficients> law_;  // per species pair
   double now_ = 0.0;
   std::int64_t collisions_ = 0, events_ = 0;
   std::vector<Body> body_;  // in cell order since the last rebuild_events
