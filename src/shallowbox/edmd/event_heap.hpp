@@ -8,8 +8,10 @@
 // is the particle with the earliest event.
 //
 // Arity by measurement (bench/edmd_gas_bench.cpp, docs/PERFORMANCE.md, "Event queue"):
-// one entry per particle keeps the queue O(N); arities 2, 4 and 8 are within ~10 % of each
-// other, 4 is as good as 8 at the scenes' sizes (<= 10^4) with half the binary depth.
+// one entry per particle keeps the queue O(N).  With the keys in the nodes, arities 4 and
+// 8 are equal up to 10^4 particles and 8 is 15-25 % faster at 10^5 (half the levels, two
+// cache lines each); the gas engine uses 8, the shallow box (<= 10^4 grains in its scenes)
+// the default 4.
 
 #include <cstdint>
 #include <vector>

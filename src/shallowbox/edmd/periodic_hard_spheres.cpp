@@ -197,6 +197,8 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
   wrap(0, ox, nx, x);
   wrap(1, oy, ny, y);
   wrap(2, oz, nz, z);
+  const Vec3 ri = bi.r + bi.v * (now_ - bi.t);
+  Vec3 seen_from[27];  // per neighbour cell: i's position minus that cell's image shift
   for (int a = 0; a < nz; ++a)
     for (int b = 0; b < ny; ++b)
       for (int c = 0; c < nx; ++c) {
@@ -204,6 +206,7 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
         const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * cell_stride];
         const int count = block[0];
         const auto code = static_cast<std::uint8_t>((a * 3 + b) * 3 + c);
+        seen_from[code] = Vec3(ri(0) - shift[0][c], ri(1) - shift[1][b], ri(2) - shift[2][a]);
         // Copy the inline slots unconditionally, advance by the true count.
         for (int s = 0; s < inline_slots; ++s) candidate[n + s] = block[1 + s], image[n + s] = code;
         if (count > inline_slots) [[unlikely]] {
@@ -212,16 +215,14 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
         }
         n += count;
       }
-  const Vec3 ri = bi.r + bi.v * (now_ - bi.t);
   double best = p.pair_time;
   int best_k = -1;
   for (int s = 0; s < n; ++s) {
     const int k = candidate[s];
-    const int code = image[s];
+    const Vec3& from = seen_from[image[s]];
     const Body& bk = body_[k];
-    const Vec3 dr(ri(0) - shift[0][code % 3] - (bk.r(0) + bk.v(0) * (now_ - bk.t)),
-                  ri(1) - shift[1][(code / 3) % 3] - (bk.r(1) + bk.v(1) * (now_ - bk.t)),
-                  ri(2) - shift[2][code / 9] - (bk.r(2) + bk.v(2) * (now_ - bk.t)));
+    const Vec3 dr(from(0) - (bk.r(0) + bk.v(0) * (now_ - bk.t)), from(1) - (bk.r(1) + bk.v(1) * (now_ - bk.t)),
+                  from(2) - (bk.r(2) + bk.v(2) * (now_ - bk.t)));
     const Vec3 dv = bi.v - bk.v;
     const double bb = dr.dot(dv);
     const double gap = dr.squaredNorm() - 1.0;
@@ -310,7 +311,12 @@ void BasicPeriodicHardSpheres<Heap>::process_top() {
   }
   const int k = p.partner;
   if (collision_count_[k] != p.partner_collisions) {
-    predict(i);  // stale: the partner moved on since
+    // Stale: the partner moved on since.  A new pair scan; the crossing time stands (i's
+    // velocity and cell are unchanged).
+    p.pair_time = never;
+    p.partner = -1;
+    scan_pairs(i, all_offsets, 3, all_offsets, 3, all_offsets, 3, p);
+    event_time_[i] = std::min(p.pair_time, p.cell_time);
     heap_.update(i, event_time_);
     return;
   }

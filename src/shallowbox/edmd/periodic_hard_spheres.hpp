@@ -3,18 +3,21 @@
 // gravity, no plates: the validation case of the simulator (issue 4), bundled as the scene
 // models/validation/hard_sphere_gas.toml.
 //
-// Algorithm.  Cell lists (cells >= sigma, at least 3 per side), each cell a fixed-capacity
-// array of sphere indices (capacity from the densest packing, so it cannot overflow).
-// Every sphere keeps its position at its own last update time (local, delayed updates: an
-// event touches only the spheres it involves) and two predictions: its earliest pair
-// collision with the spheres of its 27 neighbour cells, and its next cell crossing.  An
-// indexed d-ary heap orders spheres by the earlier of the two (one entry per sphere, O(N)
-// memory).  A pair prediction stores the partner's collision count; if the partner has
-// collided since, the prediction is stale and is redone when it reaches the top (it is a
-// lower bound of the true next event, so nothing is missed).  A cell crossing keeps the
-// pair prediction and scans only the 9 cells that became neighbours.  Periodic images come
-// from the neighbour cell's wrap, never from remainder()/fmod.  The collision law is core's
-// (collide_pair_smooth: no tangential impulse, no spin).
+// Algorithm.  Cell lists (cells >= sigma, at least 3 per side): each cell a count and
+// three inline slots in 16 bytes (four cells to a cache line; a cell holds 0.4-0.9 spheres
+// at packing fractions 0.2-0.45), further spheres in a spill array sized by the densest
+// packing, so no overflow is possible.  Every sphere keeps its position at its own last
+// update time (local, delayed updates: an event touches only the spheres it involves) and
+// two predictions: its earliest pair collision with the spheres of its 27 neighbour cells,
+// and its next cell crossing.  An indexed d-ary heap orders spheres by the earlier of the
+// two (one entry per sphere, O(N) memory).  A pair prediction stores the partner's
+// collision count; if the partner has collided since, the prediction is stale and the
+// pairs are scanned again when it reaches the top (it is a lower bound of the true next
+// event, so nothing is missed).  A cell crossing keeps the pair prediction and scans only
+// the 9 cells that became neighbours.  Periodic images come from the neighbour cell's
+// wrap, never from remainder()/fmod.  The hot loops avoid unpredictable branches (they,
+// not the arithmetic, bound the speed; PERFORMANCE.md has the measurements).  The
+// collision law is core's (collide_pair_smooth: no tangential impulse, no spin).
 //
 // Units: sigma, masses in the caller's unit m, time in whatever the initial velocities
 // imply (sigma sqrt(m/kT) for kT = 1).
@@ -139,7 +142,10 @@ class BasicPeriodicHardSpheres {
   Heap heap_;
 };
 
-using PeriodicHardSpheres = BasicPeriodicHardSpheres<EventHeap>;
+// Arity 8 by measurement (PERFORMANCE.md, "Event queue"): with the keys in the nodes,
+// eight children are two cache lines per level and half the levels of a binary heap; as
+// fast as 4 up to 10^4 spheres, 15-25 % faster at 10^5.
+using PeriodicHardSpheres = BasicPeriodicHardSpheres<BasicEventHeap<8>>;
 
 // A gas at packing fraction phi: N spheres on a simple-cubic lattice filling a cube,
 // Maxwellian velocities (seeded), zero total momentum, kT = 1 exactly.
