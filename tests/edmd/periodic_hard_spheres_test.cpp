@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace shallowbox;
 using namespace shallowbox::edmd;
@@ -77,4 +78,42 @@ TEST(PeriodicHardSpheres, RejectsBoxesTooSmallAndOverlappingStarts) {
   const std::vector<Vec3> two{Vec3(1, 1, 1), Vec3(1.5, 1, 1)}, both{Vec3::Zero(), Vec3::Zero()};
   EXPECT_THROW(PeriodicHardSpheres(Eigen::Vector3d(5, 5, 5), two, both), std::invalid_argument);
   EXPECT_THROW(lattice_gas(4, 0.6, 1), std::invalid_argument);  // above simple-cubic packing
+}
+
+TEST(PeriodicHardSpheres, CellsHoldingMoreThanTheirInlineSlotsStayConsistent) {
+  // A cell keeps three spheres inline and the rest in a spill array.  Eight spheres at the
+  // corners of a cube of side 1.05 all start in one cell (side 1.1): five spill, and as they
+  // fly apart, collide and come back, spheres leave and enter cells through both paths.
+  const Eigen::Vector3d box(4.4, 4.4, 4.4);
+  std::vector<Vec3> r, v;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int c = 0; c < 8; ++c) {
+    r.emplace_back(0.02 + 1.05 * (c & 1), 0.02 + 1.05 * ((c >> 1) & 1), 0.02 + 1.05 * ((c >> 2) & 1));
+    v.emplace_back(gauss(rng), gauss(rng), gauss(rng));
+  }
+  PeriodicHardSpheres gas(box, r, v);
+  const double e0 = gas.kinetic_energy();
+  const Vec3 p0 = gas.momentum();
+  for (int k = 0; k < 200; ++k) {
+    gas.run_until(0.05 * (k + 1));
+    ASSERT_EQ(gas.overlaps(), 0) << "at t = " << gas.time();
+  }
+  gas.run_collisions(20000);
+  EXPECT_EQ(gas.overlaps(), 0);
+  EXPECT_GT(gas.collisions(), 20000);
+  EXPECT_LT(std::abs(gas.kinetic_energy() - e0) / e0, 1e-11);
+  EXPECT_LT((gas.momentum() - p0).norm(), 1e-11);
+}
+
+TEST(PeriodicHardSpheres, DenseGasStaysExact) {
+  // Packing fraction 0.5, near freezing: a cell (side ~1 sigma) holds one sphere on average.
+  const GasState g = lattice_gas(10, 0.5, 5);
+  PeriodicHardSpheres gas(g.box, g.positions, g.velocities);
+  const double e0 = gas.kinetic_energy();
+  gas.run_collisions(200000);
+  EXPECT_EQ(gas.collisions(), 200000);
+  EXPECT_LT(std::abs(gas.kinetic_energy() - e0) / e0, 1e-10);
+  EXPECT_LT(gas.momentum().norm(), 1e-10);
+  EXPECT_EQ(gas.overlaps(), 0);
 }
