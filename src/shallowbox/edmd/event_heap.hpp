@@ -33,7 +33,6 @@ class BasicEventHeap {
   }
   bool empty() const { return node_.empty(); }
   int top() const { return node_[0].particle; }
-  double top_time() const { return node_[0].key; }
   void update(int i, const std::vector<double>& keys) {
     const int p = pos_[i];
     node_[p].key = keys[i];

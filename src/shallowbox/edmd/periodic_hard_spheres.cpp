@@ -106,8 +106,8 @@ void BasicPeriodicHardSpheres<Heap>::rebuild_events() {
 
 template <class Heap>
 std::vector<std::int32_t> BasicPeriodicHardSpheres<Heap>::into_cell_order(const std::vector<std::int32_t>& cell) {
-  // Spheres in cell order, so that neighbours in space are neighbours in memory: this keeps
-  // the cost per event from growing with N (PERFORMANCE.md).
+  // Spheres in cell order, so that neighbours in space are neighbours in memory (at 10^5
+  // spheres the engine no longer fits the caches; PERFORMANCE.md).
   const std::size_t n = body_.size();
   std::vector<std::int32_t> order(n);
   std::iota(order.begin(), order.end(), 0);
