@@ -273,10 +273,15 @@ void BasicPeriodicHardSpheres<Heap>::predict_cell(int i, Prediction& p) const {
 
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::predict(int i) {
+  predict_cell(i, prediction_[i]);
+  predict_pairs(i);
+}
+
+template <class Heap>
+void BasicPeriodicHardSpheres<Heap>::predict_pairs(int i) {
   Prediction& p = prediction_[i];
   p.pair_time = never;
   p.partner = -1;
-  predict_cell(i, p);
   scan_pairs(i, all_offsets, 3, all_offsets, 3, all_offsets, 3, p);
   event_time_[i] = std::min(p.pair_time, p.cell_time);
 }
@@ -313,10 +318,7 @@ void BasicPeriodicHardSpheres<Heap>::process_top() {
   if (collision_count_[k] != p.partner_collisions) {
     // Stale: the partner moved on since.  A new pair scan; the crossing time stands (i's
     // velocity and cell are unchanged).
-    p.pair_time = never;
-    p.partner = -1;
-    scan_pairs(i, all_offsets, 3, all_offsets, 3, all_offsets, 3, p);
-    event_time_[i] = std::min(p.pair_time, p.cell_time);
+    predict_pairs(i);
     heap_.update(i, event_time_);
     return;
   }

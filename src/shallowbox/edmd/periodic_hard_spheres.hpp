@@ -107,7 +107,8 @@ class BasicPeriodicHardSpheres {
   // offsets given, improving p's pair prediction.
   void scan_pairs(int i, const int* dx, int nx, const int* dy, int ny, const int* dz, int nz, Prediction& p) const;
   void predict_cell(int i, Prediction& p) const;
-  void predict(int i);  // both parts, all 27 cells
+  void predict(int i);        // both parts, all 27 cells
+  void predict_pairs(int i);  // the pair part alone (the crossing time stands)
   void process_top();
   void insert_in_cell(int i);  // into the cell of body_[i].c
   void remove_from_cell(int i);
@@ -122,9 +123,9 @@ class BasicPeriodicHardSpheres {
   GasComposition composition_;
   double now_ = 0.0;
   std::int64_t collisions_ = 0, events_ = 0;
-  std::vector<Body> body_;  // in cell order since the last rebuild_events
+  std::vector<Body> body_;  // in cell order since the last re-sort
   std::vector<std::int32_t> id_, species_;  // per body: the caller's index, its species
-  std::int64_t sort_every_ = 0, next_sort_ = 0;  // events between re-sorts (rebuild_events)
+  std::int64_t sort_every_ = 0, next_sort_ = 0;  // events between re-sorts (resort)
   std::vector<std::int64_t> collision_count_;
   // Cells: a count and the first inline_slots spheres in 16 bytes, four cells to a cache
   // line (a cell holds 0.4-0.9 spheres at packing fractions 0.2-0.45, so a row of three
