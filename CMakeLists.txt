@@ -27,6 +27,10 @@ target_compile_options(shallowbox_warnings INTERFACE
 # No errno from sqrt & co.: lets sqrt be one instruction on the event engines' hot paths
 # (nothing in shallowbox reads errno).  Value-safe: results are unchanged.
 add_compile_options(-fno-math-errno)
+# No fused multiply-add, whatever -march a build adds: the gas engine's pair filter has an
+# AVX2 and a baseline path that must round alike (collision_candidates.hpp), and results
+# should not depend on the machine.
+add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

@@ -8,3 +8,4 @@ shallowbox_test(edmd_simulation_test SOURCES simulation_test.cpp LIBS shallowbox
 target_compile_definitions(edmd_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 shallowbox_test(edmd_gas_simulation_test SOURCES gas_simulation_test.cpp LIBS shallowbox::edmd)
 target_compile_definitions(edmd_gas_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+shallowbox_test(edmd_collision_candidates_test SOURCES collision_candidates_test.cpp LIBS shallowbox::edmd)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -10,6 +11,7 @@
 
 #include "shallowbox/core/assert.hpp"
 #include "shallowbox/core/units.hpp"
+#include "shallowbox/edmd/collision_candidates.hpp"
 
 namespace shallowbox::edmd {
 
@@ -38,6 +40,15 @@ BasicPeriodicHardSpheres<Heap>::BasicPeriodicHardSpheres(const Eigen::Vector3d& 
 
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vector<Vec3> velocities) {
+  static_assert(sizeof(Body) == 8 * sizeof(double), "the pair filter reads a body as 8 doubles");
+  {
+    const Body probe;
+    const auto at = [&](const void* field) {
+      return static_cast<const char*>(field) - reinterpret_cast<const char*>(&probe);
+    };
+    if (at(probe.r.data()) != 0 || at(&probe.t) != 3 * sizeof(double) || at(probe.v.data()) != 4 * sizeof(double))
+      throw std::logic_error("body layout differs from the pair filter's [r, t, v, -]");
+  }
   const std::size_t n = positions.size();
   if (velocities.size() != n) throw std::invalid_argument("positions and velocities differ in number");
   const std::size_t species = composition_.masses.size();
@@ -175,15 +186,15 @@ void BasicPeriodicHardSpheres<Heap>::synchronise(int i) {
 template <class Heap>
 void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, const int* oy, int ny, const int* oz,
                                                 int nz, Prediction& p) const {
-  // Two passes, both nearly free of unpredictable branches (they, not arithmetic, bound the
-  // speed): gather the candidates of the cells with their image shifts, then compute every
-  // candidate's collision time branch-free and keep the earliest.
+  // Three passes, free of unpredictable branches (they, not the arithmetic, bound the
+  // speed; PERFORMANCE.md): gather the candidates of the cells with their image shifts;
+  // filter them four at a time (collision_candidates.hpp: approaching, not missing, within
+  // the prediction in hand); take the roots of the few left and select the earliest.
   const Body& bi = body_[i];
   constexpr int max_candidates = 27 * 32;
   std::int32_t candidate[max_candidates + 8];
   std::uint8_t image[max_candidates + 8];
   double shift[3][3];  // per axis, per offset index: the image shift of that neighbour cell
-  int n = 0;
   int z[3], y[3], x[3];
   auto wrap = [&](int d, const int* o, int count, int* out) {
     for (int a = 0; a < count; ++a) {
@@ -198,52 +209,55 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
   wrap(1, oy, ny, y);
   wrap(2, oz, nz, z);
   const Vec3 ri = bi.r + bi.v * (now_ - bi.t);
-  Vec3 seen_from[27];  // per neighbour cell: i's position minus that cell's image shift
+  // First every cell's record (independent loads, all in flight at once), then the list.
+  alignas(32) double seen_from[27][4];  // per neighbour cell: i's position minus its image shift
+  alignas(16) std::int32_t record[27][cell_stride];
+  int cell_of_code[27];
   for (int a = 0; a < nz; ++a)
     for (int b = 0; b < ny; ++b)
       for (int c = 0; c < nx; ++c) {
+        const int code = (a * 3 + b) * 3 + c;
         const int cell = cell_index(x[c], y[b], z[a]);
-        const std::int32_t* block = &members_[static_cast<std::size_t>(cell) * cell_stride];
-        const int count = block[0];
-        const auto code = static_cast<std::uint8_t>((a * 3 + b) * 3 + c);
-        seen_from[code] = Vec3(ri(0) - shift[0][c], ri(1) - shift[1][b], ri(2) - shift[2][a]);
+        cell_of_code[code] = cell;
+        std::memcpy(record[code], &members_[static_cast<std::size_t>(cell) * cell_stride], sizeof record[code]);
+        seen_from[code][0] = ri(0) - shift[0][c], seen_from[code][1] = ri(1) - shift[1][b];
+        seen_from[code][2] = ri(2) - shift[2][a], seen_from[code][3] = 0.0;
+      }
+  int n = 0;
+  for (int a = 0; a < nz; ++a)
+    for (int b = 0; b < ny; ++b)
+      for (int c = 0; c < nx; ++c) {
+        const int code = (a * 3 + b) * 3 + c;
+        const int count = record[code][0];
         // Copy the inline slots unconditionally, advance by the true count.
-        for (int s = 0; s < inline_slots; ++s) candidate[n + s] = block[1 + s], image[n + s] = code;
+        for (int s = 0; s < inline_slots; ++s)
+          candidate[n + s] = record[code][1 + s], image[n + s] = static_cast<std::uint8_t>(code);
         if (count > inline_slots) [[unlikely]] {
-          const std::int32_t* spill = &spill_[static_cast<std::size_t>(cell) * spill_stride_];
-          for (int s = inline_slots; s < count; ++s) candidate[n + s] = spill[s - inline_slots], image[n + s] = code;
+          const std::int32_t* spill = &spill_[static_cast<std::size_t>(cell_of_code[code]) * spill_stride_];
+          for (int s = inline_slots; s < count; ++s)
+            candidate[n + s] = spill[s - inline_slots], image[n + s] = static_cast<std::uint8_t>(code);
         }
         n += count;
       }
+  // Whole blocks of four: pad with i itself (dv = 0, so never a hit), seen from a real row.
+  for (int s = n; s < ((n + 3) & ~3); ++s) candidate[s] = i, image[s] = image[0];
+  alignas(32) double gap[max_candidates + 8], bb[max_candidates + 8], disc[max_candidates + 8];
+  std::int32_t hit[max_candidates + 8];
+  const int m = filter_collision_candidates({body_[0].r.data(), candidate, image, seen_from, n, now_, bi.v.data(),
+                                             p.pair_time - now_},
+                                            gap, bb, disc, hit);
   double best = p.pair_time;
   int best_k = -1;
-  for (int s = 0; s < n; ++s) {
-    const int k = candidate[s];
-    const Vec3& from = seen_from[image[s]];
-    const Body& bk = body_[k];
-    const Vec3 dr(from(0) - (bk.r(0) + bk.v(0) * (now_ - bk.t)), from(1) - (bk.r(1) + bk.v(1) * (now_ - bk.t)),
-                  from(2) - (bk.r(2) + bk.v(2) * (now_ - bk.t)));
-    const Vec3 dv = bi.v - bk.v;
-    const double bb = dr.dot(dv);
-    const double gap = dr.squaredNorm() - 1.0;
-    const double disc = bb * bb - dv.squaredNorm() * gap;
-    // Can it beat the best so far, dt < D?  With dt = gap / (-bb + sqrt(disc)) that is
-    // gap + D bb < D sqrt(disc): decided without the root or a division, branch-free.
-    // Approaching (bb < 0; i itself has bb = 0), not missing (disc >= 0).
-    const double D = best - now_;
-    const double lhs = gap + D * bb;
-    unsigned hit = static_cast<unsigned>(bb < 0.0) & static_cast<unsigned>(disc >= 0.0) &
-                   (static_cast<unsigned>(gap <= 0.0) | static_cast<unsigned>(lhs < 0.0) |
-                    static_cast<unsigned>(lhs * lhs < D * D * disc));
-    // Materialise the whole condition before the one branch on it: split into partial
-    // branches (as the compiler otherwise does) it is mispredicted on about half the
-    // candidates, while a real hit is rare and predictable.
-    asm("" : "+r"(hit));
-    if (hit) {
-      // Cancellation-free root; a pair already touching (gap <= 0, approaching) collides now.
-      const double t = now_ + (gap <= 0.0 ? 0.0 : gap / (-bb + std::sqrt(disc)));
-      if (t < best) best = t, best_k = k;
-    }
+  for (int s = 0; s < m; ++s) {
+    const int h = hit[s];
+    // Cancellation-free root (the denominator is > 0 since bb < 0); a pair already touching
+    // (gap <= 0) collides now.  The earliest by selection, not by a branch: which candidate
+    // wins is as unpredictable as the positions.
+    const double t = now_ + std::max(gap[h] / (-bb[h] + std::sqrt(disc[h])), 0.0);
+    std::int64_t better = -static_cast<std::int64_t>(t < best);
+    asm("" : "+r"(better));  // keeps g++ from turning the selection back into a branch
+    best = t < best ? t : best;
+    best_k = static_cast<int>((candidate[h] & better) | (best_k & ~better));
   }
   if (best_k >= 0) {
     p.pair_time = best;

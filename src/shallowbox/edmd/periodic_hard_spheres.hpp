@@ -16,7 +16,9 @@
 // event, so nothing is missed).  A cell crossing keeps the pair prediction and scans only
 // the 9 cells that became neighbours.  Periodic images come from the neighbour cell's
 // wrap, never from remainder()/fmod.  The hot loops avoid unpredictable branches (they,
-// not the arithmetic, bound the speed; PERFORMANCE.md has the measurements).  The
+// not the arithmetic, bound the speed; PERFORMANCE.md has the measurements), and the pair
+// test runs four candidates at a time (collision_candidates.hpp: AVX2 where the CPU has it,
+// bitwise the same results without).  The
 // collision law is core's (collide_pair_smooth: no tangential impulse, no spin).
 //
 // Units: sigma, masses in the caller's unit m, time in whatever the initial velocities
@@ -83,7 +85,9 @@ class BasicPeriodicHardSpheres {
   std::int64_t overlaps(double tolerance = 1e-9);
 
  private:
-  struct Body {  // 64 bytes, one cache line: all a prediction reads of a neighbour
+  // 64 bytes, one cache line: all a prediction reads of a neighbour, laid out as the pair
+  // filter reads it (collision_candidates.hpp: [r, t, v, -] as 8 doubles; checked in setup).
+  struct Body {
     Vec3 r;         // position at time t
     double t = 0;   // time of the last update
     Vec3 v;
