@@ -184,13 +184,20 @@ void BasicPeriodicHardSpheres<Heap>::synchronise(int i) {
 }
 
 template <class Heap>
-void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, const int* oy, int ny, const int* oz,
-                                                int nz, Prediction& p) const {
+template <int Layer>
+void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, int side, Prediction& p) const {
   // Three passes, free of unpredictable branches (they, not the arithmetic, bound the
   // speed; PERFORMANCE.md): gather the candidates of the cells with their image shifts;
   // filter them four at a time (collision_candidates.hpp: approaching, not missing, within
   // the prediction in hand); take the roots of the few left and select the earliest.
   const Body& bi = body_[i];
+  // The cells' offsets per axis, known at compile time (loops of fixed length, unrolled):
+  // all 27 neighbour cells, or the layer of 9 on side `side` of axis Layer.
+  constexpr int nx = Layer == 0 ? 1 : 3, ny = Layer == 1 ? 1 : 3, nz = Layer == 2 ? 1 : 3;
+  const int layer[1] = {side};
+  const int* ox = Layer == 0 ? layer : all_offsets;
+  const int* oy = Layer == 1 ? layer : all_offsets;
+  const int* oz = Layer == 2 ? layer : all_offsets;
   constexpr int max_candidates = 27 * 32;
   std::int32_t candidate[max_candidates + 8];
   std::uint8_t image[max_candidates + 8];
@@ -240,7 +247,7 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, const int* ox, int nx, co
         n += count;
       }
   // Whole blocks of four: pad with i itself (dv = 0, so never a hit), seen from a real row.
-  for (int s = n; s < ((n + 3) & ~3); ++s) candidate[s] = i, image[s] = image[0];
+  for (int s = n; s < n + 3; ++s) candidate[s] = i, image[s] = 0;  // (row 0 is always filled)
   alignas(32) double gap[max_candidates + 8], bb[max_candidates + 8], disc[max_candidates + 8];
   std::int32_t hit[max_candidates + 8];
   const int m = filter_collision_candidates({body_[0].r.data(), candidate, image, seen_from, n, now_, bi.v.data(),
@@ -296,7 +303,7 @@ void BasicPeriodicHardSpheres<Heap>::predict_pairs(int i) {
   Prediction& p = prediction_[i];
   p.pair_time = never;
   p.partner = -1;
-  scan_pairs(i, all_offsets, 3, all_offsets, 3, all_offsets, 3, p);
+  scan_pairs<-1>(i, 0, p);
   event_time_[i] = std::min(p.pair_time, p.cell_time);
 }
 
@@ -321,9 +328,9 @@ void BasicPeriodicHardSpheres<Heap>::process_top() {
     b.c[d] = static_cast<std::int16_t>(c);
     insert_in_cell(i);
     predict_cell(i, p);
-    const int layer[1] = {s};
-    scan_pairs(i, d == 0 ? layer : all_offsets, d == 0 ? 1 : 3, d == 1 ? layer : all_offsets, d == 1 ? 1 : 3,
-               d == 2 ? layer : all_offsets, d == 2 ? 1 : 3, p);
+    if (d == 0) scan_pairs<0>(i, s, p);
+    else if (d == 1) scan_pairs<1>(i, s, p);
+    else scan_pairs<2>(i, s, p);
     event_time_[i] = std::min(p.pair_time, p.cell_time);
     heap_.update(i, event_time_);
     return;

@@ -107,9 +107,10 @@ class BasicPeriodicHardSpheres {
   std::vector<std::int32_t> into_cell_order(const std::vector<std::int32_t>& cell);
   void resort();
   void synchronise(int i);
-  // Earliest collision of i with the spheres of cells (cx+dx, cy+dy, cz+dz) for the
-  // offsets given, improving p's pair prediction.
-  void scan_pairs(int i, const int* dx, int nx, const int* dy, int ny, const int* dz, int nz, Prediction& p) const;
+  // Earliest collision of i with the spheres of its 27 neighbour cells (Layer = -1) or of
+  // the layer of 9 on side `side` (+-1) of axis Layer, improving p's pair prediction.
+  template <int Layer>
+  void scan_pairs(int i, int side, Prediction& p) const;
   void predict_cell(int i, Prediction& p) const;
   void predict(int i);        // both parts, all 27 cells
   void predict_pairs(int i);  // the pair part alone (the crossing time stands)
