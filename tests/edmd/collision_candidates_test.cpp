@@ -17,8 +17,7 @@ namespace {
 // seen from 27 periodic images, with positions last updated at random times before now.
 struct Scene {
   std::vector<double> bodies;
-  std::vector<std::int32_t> candidate;
-  std::vector<std::uint8_t> image;
+  std::vector<std::int32_t> candidate;  // packed: sphere << image_bits | row
   double seen_from[27][4];
   double vi[3];
   double now = 7.25;
@@ -43,14 +42,14 @@ struct Scene {
     }
     // Most candidates seen from the central image (the near ones), some from far images.
     for (int s = 0; s < count; ++s) {
-      candidate.push_back(static_cast<std::int32_t>(rng() % spheres));
-      image.push_back(static_cast<std::uint8_t>(rng() % 4 == 0 ? static_cast<int>(cell(rng)) : 13));
+      const auto sphere = static_cast<std::int32_t>(rng() % spheres);
+      candidate.push_back(sphere << image_bits | (rng() % 4 == 0 ? static_cast<int>(cell(rng)) : 13));
     }
-    for (int s = count; s < ((count + 3) & ~3); ++s) candidate.push_back(0), image.push_back(13);
+    for (int s = count; s < ((count + 3) & ~3); ++s) candidate.push_back(13);
     for (double& v : vi) v = vel(rng);
   }
   CandidateBlock block(double horizon) const {
-    return {bodies.data(), candidate.data(), image.data(), seen_from, count, now, vi, horizon};
+    return {bodies.data(), candidate.data(), seen_from, count, now, vi, horizon};
   }
 };
 
@@ -73,8 +72,8 @@ Filtered run(const Scene& s, double horizon, Filter filter) {
 Filtered reference(const Scene& s, double D) {
   Filtered f;
   for (int k = 0; k < s.count; ++k) {
-    const double* b = &s.bodies[8 * static_cast<std::size_t>(s.candidate[k])];
-    const double* from = s.seen_from[s.image[k]];
+    const double* b = &s.bodies[8 * static_cast<std::size_t>(s.candidate[k] >> image_bits)];
+    const double* from = s.seen_from[s.candidate[k] % (1 << image_bits)];
     const double dt = s.now - b[3];
     double dr[3], dv[3];
     for (int d = 0; d < 3; ++d) dr[d] = from[d] - (b[d] + b[4 + d] * dt), dv[d] = s.vi[d] - b[4 + d];
@@ -154,7 +153,7 @@ TEST(CollisionCandidates, EntriesPastTheCountAndTheSphereItselfAreNeverHits) {
   const double at_now[8] = {1.5, 0.0, 0.0, s.now, -1.0, 0.0, 0.0, 0.0};
   std::copy(at_now, at_now + 8, s.bodies.begin());
   s.vi[0] = s.vi[1] = s.vi[2] = 0.0;
-  for (std::size_t e = 0; e < s.candidate.size(); ++e) s.candidate[e] = 0, s.image[e] = 13;
+  for (std::int32_t& c : s.candidate) c = 0 << image_bits | 13;
   ASSERT_EQ(s.candidate.size(), 8u);
   EXPECT_EQ(run(s, no_horizon, filter_collision_candidates).hit, (std::vector<std::int32_t>{0, 1, 2, 3, 4}));
   // The sphere itself (dv = 0, dr = 0: the engine pads with it) is not approaching.

@@ -50,8 +50,9 @@ constexpr int lanes_set[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     const double* b[4];
     const double* f[4];
     for (int lane = 0; lane < 4; ++lane) {
-      b[lane] = in.bodies + 8 * static_cast<std::ptrdiff_t>(in.candidate[s + lane]);
-      f[lane] = in.seen_from[in.image[s + lane]];
+      const std::int32_t c = in.candidate[s + lane];
+      b[lane] = in.bodies + 8 * static_cast<std::ptrdiff_t>(c >> image_bits);
+      f[lane] = in.seen_from[c & ((1 << image_bits) - 1)];
     }
     d4 rx, ry, rz, vx, vy, vz, fx, fy, fz;
     const d4 r0 = load4(b[0]), r1 = load4(b[1]), r2 = load4(b[2]), r3 = load4(b[3]);

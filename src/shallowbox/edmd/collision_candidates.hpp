@@ -18,10 +18,14 @@
 
 namespace shallowbox::edmd {
 
+// A candidate is stored as (its sphere << image_bits | the row of seen_from it is seen
+// from): one 32-bit word, so that the engine gathers a cell's three inline slots with one
+// store (sphere indices below 2^26).
+constexpr int image_bits = 5;
+
 struct CandidateBlock {
   const double* bodies;            // 8 doubles per sphere: [x, y, z, t, vx, vy, vz, (unused)]
-  const std::int32_t* candidate;   // sphere index of candidate s
-  const std::uint8_t* image;       // which row of seen_from candidate s is seen from
+  const std::int32_t* candidate;   // candidate s, packed as above
   const double (*seen_from)[4];    // i's position minus each neighbour cell's image shift
   int count;                       // candidates; the arrays hold whole blocks of 4 beyond it
   double now;

@@ -51,6 +51,9 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
   }
   const std::size_t n = positions.size();
   if (velocities.size() != n) throw std::invalid_argument("positions and velocities differ in number");
+  if (n >= (std::size_t{1} << (31 - image_bits)))  // the pair scan packs a sphere's index with its image
+    throw std::invalid_argument(std::to_string(n) + " spheres: at most " + std::to_string((1 << (31 - image_bits)) - 1) +
+                                " in one periodic box");
   const std::size_t species = composition_.masses.size();
   if (composition_.species.size() != n) throw std::invalid_argument("composition: one species per sphere expected");
   if (composition_.restitution.size() != species * species)
@@ -200,7 +203,6 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, int side, Prediction& p) 
   const int* oz = Layer == 2 ? layer : all_offsets;
   constexpr int max_candidates = 27 * 32;
   std::int32_t candidate[max_candidates + 8];
-  std::uint8_t image[max_candidates + 8];
   double shift[3][3];  // per axis, per offset index: the image shift of that neighbour cell
   int z[3], y[3], x[3];
   auto wrap = [&](int d, const int* o, int count, int* out) {
@@ -216,41 +218,36 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, int side, Prediction& p) 
   wrap(1, oy, ny, y);
   wrap(2, oz, nz, z);
   const Vec3 ri = bi.r + bi.v * (now_ - bi.t);
-  // First every cell's record (independent loads, all in flight at once), then the list.
+  // One pass over the cells, one 16-byte store per cell: a candidate is stored as
+  // (sphere << 5 | its cell's row in seen_from), the three inline slots at once, the list
+  // advancing by the true count (the stores, not the loads, bound this loop).
   alignas(32) double seen_from[27][4];  // per neighbour cell: i's position minus its image shift
-  alignas(16) std::int32_t record[27][cell_stride];
-  int cell_of_code[27];
-  for (int a = 0; a < nz; ++a)
-    for (int b = 0; b < ny; ++b)
-      for (int c = 0; c < nx; ++c) {
-        const int code = (a * 3 + b) * 3 + c;
-        const int cell = cell_index(x[c], y[b], z[a]);
-        cell_of_code[code] = cell;
-        std::memcpy(record[code], &members_[static_cast<std::size_t>(cell) * cell_stride], sizeof record[code]);
-        seen_from[code][0] = ri(0) - shift[0][c], seen_from[code][1] = ri(1) - shift[1][b];
-        seen_from[code][2] = ri(2) - shift[2][a], seen_from[code][3] = 0.0;
-      }
+  using i4 = std::int32_t __attribute__((vector_size(16)));
   int n = 0;
   for (int a = 0; a < nz; ++a)
     for (int b = 0; b < ny; ++b)
       for (int c = 0; c < nx; ++c) {
         const int code = (a * 3 + b) * 3 + c;
-        const int count = record[code][0];
-        // Copy the inline slots unconditionally, advance by the true count.
-        for (int s = 0; s < inline_slots; ++s)
-          candidate[n + s] = record[code][1 + s], image[n + s] = static_cast<std::uint8_t>(code);
+        const int cell = cell_index(x[c], y[b], z[a]);
+        i4 record;  // [count, slot 0, slot 1, slot 2]
+        std::memcpy(&record, &members_[static_cast<std::size_t>(cell) * cell_stride], sizeof record);
+        const i4 slots = __builtin_shufflevector(record, record, 1, 2, 3, 3);
+        const i4 packed = (slots << image_bits) | code;
+        std::memcpy(&candidate[n], &packed, sizeof packed);
+        seen_from[code][0] = ri(0) - shift[0][c], seen_from[code][1] = ri(1) - shift[1][b];
+        seen_from[code][2] = ri(2) - shift[2][a], seen_from[code][3] = 0.0;
+        const int count = record[0];
         if (count > inline_slots) [[unlikely]] {
-          const std::int32_t* spill = &spill_[static_cast<std::size_t>(cell_of_code[code]) * spill_stride_];
-          for (int s = inline_slots; s < count; ++s)
-            candidate[n + s] = spill[s - inline_slots], image[n + s] = static_cast<std::uint8_t>(code);
+          const std::int32_t* spill = &spill_[static_cast<std::size_t>(cell) * spill_stride_];
+          for (int s = inline_slots; s < count; ++s) candidate[n + s] = spill[s - inline_slots] << image_bits | code;
         }
         n += count;
       }
-  // Whole blocks of four: pad with i itself (dv = 0, so never a hit), seen from a real row.
-  for (int s = n; s < n + 3; ++s) candidate[s] = i, image[s] = 0;  // (row 0 is always filled)
+  // Whole blocks of four: pad with i itself (dv = 0, so never a hit), seen from row 0.
+  for (int s = n; s < n + 3; ++s) candidate[s] = i << image_bits;
   alignas(32) double gap[max_candidates + 8], bb[max_candidates + 8], disc[max_candidates + 8];
   std::int32_t hit[max_candidates + 8];
-  const int m = filter_collision_candidates({body_[0].r.data(), candidate, image, seen_from, n, now_, bi.v.data(),
+  const int m = filter_collision_candidates({body_[0].r.data(), candidate, seen_from, n, now_, bi.v.data(),
                                              p.pair_time - now_},
                                             gap, bb, disc, hit);
   double best = p.pair_time;
@@ -264,7 +261,7 @@ void BasicPeriodicHardSpheres<Heap>::scan_pairs(int i, int side, Prediction& p) 
     std::int64_t better = -static_cast<std::int64_t>(t < best);
     asm("" : "+r"(better));  // keeps g++ from turning the selection back into a branch
     best = t < best ? t : best;
-    best_k = static_cast<int>((candidate[h] & better) | (best_k & ~better));
+    best_k = static_cast<int>(((candidate[h] >> image_bits) & better) | (best_k & ~better));
   }
   if (best_k >= 0) {
     p.pair_time = best;
