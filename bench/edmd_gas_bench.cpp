@@ -1,18 +1,21 @@
 // Event-driven engine core on the elastic hard-sphere gas (issue 4's reference case):
 // collisions and events per second on one core, N from 10^3 to 10^5, for three event-queue
-// arities (the measurement behind event_heap.hpp's choice), and resident memory per sphere.
+// arities (the measurement behind event_heap.hpp's choice), the pair filter's baseline
+// path (no AVX2), and resident memory per sphere.
 #include <benchmark/benchmark.h>
 
 #include "resident_memory.hpp"
 
+#include "shallowbox/edmd/collision_candidates.hpp"
 #include "shallowbox/edmd/periodic_hard_spheres.hpp"
 
 using namespace shallowbox::edmd;
 
 namespace {
 
-template <int Arity>
+template <int Arity, PairFilterPath Path = PairFilterPath::automatic>
 void BM_ElasticGas(benchmark::State& state) {
+  set_pair_filter_path(Path);
   const int side = static_cast<int>(state.range(0));
   const double phi = static_cast<double>(state.range(1)) / 100.0;
   const GasState g = lattice_gas(side, phi, 1);
@@ -25,6 +28,7 @@ void BM_ElasticGas(benchmark::State& state) {
   state.counters["collisions_per_second"] = benchmark::Counter(collisions, benchmark::Counter::kIsRate);
   state.counters["ns_per_event"] =
       benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  set_pair_filter_path(PairFilterPath::automatic);
 }
 
 
@@ -48,6 +52,9 @@ void BM_MemoryPerSphere(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_ElasticGas, 4) SB_GAS_CASES;
 BENCHMARK_TEMPLATE(BM_ElasticGas, 2) SB_GAS_CASES;
 BENCHMARK_TEMPLATE(BM_ElasticGas, 8) SB_GAS_CASES;
+// What a CPU without AVX2 gets: the same engine with the pair filter's baseline path
+// (bitwise the same run).
+BENCHMARK_TEMPLATE(BM_ElasticGas, 8, PairFilterPath::baseline)->Args({16, 30})->Args({16, 45})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MemoryPerSphere)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

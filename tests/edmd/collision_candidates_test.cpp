@@ -1,4 +1,5 @@
 #include "shallowbox/edmd/collision_candidates.hpp"
+#include "shallowbox/edmd/periodic_hard_spheres.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 using namespace shallowbox::edmd;
@@ -160,4 +162,26 @@ TEST(CollisionCandidates, EntriesPastTheCountAndTheSphereItselfAreNeverHits) {
   std::copy(s.vi, s.vi + 3, s.bodies.begin() + 4);
   s.bodies[0] = 0.0;
   EXPECT_TRUE(run(s, no_horizon, filter_collision_candidates).hit.empty());
+}
+
+TEST(CollisionCandidates, AWholeGasRunIsBitwiseTheSameOnEitherPath) {
+  // 2 x 10^5 collisions of a gas at packing fraction 0.45 (many candidates per scan, and
+  // chaotic: one differing bit would show in every sphere), once per path.
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the baseline path runs here";
+  const GasState g = lattice_gas(10, 0.45, 3);
+  auto run_gas = [&](PairFilterPath path) {
+    set_pair_filter_path(path);
+    PeriodicHardSpheres gas(g.box, g.positions, g.velocities);
+    gas.run_collisions(200000);
+    set_pair_filter_path(PairFilterPath::automatic);
+    return std::pair{gas.positions(), gas.time()};
+  };
+  const auto [r_auto, t_auto] = run_gas(PairFilterPath::automatic);
+  const auto [r_base, t_base] = run_gas(PairFilterPath::baseline);
+  EXPECT_TRUE(same_bits(t_auto, t_base));
+  ASSERT_EQ(r_auto.size(), r_base.size());
+  int differing = 0;
+  for (std::size_t k = 0; k < r_auto.size(); ++k)
+    for (int d = 0; d < 3; ++d) differing += !same_bits(r_auto[k](d), r_base[k](d));
+  EXPECT_EQ(differing, 0);
 }

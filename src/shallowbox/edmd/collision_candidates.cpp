@@ -1,5 +1,6 @@
 #include "shallowbox/edmd/collision_candidates.hpp"
 
+#include <atomic>
 #include <cstring>
 
 // The helpers below pass 32-byte vectors by value; they are always inlined into the two
@@ -92,19 +93,49 @@ bool cpu_has_avx2() {
   return has;
 }
 
+// Four candidates at a time.
 [[gnu::target("avx2")]] int filter_collision_candidates_avx2(const CandidateBlock& in, double* gap, double* bb,
                                                              double* disc, std::int32_t* hit) {
   return filter_blocks(in, gap, bb, disc, hit);
 }
 
-int filter_collision_candidates_baseline(const CandidateBlock& in, double* gap, double* bb, double* disc,
+// One candidate at a time: the same operations in the same order as filter_blocks (so
+// bitwise the same values), written as scalars because g++ 12 compiles the 4-wide vectors
+// for baseline x86-64 into code twice as slow as this (PERFORMANCE.md).
+int filter_collision_candidates_baseline(const CandidateBlock& in, double* gap_of, double* bb_of, double* disc_of,
                                          std::int32_t* hit) {
-  return filter_blocks(in, gap, bb, disc, hit);
+  const double D = in.horizon;
+  int m = 0;
+  for (int s = 0; s < in.count; ++s) {
+    const std::int32_t c = in.candidate[s];
+    const double* b = in.bodies + 8 * static_cast<std::ptrdiff_t>(c >> image_bits);
+    const double* f = in.seen_from[c & ((1 << image_bits) - 1)];
+    const double dt = in.now - b[3];
+    const double dx = f[0] - (b[0] + b[4] * dt), dy = f[1] - (b[1] + b[5] * dt), dz = f[2] - (b[2] + b[6] * dt);
+    const double ux = in.vi[0] - b[4], uy = in.vi[1] - b[5], uz = in.vi[2] - b[6];
+    const double bb = (dx * ux + dy * uy) + dz * uz;
+    const double gap = ((dx * dx + dy * dy) + dz * dz) - 1.0;
+    const double disc = bb * bb - ((ux * ux + uy * uy) + uz * uz) * gap;
+    const double lhs = gap + D * bb;
+    const unsigned can = static_cast<unsigned>(bb < 0.0) & static_cast<unsigned>(disc >= 0.0) &
+                         (static_cast<unsigned>(gap <= 0.0) | static_cast<unsigned>(lhs < 0.0) |
+                          static_cast<unsigned>(lhs * lhs < D * D * disc));
+    gap_of[s] = gap, bb_of[s] = bb, disc_of[s] = disc;
+    hit[m] = s;
+    m += static_cast<int>(can);
+  }
+  return m;
 }
 
+namespace {
+std::atomic<bool> baseline_only{false};
+}  // namespace
+
+void set_pair_filter_path(PairFilterPath path) { baseline_only.store(path == PairFilterPath::baseline); }
+
 int filter_collision_candidates(const CandidateBlock& in, double* gap, double* bb, double* disc, std::int32_t* hit) {
-  static const auto implementation = cpu_has_avx2() ? filter_collision_candidates_avx2 : filter_collision_candidates_baseline;
-  return implementation(in, gap, bb, disc, hit);
+  if (cpu_has_avx2() && !baseline_only.load(std::memory_order_relaxed)) return filter_collision_candidates_avx2(in, gap, bb, disc, hit);
+  return filter_collision_candidates_baseline(in, gap, bb, disc, hit);
 }
 
 }  // namespace shallowbox::edmd

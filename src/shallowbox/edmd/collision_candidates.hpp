@@ -1,18 +1,18 @@
 #pragma once
-// The inner loop of the gas engine's pair prediction (periodic_hard_spheres.cpp), four
-// candidates at a time: for sphere i and each candidate k of its neighbour cells, with
-// dr = r_i - r_k (k's position advanced to `now`, i's seen from k's periodic image) and
+// The inner loop of the gas engine's pair prediction (periodic_hard_spheres.cpp): for
+// sphere i and each candidate k of its neighbour cells, with dr = r_i - r_k (k's position advanced to `now`, i's seen from k's periodic image) and
 // dv = v_i - v_k,
 //   gap = |dr|^2 - 1,   bb = dr . dv,   disc = bb^2 - |dv|^2 gap,
 // and whether the pair can collide within `horizon` of now (approaching, bb < 0; not
 // missing, disc >= 0; and dt = gap / (-bb + sqrt(disc)) < horizon, decided without the root
 // as gap + horizon bb < horizon sqrt(disc)).  The caller takes the roots of the few that can.
 //
-// Two implementations of the same operations: AVX2 (chosen at run time where the CPU has it)
-// and a baseline one for any x86-64.  Both are elementwise IEEE additions, multiplications
-// and comparisons in the same order, with no fused multiply-add (the project builds with
-// -ffp-contract=off), so they give bitwise the same results: a run does not depend on the
-// machine it ran on.  (tests/edmd/collision_candidates_test.cpp checks this.)
+// Two implementations of the same operations: AVX2, four candidates at a time (chosen at
+// run time where the CPU has it), and a baseline one for any x86-64, one at a time.  Both
+// are IEEE additions, multiplications and comparisons in the same order, with no fused
+// multiply-add (the project builds with -ffp-contract=off), so they give bitwise the same
+// results: a run does not depend on the machine it ran on.
+// (tests/edmd/collision_candidates_test.cpp checks this, down to a whole gas run.)
 
 #include <cstdint>
 
@@ -37,6 +37,12 @@ struct CandidateBlock {
 // that can collide within the horizon (their s, ascending) to hit[0 .. returned count);
 // hit needs 4 places beyond the count.  Entries past `count` (padding) are never hits.
 int filter_collision_candidates(const CandidateBlock& in, double* gap, double* bb, double* disc, std::int32_t* hit);
+
+// Which implementation filter_collision_candidates uses: the best this CPU has (the
+// default) or the baseline one, for the test that a whole run does not depend on it and
+// for the benchmark of what a CPU without AVX2 gets.  Set it between runs, not during one.
+enum class PairFilterPath { automatic, baseline };
+void set_pair_filter_path(PairFilterPath path);
 
 // The two implementations behind it (for the test that they agree).
 bool cpu_has_avx2();
