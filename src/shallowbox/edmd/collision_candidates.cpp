@@ -3,16 +3,12 @@
 #include <atomic>
 #include <cstring>
 
-// The helpers below pass 32-byte vectors by value; they are always inlined into the two
-// entry points, so no call crosses the ABI GCC warns about.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace shallowbox::edmd {
 
 namespace {
 
-// GCC's vector extension: elementwise operations, the same IEEE results whichever
-// instruction set the entry point is compiled for (two SSE2 halves or one AVX2 register).
+// GCC's vector extension, compiled for AVX2 (every function that takes or returns one is):
+// elementwise IEEE operations, the same results as the scalar baseline path's.
 using d4 = double __attribute__((vector_size(32)));
 using m4 = long long __attribute__((vector_size(32)));
 using i4 = std::int32_t __attribute__((vector_size(16)));
@@ -24,27 +20,28 @@ constexpr std::int32_t packed_lanes[16][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0,
                                               {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
 constexpr int lanes_set[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
-[[gnu::always_inline]] inline d4 load4(const double* p) {
+[[gnu::always_inline, gnu::target("avx2")]] inline d4 load4(const double* p) {
   d4 v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 
 // Four rows [a b c d] as columns a, b, c (and d: `fourth`).
-[[gnu::always_inline]] inline void columns(d4 r0, d4 r1, d4 r2, d4 r3, d4& a, d4& b, d4& c) {
+[[gnu::always_inline, gnu::target("avx2")]] inline void columns(d4 r0, d4 r1, d4 r2, d4 r3, d4& a, d4& b, d4& c) {
   const d4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
   const d4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
   a = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
   b = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
   c = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
 }
-[[gnu::always_inline]] inline d4 fourth(d4 r0, d4 r1, d4 r2, d4 r3) {
+[[gnu::always_inline, gnu::target("avx2")]] inline d4 fourth(d4 r0, d4 r1, d4 r2, d4 r3) {
   const d4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
   return __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
 }
 
-[[gnu::always_inline]] inline int filter_blocks(const CandidateBlock& in, double* gap_of, double* bb_of, double* disc_of,
-                                                std::int32_t* hit) {
+[[gnu::always_inline, gnu::target("avx2")]] inline int filter_blocks(const CandidateBlock& in, double* gap_of,
+                                                                     double* bb_of, double* disc_of,
+                                                                     std::int32_t* hit) {
   const double D = in.horizon;
   int m = 0;
   for (int s = 0; s < in.count; s += 4) {
