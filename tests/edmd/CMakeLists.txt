@@ -9,3 +9,4 @@ target_compile_definitions(edmd_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="$
 shallowbox_test(edmd_gas_simulation_test SOURCES gas_simulation_test.cpp LIBS shallowbox::edmd)
 target_compile_definitions(edmd_gas_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 shallowbox_test(edmd_collision_candidates_test SOURCES collision_candidates_test.cpp LIBS shallowbox::edmd)
+shallowbox_test(edmd_heavy_cluster_test SOURCES heavy_cluster_test.cpp LIBS shallowbox::edmd)

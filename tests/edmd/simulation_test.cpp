@@ -66,20 +66,74 @@ TEST(Simulation, SameSeedSameRunAndResumeEqualsAnUninterruptedRun) {
 
   const auto dir = std::filesystem::temp_directory_path() / "shallowbox_simulation_test";
   std::filesystem::create_directories(dir);
-  Simulation first(s, 3, o);
-  for (int k = 0; k < 10; ++k) first.run_period();
-  ASSERT_TRUE(first.checkpoint_due());
-  first.write_checkpoint(dir / "checkpoint.bin");
-  Simulation resumed(s, dir / "checkpoint.bin", o);
-  EXPECT_EQ(resumed.periods(), 10);
-  for (int k = 0; k < 15; ++k) resumed.run_period();
-  EXPECT_TRUE(same_rows(straight.observables(), resumed.observables()));
-  EXPECT_EQ(straight.events(), resumed.events());
+  // A checkpoint at any period boundary, due or not, resumes bitwise.
+  for (int at : {10, 13}) {
+    Simulation first(s, 3, o);
+    for (int k = 0; k < at; ++k) first.run_period();
+    first.write_checkpoint(dir / "checkpoint.bin");
+    Simulation resumed(s, dir / "checkpoint.bin", o);
+    EXPECT_EQ(resumed.periods(), at);
+    EXPECT_EQ(resumed.seed(), 3u);
+    for (int k = at; k < 25; ++k) resumed.run_period();
+    EXPECT_TRUE(same_rows(straight.observables(), resumed.observables())) << "resumed at " << at;
+    EXPECT_EQ(straight.events(), resumed.events());
+  }
 
   Simulation again(s, 3, o);
   for (int k = 0; k < 25; ++k) again.run_period();
   EXPECT_TRUE(same_rows(straight.observables(), again.observables()));
   std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, WritingCheckpointsNeverChangesTheRun) {
+  // The checkpoint cadence is I/O only: runs that write one every 3, 7 or no period agree bitwise.
+  const Scene s = s2();
+  const auto path = std::filesystem::temp_directory_path() / "shallowbox_cadence_checkpoint.bin";
+  std::vector<std::vector<PeriodObservables>> runs;
+  for (int every : {3, 7, 1000}) {
+    SimulationOptions o;
+    o.checkpoint_every = every;
+    Simulation sim(s, 5, o);
+    for (int k = 0; k < 22; ++k) {
+      sim.run_period();
+      if (sim.checkpoint_due()) sim.write_checkpoint(path);
+    }
+    runs.push_back(sim.observables());
+  }
+  EXPECT_TRUE(same_rows(runs[0], runs[1]));
+  EXPECT_TRUE(same_rows(runs[0], runs[2]));
+  std::filesystem::remove(path);
+}
+
+TEST(Simulation, CheckpointsOfAnotherRunOrCorruptOnesAreRefusedWithTheReason) {
+  const Scene s = s2();
+  const auto path = std::filesystem::temp_directory_path() / "shallowbox_identity_checkpoint.bin";
+  Simulation sim(s, 2);
+  sim.run_period();
+  sim.write_checkpoint(path);
+  auto refusal = [&](const Scene& scene) {
+    try {
+      Simulation resumed(scene, path);
+    } catch (const CheckpointError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  Scene other = s;
+  other.drive.amplitude = 0.055;
+  EXPECT_NE(refusal(other).find("written for another scene: 'amplitude = 0.062"), std::string::npos) << refusal(other);
+  Scene fewer = s;
+  fewer.species[0].count -= 1;
+  EXPECT_NE(refusal(fewer).find("grains"), std::string::npos) << refusal(fewer);
+  // One flipped byte in the middle, then a truncation: the CRC-32 catches both.
+  std::string bytes(static_cast<std::size_t>(std::filesystem::file_size(path)), '\0');
+  std::ifstream(path, std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  for (const std::string& bad : {std::string(bytes).replace(bytes.size() / 2, 1, 1, static_cast<char>(bytes[bytes.size() / 2] ^ 1)),
+                                 bytes.substr(0, bytes.size() - 9), bytes + "trailing"}) {
+    { std::ofstream(path, std::ios::binary) << bad; }
+    EXPECT_NE(refusal(s).find("corrupt checkpoint"), std::string::npos) << refusal(s);
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(Simulation, BadCheckpointsAreNamed) {

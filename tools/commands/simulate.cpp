@@ -47,6 +47,13 @@ std::vector<Column> table(const std::vector<edmd::PeriodObservables>& rows) {
   count("plate_collisions", "grain-plate collisions in the period", &R::plate_collisions);
   count("wall_collisions", "grain-side wall collisions in the period", &R::wall_collisions);
   count("collapse_rule_uses", "collisions made elastic by the collapse rule", &R::collapse_rule_uses);
+  count("cluster_size", "heavy grains in the largest heavy cluster (bonds < 1.3 sigma), box lowest", &R::cluster_size);
+  real("cluster_area_fraction", "1", "its heavy grains' disc area over its convex hull dilated by sigma/2, box lowest",
+       &R::cluster_area_fraction);
+  real("cluster_offset", "sigma", "distance of its centre of mass from the box centre (NaN if it wraps), box lowest",
+       &R::cluster_offset);
+  count("cluster_light_inside", "light grains with >= 4 of its heavy grains within 1.3 sigma, box lowest",
+        &R::cluster_light_inside);
   return c;
 }
 
@@ -139,6 +146,12 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
       write_table(dir / "observables.h5", table(sim.observables()),
                   {{"time_unit", scene.box.has_plates() ? "one row per drive period T = 2 pi / omega"
                                                         : "one row per time unit sigma sqrt(m_L/kT0)"}});
+      // Keep the one before: a checkpoint.bin found corrupt still leaves a good one to go back to.
+      // (A hard link, then the atomic write's rename: checkpoint.bin exists at every instant.)
+      if (fs::exists(dir / "checkpoint.bin")) {
+        fs::remove(dir / "checkpoint.previous.bin");
+        fs::create_hard_link(dir / "checkpoint.bin", dir / "checkpoint.previous.bin");
+      }
       sim.write_checkpoint(dir / "checkpoint.bin");
     }
     if (tty && (sim.periods() % 10 == 0 || sim.periods() == target)) {
@@ -190,6 +203,10 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, M
     make(sim);
   } catch (const std::invalid_argument& e) {
     throw BadInput(e.what());
+  } catch (const edmd::CheckpointError& e) {
+    throw BadInput(std::string(e.what()) + (fs::exists(dir / "checkpoint.previous.bin")
+                                                ? "; the checkpoint before it is kept as checkpoint.previous.bin"
+                                                : ""));
   }
   if (resuming && sim->periods() > target)
     throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
@@ -209,8 +226,14 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming) {
     edmd::SimulationOptions options;
     options.checkpoint_every = every;
     return start<edmd::Simulation>(scene, dir, target, resuming, [&](std::optional<edmd::Simulation>& sim) {
-      if (resuming) sim.emplace(scene, checkpoint, options);
-      else sim.emplace(scene, seed, options);
+      if (resuming) {
+        sim.emplace(scene, checkpoint, options);
+        if (sim->seed() != seed)
+          throw edmd::CheckpointError(checkpoint.string() + ": written by the run of seed " + std::to_string(sim->seed()) +
+                                      ", its scene.toml says seed " + std::to_string(seed));
+      } else {
+        sim.emplace(scene, seed, options);
+      }
     });
   }
   return start<edmd::GasSimulation>(scene, dir, target, resuming, [&](std::optional<edmd::GasSimulation>& sim) {

@@ -23,6 +23,10 @@ class BasicEventHeap {
   static_assert(Arity >= 2);
 
  public:
+  struct Node {
+    double key;
+    std::int32_t particle;
+  };
   // keys[i] is particle i's event time.
   void build(const std::vector<double>& keys) {
     const int n = static_cast<int>(keys.size());
@@ -45,11 +49,26 @@ class BasicEventHeap {
     for (Node& n : node_) n.key += delta;
   }
 
+  // The nodes in heap order, and a heap made again from them (checkpoints): the same
+  // order, so the same ties broken the same way.  restore returns false if `nodes` is not
+  // a permutation of 0..n-1 in heap order with keys equal to `keys`.
+  const std::vector<Node>& nodes() const { return node_; }
+  bool restore(const std::vector<Node>& nodes, const std::vector<double>& keys) {
+    const int n = static_cast<int>(nodes.size());
+    if (keys.size() != nodes.size()) return false;
+    std::vector<int> pos(nodes.size(), -1);
+    for (int p = 0; p < n; ++p) {
+      const int i = nodes[p].particle;
+      if (i < 0 || i >= n || pos[i] >= 0 || !(nodes[p].key == keys[i])) return false;
+      if (p > 0 && nodes[(p - 1) / Arity].key > nodes[p].key) return false;
+      pos[i] = p;
+    }
+    node_ = nodes;
+    pos_ = std::move(pos);
+    return true;
+  }
+
  private:
-  struct Node {
-    double key;
-    std::int32_t particle;
-  };
   void sift_up(int p) {
     const Node moving = node_[p];
     while (p > 0) {

@@ -432,37 +432,75 @@ typename ShallowBox<Drive, Rough, Bowl>::State ShallowBox<Drive, Rough, Bowl>::s
   st.wall_collisions = wall_collisions_;
   st.events = events_;
   st.collapse_rule_uses = collapse_rule_uses_;
+  st.collision_count = collision_count_;
+  st.cell.assign(cell_.begin(), cell_.end());
+  st.next.assign(next_.begin(), next_.end());
+  st.prev.assign(prev_.begin(), prev_.end());
+  st.head.assign(head_.begin(), head_.end());
+  st.event = event_;
+  st.event_time = event_time_;
+  st.heap = heap_.nodes();
+  st.last_instant = last_instant_;
+  st.events_at_instant = events_at_instant_;
   return st;
 }
 
 template <class Drive, bool Rough, bool Bowl>
 void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
-  if (st.grains.size() != grain_.size() || st.last_collision.size() != grain_.size())
-    throw std::invalid_argument("checkpoint holds a different number of grains");
-  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) remove_from_cell(i);
+  const std::size_t n = grain_.size();
+  auto refuse = [](const std::string& why) { throw std::invalid_argument("checkpoint state " + why); };
+  if (st.grains.size() != n || st.last_collision.size() != n || st.collision_count.size() != n || st.cell.size() != n ||
+      st.next.size() != n || st.prev.size() != n || st.event.size() != n || st.event_time.size() != n ||
+      st.heap.size() != n)
+    refuse("holds a different number of grains");
+  if (st.head.size() != head_.size()) refuse("holds another cell grid");
+  const int cells = static_cast<int>(head_.size()), grains = static_cast<int>(n);
+  auto grain_or_none = [&](std::int32_t k) { return k >= -1 && k < grains; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Grain& g = st.grains[i];
+    if (g.species < 0 || g.species >= n_species_) refuse("has a grain of an unknown species");
+    if (!g.position.allFinite() || !g.velocity.allFinite() || !g.spin.allFinite()) refuse("has a non-finite grain");
+    if (st.cell[i] < 0 || st.cell[i] >= cells || !grain_or_none(st.next[i]) || !grain_or_none(st.prev[i]))
+      refuse("has a corrupt cell list");
+    const PredictedEvent& e = st.event[i];
+    if (static_cast<int>(e.type) > static_cast<int>(EventType::side_wall) ||
+        (e.type == EventType::pair && (e.partner < 0 || e.partner >= grains)) ||
+        ((e.type == EventType::cell || e.type == EventType::side_wall) && (e.partner < 0 || e.partner > 1)))
+      refuse("has a corrupt event prediction");
+  }
+  for (int c = 0; c < cells; ++c)
+    if (!grain_or_none(st.head[static_cast<std::size_t>(c)])) refuse("has a corrupt cell list");
   grain_ = st.grains;
   last_collision_ = st.last_collision;
   periods_ = st.periods;
   now_ = 0.0;
-  updated_.assign(grain_.size(), 0.0);
-  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) insert_in_cell(i, cell_of(grain_[i].position));
-  if (overlaps(1e-12) > 0) throw std::invalid_argument("checkpoint state has overlapping grains");
+  updated_.assign(n, 0.0);
+  collision_count_ = st.collision_count;
+  cell_.assign(st.cell.begin(), st.cell.end());
+  next_.assign(st.next.begin(), st.next.end());
+  prev_.assign(st.prev.begin(), st.prev.end());
+  head_.assign(st.head.begin(), st.head.end());
+  // Every grain must be in the list of its cell exactly once.
+  std::vector<int> seen(n, 0);
+  for (int c = 0; c < cells; ++c) {
+    std::size_t steps = 0;
+    for (int k = head_[static_cast<std::size_t>(c)], before = -1; k >= 0; before = k, k = next_[k]) {
+      if (++steps > n || cell_[k] != c || prev_[k] != before || seen[k]++) refuse("has a corrupt cell list");
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (seen[i] != 1) refuse("has a corrupt cell list");
+  event_ = st.event;
+  event_time_ = st.event_time;
+  if (!heap_.restore(st.heap, event_time_)) refuse("has a corrupt event heap");
+  last_instant_ = st.last_instant;
+  events_at_instant_ = st.events_at_instant;
   pair_collisions_ = st.pair_collisions;
   plate_collisions_ = st.plate_collisions;
   wall_collisions_ = st.wall_collisions;
   events_ = st.events;
   collapse_rule_uses_ = st.collapse_rule_uses;
-  rebuild_events();
-}
-
-template <class Drive, bool Rough, bool Bowl>
-void ShallowBox<Drive, Rough, Bowl>::rebuild_events() {
-  grains();
-  std::fill(collision_count_.begin(), collision_count_.end(), 0);
-  last_instant_ = -1.0;
-  events_at_instant_ = 0;
-  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) predict(i);
-  heap_.build(event_time_);
+  if (overlaps(1e-12) > 0) refuse("has overlapping grains");
 }
 
 bool scene_is_smooth(const Scene& scene) {

@@ -51,14 +51,33 @@ struct PlateImpactRecord {
   double time() const { return static_cast<double>(period) * drive_period + local_time; }  // rounded for long runs
 };
 
-// The engine's whole state at a period boundary, for checkpoints.  `restore` followed by
-// `rebuild_events` reproduces the run bitwise, provided the uninterrupted run also calls
-// rebuild_events at that boundary (Simulation does, at every checkpoint period).
+// One grain's predicted next event (the engine's bookkeeping, kept in checkpoints).
+enum class PredictedEventType : std::uint8_t { none, pair, cell, bottom, lid, side_wall };
+struct PredictedEvent {
+  std::int32_t partner = -1;  // pair: the other grain; cell, side wall: axis (0 or 1)
+  std::int32_t direction = 0;
+  std::int64_t partner_collisions = 0;  // pair: the partner's collision count when predicted
+  PredictedEventType type = PredictedEventType::none;
+};
+
+// The engine's whole state at a period boundary, for checkpoints: the grains and every
+// piece of event bookkeeping (predictions, their heap, cell lists, collision counts), so
+// that `restore` continues exactly where the original engine was, with nothing
+// re-predicted.  Writing a checkpoint therefore never changes a trajectory, and a resumed
+// run is bitwise the uninterrupted one whatever the checkpoint cadence.
 struct EngineState {
   std::int64_t periods = 0;
   std::vector<Grain> grains;           // synchronised to the period start
   std::vector<double> last_collision;  // local times (TC rule)
   std::int64_t pair_collisions = 0, plate_collisions = 0, wall_collisions = 0, events = 0, collapse_rule_uses = 0;
+  std::vector<std::int64_t> collision_count;   // per grain (stale pair predictions)
+  std::vector<std::int32_t> cell, next, prev;  // per grain: cell and its neighbours in the cell's list
+  std::vector<std::int32_t> head;              // per cell: first grain of its list
+  std::vector<PredictedEvent> event;           // per grain
+  std::vector<double> event_time;              // per grain, local time
+  std::vector<EventHeap::Node> heap;           // the heap's nodes in heap order
+  double last_instant = -1.0;
+  std::int64_t events_at_instant = 0;
 };
 
 // Time integrals of the kinetic energy of one species' grains, summed over its grains, since
@@ -116,19 +135,13 @@ class ShallowBox {
   // The engine's whole state at a period boundary, for checkpoints (EngineState).
   using State = EngineState;
   State state();  // requires local_time() == 0 (a period boundary)
+  // Continue from a state of an engine of the same scene; throws std::invalid_argument if
+  // it does not fit this engine (grain or cell counts, indices, overlaps).
   void restore(const State& s);
-  // Synchronise every grain, forget all predictions and predict afresh (deterministic in the
-  // state alone).
-  void rebuild_events();
 
  private:
-  enum class EventType : std::uint8_t { none, pair, cell, bottom, lid, side_wall };
-  struct Event {
-    std::int32_t partner = -1;  // pair: the other grain; cell: axis (0 or 1)
-    std::int32_t direction = 0;
-    std::int64_t partner_collisions = 0;
-    EventType type = EventType::none;
-  };
+  using EventType = PredictedEventType;
+  using Event = PredictedEvent;
   void next_period();  // shift every stored time back by one period
   // The law for a collision of grains i and k (k < 0: a wall), after the collapse rule.
   ContactCoefficients law_for(const ContactCoefficients& law, int i, int k, double approach_speed);

@@ -7,9 +7,11 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/checkpoint_format.hpp"
+#include "shallowbox/edmd/heavy_cluster.hpp"
 
 namespace shallowbox::edmd {
 
@@ -98,14 +100,18 @@ std::string Simulation::engine_variant() const {
 }
 
 Simulation::Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options)
-    : scene_(scene), options_(options), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
+    : scene_(scene), options_(options), seed_(seed), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
   engine_.emplace(make_engine(scene, random_mixture(scene, seed), options.general_engine));
   attach();
 }
 
 void Simulation::attach() {
   species_of_.clear();
-  for (const Grain& g : grains()) species_of_.push_back(g.species);
+  role_.clear();
+  for (const Grain& g : grains()) {
+    species_of_.push_back(g.species);
+    role_.push_back(g.species == heavy_ ? 1 : g.species == light_ ? 2 : 0);
+  }
   std::visit(
       [&](auto& e) {
         e.on_plate_impact = [this](const PlateImpactRecord& r) {
@@ -163,7 +169,16 @@ void Simulation::run_period() {
         e.grains();  // every grain at the period start, so the integrals cover exactly this period
         e.reset_energy_integrals();
         e.run_to_local_time(1.5 * pi);
-        heavy_cluster_shape(scene_, e.grains(), heavy_, row);
+        const std::vector<Grain>& lowest = e.grains();
+        heavy_cluster_shape(scene_, lowest, heavy_, row);
+        positions_.resize(lowest.size());
+        for (std::size_t k = 0; k < lowest.size(); ++k) positions_[k] = lowest[k].position;
+        const HeavyCluster cluster = largest_heavy_cluster(positions_, role_, scene_.box.length_x, scene_.box.length_y,
+                                                           scene_.box.boundaries == HorizontalBoundary::periodic);
+        row.cluster_size = cluster.size;
+        row.cluster_light_inside = cluster.light_inside;
+        row.cluster_area_fraction = cluster.area_fraction;
+        row.cluster_offset = cluster.centre_offset;
         e.run_periods(1);
         e.grains();
         const auto& integral = e.energy_integrals();
@@ -185,7 +200,6 @@ void Simulation::run_period() {
         row.impulse_H = impulse_H_;
         row.impulse_L = impulse_L_;
         rows_.push_back(row);
-        if (checkpoint_due()) e.rebuild_events();  // the same in every run: resumes stay bitwise equal
       },
       *engine_);
 }
@@ -202,68 +216,130 @@ const std::vector<Grain>& Simulation::grains() {
   return std::visit([](auto& e) -> const std::vector<Grain>& { return e.grains(); }, *engine_);
 }
 
-// Checkpoint file: "SBCK" v1, then the engine state and the observable rows, raw (this
-// machine's doubles; checkpoints are for resuming here, not for exchange).
+// Checkpoint file: "SBCK" v2.  Identity first (seed, grain count, the resolved physics of the
+// scene as TOML), then the engine's whole state (EngineState: grains and every piece of event
+// bookkeeping), then the observable rows, then a CRC-32 of all of it.  Raw doubles of this
+// machine: checkpoints are for resuming here, not for exchange.
 namespace {
 constexpr char magic[4] = {'S', 'B', 'C', 'K'};
-constexpr std::uint32_t version = 1;
-using checkpoint::get;
+constexpr std::uint32_t version = 2;
 using checkpoint::put;
+
+// What makes two runs the same run: everything but the tiers' sections, the description and
+// the run's length and I/O cadence (which resuming may change).
+std::string physics_text(const Scene& scene) {
+  Scene physics = scene;
+  physics.description.clear();
+  physics.maps.reset();
+  physics.lattice.reset();
+  physics.analysis.reset();
+  physics.simulation.reset();
+  return to_toml(physics);
+}
+
+// The first line where two TOML texts differ, for a message.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream x(a), y(b);
+  std::string lx, ly;
+  while (true) {
+    const bool gx = static_cast<bool>(std::getline(x, lx)), gy = static_cast<bool>(std::getline(y, ly));
+    if (!gx && !gy) return "";
+    if (!gx) lx = "(nothing)";
+    if (!gy) ly = "(nothing)";
+    if (lx != ly) return "'" + lx + "' in the checkpoint, '" + ly + "' in the scene";
+  }
+}
 }  // namespace
 
 void Simulation::write_checkpoint(const std::filesystem::path& path) {
   std::string out = checkpoint::header(magic, version);
+  put(out, seed_);
+  put(out, static_cast<std::uint64_t>(scene_.grain_count()));
+  checkpoint::put_string(out, physics_text(scene_));
   std::visit(
       [&](auto& e) {
-        const auto st = e.state();
+        const EngineState st = e.state();
         put(out, st.periods);
-        put(out, static_cast<std::uint64_t>(st.grains.size()));
         for (std::size_t i = 0; i < st.grains.size(); ++i) {
           const Grain& g = st.grains[i];
           for (int d = 0; d < 3; ++d) put(out, g.position(d)), put(out, g.velocity(d)), put(out, g.spin(d));
           put(out, static_cast<std::int32_t>(g.species));
           put(out, st.last_collision[i]);
+          put(out, st.collision_count[i]);
+          put(out, st.cell[i]), put(out, st.next[i]), put(out, st.prev[i]);
+          const PredictedEvent& ev = st.event[i];
+          put(out, ev.partner), put(out, ev.direction), put(out, ev.partner_collisions), put(out, static_cast<std::uint8_t>(ev.type));
+          put(out, st.event_time[i]);
+          put(out, st.heap[i].key), put(out, st.heap[i].particle);
         }
+        checkpoint::put_vector(out, st.head);
         put(out, st.pair_collisions), put(out, st.plate_collisions), put(out, st.wall_collisions);
         put(out, st.events), put(out, st.collapse_rule_uses);
+        put(out, st.last_instant), put(out, st.events_at_instant);
       },
       *engine_);
   put(out, static_cast<std::uint64_t>(rows_.size()));
   for (const PeriodObservables& r : rows_) put(out, r);
+  checkpoint::seal(out);
   write_file_atomically(path, out);
 }
 
 Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoint, const SimulationOptions& options)
     : scene_(scene), options_(options), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
-  std::ifstream in(checkpoint, std::ios::binary);
-  auto fail = [&](const std::string& why) { throw std::runtime_error(checkpoint.string() + ": " + why); };
+  auto fail = [&](const std::string& why) { throw CheckpointError(checkpoint.string() + ": " + why); };
+  std::ifstream in(checkpoint, std::ios::binary | std::ios::ate);
   if (!in) fail("cannot open checkpoint");
-  if (!checkpoint::read_header(in, magic, version)) fail("not a shallowbox checkpoint (version 1)");
-  EngineState st;
-  std::uint64_t n = 0;
-  get(in, st.periods);
-  get(in, n);
-  if (!in || n != static_cast<std::uint64_t>(scene.grain_count())) fail("checkpoint is for another number of grains");
-  st.grains.resize(n);
-  st.last_collision.resize(n);
-  for (std::uint64_t i = 0; i < n; ++i) {
-    Grain& g = st.grains[i];
-    for (int d = 0; d < 3; ++d) get(in, g.position(d)), get(in, g.velocity(d)), get(in, g.spin(d));
-    std::int32_t s = 0;
-    get(in, s);
-    g.species = s;
-    get(in, st.last_collision[i]);
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) fail("cannot read checkpoint");
+  {
+    std::istringstream head(bytes.substr(0, 8));
+    if (!checkpoint::read_header(head, magic, version)) fail("not a shallowbox checkpoint of version 2");
   }
-  get(in, st.pair_collisions), get(in, st.plate_collisions), get(in, st.wall_collisions);
-  get(in, st.events), get(in, st.collapse_rule_uses);
+  if (!checkpoint::seal_intact(bytes)) fail("corrupt checkpoint (its CRC-32 does not match: truncated or altered)");
+  checkpoint::Reader r(std::string_view(bytes).substr(8, bytes.size() - 8 - sizeof(std::uint32_t)));
+  std::uint64_t n = 0;
+  std::string physics;
+  if (!r.get(seed_) || !r.get(n) || !r.get_string(physics)) fail("truncated checkpoint");
+  if (n != static_cast<std::uint64_t>(scene.grain_count()))
+    fail("written for " + std::to_string(n) + " grains, the scene has " + std::to_string(scene.grain_count()));
+  if (const std::string here = physics_text(scene); physics != here)
+    fail("written for another scene: " + first_difference(physics, here));
+  EngineState st;
+  bool ok = r.get(st.periods) && st.periods >= 0;
+  if (ok && n > r.remaining()) ok = false;  // before allocating: each grain takes far more than a byte
+  if (ok) {
+    st.grains.resize(n), st.last_collision.resize(n), st.collision_count.resize(n), st.cell.resize(n), st.next.resize(n),
+        st.prev.resize(n), st.event.resize(n), st.event_time.resize(n), st.heap.resize(n);
+  }
+  for (std::uint64_t i = 0; ok && i < n; ++i) {
+    Grain& g = st.grains[i];
+    for (int d = 0; d < 3; ++d) ok = ok && r.get(g.position(d)) && r.get(g.velocity(d)) && r.get(g.spin(d));
+    std::int32_t species = 0;
+    std::uint8_t type = 0;
+    PredictedEvent& ev = st.event[i];
+    ok = ok && r.get(species) && r.get(st.last_collision[i]) && r.get(st.collision_count[i]) && r.get(st.cell[i]) &&
+         r.get(st.next[i]) && r.get(st.prev[i]) && r.get(ev.partner) && r.get(ev.direction) &&
+         r.get(ev.partner_collisions) && r.get(type) && r.get(st.event_time[i]) && r.get(st.heap[i].key) &&
+         r.get(st.heap[i].particle);
+    g.species = species;
+    ev.type = static_cast<PredictedEventType>(type);
+  }
+  ok = ok && r.get_vector(st.head) && r.get(st.pair_collisions) && r.get(st.plate_collisions) && r.get(st.wall_collisions) &&
+       r.get(st.events) && r.get(st.collapse_rule_uses) && r.get(st.last_instant) && r.get(st.events_at_instant);
   std::uint64_t rows = 0;
-  get(in, rows);
-  if (!in || rows != static_cast<std::uint64_t>(st.periods)) fail("truncated or inconsistent checkpoint");
+  ok = ok && r.get(rows);
+  if (!ok) fail("truncated checkpoint");
+  if (rows != static_cast<std::uint64_t>(st.periods) || r.remaining() != rows * sizeof(PeriodObservables))
+    fail("inconsistent checkpoint (" + std::to_string(rows) + " observable rows for " + std::to_string(st.periods) + " periods)");
   rows_.resize(rows);
-  for (auto& r : rows_) get(in, r);
-  if (!in) fail("truncated checkpoint");
-  engine_.emplace(make_engine(scene, st.grains, options.general_engine));
-  std::visit([&](auto& e) { e.restore(st); }, *engine_);
+  for (auto& row : rows_) r.get(row);
+  try {
+    engine_.emplace(make_engine(scene, st.grains, options.general_engine));
+    std::visit([&](auto& e) { e.restore(st); }, *engine_);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
   attach();
 }
 

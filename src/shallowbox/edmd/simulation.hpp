@@ -1,15 +1,16 @@
 #pragma once
 // A run of the whole vibrated box: the scene's grains placed at random (seeded), the
 // event-driven engine for the scene's drive, and one row of observables per period
-// (physics.md, "Observables").  Checkpoints at period boundaries; a run resumed from one
-// continues bitwise as the uninterrupted run would, because every run re-predicts all
-// events at every checkpoint period whether or not it writes the file.
+// (physics.md, "Observables").  Checkpoints at period boundaries hold the engine's whole
+// state (EngineState), so writing one changes nothing and a run resumed from one continues
+// bitwise as the uninterrupted run would, whatever the checkpoint cadence.
 //
 // Units: energies per grain in m_L (sigma omega)^2, lengths sigma, impulses
 // m_L sigma omega per period, periods T.
 
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -20,13 +21,21 @@
 namespace shallowbox::edmd {
 
 // One period's observables.  Energies: mean per grain of the species, averaged over the
-// period exactly (time integrals of the free flights); delta and sigma_Hz at the instant the box is
-// lowest (phase 3 pi/2); impulses: summed vertical plate impulse on the species' grains.
+// period exactly (time integrals of the free flights); delta, sigma_Hz and the heavy cluster
+// (heavy_cluster.hpp) at the instant the box is lowest (phase 3 pi/2); impulses: summed
+// vertical plate impulse on the species' grains.
 struct PeriodObservables {
   double E_Hh = 0, E_Hv = 0, E_Lh = 0, E_Lv = 0, E_rot = 0;
   double delta = 0, sigma_Hz = 0;
   double impulse_H = 0, impulse_L = 0;
   std::int64_t pair_collisions = 0, plate_collisions = 0, wall_collisions = 0, collapse_rule_uses = 0;
+  std::int64_t cluster_size = 0, cluster_light_inside = 0;
+  double cluster_area_fraction = 0, cluster_offset = 0;
+};
+
+// A checkpoint that cannot be resumed from (unreadable, corrupt, another run's).
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct SimulationOptions {
@@ -42,14 +51,17 @@ class Simulation {
   // species contributes only to counts and E_rot).  Throws std::invalid_argument if the
   // grains cannot be placed.
   Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options = {});
-  // Resume from a checkpoint written by write_checkpoint (same scene); throws
-  // std::runtime_error naming the file if it is unreadable or for another scene.
+  // Resume from a checkpoint written by write_checkpoint.  Throws CheckpointError naming the
+  // file and the reason if it is unreadable, corrupt (CRC-32), truncated, or was written for
+  // another scene (the first differing line of the resolved physics) or another grain count.
+  // seed() is then the seed of the run that wrote it.
   Simulation(const Scene& scene, const std::filesystem::path& checkpoint, const SimulationOptions& options = {});
 
   void run_period();  // one more period, one more row
   std::int64_t periods() const { return static_cast<std::int64_t>(rows_.size()); }
   const std::vector<PeriodObservables>& observables() const { return rows_; }
   bool checkpoint_due() const { return periods() % options_.checkpoint_every == 0; }
+  std::uint64_t seed() const { return seed_; }
   void write_checkpoint(const std::filesystem::path& path);  // atomically; at a checkpoint period
   std::int64_t events() const;
   std::int64_t overlaps();
@@ -69,9 +81,12 @@ class Simulation {
   void attach();
   Scene scene_;
   SimulationOptions options_;
+  std::uint64_t seed_ = 0;
   int heavy_ = -1, light_ = -1;
   std::vector<PeriodObservables> rows_;
   std::vector<int> species_of_;  // grain -> species (never changes)
+  std::vector<std::uint8_t> role_;  // grain -> 1 heavy, 2 light, 0 other (heavy_cluster.hpp)
+  std::vector<Eigen::Vector3d> positions_;  // scratch for the cluster diagnostics
   double impulse_H_ = 0, impulse_L_ = 0;  // this period so far
   std::optional<Engine> engine_;
 };
