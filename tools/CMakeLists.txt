@@ -3,6 +3,7 @@ add_executable(shallowbox
   shallowbox.cpp
   cli_common.cpp
   run_files.cpp
+  run_analysis.cpp
   commands/check.cpp
   commands/fixed_point.cpp
   commands/continue.cpp

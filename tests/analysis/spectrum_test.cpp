@@ -86,3 +86,58 @@ TEST(CrossCorrelation, FindsTheLagOfAShiftedCopy) {
   const auto self = cross_correlation(x, x, 3);
   EXPECT_NEAR(self[3], 1.0, 1e-12);
 }
+
+namespace {
+// A relaxation oscillation like delta between bursts: a jump of 1 at each event, then an
+// exponential decay over `tau`, events `period` apart with a relative jitter `cv` (uniform),
+// on top of AR(1) noise.  cv = 1 with exponential waits is a Poisson sawtooth.
+std::vector<double> sawtooth(long n, double period, double cv, double tau, bool poisson, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::exponential_distribution<double> wait(1.0 / period);
+  std::normal_distribution<double> g(0.0, 0.01);
+  std::vector<double> x(n);
+  double next = period, level = 0, noise = 0;
+  for (long t = 0; t < n; ++t) {
+    if (static_cast<double>(t) >= next) {
+      level += 1.0;
+      next += poisson ? wait(rng) : period * (1.0 + cv * std::sqrt(3.0) * u(rng));
+    }
+    level *= std::exp(-1.0 / tau);
+    noise = 0.99 * noise + g(rng);
+    x[t] = 5.0 + level + noise;
+  }
+  return x;
+}
+}  // namespace
+
+TEST(SpectralPeakInABand, QuasiRegularBurstsGiveASignificantPeakAtTheirPeriod) {
+  const auto x = sawtooth(40000, 400.0, 0.25, 150.0, false, 3);
+  WelchOptions w;
+  w.segment = 4096;
+  const Spectrum s = welch_psd(x, 1.0, w);
+  PeakOptions band;
+  band.max_frequency = 1.0 / 100.0;  // no burst period is shorter than a burst lasts
+  const SpectralPeak p = find_peak(s, x, 1.0, w, band);
+  ASSERT_TRUE(p.found);
+  EXPECT_GT(p.period, 330.0);
+  EXPECT_LT(p.period, 480.0);
+  EXPECT_GT(p.power, p.surrogate_95);
+  EXPECT_LT(p.surrogate_p, 0.01);
+}
+
+TEST(SpectralPeakInABand, PoissonBurstsAndRedNoiseGiveNoSignificantPeak) {
+  WelchOptions w;
+  w.segment = 4096;
+  PeakOptions band;
+  band.max_frequency = 1.0 / 100.0;
+  int significant = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto x = sawtooth(40000, 400.0, 1.0, 150.0, true, seed);
+    const SpectralPeak p = find_peak(welch_psd(x, 1.0, w), x, 1.0, w, band);
+    ASSERT_TRUE(p.found);
+    significant += p.surrogate_p < 0.05;
+  }
+  // A global 5% test: about one in twenty; at most two of ten here (fixed seeds).
+  EXPECT_LE(significant, 2);
+}

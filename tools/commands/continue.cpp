@@ -90,7 +90,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         throw BadInput("--param drive.frequency: the frequency matters only with gravity (drop --no-gravity)");
 
       maps::ContinuationOptions copt;
-      copt.orbit = orbit_options(scene);
+      copt.orbit = maps::orbit_options(scene);
       const auto starts = maps::find_periodic_orbits(model, a->period, copt.orbit, a->sequences);
       std::vector<maps::Branch> branches;
       for (const auto& o : starts) {

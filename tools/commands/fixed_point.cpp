@@ -52,15 +52,6 @@ nlohmann::json orbit_json(const maps::PeriodicOrbit& o) {
 }
 
 
-maps::OrbitOptions orbit_options(const Scene& scene) {
-  maps::OrbitOptions o;
-  const MapsSettings settings = scene.maps.value_or(MapsSettings{});
-  o.tolerance = settings.tolerance;
-  o.max_iterations = settings.max_iterations;
-  o.phase_samples = settings.phase_samples;
-  return o;
-}
-
 void register_fixed_point(CLI::App& app, CommandRunner& run) {
   auto* cmd = app.add_subcommand(
       "fixed-point",
@@ -102,7 +93,7 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
       const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
       std::vector<maps::PeriodicOrbit> orbits;
       if (a->guess.empty()) {
-        orbits = maps::find_periodic_orbits(model, a->period, orbit_options(scene), a->sequences);
+        orbits = maps::find_periodic_orbits(model, a->period, maps::orbit_options(scene), a->sequences);
       } else {
         double phase = 0.0, v = 0.0;
         char tail = 0;
@@ -110,7 +101,7 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
           throw BadInput("--guess " + a->guess + ": expected PHASE:VELOCITY, e.g. -1.4:0.3");
         for (const auto& seq : a->sequences.empty() ? std::vector<std::string>{"bt"} : a->sequences) {
           maps::PeriodicOrbit o = maps::find_periodic_orbit(model, seq, a->period, {phase, v, maps::Plate::bottom},
-                                                           orbit_options(scene));
+                                                           maps::orbit_options(scene));
           if (o.status == maps::OrbitStatus::converged) orbits.push_back(std::move(o));
           else std::fprintf(stderr, "%s from the guess: %s (%s)\n", seq.c_str(), maps::to_string(o.status).c_str(),
                             o.message.c_str());

@@ -7,9 +7,6 @@
 
 namespace shallowbox::cli {
 
-// Newton and scan settings from the scene's [maps] section (defaults when absent).
-maps::OrbitOptions orbit_options(const Scene& scene);
-
 // An orbit as JSON: phases, velocities, energy, multipliers, eigenvectors, classification.
 nlohmann::json orbit_json(const maps::PeriodicOrbit& o);
 

@@ -64,13 +64,13 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       for (std::size_t s = 0; s < scene.species.size(); ++s) {
         const auto t0 = std::chrono::steady_clock::now();
         const maps::SingleGrainModel model = maps::single_grain_model(scene, static_cast<int>(s), scene.drive.gravity);
-        const auto orbits = maps::find_periodic_orbits(model, 1, orbit_options(scene), {"bt"});
+        const auto orbits = maps::find_periodic_orbits(model, 1, maps::orbit_options(scene), {"bt"});
         const maps::PeriodicOrbit* chosen = nullptr;
         for (const auto& o : orbits)
           if (!chosen || (o.stable() && !chosen->stable())) chosen = &o;
         nlohmann::json f = {{"species", scene.species[s].name},
                             {"tier", std::string("impact map") + (scene.drive.gravity ? " with gravity" : " without gravity")},
-                            {"expected_error", "Newton residual <= " + number_text(orbit_options(scene).tolerance) +
+                            {"expected_error", "Newton residual <= " + number_text(maps::orbit_options(scene).tolerance) +
                                                    "; the simulator's lone grain agrees to 1e-14 (shallowbox ladder)"}};
         if (!chosen) {
           f["found"] = false;

@@ -10,6 +10,7 @@
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "../run_files.hpp"
+#include "simulate_run.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/gas_simulation.hpp"
 #include "shallowbox/edmd/simulation.hpp"
@@ -121,11 +122,11 @@ const char* collapse_name(CollapseModel m) {
 // The run loop, the same for both box kinds: periods, checkpoints, snapshots, progress,
 // summary.  On an engine inconsistency it saves the state it stopped in and says where.
 template <class Sim>
-int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool resuming) {
+int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool resuming, bool quiet) {
   const SimulationSettings& settings = *scene.simulation;
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t events0 = sim.events(), periods0 = sim.periods();
-  const bool tty = ::isatty(2) != 0;
+  const bool tty = !quiet && ::isatty(2) != 0;
   const fs::path snapshots = dir / "snapshots";
   if (!resuming) write_snapshot_files(snapshots, snapshot_stem(0), snapshot(scene, sim));
   while (sim.periods() < target) {
@@ -188,7 +189,8 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
     summary["collapse_model"] = collapse_name(scene.collapse.model);
   }
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
-  std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", static_cast<long long>(sim.periods()),
+  if (!quiet)
+    std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", static_cast<long long>(sim.periods()),
               static_cast<long long>(sim.events()), summary["events_per_second"].get<double>(),
               static_cast<long long>(overlaps), dir.c_str());
   return overlaps == 0 ? exit_ok : exit_failure;
@@ -197,7 +199,7 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
 // Builds the simulation (bad scenes become BadInput), checks --periods against a resumed
 // run, writes the resolved scene and runs.
 template <class Sim, class Make>
-int start(const Scene& scene, const fs::path& dir, long target, bool resuming, Make make) {
+int start(const Scene& scene, const fs::path& dir, long target, bool resuming, bool quiet, Make make) {
   std::optional<Sim> sim;
   try {
     make(sim);
@@ -212,11 +214,12 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, M
     throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
   fs::create_directories(dir);
   write_resolved_scene(dir, scene);
-  return run(*sim, scene, dir, target, resuming);
+  return run(*sim, scene, dir, target, resuming, quiet);
 }
 
-// One simulation of `scene` into `dir` (fresh, or resumed from its checkpoint).
-int simulate_one(Scene scene, const fs::path& dir, bool resuming) {
+}  // namespace
+
+int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
   const std::int64_t every = scene.simulation->checkpoint_every;
@@ -225,7 +228,7 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming) {
   if (scene.box.has_plates()) {
     edmd::SimulationOptions options;
     options.checkpoint_every = every;
-    return start<edmd::Simulation>(scene, dir, target, resuming, [&](std::optional<edmd::Simulation>& sim) {
+    return start<edmd::Simulation>(scene, dir, target, resuming, quiet, [&](std::optional<edmd::Simulation>& sim) {
       if (resuming) {
         sim.emplace(scene, checkpoint, options);
         if (sim->seed() != seed)
@@ -236,11 +239,13 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming) {
       }
     });
   }
-  return start<edmd::GasSimulation>(scene, dir, target, resuming, [&](std::optional<edmd::GasSimulation>& sim) {
+  return start<edmd::GasSimulation>(scene, dir, target, resuming, quiet, [&](std::optional<edmd::GasSimulation>& sim) {
     if (resuming) sim.emplace(scene, checkpoint, every);
     else sim.emplace(scene, seed, every);
   });
 }
+
+namespace {
 
 struct SimulateArguments {
   SceneArguments scene;

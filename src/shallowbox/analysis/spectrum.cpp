@@ -64,23 +64,39 @@ Spectrum welch_psd(const std::vector<double>& x, double dt, const WelchOptions& 
   return welch(x, dt, o.segment, o.overlap, o.window);
 }
 
-SpectralPeak find_peak(const Spectrum& s, const std::vector<double>& x, double dt, const WelchOptions& welch_options,
-                       const PeakOptions& o) {
-  SpectralPeak p;
-  const double fmin = o.min_frequency > 0 ? o.min_frequency : s.resolution() * 1.5;
-  long best = -1;
-  for (long k = 1; k < static_cast<long>(s.power.size()); ++k)
-    if (s.frequency[k] >= fmin && (best < 0 || s.power[k] > s.power[best])) best = k;
-  if (best < 0 || !(s.power[best] > 0)) {
-    p.message = "no spectral power above the lowest frequencies";
-    return p;
+namespace {
+
+// Red noise like x: AR(1) with x's variance and lag-1 autocorrelation.
+class Ar1Surrogates {
+ public:
+  Ar1Surrogates(const std::vector<double>& x, std::uint64_t seed) : rng_(seed), y_(x.size()) {
+    const double n = static_cast<double>(x.size());
+    const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
+    double var = 0, cov = 0;
+    for (std::size_t t = 0; t < x.size(); ++t) {
+      var += (x[t] - mean) * (x[t] - mean);
+      if (t > 0) cov += (x[t] - mean) * (x[t - 1] - mean);
+    }
+    r_ = var > 0 ? std::clamp(cov / var, -0.999, 0.999) : 0.0;
+    sd_ = std::sqrt(var / n);
+    noise_ = sd_ * std::sqrt(1.0 - r_ * r_);
   }
-  p.found = true;
-  p.frequency = s.frequency[best];
-  p.period = 1.0 / p.frequency;
-  p.power = s.power[best];
-  // Half-power crossings on either side, linearly interpolated.
-  const double half = 0.5 * p.power;
+  const std::vector<double>& next() {
+    y_[0] = sd_ * gauss_(rng_);
+    for (std::size_t t = 1; t < y_.size(); ++t) y_[t] = r_ * y_[t - 1] + noise_ * gauss_(rng_);
+    return y_;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  std::vector<double> y_;
+  double r_ = 0, sd_ = 0, noise_ = 0;
+};
+
+// Q = f0 / FWHM from the half-power crossings around bin `best`, linearly interpolated.
+double quality_factor(const Spectrum& s, long best) {
+  const double half = 0.5 * s.power[best];
   auto crossing = [&](int dir) {
     long k = best;
     while (k + dir >= 0 && k + dir < static_cast<long>(s.power.size()) && s.power[k + dir] > half) k += dir;
@@ -90,26 +106,37 @@ SpectralPeak find_peak(const Spectrum& s, const std::vector<double>& x, double d
     return s.frequency[k] + t * (s.frequency[j] - s.frequency[k]);
   };
   const double width = crossing(+1) - crossing(-1);
-  p.q = width > 0 ? p.frequency / width : 0.0;
-  // AR(1) surrogates: same mean, variance and lag-1 autocorrelation as x.
-  const double n = static_cast<double>(x.size());
-  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
-  double var = 0, cov = 0;
-  for (std::size_t t = 0; t < x.size(); ++t) {
-    var += (x[t] - mean) * (x[t] - mean);
-    if (t > 0) cov += (x[t] - mean) * (x[t - 1] - mean);
+  return width > 0 ? s.frequency[best] / width : 0.0;
+}
+
+double lowest_peak_frequency(const Spectrum& s, const PeakOptions& o) {
+  return o.min_frequency > 0 ? o.min_frequency : s.resolution() * 1.5;
+}
+
+}  // namespace
+
+SpectralPeak find_peak(const Spectrum& s, const std::vector<double>& x, double dt, const WelchOptions& welch_options,
+                       const PeakOptions& o) {
+  SpectralPeak p;
+  const double fmin = lowest_peak_frequency(s, o);
+  long best = -1;
+  for (long k = 1; k < static_cast<long>(s.power.size()); ++k)
+    if (s.frequency[k] >= fmin && (o.max_frequency <= 0 || s.frequency[k] <= o.max_frequency) &&
+        (best < 0 || s.power[k] > s.power[best]))
+      best = k;
+  if (best < 0 || !(s.power[best] > 0)) {
+    p.message = "no spectral power above the lowest frequencies";
+    return p;
   }
-  const double r = var > 0 ? std::clamp(cov / var, -0.999, 0.999) : 0.0;
-  const double sd = std::sqrt(var / n), noise = sd * std::sqrt(1.0 - r * r);
-  std::mt19937_64 rng(o.seed);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  p.found = true;
+  p.frequency = s.frequency[best];
+  p.period = 1.0 / p.frequency;
+  p.power = s.power[best];
+  p.q = quality_factor(s, best);
+  Ar1Surrogates red(x, o.seed);
   std::vector<double> at_peak;
-  std::vector<double> y(x.size());
-  for (int m = 0; m < o.surrogates; ++m) {
-    y[0] = sd * gauss(rng);
-    for (std::size_t t = 1; t < y.size(); ++t) y[t] = r * y[t - 1] + noise * gauss(rng);
-    at_peak.push_back(welch(y, dt, s.segment, welch_options.overlap, welch_options.window).power[best]);
-  }
+  for (int m = 0; m < o.surrogates; ++m)
+    at_peak.push_back(welch(red.next(), dt, s.segment, welch_options.overlap, welch_options.window).power[best]);
   p.surrogates = o.surrogates;
   if (!at_peak.empty()) {
     std::sort(at_peak.begin(), at_peak.end());

@@ -44,12 +44,17 @@ struct SpectralPeak {
 
 struct PeakOptions {
   double min_frequency = 0;   // ignore lower frequencies (default: the second bin)
+  double max_frequency = 0;   // ignore higher frequencies (default: none; e.g. 1/burst duration)
   int surrogates = 200;
   std::uint64_t seed = 1;
 };
 
-// The highest bin above min_frequency, its Q from the half-power crossings (linear
-// interpolation), and its significance against AR(1) surrogates of x.
+// The highest bin in [min_frequency, max_frequency], its Q from the half-power crossings
+// (linear interpolation), and its significance against AR(1) surrogates of x at that bin.
+// A regular relaxation oscillation (bursts every ~P, small CV) puts the highest bin near 1/P
+// above red noise; Poisson-like bursts give a red spectrum whose highest bin is the lowest
+// one searched, with p ~ U(0, 1) there.  A band that leaves out what cannot be the answer
+// (periods shorter than a burst lasts) keeps the many high-frequency bins out of the search.
 SpectralPeak find_peak(const Spectrum& s, const std::vector<double>& x, double sample_interval,
                        const WelchOptions& welch, const PeakOptions& options = {});
 

@@ -226,10 +226,13 @@ std::string to_toml(const Scene& s) {
   }
   if (s.analysis) {
     w.header("[analysis]");
-    w.key("burst_threshold", num(s.analysis->burst_threshold), "x baseline E_Hh");
-    w.key("burst_hysteresis", num(s.analysis->burst_hysteresis), "x baseline E_Hh");
+    const bool median = s.analysis->burst_reference == BurstReference::median;
+    w.key("burst_reference", median ? "\"median\"" : "\"fixed_point\"", "what the burst levels multiply");
+    w.key("burst_threshold", num(s.analysis->burst_threshold), median ? "x median E_Hh" : "x heavy fixed-point E_v");
+    w.key("burst_hysteresis", num(s.analysis->burst_hysteresis), median ? "x median E_Hh" : "x heavy fixed-point E_v");
     w.key("welch_segment", std::to_string(s.analysis->welch_segment), "T");
     w.key("burst_min_gap", std::to_string(s.analysis->burst_min_gap), "T");
+    w.key("psd_min_period", num(s.analysis->psd_min_period), "T");
   }
   return w.str();
 }

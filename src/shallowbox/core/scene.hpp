@@ -134,11 +134,18 @@ struct SimulationSettings {
   long checkpoint_every = 100;  // periods
   bool operator==(const SimulationSettings&) const = default;
 };
+// What burst levels are measured against: E_Hh's median over the run (the quiescent level;
+// the levels are factors > 1), or the vertical energy of the heavy grains' stable fixed point
+// (maps tier; the levels are fractions <= 1: "a burst turns this share of the vertical energy
+// into horizontal energy"), which does not move with the quiescent noise.
+enum class BurstReference { median, fixed_point };
 struct AnalysisSettings {
-  double burst_threshold = 5.0;   // E_Hh above this many times its baseline starts a burst
+  BurstReference burst_reference = BurstReference::median;
+  double burst_threshold = 5.0;   // E_Hh above this many times its reference starts a burst
   double burst_hysteresis = 2.0;  // ... and below this many times ends it
   long welch_segment = 4096;      // periods per Welch segment
   long burst_min_gap = 0;         // bursts closer than this many periods are one
+  double psd_min_period = 100.0;  // T: spectral peaks are sought at periods >= this (a burst's duration)
   bool operator==(const AnalysisSettings&) const = default;
 };
 

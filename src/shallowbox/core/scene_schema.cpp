@@ -495,15 +495,22 @@ SimulationSettings read_simulation(const toml::table& t, Errors& errors) {
 AnalysisSettings read_analysis(const toml::table& t, Errors& errors) {
   TableReader r(t, "analysis", errors);
   AnalysisSettings a;
-  a.burst_threshold = r.number("burst_threshold", a.burst_threshold, greater_than(1.0),
-                               "E_Hh over its baseline that starts a burst");
-  a.burst_hysteresis = r.number("burst_hysteresis", a.burst_hysteresis, greater_than(0.0),
-                                "E_Hh over its baseline that ends a burst; <= burst_threshold");
+  a.burst_reference = static_cast<BurstReference>(
+      r.choice("burst_reference", {"median", "fixed_point"}, static_cast<int>(a.burst_reference)));
+  const bool median = a.burst_reference == BurstReference::median;
+  if (!median) a.burst_threshold = 0.01, a.burst_hysteresis = 0.002;
+  const char* of = median ? "E_Hh over its median" : "E_Hh over the heavy fixed point's vertical energy";
+  a.burst_threshold = r.number("burst_threshold", a.burst_threshold, median ? greater_than(1.0) : left_open(0.0, 1.0),
+                               std::string(of) + " that starts a burst");
+  a.burst_hysteresis = r.number("burst_hysteresis", a.burst_hysteresis, median ? greater_than(0.0) : left_open(0.0, 1.0),
+                                std::string(of) + " that ends a burst; <= burst_threshold");
   if (a.burst_hysteresis > a.burst_threshold)
     if (const toml::node* n = t.get("burst_hysteresis"))
       errors.bad_value(*n, "analysis.burst_hysteresis", "<= analysis.burst_threshold");
   a.welch_segment = r.integer("welch_segment", a.welch_segment, 8, "periods per Welch segment");
   a.burst_min_gap = r.integer("burst_min_gap", a.burst_min_gap, 0, "periods: closer bursts are merged");
+  a.psd_min_period = r.number("psd_min_period", a.psd_min_period, at_least(2.0),
+                              "T: the shortest period at which a spectral peak is sought");
   r.finish();
   return a;
 }

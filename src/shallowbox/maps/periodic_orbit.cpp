@@ -322,4 +322,19 @@ std::vector<PeriodicOrbit> find_periodic_orbits(const SingleGrainModel& m, int p
   return found;
 }
 
+OrbitOptions orbit_options(const Scene& scene) {
+  OrbitOptions o;
+  const MapsSettings settings = scene.maps.value_or(MapsSettings{});
+  o.tolerance = settings.tolerance;
+  o.max_iterations = settings.max_iterations;
+  o.phase_samples = settings.phase_samples;
+  return o;
+}
+
+std::optional<PeriodicOrbit> stable_fixed_point(const Scene& scene, int species, bool gravity) {
+  for (auto& o : find_periodic_orbits(single_grain_model(scene, species, gravity), 1, orbit_options(scene), {"bt"}))
+    if (o.stable()) return std::move(o);
+  return std::nullopt;
+}
+
 }  // namespace shallowbox::maps

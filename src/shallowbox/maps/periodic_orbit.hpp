@@ -92,4 +92,12 @@ std::vector<PeriodicOrbit> find_periodic_orbits(const SingleGrainModel& model, i
                                                 const OrbitOptions& options = {},
                                                 std::vector<std::string> sequences = {});
 
+// Newton and scan settings from the scene's [maps] section (its defaults when absent): the one
+// place a Scene becomes OrbitOptions.
+OrbitOptions orbit_options(const Scene& scene);
+
+// The stable period-1 bottom-lid orbit of one grain of `species` alone in the scene's box
+// (the fixed point of physics.md), found with orbit_options(scene); nullopt if it has none.
+std::optional<PeriodicOrbit> stable_fixed_point(const Scene& scene, int species, bool gravity);
+
 }  // namespace shallowbox::maps

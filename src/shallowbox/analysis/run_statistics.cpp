@@ -1,0 +1,134 @@
+#include "shallowbox/analysis/run_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace shallowbox::analysis {
+
+namespace {
+
+double mean_where(const std::vector<double>& x, const std::vector<std::uint8_t>& mask, bool want) {
+  double s = 0;
+  long n = 0;
+  for (std::size_t t = 0; t < x.size(); ++t)
+    if ((mask[t] != 0) == want && std::isfinite(x[t])) s += x[t], ++n;
+  return n > 0 ? s / static_cast<double>(n) : RunStatistics::undefined;
+}
+
+double mean_of(const std::vector<double>& x, long from, long to) {  // [from, to)
+  double s = 0;
+  long n = 0;
+  for (long t = std::max(0L, from); t < std::min<long>(to, static_cast<long>(x.size())); ++t)
+    if (std::isfinite(x[t])) s += x[t], ++n;
+  return n > 0 ? s / static_cast<double>(n) : RunStatistics::undefined;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  long n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) s += x, ++n;
+  return n > 0 ? s / static_cast<double>(n) : RunStatistics::undefined;
+}
+
+}  // namespace
+
+RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) {
+  const long n = static_cast<long>(x.E_Hh.size());
+  for (const auto* s : {&x.E_Hv, &x.E_Lh, &x.sigma_Hz, &x.delta})
+    if (static_cast<long>(s->size()) != n) throw std::invalid_argument("run_statistics: series of unequal lengths");
+  const bool clusters = !x.cluster_size.empty();
+  if (clusters)
+    for (const auto* s : {&x.cluster_area_fraction, &x.cluster_offset, &x.cluster_light_inside})
+      if (static_cast<long>(s->size()) != n || static_cast<long>(x.cluster_size.size()) != n)
+        throw std::invalid_argument("run_statistics: cluster series of unequal lengths");
+  if (n < 16) throw std::invalid_argument("run_statistics: at least 16 periods are needed");
+
+  RunStatistics r;
+  r.periods = n;
+  r.detection = detect_bursts(x.E_Hh, o.bursts);
+  const auto& bursts = r.detection.bursts;
+  for (const Burst& b : bursts) r.peak_times.push_back(static_cast<double>(b.peak));
+  r.intervals = interval_statistics(r.peak_times);
+  r.burst_rate = static_cast<double>(bursts.size()) / static_cast<double>(n);
+
+  WelchOptions w = o.welch;
+  w.segment = std::min<long>(w.segment, std::max<long>(8, n / 4));
+  r.psd_E_Hh = welch_psd(x.E_Hh, 1.0, w);
+  r.psd_delta = welch_psd(x.delta, 1.0, w);
+  r.peak_E_Hh = find_peak(r.psd_E_Hh, x.E_Hh, 1.0, w, o.peak);
+  r.peak_delta = find_peak(r.psd_delta, x.delta, 1.0, w, o.peak);
+
+  const long max_lag = std::min<long>(o.max_lag, n / 4);
+  const std::vector<double> c = cross_correlation(x.E_Hh, x.sigma_Hz, max_lag);
+  long best = 0;
+  for (long k = 0; k < static_cast<long>(c.size()); ++k)
+    if (std::abs(c[k]) > std::abs(c[best])) best = k;
+  r.xcorr_lag = best - max_lag;
+  r.xcorr_max = c.empty() ? 0.0 : c[best];
+
+  const auto& quiet = r.detection.quiescent;
+  r.E_Hv_between = mean_where(x.E_Hv, quiet, true);
+  r.E_Hv_in = mean_where(x.E_Hv, quiet, false);
+  r.sigma_Hz_between = mean_where(x.sigma_Hz, quiet, true);
+  r.sigma_Hz_in = mean_where(x.sigma_Hz, quiet, false);
+  r.delta_between = mean_where(x.delta, quiet, true);
+  if (clusters) {
+    r.cluster_size_between = mean_where(x.cluster_size, quiet, true);
+    r.cluster_area_fraction_between = mean_where(x.cluster_area_fraction, quiet, true);
+    r.cluster_offset_between = mean_where(x.cluster_offset, quiet, true);
+    r.light_inside_between = mean_where(x.cluster_light_inside, quiet, true);
+  }
+
+  // Before each burst, and its sigma_Hz jump.
+  std::vector<double> jumps, lh, hh, area, inside, recompaction, wait;
+  for (std::size_t k = 0; k < bursts.size(); ++k) {
+    const Burst& b = bursts[k];
+    const long from = std::max(b.start - o.before_window, k > 0 ? bursts[k - 1].end : 0L);
+    if (from >= b.start) continue;
+    lh.push_back(mean_of(x.E_Lh, from, b.start));
+    hh.push_back(mean_of(x.E_Hh, from, b.start));
+    const double sz_before = mean_of(x.sigma_Hz, from, b.start);
+    double sz_max = 0;
+    for (long t = b.start; t < b.end; ++t) sz_max = std::max(sz_max, x.sigma_Hz[t]);
+    if (sz_before > 0) jumps.push_back(sz_max / sz_before);
+    if (clusters) {
+      area.push_back(mean_of(x.cluster_area_fraction, from, b.start));
+      inside.push_back(mean_of(x.cluster_light_inside, from, b.start));
+    }
+    if (k + 1 == bursts.size()) continue;
+    // Re-compaction after this burst, before the next one starts.
+    const long next = bursts[k + 1].start;
+    const double before = mean_of(x.delta, from, b.start);
+    long top = b.start;
+    for (long t = b.start; t < next; ++t)
+      if (x.delta[t] > x.delta[top]) top = t;
+    const double level = before + o.recompaction_level * (x.delta[top] - before);
+    long back = -1;
+    for (long t = top; t < next; ++t)
+      if (x.delta[t] <= level) {
+        back = t;
+        break;
+      }
+    if (back < 0) {
+      ++r.bursts_before_recompaction;
+      recompaction.push_back(static_cast<double>(next - b.peak));
+      wait.push_back(0.0);
+    } else {
+      ++r.recompactions;
+      recompaction.push_back(static_cast<double>(back - b.peak));
+      wait.push_back(static_cast<double>(next - back));
+    }
+  }
+  r.sigma_Hz_jump = mean_of(jumps);
+  r.E_Lh_before = mean_of(lh);
+  r.E_Hh_before = mean_of(hh);
+  r.cluster_area_fraction_before = mean_of(area);
+  r.light_inside_before = mean_of(inside);
+  r.recompaction_time = mean_of(recompaction);
+  r.wait_after_recompaction = mean_of(wait);
+  return r;
+}
+
+}  // namespace shallowbox::analysis

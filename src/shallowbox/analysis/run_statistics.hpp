@@ -1,0 +1,74 @@
+#pragma once
+// The bursts of one run and what goes with them, from its per-period series (simulator or any
+// source with the same observables): when they come and how regularly (rate, intervals,
+// spectra), what the heavy grains do between and in them (E_Hv against the fixed point,
+// sigma_Hz), what precedes them (the light grains' horizontal energy against the heavy
+// grains', the cluster), and whether they wait for the cluster to re-compact
+// (recompression-limited) or for a trigger after it has (trigger-limited).
+//
+// Definitions (docs/analysis.md):
+//  - bursts: analysis::detect_bursts on E_Hh; rate = bursts / periods; intervals between peaks.
+//  - spectra: Welch PSD of E_Hh and of delta, the peak searched in [peak.min_frequency,
+//    peak.max_frequency] (find_peak), significant when its AR(1) p-value < 0.05.
+//  - "before" a burst: the `before_window` periods before its start (clipped at the previous
+//    burst's end and the series start).  sigma_Hz_jump: max sigma_Hz within the burst over its
+//    mean before it, averaged over bursts.
+//  - re-compaction: after burst k's peak, the first period where delta has fallen back to
+//    delta_before + recompaction_level (delta_max - delta_before), delta_max being the largest
+//    delta from the burst's start until the next burst; recompaction_time = that period - the
+//    peak; wait_after = the next burst's start - that period (0 and counted in
+//    bursts_before_recompaction when the next burst came first).  Only bursts followed by
+//    another one count.
+// Units: times in samples (periods T), energies and lengths as the series.
+
+#include <limits>
+#include <vector>
+
+#include "shallowbox/analysis/events.hpp"
+#include "shallowbox/analysis/spectrum.hpp"
+#include "shallowbox/analysis/statistics.hpp"
+
+namespace shallowbox::analysis {
+
+struct RunSeries {
+  std::vector<double> E_Hh, E_Hv, E_Lh, sigma_Hz, delta;  // required, equal lengths
+  // Largest heavy cluster (edmd/heavy_cluster.hpp); empty for a run without them.
+  std::vector<double> cluster_size, cluster_area_fraction, cluster_offset, cluster_light_inside;
+};
+
+struct RunStatisticsOptions {
+  BurstOptions bursts;
+  WelchOptions welch;       // segment shortened to a quarter of the series at most
+  PeakOptions peak;
+  long max_lag = 200;       // periods, cross-correlation E_Hh - sigma_Hz
+  long before_window = 20;  // periods
+  double recompaction_level = 0.1;
+};
+
+struct RunStatistics {
+  static constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
+  long periods = 0;
+  BurstDetection detection;
+  std::vector<double> peak_times;  // samples
+  IntervalStatistics intervals;    // of the peaks (>= 3 bursts for mean, cv)
+  double burst_rate = 0;           // per period
+  Spectrum psd_E_Hh, psd_delta;
+  SpectralPeak peak_E_Hh, peak_delta;
+  long xcorr_lag = 0;              // corr(E_Hh(t), sigma_Hz(t + lag)) largest in |r| here
+  double xcorr_max = 0;
+  double E_Hv_between = undefined, E_Hv_in = undefined, sigma_Hz_between = undefined, sigma_Hz_in = undefined,
+         delta_between = undefined;
+  double sigma_Hz_jump = undefined, E_Lh_before = undefined, E_Hh_before = undefined;
+  double cluster_size_between = undefined, cluster_area_fraction_between = undefined, cluster_offset_between = undefined,
+         light_inside_between = undefined, cluster_area_fraction_before = undefined, light_inside_before = undefined;
+  double recompaction_time = undefined, wait_after_recompaction = undefined;  // means over bursts, periods
+  long bursts_before_recompaction = 0, recompactions = 0;
+  bool cv_defined() const { return intervals.events >= 3; }
+  bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }
+};
+
+// Throws std::invalid_argument for series of unequal lengths, fewer than 16 samples, or bad
+// burst or Welch options.
+RunStatistics run_statistics(const RunSeries& series, const RunStatisticsOptions& options = {});
+
+}  // namespace shallowbox::analysis

@@ -1,0 +1,17 @@
+#pragma once
+// One simulation of a scene into a run directory, as `shallowbox simulate` does it (shared
+// with `sweep`): scene.toml, observables.h5 and checkpoint.bin (kept with the one before it)
+// every [simulation] checkpoint_every periods and at the end, snapshots every snapshot_every,
+// summary.json.  Bad scenes and checkpoints that are not this run's are BadInput.
+#include <filesystem>
+
+#include "shallowbox/core/scene.hpp"
+
+namespace shallowbox::cli {
+
+// Fresh, or resumed from dir/checkpoint.bin to scene.simulation->periods.  quiet: no progress
+// on the terminal and no summary line (a caller running several at once reports its own).
+// Returns 0, or 1 if the run ended with overlapping grains.
+int simulate_one(Scene scene, const std::filesystem::path& dir, bool resuming, bool quiet = false);
+
+}  // namespace shallowbox::cli

@@ -1,0 +1,160 @@
+#include "run_analysis.hpp"
+
+#include <cmath>
+
+#include "cli_common.hpp"
+#include "run_files.hpp"
+#include "shallowbox/maps/periodic_orbit.hpp"
+
+namespace shallowbox::cli {
+
+namespace fs = std::filesystem;
+
+RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surrogates) {
+  const AnalysisSettings settings = scene.analysis.value_or(AnalysisSettings{});
+  RunAnalysis a;
+  a.reference = settings.burst_reference;
+  analysis::BurstOptions& b = a.options.bursts;
+  b.threshold = levels.threshold.value_or(settings.burst_threshold);
+  b.hysteresis = levels.hysteresis.value_or(settings.burst_hysteresis);
+  b.min_gap = levels.min_gap.value_or(settings.burst_min_gap);
+  const bool median = a.reference == BurstReference::median;
+  if (median && !(b.threshold > 1.0))
+    throw BadInput("--threshold " + number_text(b.threshold) + ": expected > 1 (a multiple of E_Hh's median)");
+  if (!median && !(b.threshold > 0.0 && b.threshold <= 1.0 && b.hysteresis <= 1.0))
+    throw BadInput("--threshold " + number_text(b.threshold) + ", --hysteresis " + number_text(b.hysteresis) +
+                   ": expected 0 < levels <= 1 (fractions of the heavy fixed point's vertical energy, burst_reference = "
+                   "\"fixed_point\")");
+  if (!(b.hysteresis > 0.0) || b.hysteresis > b.threshold)
+    throw BadInput("--hysteresis " + number_text(b.hysteresis) + ": expected 0 < hysteresis <= the threshold " +
+                   number_text(b.threshold));
+  const int heavy = scene.species_index("heavy");
+  if (heavy >= 0 && scene.box.has_plates())
+    if (const auto o = maps::stable_fixed_point(scene, heavy, scene.drive.gravity)) a.fixed_point_energy = o->vertical_energy;
+  if (!median) {
+    if (!a.fixed_point_energy)
+      throw BadInput("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
+    b.baseline = *a.fixed_point_energy;
+  }
+  a.options.welch.segment = settings.welch_segment;
+  a.options.peak.max_frequency = 1.0 / settings.psd_min_period;
+  a.options.peak.surrogates = surrogates;
+  return a;
+}
+
+namespace {
+void drop(std::vector<double>& v, long skip) {
+  v.erase(v.begin(), v.begin() + std::min<long>(skip, static_cast<long>(v.size())));
+}
+void check_length(long n, long skip) {
+  if (n - skip < 16)
+    throw BadInput("--skip " + std::to_string(skip) + ": the run has " + std::to_string(n) +
+                   " periods; at least 16 must remain for an analysis");
+}
+}  // namespace
+
+analysis::RunSeries read_run_series(const fs::path& dir, long skip) {
+  const fs::path table = dir / "observables.h5";
+  analysis::RunSeries s;
+  s.E_Hh = read_column(table, "E_Hh");
+  check_length(static_cast<long>(s.E_Hh.size()), skip);
+  s.E_Hv = read_column(table, "E_Hv");
+  s.E_Lh = read_column(table, "E_Lh");
+  s.sigma_Hz = read_column(table, "sigma_Hz");
+  s.delta = read_column(table, "delta");
+  if (has_column(table, "cluster_size")) {
+    s.cluster_size = read_column(table, "cluster_size");
+    s.cluster_area_fraction = read_column(table, "cluster_area_fraction");
+    s.cluster_offset = read_column(table, "cluster_offset");
+    s.cluster_light_inside = read_column(table, "cluster_light_inside");
+  }
+  for (auto* v : {&s.E_Hh, &s.E_Hv, &s.E_Lh, &s.sigma_Hz, &s.delta, &s.cluster_size, &s.cluster_area_fraction,
+                  &s.cluster_offset, &s.cluster_light_inside})
+    drop(*v, skip);
+  return s;
+}
+
+analysis::RunSeries run_series(const std::vector<edmd::PeriodObservables>& rows, long skip) {
+  check_length(static_cast<long>(rows.size()), skip);
+  analysis::RunSeries s;
+  for (std::size_t t = static_cast<std::size_t>(skip); t < rows.size(); ++t) {
+    const auto& r = rows[t];
+    s.E_Hh.push_back(r.E_Hh), s.E_Hv.push_back(r.E_Hv), s.E_Lh.push_back(r.E_Lh), s.sigma_Hz.push_back(r.sigma_Hz);
+    s.delta.push_back(r.delta);
+    s.cluster_size.push_back(static_cast<double>(r.cluster_size));
+    s.cluster_area_fraction.push_back(r.cluster_area_fraction);
+    s.cluster_offset.push_back(r.cluster_offset);
+    s.cluster_light_inside.push_back(static_cast<double>(r.cluster_light_inside));
+  }
+  return s;
+}
+
+nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAnalysis& a, long skip) {
+  using nlohmann::json;
+  auto opt = [](bool ok, double x) { return ok ? number_or_null(x) : json(nullptr); };
+  json list = json::array();
+  for (const auto& b : s.detection.bursts)
+    list.push_back({{"start", b.start + skip}, {"peak", b.peak + skip}, {"end", b.end + skip}, {"peak_E_Hh", b.peak_value},
+                    {"size", b.size}});
+  const bool cv = s.cv_defined();
+  json out = {
+      {"periods", s.periods},
+      {"skipped_periods", skip},
+      {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}, {"length", "sigma"}, {"rate", "1/T"}}},
+      {"burst_reference", a.reference == BurstReference::median ? "median" : "fixed_point"},
+      {"burst_threshold", a.options.bursts.threshold},
+      {"burst_hysteresis", a.options.bursts.hysteresis},
+      {"burst_min_gap", a.options.bursts.min_gap},
+      {"E_Hh_baseline", s.detection.baseline},
+      {"bursts", static_cast<long>(s.detection.bursts.size())},
+      {"burst_rate", s.burst_rate},
+      {"burst_list", list},
+      {"mean_period", opt(cv, s.intervals.mean)},
+      {"cv", opt(cv, s.intervals.cv)},
+      {"lv", opt(s.intervals.events >= 4, s.intervals.lv)},
+      {"fano", opt(cv && s.intervals.fano > 0, s.intervals.fano)},
+      {"fano_window", s.intervals.fano_window},
+      {"psd_segment", s.psd_delta.segment},
+      {"psd_segments", s.psd_delta.segments},
+      {"psd_min_period", 1.0 / a.options.peak.max_frequency},
+      {"psd_peak_period", opt(s.peak_E_Hh.found, s.peak_E_Hh.period)},
+      {"psd_peak_q", opt(s.peak_E_Hh.found, s.peak_E_Hh.q)},
+      {"psd_peak_p_value", opt(s.peak_E_Hh.found, s.peak_E_Hh.surrogate_p)},
+      {"psd_peak_significant", s.peak_E_Hh.found && s.peak_E_Hh.surrogate_p < 0.05},
+      {"psd_delta_peak_period", opt(s.peak_delta.found, s.peak_delta.period)},
+      {"psd_delta_peak_q", opt(s.peak_delta.found, s.peak_delta.q)},
+      {"psd_delta_peak_p_value", opt(s.peak_delta.found, s.peak_delta.surrogate_p)},
+      {"psd_delta_peak_significant", s.psd_delta_significant()},
+      {"psd_note", "Welch PSD (Hann, 50% overlap); the peak is the highest bin with period in [psd_min_period, segment/1.5], "
+                   "its p-value against " + std::to_string(a.options.peak.surrogates) +
+                   " AR(1) surrogates at that bin; significant when p < 0.05"},
+      {"xcorr_lag", s.xcorr_lag},
+      {"xcorr_max", s.xcorr_max},
+      {"xcorr_note", "corr(E_Hh(t), sigma_Hz(t + lag)), lag in T, largest |r| within +-" + std::to_string(a.options.max_lag)},
+      {"E_Hv_between_bursts", number_or_null(s.E_Hv_between)},
+      {"E_Hv_in_bursts", number_or_null(s.E_Hv_in)},
+      {"fixed_point_energy", a.fixed_point_energy ? json(*a.fixed_point_energy) : json(nullptr)},
+      {"fixed_point_note", "stable period-1 bt orbit of one heavy grain (maps tier, with gravity if the scene has it)"},
+      {"sigma_Hz_between_bursts", number_or_null(s.sigma_Hz_between)},
+      {"sigma_Hz_in_bursts", number_or_null(s.sigma_Hz_in)},
+      {"sigma_Hz_jump", number_or_null(s.sigma_Hz_jump)},
+      {"delta_between_bursts", number_or_null(s.delta_between)},
+      {"E_Lh_before_bursts", number_or_null(s.E_Lh_before)},
+      {"E_Hh_before_bursts", number_or_null(s.E_Hh_before)},
+      {"before_window", a.options.before_window},
+      {"cluster_size_between_bursts", number_or_null(s.cluster_size_between)},
+      {"cluster_area_fraction_between_bursts", number_or_null(s.cluster_area_fraction_between)},
+      {"cluster_offset_between_bursts", number_or_null(s.cluster_offset_between)},
+      {"light_inside_between_bursts", number_or_null(s.light_inside_between)},
+      {"cluster_area_fraction_before_bursts", number_or_null(s.cluster_area_fraction_before)},
+      {"light_inside_before_bursts", number_or_null(s.light_inside_before)},
+      {"recompaction_time", number_or_null(s.recompaction_time)},
+      {"wait_after_recompaction", number_or_null(s.wait_after_recompaction)},
+      {"bursts_before_recompaction", s.bursts_before_recompaction},
+      {"recompaction_note", "after a burst's peak, periods until delta is back within " +
+                                number_text(a.options.recompaction_level) +
+                                " of its jump above its level before the burst; then the wait for the next burst"}};
+  return out;
+}
+
+}  // namespace shallowbox::cli
