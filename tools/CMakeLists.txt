@@ -16,6 +16,7 @@ add_executable(shallowbox
   commands/calibrate.cpp
   commands/predict.cpp
   commands/validate.cpp
+  commands/sweep.cpp
   mpi_ranks.cpp)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
@@ -24,7 +25,15 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shallowbox::edmd shallowbox::analysis shallowbox::lattice shallowbox::calibration hdf5::hdf5 CLI11::CLI11 nlohmann_json::nlohmann_json
                       OpenMP::OpenMP_CXX MPI::MPI_CXX
                       shallowbox_warnings)
-target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}" SHALLOWBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}")
+# The plotting scripts the commands run (Debian's python3-matplotlib) travel with the
+# executable: copied beside it in the build tree, installed to share/shallowbox/plots.
+set(shallowbox_plot_scripts analysis_plots.py sweep_plots.py)
+foreach(script IN LISTS shallowbox_plot_scripts)
+  configure_file(plots/${script} ${CMAKE_CURRENT_BINARY_DIR}/plots/${script} COPYONLY)
+  install(FILES plots/${script} DESTINATION share/shallowbox/plots)
+endforeach()
+install(TARGETS shallowbox RUNTIME DESTINATION bin)
 # Build time: every command includes CLI11 and nlohmann::json (header-only, ~45 % of a
 # command's compile time is parsing them), so they are parsed once.
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")

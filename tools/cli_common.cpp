@@ -1,3 +1,4 @@
+#include <cstdlib>
 #include "cli_common.hpp"
 
 #include <cmath>
@@ -52,6 +53,29 @@ maps::ScanAxis parse_scan_axis(const std::string& text) {
     }
   }
   throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT, e.g. drive.amplitude=0.02:0.2:1000 (1 <= COUNT <= 100000)");
+}
+
+std::filesystem::path plot_script(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  for (const fs::path& candidate : {exe.parent_path() / "plots" / name, exe.parent_path().parent_path() / "share" / "shallowbox" / "plots" / name})
+    if (fs::exists(candidate, ec)) return candidate;
+  return {};
+}
+
+bool run_plot_script(const std::string& name, const std::vector<std::string>& args) {
+  const std::filesystem::path script = plot_script(name);
+  if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) return false;
+  auto quoted = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string command = "/usr/bin/python3 " + quoted(script.string());
+  for (const auto& a : args) command += " " + quoted(a);
+  return std::system((command + " > /dev/null 2>&1").c_str()) == 0;
 }
 
 }  // namespace shallowbox::cli

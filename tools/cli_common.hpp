@@ -3,6 +3,7 @@
 // and the exit-status convention (0 ok, 1 run-time failure, 2 bad input).
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
@@ -44,6 +45,14 @@ int species_or_throw(const Scene& scene, const std::string& name);
 // A scan axis KEY=FROM:TO:COUNT (1 <= COUNT <= 100000), or BadInput saying so.
 maps::ScanAxis parse_scan_axis(const std::string& text);
 
+// A plotting script shipped with the executable (tools/plots/NAME in the source tree): the
+// copy beside the executable in the build tree (tools/plots/NAME), else the installed one
+// (PREFIX/share/shallowbox/plots/NAME); empty if neither exists.
+std::filesystem::path plot_script(const std::string& name);
+// Runs /usr/bin/python3 SCRIPT ARGS... quietly; true on success.  false (nothing drawn) when
+// there is no Debian python3 or no script.
+bool run_plot_script(const std::string& name, const std::vector<std::string>& args);
+
 // Each command registers itself with a callback that returns the exit status.
 using CommandRunner = std::function<int()>;
 void register_check(CLI::App& app, CommandRunner& run);
@@ -59,5 +68,6 @@ void register_ladder(CLI::App& app, CommandRunner& run);
 void register_calibrate(CLI::App& app, CommandRunner& run);
 void register_predict(CLI::App& app, CommandRunner& run);
 void register_validate(CLI::App& app, CommandRunner& run);
+void register_sweep(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -109,15 +109,9 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
 
       out["plots"] = nullptr;
       if (!a->no_plots) {
-        const std::string script = std::string(SHALLOWBOX_SOURCE_DIR) + "/tools/plots/analysis_plots.py";
-        if (fs::exists("/usr/bin/python3") && fs::exists(script)) {
-          write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
-          const std::string command = "/usr/bin/python3 '" + script + "' '" + dir.string() + "' > /dev/null 2>&1";
-          if (std::system(command.c_str()) == 0) out["plots"] = {"timeseries.png", "spectrum.png"};
-          else out["plots_note"] = "plotting failed (python3-matplotlib and python3-h5py needed)";
-        } else {
-          out["plots_note"] = "no /usr/bin/python3 or plotting script: figures not drawn";
-        }
+        write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
+        if (run_plot_script("analysis_plots.py", {dir.string()})) out["plots"] = {"timeseries.png", "spectrum.png"};
+        else out["plots_note"] = "figures not drawn (needs /usr/bin/python3 with python3-matplotlib and python3-h5py)";
       }
       write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
       if (a->json) {

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The simulator campaign behind docs/REGIME.md: where in the space the paper leaves open does
+# the full simulator show the paper's S2 bursts (a PSD(delta) peak near 400 T at A = 0.062,
+# none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
+# kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
+#   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split (see below), or all
+# Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
+# observables.h5 (with the cluster diagnostics) and analysis.json.
+# Environment: SB (default build/release/tools/shallowbox).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+sb=${SB:-build/release/tools/shallowbox}
+out=runs/regime
+mkdir -p "$out"
+# Bursts measured against the heavy fixed point (docs/analysis.md): one starts when the heavy
+# grains' mean horizontal energy exceeds 1 % of their fixed-point vertical energy and ends below
+# 0.3 %; closer than 50 T they are one.  The first 2000 T (mixing, first clustering) left out.
+levels="--set analysis.burst_reference=fixed_point --set analysis.burst_threshold=0.01
+        --set analysis.burst_hysteresis=0.003 --set analysis.burst_min_gap=50 --set analysis.welch_segment=4096
+        --skip 2000"
+b_H=species.heavy.tangential_restitution
+b_L=species.light.tangential_restitution
+stage() {
+  local name=$1; shift
+  echo "== $name"
+  "$sb" sweep models/S2_A0.062.toml $levels "$@" --out "$out/$name" | tee -a "$out/$name.log"
+}
+for s in "$@"; do
+  case "$s" in
+    beta_both|all)
+      # Both species' beta0 (the sign question) x the bowl's drop (its strength and its
+      # normalisation: 0.005 is the paper's "1 %" read at the corner, 0.01 at the side wall).
+      stage beta_both --param "$b_H+$b_L=-0.95,-0.8,-0.6,-0.4,-0.2,0,0.3,0.6,0.94" \
+        --param box.bowl_drop=0.005,0.01,0.02,0.04 --seeds 1:2 --periods 40000 ;;&
+    beta_split|all)
+      # The two species' beta0 apart: the heavy grains' sets their lock and bowl drift, the
+      # light grains' how hot their gas stays.
+      stage beta_split --param "$b_H=-0.5,0,0.3,0.6,0.94" --param "$b_L=-0.9,-0.7,-0.6,-0.45,-0.3,0,0.5,0.97" \
+        --set box.bowl_drop=0.02 --seeds 1:2 --periods 40000 ;;
+    beta_both|beta_split) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split all)" >&2; exit 2 ;;
+  esac
+done
