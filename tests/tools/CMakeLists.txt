@@ -317,3 +317,42 @@ shallowbox_file_test(simulate_ensemble_merges_the_summaries ${sim}/ensemble/ense
   "-DREGEX=\"overlaps\": 0,\n  \"periods\": 20,.*\"seed\": 4,.*\"seed\": 5,.*\"seeds\": \\[\n    4,\n    5\n  \\]")
 shallowbox_cli_test(simulate_bad_seeds_exit_2 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --seeds 5:4 --out ${sim}/ens_bad
   STDERR "--seeds 5:4: expected FIRST:LAST with 0 <= FIRST <= LAST")
+
+# sweep: a 2 x 2 grid x 2 seeds of short runs; every run a resumable simulate run; the CSV has a
+# row per run and per cell; a rerun keeps what is done; a directory of another sweep, a bad
+# cell and a bad axis are refused (exit 2) before anything runs.
+set(sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep)
+add_test(NAME cli.sweep_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${sweep})
+set_tests_properties(cli.sweep_clean PROPERTIES FIXTURES_SETUP sweep_clean LABELS fast)
+set(sweep_args sweep ${m}/S2_A0.062.toml --param species.heavy.tangential_restitution=0.3,0.5
+  --param species.light.tangential_restitution+species.heavy.restitution=0.9:0.94:2 --seeds 1:2 --periods 60 --skip 10
+  --checkpoint-every 25 --threads 2 --no-plot --out ${sweep}/grid)
+shallowbox_cli_test(sweep_runs_a_grid_of_seeds 0 ARGS ${sweep_args}
+  STDOUT "4 cells x 2 seeds = 8 runs of 60 T.*8/8 cell_000[0-3] seed [12] .*simulated.*8 runs analysed; written .*sweep.csv")
+set_tests_properties(cli.sweep_runs_a_grid_of_seeds PROPERTIES FIXTURES_REQUIRED sweep_clean)
+shallowbox_cli_test(sweep_rerun_keeps_finished_runs 0 ARGS ${sweep_args} STDOUT "8/8 .*already done")
+set_tests_properties(cli.sweep_rerun_keeps_finished_runs PROPERTIES DEPENDS cli.sweep_runs_a_grid_of_seeds)
+shallowbox_file_test(sweep_csv_has_a_row_per_run_and_per_cell ${sweep}/grid/sweep.csv cli.sweep_runs_a_grid_of_seeds
+  "-DREGEX=^kind,cell,species.heavy.tangential_restitution,species.light.tangential_restitution\\+species.heavy.restitution,seed,periods_analysed\\[T\\],bursts,burst_rate\\[1/T\\],mean_period\\[T\\],cv,.*\nrun,0,0.3,0.9,1,50,.*\ncell,3,0.5,0.94,,50,"
+  -DCOUNT_OF=run, -DCOUNT=8)
+shallowbox_file_test(sweep_cell_scenes_carry_both_keys_of_a_linked_axis ${sweep}/grid/cell_0003/seed_2/scene.toml
+  cli.sweep_runs_a_grid_of_seeds "-DREGEX=name = \"light\".*tangential_restitution = 0.94 .*name = \"heavy\".*\nrestitution = 0.94 .*seed = 2")
+add_test(NAME cli.sweep_runs_equal_a_simulate_run_of_the_same_scene
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${sweep}/grid/cell_0000/seed_1/checkpoint.bin ${sweep}/one/checkpoint.bin)
+shallowbox_cli_test(sweep_cell_as_a_simulate_run 0 ARGS simulate ${sweep}/grid/cell_0000/seed_1/scene.toml --out ${sweep}/one
+  STDOUT "60 periods")
+set_tests_properties(cli.sweep_cell_as_a_simulate_run PROPERTIES DEPENDS cli.sweep_runs_a_grid_of_seeds)
+set_tests_properties(cli.sweep_runs_equal_a_simulate_run_of_the_same_scene PROPERTIES LABELS fast
+                     DEPENDS cli.sweep_cell_as_a_simulate_run)
+shallowbox_cli_test(sweep_refuses_a_directory_of_another_sweep 2 NO_STDOUT
+  ARGS sweep ${m}/S2_A0.062.toml --param species.heavy.tangential_restitution=0.3,0.6 --seeds 1:2 --periods 60 --skip 10
+  --out ${sweep}/grid STDERR "holds another sweep")
+set_tests_properties(cli.sweep_refuses_a_directory_of_another_sweep PROPERTIES DEPENDS cli.sweep_runs_a_grid_of_seeds)
+shallowbox_cli_test(sweep_bad_cell_exits_2_before_running 2 NO_STDOUT
+  ARGS sweep ${m}/S2_A0.062.toml --param species.heavy.dynamic_friction=0.02:0.5:2 --seeds 1:1 --periods 60 --skip 10
+  --out ${sweep}/bad STDERR "sweep cell_0001 \\(species.heavy.dynamic_friction = 0.5\\):.*expected species.heavy.dynamic_friction <= static_friction")
+shallowbox_cli_test(sweep_bad_axis_exits_2 2 NO_STDOUT
+  ARGS sweep ${m}/S2_A0.062.toml --param box.height=1.5,x --seeds 1:1 --periods 60 --out ${sweep}/bad2 STDERR "'x' is not a number")
+shallowbox_cli_test(sweep_same_key_twice_exits_2 2 NO_STDOUT
+  ARGS sweep ${m}/S2_A0.062.toml --param box.height=1.5,1.6 --param box.height=1.7 --seeds 1:1 --periods 60 --skip 1
+  --out ${sweep}/bad3 STDERR "the same key on both axes")
