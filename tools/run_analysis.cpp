@@ -28,7 +28,7 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
   if (!(b.hysteresis > 0.0) || b.hysteresis > b.threshold)
     throw BadInput("--hysteresis " + number_text(b.hysteresis) + ": expected 0 < hysteresis <= the threshold " +
                    number_text(b.threshold));
-  const int heavy = scene.species_index("heavy");
+  const int heavy = scene.heavy_species();
   if (heavy >= 0 && scene.box.has_plates())
     if (const auto o = maps::stable_fixed_point(scene, heavy, scene.drive.gravity)) a.fixed_point_energy = o->vertical_energy;
   if (!median) {
@@ -59,7 +59,7 @@ analysis::RunSeries read_run_series(const fs::path& dir, long skip) {
   s.E_Hh = read_column(table, "E_Hh");
   check_length(static_cast<long>(s.E_Hh.size()), skip);
   s.E_Hv = read_column(table, "E_Hv");
-  s.E_Lh = read_column(table, "E_Lh");
+  if (has_column(table, "E_Lh")) s.E_Lh = read_column(table, "E_Lh");  // a lattice run has none
   s.sigma_Hz = read_column(table, "sigma_Hz");
   s.delta = read_column(table, "delta");
   if (has_column(table, "cluster_size")) {

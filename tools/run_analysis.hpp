@@ -31,8 +31,8 @@ struct RunAnalysis {
 // reference in a scene whose heavy species has no stable fixed point.
 RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels = {}, int surrogates = 200);
 
-// The series after the first `skip` periods: from a run directory's observables.h5 (cluster
-// columns when the run has them), or from a run's rows.  BadInput if skip leaves < 16 periods.
+// The series after the first `skip` periods: from a run directory's observables.h5 (E_Lh and
+// the cluster columns when the run has them: a lattice run has neither), or from a run's rows.  BadInput if skip leaves < 16 periods.
 analysis::RunSeries read_run_series(const std::filesystem::path& dir, long skip);
 analysis::RunSeries run_series(const std::vector<edmd::PeriodObservables>& rows, long skip);
 

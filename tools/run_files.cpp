@@ -187,6 +187,7 @@ void write_snapshot(const fs::path& path, const Snapshot& s) {
   real_attribute(out.file, "length_z", s.box(2));
   string_attribute(out.file, "periodic", std::string(s.periodic_xy ? "T T " : "F F ") + (s.periodic_z ? "T" : "F"));
   string_attribute(out.file, "species_names", join(s.species_names));
+  string_attribute(out.file, "species_roles", join(s.species_roles));
   out.finish();
 }
 
@@ -216,6 +217,13 @@ Snapshot read_snapshot(const fs::path& path) {
   s.periodic_z = !periodic.empty() && periodic.back() == 'T';
   std::stringstream names(read_string_attribute(in.file, "species_names"));
   for (std::string name; std::getline(names, name, ',');) s.species_names.push_back(name);
+  // Roles (snapshots written before roles existed: by name, as runs then did).
+  std::stringstream roles(read_string_attribute(in.file, "species_roles"));
+  for (std::string role; std::getline(roles, role, ',');) s.species_roles.push_back(role);
+  if (s.species_roles.size() != s.species_names.size()) {
+    s.species_roles.clear();
+    for (const auto& n : s.species_names) s.species_roles.push_back(n == "heavy" || n == "light" ? n : "none");
+  }
   if (s.species.size() != s.position.size()) throw std::runtime_error(path.string() + ": species and positions differ in length");
   for (int k : s.species)
     if (k < 0 || static_cast<std::size_t>(k) >= s.species_names.size())
@@ -254,8 +262,8 @@ std::string top_view_svg(const Snapshot& s, double scale) {
     << s.box(1) * scale << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"" << (s.periodic_xy ? " stroke-dasharray=\"4 3\"" : "")
     << "/>\n";
   auto colour = [&](int k) {
-    const std::string& name = s.species_names[k];
-    return name == "heavy" ? "#1f4fd8" : name == "light" ? "#d81f1f" : "#888888";
+    const std::string& role = s.species_roles[k];
+    return role == "heavy" ? "#1f4fd8" : role == "light" ? "#d81f1f" : "#888888";
   };
   // Lower grains first, so the picture shows what a camera above the lid sees.
   std::vector<std::size_t> order(s.position.size());
@@ -265,7 +273,7 @@ std::string top_view_svg(const Snapshot& s, double scale) {
     o << "<circle cx=\"" << X(s.position[i](0)) << "\" cy=\"" << Y(s.position[i](1)) << "\" r=\"" << 0.5 * scale
       << "\" fill=\"" << colour(s.species[i]) << "\" stroke=\"black\" stroke-width=\"0.3\"/>\n";
   long counts[3] = {0, 0, 0};
-  for (int k : s.species) ++counts[s.species_names[k] == "heavy" ? 0 : s.species_names[k] == "light" ? 1 : 2];
+  for (int k : s.species) ++counts[s.species_roles[k] == "heavy" ? 0 : s.species_roles[k] == "light" ? 1 : 2];
   o << "<text x=\"" << X(0) << "\" y=\"" << height - 8 << "\" font-family=\"sans-serif\" font-size=\"13\">period "
     << s.period << " (t = " << s.time << ' ' << s.time_unit << "): " << counts[0] << " heavy (blue), " << counts[1]
     << " light (red)" << (counts[2] ? ", " + std::to_string(counts[2]) + " other (grey)" : "") << "; top view, sigma = "

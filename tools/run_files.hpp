@@ -36,6 +36,7 @@ struct Snapshot {
   Eigen::Vector3d box = Eigen::Vector3d::Zero();  // L_x, L_y, L_z (shallow: the height)
   bool periodic_xy = false, periodic_z = false;
   std::vector<std::string> species_names;
+  std::vector<std::string> species_roles;  // "heavy", "light" or "none" per species (Scene's roles)
   std::vector<double> species_masses;
   std::vector<Eigen::Vector3d> position, velocity, spin;
   std::vector<int> species;
@@ -44,8 +45,8 @@ void write_snapshot(const std::filesystem::path& path, const Snapshot& s);  // H
 Snapshot read_snapshot(const std::filesystem::path& path);                // HDF5
 // Extended XYZ (one frame): Lattice, Properties=species:S:1:pos:R:3:velo:R:3:spin:R:3:mass:R:1.
 void write_extended_xyz(const std::filesystem::path& path, const Snapshot& s);
-// Top view (x right, y up), grains as discs of diameter sigma: species "heavy" blue,
-// "light" red (as the paper's Figure 1), any other grey; the box outline; a caption.
+// Top view (x right, y up), grains as discs of diameter sigma: the heavy species blue, the
+// light one red (as the paper's Figure 1), any other grey; the box outline; a caption.
 std::string top_view_svg(const Snapshot& s, double pixels_per_sigma = 12.0);
 
 }  // namespace shallowbox::cli

@@ -376,3 +376,38 @@ TEST(SceneBadInput, PeriodicGasBoxRefusesPlatesFrictionCollapseRulesAndSmallSide
   EXPECT_REJECTED_WITH(replace(gas, "kind = \"periodic_3d\"", "kind = \"torus\""),
                        "box.kind = \"torus\": expected one of \"shallow\", \"periodic_3d\"");
 }
+
+TEST(SceneRoles, TheHeaviestSpeciesIsHeavyAndTheLightestLightWhateverTheirNames) {
+  const std::string named = replace(replace(minimal, "name = \"light\"", "name = \"polyamide\""), "name = \"heavy\"", "name = \"steel\"");
+  const Scene s = parse_scene(named, "steel.toml");
+  EXPECT_EQ(s.heavy_species(), s.species_index("steel"));
+  EXPECT_EQ(s.light_species(), s.species_index("polyamide"));
+  // The resolved scene states the roles, and reloads to the same scene.
+  EXPECT_NE(to_toml(s).find("role = \"heavy\""), std::string::npos);
+  EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
+}
+
+TEST(SceneRoles, ExplicitRolesWinAndEachRoleIsGivenOnce) {
+  // The lighter species declared "heavy": the scene says so, the loader follows.
+  const std::string swapped = replace(replace(minimal, "count = 10\n", "count = 10\nrole = \"heavy\"\n"), "count = 5\n",
+                                      "count = 5\nrole = \"light\"\n");
+  const Scene s = parse_scene(swapped, "swapped.toml");
+  EXPECT_EQ(s.heavy_species(), s.species_index("light"));
+  EXPECT_EQ(s.light_species(), s.species_index("heavy"));
+  const std::string twice = replace(replace(minimal, "count = 10\n", "count = 10\nrole = \"heavy\"\n"), "count = 5\n",
+                                    "count = 5\nrole = \"heavy\"\n");
+  EXPECT_REJECTED_WITH(twice, "species.heavy.role = \"heavy\": expected a role no other species has (species.light is already \"heavy\")");
+  EXPECT_REJECTED_WITH(replace(minimal, "count = 5\n", "count = 5\nrole = \"big\"\n"),
+                       "species.heavy.role = \"big\": expected one of \"none\", \"heavy\", \"light\"");
+}
+
+TEST(SceneRoles, EqualMassesFallBackToTheNamesAndOtherwiseHaveNoRoles) {
+  const Scene equal = parse_scene(replace(minimal, "mass = 7.8", "mass = 1.0"), "equal.toml");
+  EXPECT_EQ(equal.heavy_species(), equal.species_index("heavy"));
+  EXPECT_EQ(equal.light_species(), equal.species_index("light"));
+  const Scene anonymous = parse_scene(replace(replace(replace(minimal, "mass = 7.8", "mass = 1.0"), "name = \"light\"", "name = \"a\""),
+                                              "name = \"heavy\"", "name = \"b\""),
+                                      "anonymous.toml");
+  EXPECT_EQ(anonymous.heavy_species(), -1);
+  EXPECT_EQ(anonymous.light_species(), -1);
+}

@@ -160,8 +160,9 @@ shallowbox_file_test(simulate_failure_state_is_a_readable_snapshot ${sim}/collap
   cli.simulate_collapse_saves_the_state_and_exits_1 "-DREGEX=^461\nLattice=" -DCOUNT_OF=light -DCOUNT=291)
 
 # analyze: the documented JSON fields from a simulate run; plots drawn with Debian's python.
+# (40 periods hold no period of 100 T or more, the shortest a peak is sought at: no peak.)
 shallowbox_cli_test(analyze_json_has_the_documented_fields 0 ARGS analyze ${sim}/straight --json --surrogates 20
-  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_peak_period\": [0-9.]+,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"xcorr_lag\": -?[0-9]+")
+  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"xcorr_lag\": -?[0-9]+")
 set_tests_properties(cli.analyze_json_has_the_documented_fields PROPERTIES DEPENDS cli.simulate_s2)
 shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cli.analyze_json_has_the_documented_fields
   "-DREGEX=^# Welch PSD of E_Hh and of delta: frequency in 1/T.*\nfrequency,power,power_delta\n0,")
@@ -356,3 +357,23 @@ shallowbox_cli_test(sweep_bad_axis_exits_2 2 NO_STDOUT
 shallowbox_cli_test(sweep_same_key_twice_exits_2 2 NO_STDOUT
   ARGS sweep ${m}/S2_A0.062.toml --param box.height=1.5,1.6 --param box.height=1.7 --seeds 1:1 --periods 60 --skip 1
   --out ${sweep}/bad3 STDERR "the same key on both axes")
+
+# Species by role: the S2 scene with its species called steel and polyamide runs every
+# command as before (roles by mass), with the heavy observables filled.
+file(READ ${m}/S2_A0.062.toml s2_text)
+string(REPLACE "name = \"heavy\"" "name = \"steel\"" s2_text "${s2_text}")
+string(REPLACE "name = \"light\"" "name = \"polyamide\"" s2_text "${s2_text}")
+set(steel ${CMAKE_CURRENT_BINARY_DIR}/S2_steel_polyamide.toml)
+file(WRITE ${steel} "${s2_text}")
+shallowbox_cli_test(roles_fixed_point_of_the_heavy_role 0 ARGS fixed-point ${steel} --species heavy --no-gravity
+  STDOUT "bt .* 0\\.32[0-9]+ ")
+shallowbox_cli_test(roles_simulate_renamed_species 0 ARGS simulate ${steel} --periods 30 --out ${sim}/steel
+  STDOUT "30 periods")
+set_tests_properties(cli.roles_simulate_renamed_species PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_cli_test(roles_analyze_sees_the_heavy_grains 0 ARGS analyze ${sim}/steel --json --no-plots
+  STDOUT "\"E_Hv_between_bursts\": 0\\.[1-9].*\"fixed_point_energy\": 0\\.32")
+set_tests_properties(cli.roles_analyze_sees_the_heavy_grains PROPERTIES DEPENDS cli.roles_simulate_renamed_species)
+shallowbox_cli_test(roles_picture_colours_by_role 0 ARGS picture ${sim}/steel/snapshots/snapshot_00000000.h5 --out ${sim}/steel.svg
+  STDOUT "461 grains")
+set_tests_properties(cli.roles_picture_colours_by_role PROPERTIES DEPENDS cli.roles_simulate_renamed_species)
+shallowbox_file_test(roles_picture_has_170_blue_grains ${sim}/steel.svg cli.roles_picture_colours_by_role "-DCOUNT_OF=#1f4fd8" -DCOUNT=170)

@@ -99,7 +99,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
           if (entry.path().extension() != ".h5") continue;
           const Snapshot s = read_snapshot(entry.path());
           std::vector<std::uint8_t> is_heavy;
-          for (int k : s.species) is_heavy.push_back(s.species_names[k] == "heavy");
+          for (int k : s.species) is_heavy.push_back(s.species_roles[k] == "heavy");
           seg.push_back({{"period", s.period},
                          {"index", analysis::segregation_index(s.position, is_heavy, s.box(0), s.box(1), s.periodic_xy)}});
         }

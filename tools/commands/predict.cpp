@@ -86,7 +86,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
           f["largest_multiplier"] = largest_modulus(chosen->vertical.multipliers);
           f["largest_transverse_multiplier"] = largest_modulus(chosen->transverse.multipliers);
           f["orbits_found"] = orbits.size();
-          if (scene.species[s].name == "heavy" && chosen->stable()) heavy_locks = true;
+          if (static_cast<int>(s) == scene.heavy_species() && chosen->stable()) heavy_locks = true;
         }
         f["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fps.push_back(f);
@@ -97,8 +97,8 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       nlohmann::json b;
       const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
       const bool calibrated = !ls.calibration.empty();
-      if (scene.species_index("heavy") < 0) {
-        b = {{"occur", nullptr}, {"tier", "none"}, {"note", "the scene has no species named heavy: no cluster to burst"}};
+      if (scene.heavy_species() < 0) {
+        b = {{"occur", nullptr}, {"tier", "none"}, {"note", "the scene has no heavy species: no cluster to burst"}};
       } else if (!heavy_locks && !ls.excitation_energy) {
         b = {{"occur", false},
              {"tier", "impact map"},

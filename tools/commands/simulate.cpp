@@ -68,7 +68,10 @@ std::vector<Column> table(const std::vector<edmd::GasObservables>& rows) {
 
 Snapshot base_snapshot(const Scene& scene) {
   Snapshot s;
-  for (const Species& sp : scene.species) s.species_names.push_back(sp.name), s.species_masses.push_back(sp.mass);
+  for (const Species& sp : scene.species) {
+    s.species_names.push_back(sp.name), s.species_masses.push_back(sp.mass);
+    s.species_roles.push_back(sp.role == SpeciesRole::heavy ? "heavy" : sp.role == SpeciesRole::light ? "light" : "none");
+  }
   if (scene.box.has_plates()) {
     s.box = Eigen::Vector3d(scene.box.length_x, scene.box.length_y, scene.box.height);
     s.periodic_xy = scene.box.boundaries == HorizontalBoundary::periodic;

@@ -36,8 +36,10 @@ double mean_of(const std::vector<double>& v) {
 
 RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) {
   const long n = static_cast<long>(x.E_Hh.size());
-  for (const auto* s : {&x.E_Hv, &x.E_Lh, &x.sigma_Hz, &x.delta})
+  for (const auto* s : {&x.E_Hv, &x.sigma_Hz, &x.delta})
     if (static_cast<long>(s->size()) != n) throw std::invalid_argument("run_statistics: series of unequal lengths");
+  const bool light = !x.E_Lh.empty();
+  if (light && static_cast<long>(x.E_Lh.size()) != n) throw std::invalid_argument("run_statistics: E_Lh of another length");
   const bool clusters = !x.cluster_size.empty();
   if (clusters)
     for (const auto* s : {&x.cluster_area_fraction, &x.cluster_offset, &x.cluster_light_inside})
@@ -87,7 +89,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
     const Burst& b = bursts[k];
     const long from = std::max(b.start - o.before_window, k > 0 ? bursts[k - 1].end : 0L);
     if (from >= b.start) continue;
-    lh.push_back(mean_of(x.E_Lh, from, b.start));
+    if (light) lh.push_back(mean_of(x.E_Lh, from, b.start));
     hh.push_back(mean_of(x.E_Hh, from, b.start));
     const double sz_before = mean_of(x.sigma_Hz, from, b.start);
     double sz_max = 0;

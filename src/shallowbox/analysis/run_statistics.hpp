@@ -31,7 +31,8 @@
 namespace shallowbox::analysis {
 
 struct RunSeries {
-  std::vector<double> E_Hh, E_Hv, E_Lh, sigma_Hz, delta;  // required, equal lengths
+  std::vector<double> E_Hh, E_Hv, sigma_Hz, delta;  // required, equal lengths
+  std::vector<double> E_Lh;  // empty for a model without light grains (the lattice)
   // Largest heavy cluster (edmd/heavy_cluster.hpp); empty for a run without them.
   std::vector<double> cluster_size, cluster_area_fraction, cluster_offset, cluster_light_inside;
 };

@@ -48,6 +48,12 @@ ContactCoefficients Scene::pair_coefficients(int i, int j) const {
   return c;
 }
 
+int Scene::species_with_role(SpeciesRole role) const {
+  for (std::size_t k = 0; k < species.size(); ++k)
+    if (species[k].role == role) return static_cast<int>(k);
+  return -1;
+}
+
 long Scene::grain_count() const {
   long n = 0;
   for (const auto& s : species) n += s.count;
@@ -150,6 +156,8 @@ std::string to_toml(const Scene& s) {
     w.key("name", toml_string(sp.name));
     w.key("mass", num(sp.mass), "m/m_L");
     w.key("count", std::to_string(sp.count));
+    w.key("role", toml_string(sp.role == SpeciesRole::heavy ? "heavy" : sp.role == SpeciesRole::light ? "light" : "none"),
+          "\"heavy\" | \"light\" | \"none\": what the observables and reduced models take it for");
     w.coefficients(sp.coefficients);
   }
 

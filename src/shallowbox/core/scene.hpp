@@ -69,11 +69,16 @@ struct DriveSettings {
   bool operator==(const DriveSettings&) const = default;
 };
 
+// What a species is to the observables and the reduced models: the heavy grains (E_Hh, E_Hv,
+// delta, sigma_Hz, the cluster, the fixed point, the lattice's sites), the light grains
+// (E_Lh, E_Lv, the triggers), or neither.  Names are only labels for output.
+enum class SpeciesRole { none, heavy, light };
 struct Species {
   std::string name;
   double mass = 1.0;  // m / m_L
   long count = 0;
   ContactCoefficients coefficients;  // used for its own pairs and for walls
+  SpeciesRole role = SpeciesRole::none;  // resolved at load (species.NAME.role or the default rule)
   bool operator==(const Species&) const = default;
 };
 
@@ -100,7 +105,7 @@ struct MapsSettings {
   bool operator==(const MapsSettings&) const = default;
 };
 // The lattice chain-reaction model (docs/lattice.md).  Unset optionals are derived from the
-// scene: sites = count of the species "heavy"; excitation_energy = that species' stable
+// scene: sites = count of the heavy species; excitation_energy = that species' stable
 // fixed-point energy (maps tier); relaxation_rate = 1 - |its transverse multiplier|.
 struct LatticeSettings {
   std::uint64_t seed = 1;
@@ -164,6 +169,13 @@ struct Scene {
 
   // Index of the species called `name`, or -1.
   int species_index(std::string_view name) const;
+  // Index of the species with this role, or -1.  Roles come from species.NAME.role; a scene
+  // that gives none has the heaviest species (if its mass is unique) as heavy and the lightest
+  // (if unique) as light, or, when the masses do not tell (one species, equal masses), the
+  // species named "heavy" and "light".
+  int species_with_role(SpeciesRole role) const;
+  int heavy_species() const { return species_with_role(SpeciesRole::heavy); }
+  int light_species() const { return species_with_role(SpeciesRole::light); }
   // Coefficients of an i-j grain contact: an explicit override, else the mixing rule.
   ContactCoefficients pair_coefficients(int i, int j) const;
   // Coefficients of a grain of species i against any wall (its own, as in the paper).

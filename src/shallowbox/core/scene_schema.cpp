@@ -331,8 +331,47 @@ ContactCoefficients read_coefficients(TableReader& r, const std::optional<Contac
   return c;
 }
 
+// Species roles: explicit ones (each role at most once), or, when no species states one, the
+// default rule of Scene::species_with_role.
+void assign_roles(std::vector<Species>& species, const std::vector<int>& explicit_roles, const toml::array& tables,
+                  Errors& errors) {
+  if (!explicit_roles.empty()) {
+    for (SpeciesRole role : {SpeciesRole::heavy, SpeciesRole::light}) {
+      int first = -1;
+      for (int k : explicit_roles)
+        if (species[k].role == role) {
+          if (first < 0) {
+            first = k;
+            continue;
+          }
+          const toml::node* n = tables[static_cast<std::size_t>(k)].as_table()->get("role");
+          errors.bad_value(*n, "species." + species[k].name + ".role",
+                           "a role no other species has (species." + species[first].name + " is already " +
+                               (role == SpeciesRole::heavy ? "\"heavy\")" : "\"light\")"));
+        }
+    }
+    return;
+  }
+  std::vector<int> heaviest, lightest;
+  for (std::size_t k = 0; k < species.size(); ++k) {
+    const double m = species[k].mass;
+    if (heaviest.empty() || m > species[heaviest[0]].mass) heaviest.assign(1, static_cast<int>(k));
+    else if (m == species[heaviest[0]].mass) heaviest.push_back(static_cast<int>(k));
+    if (lightest.empty() || m < species[lightest[0]].mass) lightest.assign(1, static_cast<int>(k));
+    else if (m == species[lightest[0]].mass) lightest.push_back(static_cast<int>(k));
+  }
+  if (species.size() >= 2 && heaviest.size() == 1 && lightest.size() == 1) {
+    species[heaviest[0]].role = SpeciesRole::heavy;
+    species[lightest[0]].role = SpeciesRole::light;
+    return;
+  }
+  for (Species& s : species)
+    s.role = s.name == "heavy" ? SpeciesRole::heavy : s.name == "light" ? SpeciesRole::light : SpeciesRole::none;
+}
+
 std::vector<Species> read_species(const toml::node& node, Errors& errors) {
   std::vector<Species> out;
+  std::vector<int> explicit_roles;
   const toml::array* arr = node.as_array();
   if (!arr || !arr->is_array_of_tables() || arr->empty()) {
     errors.bad_value(node, "species", "one or more [[species]] tables");
@@ -359,9 +398,14 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
     s.mass = r.number("mass", std::nullopt, greater_than(0.0), "m/m_L");
     s.count = r.integer("count", std::nullopt, 0, "number of grains");
     s.coefficients = read_coefficients(r, std::nullopt);
+    if (r.has("role")) {
+      s.role = static_cast<SpeciesRole>(r.choice("role", {"none", "heavy", "light"}, 0));
+      explicit_roles.push_back(static_cast<int>(k));
+    }
     r.finish();
     out.push_back(std::move(s));
   }
+  assign_roles(out, explicit_roles, *arr, errors);
   return out;
 }
 

@@ -100,7 +100,7 @@ std::string Simulation::engine_variant() const {
 }
 
 Simulation::Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options)
-    : scene_(scene), options_(options), seed_(seed), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
+    : scene_(scene), options_(options), seed_(seed), heavy_(scene.heavy_species()), light_(scene.light_species()) {
   engine_.emplace(make_engine(scene, random_mixture(scene, seed), options.general_engine));
   attach();
 }
@@ -285,7 +285,7 @@ void Simulation::write_checkpoint(const std::filesystem::path& path) {
 }
 
 Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoint, const SimulationOptions& options)
-    : scene_(scene), options_(options), heavy_(scene.species_index("heavy")), light_(scene.species_index("light")) {
+    : scene_(scene), options_(options), heavy_(scene.heavy_species()), light_(scene.light_species()) {
   auto fail = [&](const std::string& why) { throw CheckpointError(checkpoint.string() + ": " + why); };
   std::ifstream in(checkpoint, std::ios::binary | std::ios::ate);
   if (!in) fail("cannot open checkpoint");

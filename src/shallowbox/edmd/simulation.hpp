@@ -47,8 +47,8 @@ struct SimulationOptions {
 
 class Simulation {
  public:
-  // The scene's species named "heavy" and "light" give the H and L observables (another
-  // species contributes only to counts and E_rot).  Throws std::invalid_argument if the
+  // The scene's heavy and light species (Scene::heavy_species, light_species: by role, not
+  // name) give the H and L observables (another species contributes only to counts and E_rot).  Throws std::invalid_argument if the
   // grains cannot be placed.
   Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options = {});
   // Resume from a checkpoint written by write_checkpoint.  Throws CheckpointError naming the

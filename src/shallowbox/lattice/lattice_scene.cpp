@@ -26,15 +26,15 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   p.recompression_rate = l.recompression_rate;
   p.trigger_gating = l.trigger_gating;
   p.gap = scene.box.has_plates() ? scene.box.gap() : 0.0;
-  const int heavy = scene.species_index("heavy");
+  const int heavy = scene.heavy_species();
   if (l.sites) {
     p.sites = *l.sites;
     d.sites_source = "scene";
   } else if (heavy >= 0) {
     p.sites = scene.species[heavy].count;
-    d.sites_source = "count of species heavy";
+    d.sites_source = "count of the heavy species (" + scene.species[heavy].name + ")";
   } else {
-    throw std::invalid_argument("lattice.sites: not set and the scene has no species named heavy to derive it from");
+    throw std::invalid_argument("lattice.sites: not set and the scene has no heavy species to derive it from");
   }
   const bool need_maps = !l.excitation_energy || !l.relaxation_rate;
   std::optional<maps::PeriodicOrbit> fixed_point;
