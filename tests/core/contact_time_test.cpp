@@ -268,6 +268,35 @@ TEST(FirstPlateContact, GrainPressedOntoAnAcceleratingPlateIsInContactNow) {
   }
 }
 
+TEST(FirstPlateContact, AGrainRoundedIntoThePlateAndSlowlySeparatingMeetsItAgainAtOnce) {
+  // Found in a dense S1 run: a grain left by a collision 3.4e-13 sigma inside the bottom
+  // plate (within the gap tolerance) moving up 2.5e-7 sigma omega faster than the plate,
+  // which accelerates upwards: the gap never becomes positive, so a search for where it
+  // turns from > 0 to <= 0 found nothing and the grain sank into the plate.  The plate
+  // catches it again within -2 rate / gap curvature.
+  for (WaveformKind kind : {WaveformKind::sine, WaveformKind::biparabolic}) {
+    const Waveform w = make_waveform(kind, 0.15);
+    const double t0 = 5.3946966418, g = 1.0 / 49.0, dv = 2.497e-7;
+    const PlateGap gap = bottom_gap(t0, position(w, t0) + 0.5 - 3.373e-13, velocity(w, t0) + dv, g);
+    auto value = [&](double t) { return std::visit([&](const auto& d) { return gap.value(d, t); }, w); };
+    ASSERT_LT(value(t0), 0.0);
+    const double curvature = std::visit([&](const auto& d) { return gap.curvature(d, t0); }, w);
+    ASSERT_LT(curvature, 0.0);
+    const ContactResult r = first_plate_contact(w, gap, t0 + 10.0);
+    ASSERT_EQ(r.status, ContactStatus::contact);
+    EXPECT_GT(r.time, t0);
+    // Any instant after the gap's apex (-dv / curvature), when the grain, still within the
+    // tolerance, approaches the plate again, is the contact: the quadratic pieces give the
+    // return to the starting gap (-2 dv / curvature), the sine's bounded steps an instant in
+    // between.
+    const double apex = -dv / curvature;
+    EXPECT_GE(r.time - t0, apex);
+    EXPECT_LE(r.time - t0, 2.05 * apex);
+    EXPECT_LE(value(r.time), 1e-13);  // in contact there, not inside
+    EXPECT_GT(value(r.time), -1e-12);
+  }
+}
+
 TEST(FirstPlateContact, ReportsNoContactWhenTheWindowEndsFirst) {
   for (WaveformKind kind : {WaveformKind::sine, WaveformKind::biparabolic}) {
     const Waveform w = make_waveform(kind, 0.05);

@@ -248,3 +248,64 @@ TEST(ShallowBox, LoneGrainAtTheCentreHasTheMapsFixedPointEnergyExactly) {
   ASSERT_GT(map_energy, 0.0);
   EXPECT_NEAR(lone_grain_vertical_energy(s, heavy, 300, 100) / map_energy, 1.0, 1e-9);
 }
+
+TEST(ShallowBox, AContactSearchThatGivesUpIsResumedAndNoGrainPassesAPlate) {
+  // The sine drive's contact search allowed 2 steps only: most searches give up
+  // (iteration_limit) before they reach the plate.  The engine must re-predict from where the
+  // search stopped, never read "gave up" as "no contact".
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"drive.waveform=sine", "species.light.count=60",
+                                                                       "species.heavy.count=40"});
+  ShallowBoxOptions starved;
+  starved.contact.max_iterations = 2;
+  ShallowBox<SineDrive> box(s, random_mixture(s, 4), starved), normal(s, random_mixture(s, 4));
+  box.run_periods(30);
+  normal.run_periods(30);
+  EXPECT_GT(box.plate_collisions(), 1000);
+  EXPECT_EQ(box.overlaps(), 0);  // pairs, plates and side walls
+  const SineDrive drive(s.drive.amplitude);
+  const BowlShape bowl = s.box.bowl();
+  for (const Grain& g : box.grains()) {
+    const double dx = g.position.x() - bowl.centre_x, dy = g.position.y() - bowl.centre_y;
+    EXPECT_GE(g.position.z(), drive.position(0.0) + 0.5 + bowl.curvature * (dx * dx + dy * dy) - 1e-9);
+    EXPECT_LE(g.position.z(), drive.position(0.0) + s.box.height - 0.5 + 1e-9);
+  }
+  // Giving up costs extra events (the re-predictions), not physics: the plate collisions
+  // are those of the unstarved run to within the chaos of 30 periods.
+  EXPECT_GT(box.events(), normal.events());
+  EXPECT_NEAR(static_cast<double>(box.plate_collisions()) / static_cast<double>(normal.plate_collisions()), 1.0, 0.1);
+}
+
+TEST(ShallowBox, AStateWithAGrainReachingIntoAPlateOrAWallIsRefused) {
+  // overlaps() counts grain-plate and grain-wall overlaps as well as pairs: restore uses it.
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.bottom=flat"});
+  Grain g;
+  g.species = s.heavy_species();
+  g.position = Vec3(10.0, 10.0, 0.9);
+  ShallowBox<BiparabolicDrive> box(s, {g});
+  EXPECT_EQ(box.overlaps(), 0);
+  const EngineState good = box.state();
+  for (auto [axis, value] : {std::pair{2, 0.2}, std::pair{2, 1.5}, std::pair{0, 0.3}}) {
+    EngineState bad = good;  // below the bottom's contact surface (Z(0) + R = 0.5), above the lid's, in a wall
+    bad.grains[0].position(axis) = value;
+    try {
+      box.restore(bad);
+      ADD_FAILURE() << "restored a grain at " << value << " on axis " << axis;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("overlapping"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(ShallowBox, AGrainRestingOnAPressingPlateBouncesOffItInsteadOfCollidingEndlessly) {
+  // The dense S1 mixture (found there): grains squeezed onto the bottom while it accelerates
+  // upwards used to meet it infinitely often or sink into it.  The rebound floor keeps them
+  // above it, at a counted cost.
+  const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S1.toml", {"box.length_x=60", "box.length_y=60",
+                                                               "species.light.count=1500", "species.heavy.count=1200"});
+  Simulation sim(s, 1);
+  for (int k = 0; k < 12; ++k) sim.run_period();
+  EXPECT_EQ(sim.overlaps(), 0);
+  std::int64_t floor_uses = 0;
+  for (const auto& r : sim.observables()) floor_uses += r.collapse_rule_uses;
+  EXPECT_GT(floor_uses, 0);
+}

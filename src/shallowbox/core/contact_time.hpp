@@ -101,7 +101,7 @@ inline bool touching_and_not_separating(double rate, double curv) {
 }
 
 // Entering root u >= 0 of a + b u + c u^2 (the root where it goes from > 0 to <= 0), or
-// +inf if there is none.  Assumes a > 0 or (a <= 0 and separating), checked by callers.
+// +inf if there is none.  Assumes a > 0 or (a = 0 and separating), checked by callers.
 inline double entering_root(double c, double b, double a) {
   double r0 = 0.0, r1 = 0.0;
   const int n = gsl_poly_solve_quadratic(c, b, a, &r0, &r1);
@@ -139,7 +139,11 @@ ContactResult first_plate_contact(const Drive& drive, const PlateGap& gap, doubl
         result.time = a;
         return result;
       }
-      const double w = detail::entering_root(h, fpa, fa);
+      // Touching (within the tolerance) and separating: the next contact is where the gap
+      // closes again.  Rounding can leave fa slightly below 0, and a slow separation from
+      // there may never make the quadratic positive (no root at all): measured from 0, the
+      // gap's return is still found.
+      const double w = detail::entering_root(h, fpa, fa <= tol ? 0.0 : fa);
       if (a + w <= b) {
         result.status = ContactStatus::contact;
         result.time = a + w;
@@ -161,7 +165,7 @@ ContactResult first_plate_contact(const Drive& drive, const PlateGap& gap, doubl
         result.time = t;
         return result;
       }
-      const double step = detail::entering_root(-0.5 * bound, fp, f);
+      const double step = detail::entering_root(-0.5 * bound, fp, f <= tol ? 0.0 : f);  // as above
       if (!(step <= t_end - t)) {  // also catches step = +inf: no contact ever
         result.status = ContactStatus::no_contact;
         return result;

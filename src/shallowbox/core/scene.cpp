@@ -186,6 +186,7 @@ std::string to_toml(const Scene& s) {
   w.key("model", toml_string(model), "\"none\" | \"tc\" | \"restitution_cutoff\"");
   w.key("tc_time", num(c.tc_time), "used when model = \"tc\", 1/omega");
   w.key("cutoff_velocity", num(c.cutoff_velocity), "used when model = \"restitution_cutoff\", sigma*omega");
+  w.key("plate_floor_velocity", num(c.plate_floor_velocity), "sigma*omega: slowest rebound off a plate, any model");
   w.comment("derived: " + std::to_string(s.grain_count()) + " grains, packing fraction " +
             num(s.packing_fraction()));
 

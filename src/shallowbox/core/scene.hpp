@@ -93,6 +93,11 @@ struct CollapseSettings {
   // Both parameters are kept whatever the model, so that the model can be switched by --set.
   double tc_time = 1e-5;         // TC model: elastic if either grain collided < t_c ago (1/omega)
   double cutoff_velocity = 1e-5;  // cutoff: elastic below this relative normal speed (sigma omega)
+  // Whatever the model: a plate never sends a grain back slower than this (normal, relative to
+  // the plate, sigma omega).  A grain at rest on a plate that accelerates into it would
+  // otherwise meet it infinitely often in finite time (or, with rounding, sink into it); with
+  // the floor it bounces off every 2 v / (relative acceleration), gaining ~m v^2 / 2 per bounce.
+  double plate_floor_velocity = 1e-5;
   bool operator==(const CollapseSettings&) const = default;
 };
 

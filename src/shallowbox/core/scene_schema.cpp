@@ -460,6 +460,9 @@ CollapseSettings read_collapse(const toml::table& t, Errors& errors) {
   c.tc_time = r.number("tc_time", 1e-5, greater_than(0.0),
                        "t_c in 1/omega: with model = \"tc\", a collision is elastic if either grain "
                        "collided less than t_c ago");
+  c.plate_floor_velocity = r.number("plate_floor_velocity", c.plate_floor_velocity, open_interval(0.0, 0.01),
+                                    "sigma*omega: the slowest a plate sends a grain back, normal to it (grains at "
+                                    "rest on a pressing plate bounce at this speed instead of colliding endlessly)");
   c.cutoff_velocity = r.number("cutoff_velocity", 1e-5, greater_than(0.0),
                                "sigma*omega: with model = \"restitution_cutoff\", collisions slower "
                                "than this (normal) are elastic");

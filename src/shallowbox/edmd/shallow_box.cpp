@@ -206,11 +206,15 @@ void ShallowBox<Drive, Rough, Bowl>::predict(int i) {
   // Plates: core's first-contact solver, statically specialised to the drive.
   const PlateGap bottom = Bowl && bowl_ ? bottom_gap_bowl(now_, r.x(), r.y(), r.z(), v.x(), v.y(), v.z(), gravity_, *bowl_)
                                 : bottom_gap(now_, r.z(), v.z(), gravity_);
+  // A search that gave up (iteration_limit, sine drive only) proved no contact before the time
+  // it stopped at: the grain is re-predicted from there (EventType::none), never let through.
   const ContactResult b = first_plate_contact(drive_, bottom, best_time, options_.contact);
-  if (b.status == ContactStatus::contact && b.time < best_time) best_time = b.time, best = {-1, 0, 0, EventType::bottom};
+  if (b.status != ContactStatus::no_contact && b.time < best_time)
+    best_time = b.time, best = {-1, 0, 0, b.status == ContactStatus::contact ? EventType::bottom : EventType::none};
   const ContactResult l =
       first_plate_contact(drive_, lid_gap(now_, r.z(), v.z(), gravity_, height_), best_time, options_.contact);
-  if (l.status == ContactStatus::contact && l.time < best_time) best_time = l.time, best = {-1, 0, 0, EventType::lid};
+  if (l.status != ContactStatus::no_contact && l.time < best_time)
+    best_time = l.time, best = {-1, 0, 0, l.status == ContactStatus::contact ? EventType::lid : EventType::none};
   // Pairs: relative motion is linear under common gravity.
   for_each_neighbour(i, [&](int k, const Vec3& shift) {
     const Vec3 dr = r - (position_at(k, now_) + shift);
@@ -228,22 +232,32 @@ void ShallowBox<Drive, Rough, Bowl>::predict(int i) {
 }
 
 template <class Drive, bool Rough, bool Bowl>
-Vec3 ShallowBox<Drive, Rough, Bowl>::collide_with_plate_or_wall(int i, const Vec3& normal) {
+Vec3 ShallowBox<Drive, Rough, Bowl>::collide_with_plate_or_wall(int i, const Vec3& normal, bool plate) {
   Grain& g = grain_[i];
   const Vec3 wall_velocity(0.0, 0.0, drive_.velocity(now_));
+  Vec3 J;
   if constexpr (Rough) {
     GrainMotion m{g.velocity, g.spin};
     const double approach = -wall_contact_velocity(m, wall_velocity, normal).dot(normal);
-    const CollisionImpulse J =
+    const CollisionImpulse impulse =
         collide_with_wall(law_for(wall_law_[g.species], i, -1, approach), mass_[g.species], m, wall_velocity, normal);
     g.velocity = m.velocity;
     g.spin = m.spin;
-    return J.normal + J.tangential;
+    J = impulse.normal + impulse.tangential;
   } else {
     const double approach = -(g.velocity - wall_velocity).dot(normal);
-    return collide_with_wall_smooth(law_for(wall_law_[g.species], i, -1, approach).normal_restitution,
-                                    mass_[g.species], g.velocity, wall_velocity, normal);
+    J = collide_with_wall_smooth(law_for(wall_law_[g.species], i, -1, approach).normal_restitution, mass_[g.species],
+                                 g.velocity, wall_velocity, normal);
   }
+  // The floor of the rebound off a plate (CollapseSettings::plate_floor_velocity).
+  const double away = (g.velocity - wall_velocity).dot(normal);
+  if (plate && away < collapse_.plate_floor_velocity) {
+    const double dv = collapse_.plate_floor_velocity - away;
+    g.velocity += dv * normal;
+    J += mass_[g.species] * dv * normal;
+    ++collapse_rule_uses_;
+  }
+  return J;
 }
 
 template <class Drive, bool Rough, bool Bowl>
@@ -292,7 +306,7 @@ void ShallowBox<Drive, Rough, Bowl>::process_top() {
       synchronise(i);
       Vec3 normal = Vec3::Zero();
       normal(e.partner) = -static_cast<double>(e.direction);  // into the grain
-      collide_with_plate_or_wall(i, normal);
+      collide_with_plate_or_wall(i, normal, false);
       ++collision_count_[i];
       ++wall_collisions_;
       break;
@@ -307,7 +321,7 @@ void ShallowBox<Drive, Rough, Bowl>::process_top() {
         normal = Vec3(-c2 * (grain_[i].position.x() - bowl_->centre_x), -c2 * (grain_[i].position.y() - bowl_->centre_y), 1.0)
                      .normalized();
       }
-      const Vec3 J = collide_with_plate_or_wall(i, normal);
+      const Vec3 J = collide_with_plate_or_wall(i, normal, true);
       ++collision_count_[i];
       ++plate_collisions_;
       if (on_plate_impact) on_plate_impact({i, lid, periods_, now_, grain_[i].velocity.z(), J.z()});
@@ -368,6 +382,18 @@ void ShallowBox<Drive, Rough, Bowl>::check_no_overlap(int i) const {
       throw std::runtime_error(os.str());
     }
   });
+  double bottom = drive_.position(now_);
+  if (Bowl && bowl_) {
+    const double dx = ri.x() - bowl_->centre_x, dy = ri.y() - bowl_->centre_y;
+    bottom += bowl_->curvature * (dx * dx + dy * dy);
+  }
+  const double below = bottom + grain_radius - ri.z(), above = ri.z() - (drive_.position(now_) + height_ - grain_radius);
+  if (below > 1e-9 || above > 1e-9) {
+    std::ostringstream os;
+    os << "engine inconsistency: grain " << i << " reaches " << std::max(below, above) << " sigma into the "
+       << (below > above ? "bottom plate" : "lid") << " in period " << periods_ + 1 << " at local time " << now_;
+    throw std::runtime_error(os.str());
+  }
 }
 
 template <class Drive, bool Rough, bool Bowl>
@@ -413,10 +439,22 @@ std::int64_t ShallowBox<Drive, Rough, Bowl>::overlaps(double tolerance) {
   grains();
   std::int64_t count = 0;
   const double limit = (1.0 - tolerance) * (1.0 - tolerance);
-  for (int i = 0; i < static_cast<int>(grain_.size()); ++i)
+  const double z = drive_.position(now_), reach = grain_radius * (1.0 - tolerance);
+  for (int i = 0; i < static_cast<int>(grain_.size()); ++i) {
     for_each_neighbour(i, [&](int k, const Vec3& shift) {
       if (k > i && (grain_[i].position - grain_[k].position - shift).squaredNorm() < limit) ++count;
     });
+    // Grain-plate and grain-wall overlaps: a centre closer than R (less the tolerance) to a
+    // plate's surface or a side wall.
+    const Vec3& r = grain_[i].position;
+    double bottom = z;
+    if (Bowl && bowl_) {
+      const double dx = r.x() - bowl_->centre_x, dy = r.y() - bowl_->centre_y;
+      bottom += bowl_->curvature * (dx * dx + dy * dy);
+    }
+    if (r.z() - bottom < reach || z + height_ - r.z() < reach) ++count;
+    if (!periodic_ && (r.x() < reach || r.x() > length_x_ - reach || r.y() < reach || r.y() > length_y_ - reach)) ++count;
+  }
   return count;
 }
 

@@ -124,6 +124,8 @@ class ShallowBox {
   std::int64_t wall_collisions() const { return wall_collisions_; }
   std::int64_t events() const { return events_; }
   const std::vector<Grain>& grains();  // synchronised to time()
+  // Pairs of grains closer than sigma, plus grains reaching into a plate or a side wall, each
+  // by more than `tolerance` sigma (relative).
   std::int64_t overlaps(double tolerance = 1e-9);
   // Exact time integrals of the kinetic energies per species since the last reset, up to
   // each grain's last update: call grains() first to bring them all to time().
@@ -151,8 +153,9 @@ class ShallowBox {
   // Debug builds (SHALLOWBOX_CHECKS), after every event: throws std::runtime_error naming
   // the pair if grain i overlaps a neighbour.
   void check_no_overlap(int i) const;
-  // A side wall or plate (normal into the grain) hits grain i; returns the impulse on it.
-  Vec3 collide_with_plate_or_wall(int i, const Vec3& normal);
+  // A side wall or plate (normal into the grain) hits grain i; returns the impulse on it.  A
+  // plate sends it back at least at the scene's plate_floor_velocity.
+  Vec3 collide_with_plate_or_wall(int i, const Vec3& normal, bool plate);
   void predict(int i);
   void process_top();
   template <class F>
