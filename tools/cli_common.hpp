@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/scene.hpp"
 #include "shallowbox/maps/scan.hpp"
 
@@ -19,11 +20,9 @@ inline constexpr int exit_ok = 0;
 inline constexpr int exit_failure = 1;
 inline constexpr int exit_bad_input = 2;
 
-// A bad-input condition found by a command itself (not by the scene loader): printed and
-// turned into exit status 2 by main.
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// A bad-input condition found by a command itself: the libraries' one error type
+// (core/errors.hpp), printed and turned into exit status 2 by main.
+using BadInput = shallowbox::InputError;
 
 struct SceneArguments {
   std::string path;

@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
   }
   if (ranks.size() > 1) {
     bool split = false;
-    for (const char* name : {"scan", "lattice-scan", "simulate", "calibrate"}) split = split || app.got_subcommand(name);
+    for (const char* name : {"scan", "lattice-scan", "simulate", "calibrate", "sweep"}) split = split || app.got_subcommand(name);
     if (!split) {
-      std::cerr << "shallowbox: under mpirun only scan, lattice-scan, simulate --seeds and calibrate split their work "
+      std::cerr << "shallowbox: under mpirun only scan, lattice-scan, simulate --seeds, sweep and calibrate split their work "
                    "across ranks; run this command without mpirun\n";
       return exit_bad_input;
     }
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     } catch (const shallowbox::SceneError& e) {
       std::cerr << e.what() << "\n";
       return exit_bad_input;
-    } catch (const BadInput& e) {
+    } catch (const shallowbox::InputError& e) {  // the libraries' and the commands' bad input alike
       std::cerr << "shallowbox: " << e.what() << "\n";
       return exit_bad_input;
     } catch (const std::exception& e) {

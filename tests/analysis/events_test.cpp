@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <random>
 
 using namespace shallowbox::analysis;
@@ -38,7 +40,7 @@ TEST(BurstDetection, QuietSeriesHasNoBurstsAndBadLevelsAreRejected) {
   BurstOptions o;
   o.threshold = 1.5;
   o.hysteresis = 2.0;
-  EXPECT_THROW(detect_bursts(flat, o), std::invalid_argument);
+  EXPECT_THROW(detect_bursts(flat, o), shallowbox::InputError);
 }
 
 TEST(BurstDetection, AMostlyZeroSeriesUsesItsQuietestNonzeroLevel) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -70,10 +72,10 @@ TEST(WelchPsd, RedNoiseAloneHasNoSignificantPeak) {
 
 TEST(WelchPsd, BadOptionsAreRejected) {
   const std::vector<double> few(5, 1.0), enough(100, 1.0);
-  EXPECT_THROW(welch_psd(few, 1.0), std::invalid_argument);
+  EXPECT_THROW(welch_psd(few, 1.0), shallowbox::InputError);
   WelchOptions w;
   w.overlap = 1.0;
-  EXPECT_THROW(welch_psd(enough, 1.0, w), std::invalid_argument);
+  EXPECT_THROW(welch_psd(enough, 1.0, w), shallowbox::InputError);
 }
 
 TEST(CrossCorrelation, FindsTheLagOfAShiftedCopy) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 
 using namespace shallowbox::calibration;
@@ -73,5 +75,5 @@ TEST(BurstStatistics, PoolingAppendsBurstsButNotIntervalsAcrossSeries) {
 }
 
 TEST(BurstStatistics, UnequalSeriesAreRejected) {
-  EXPECT_THROW(burst_samples(std::vector<double>(10, 1.0), std::vector<double>(9, 1.0)), std::invalid_argument);
+  EXPECT_THROW(burst_samples(std::vector<double>(10, 1.0), std::vector<double>(9, 1.0)), shallowbox::InputError);
 }

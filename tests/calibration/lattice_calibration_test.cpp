@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 
 #include "shallowbox/lattice/lattice_scene.hpp"
@@ -113,7 +115,7 @@ TEST(LatticeCalibration, BadParametersAndBoundsAreNamed) {
   auto message = [&](std::vector<FreeParameter> f) {
     try {
       LatticeObjective({target}, std::move(f), {});
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -127,7 +129,7 @@ TEST(LatticeCalibration, BadParametersAndBoundsAreNamed) {
   EXPECT_NE(message({{"expansion", 0.1, 0.9, false}, {"expansion", 0.1, 0.9, false}}).find("given twice"), std::string::npos);
   CalibrationTarget quiet = target;
   quiet.samples = BurstSamples{};
-  EXPECT_THROW(LatticeObjective({quiet}, default_free_parameters(), {}), std::invalid_argument);
+  EXPECT_THROW(LatticeObjective({quiet}, default_free_parameters(), {}), InputError);
 }
 
 TEST(LatticeCalibration, UnitCubeMapsBoundsLinearlyOrLogarithmically) {

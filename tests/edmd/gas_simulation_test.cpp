@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -59,5 +61,5 @@ restitution = 1.0
 
 TEST(GasSimulation, RefusesAShallowBoxScene) {
   const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
-  EXPECT_THROW(GasSimulation(s, 1, 10), std::invalid_argument);
+  EXPECT_THROW(GasSimulation(s, 1, 10), InputError);
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -74,10 +76,10 @@ TEST(PeriodicHardSpheres, RunUntilStopsAtTheRequestedTime) {
 
 TEST(PeriodicHardSpheres, RejectsBoxesTooSmallAndOverlappingStarts) {
   const std::vector<Vec3> one{Vec3(1, 1, 1)}, still{Vec3::Zero()};
-  EXPECT_THROW(PeriodicHardSpheres(Eigen::Vector3d(2.5, 5, 5), one, still), std::invalid_argument);
+  EXPECT_THROW(PeriodicHardSpheres(Eigen::Vector3d(2.5, 5, 5), one, still), shallowbox::InputError);
   const std::vector<Vec3> two{Vec3(1, 1, 1), Vec3(1.5, 1, 1)}, both{Vec3::Zero(), Vec3::Zero()};
-  EXPECT_THROW(PeriodicHardSpheres(Eigen::Vector3d(5, 5, 5), two, both), std::invalid_argument);
-  EXPECT_THROW(lattice_gas(4, 0.6, 1), std::invalid_argument);  // above simple-cubic packing
+  EXPECT_THROW(PeriodicHardSpheres(Eigen::Vector3d(5, 5, 5), two, both), shallowbox::InputError);
+  EXPECT_THROW(lattice_gas(4, 0.6, 1), shallowbox::InputError);  // above simple-cubic packing
 }
 
 TEST(PeriodicHardSpheres, CellsHoldingMoreThanTheirInlineSlotsStayConsistent) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -126,10 +128,10 @@ TEST(ShallowBox, RejectsGrainsOutsideTheBox) {
   const Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
   Grain above;
   above.position = Vec3(5, 5, 5.0);
-  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {above}), std::invalid_argument);
+  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {above}), InputError);
   Grain beyond_wall;
   beyond_wall.position = Vec3(0.2, 5, 0.9);
-  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {beyond_wall}), std::invalid_argument);
+  EXPECT_THROW(ShallowBox<BiparabolicDrive>(s, {beyond_wall}), InputError);
 }
 
 TEST(ShallowBox, FrictionalGrainsInAStaticBoxNeverGainEnergy) {
@@ -290,7 +292,7 @@ TEST(ShallowBox, AStateWithAGrainReachingIntoAPlateOrAWallIsRefused) {
     try {
       box.restore(bad);
       ADD_FAILURE() << "restored a grain at " << value << " on axis " << axis;
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("overlapping"), std::string::npos) << e.what();
     }
   }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -143,7 +145,7 @@ TEST(Simulation, BadCheckpointsAreNamed) {
   try {
     Simulation sim(s, path);
     FAIL();
-  } catch (const std::runtime_error& e) {
+  } catch (const CheckpointError& e) {
     EXPECT_NE(std::string(e.what()).find("not a shallowbox checkpoint"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
@@ -189,8 +191,8 @@ TEST(SimulationVariants, EachSceneGetsTheEngineThatDoesOnlyWhatItDeclares) {
   general.general_engine = true;
   EXPECT_EQ(Simulation(sf, 1, general).engine_variant(), "biparabolic, rough, bowl");
   // Rough variants refuse nothing; the smooth one refuses friction.
-  EXPECT_THROW((ShallowBox<BiparabolicDrive, false, true>(s2(), {})), std::invalid_argument);
-  EXPECT_THROW((ShallowBox<BiparabolicDrive, true, false>(s2(), {})), std::invalid_argument);  // S2 has a bowl
+  EXPECT_THROW((ShallowBox<BiparabolicDrive, false, true>(s2(), {})), InputError);
+  EXPECT_THROW((ShallowBox<BiparabolicDrive, true, false>(s2(), {})), InputError);  // S2 has a bowl
 }
 
 TEST(SimulationVariants, SmoothFlatEngineRunsTheSamePhysicsAsTheGeneralOne) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shallowbox/core/errors.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -126,12 +128,12 @@ TEST(ChainReaction, BadParametersAreNamed) {
   try {
     ChainReaction m(p);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("lattice.impurity_fraction = 0.7"), std::string::npos) << e.what();
   }
   p = {};
   p.propagation = 1.5;
-  EXPECT_THROW(ChainReaction{p}, std::invalid_argument);
+  EXPECT_THROW(ChainReaction{p}, InputError);
 }
 
 TEST(LatticeScene, UnsetParametersComeFromTheScenesHeavyFixedPoint) {

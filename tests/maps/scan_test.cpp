@@ -1,6 +1,8 @@
 #include "shallowbox/maps/scan.hpp"
 
 #include <gtest/gtest.h>
+
+#include "shallowbox/core/errors.hpp"
 #include <omp.h>
 
 #include <cmath>
@@ -56,9 +58,9 @@ TEST(StabilityScan, ResultsDoNotDependOnTheThreadCount) {
 
 TEST(StabilityScan, RejectsAnUnknownParameterAndOutOfRangeValues) {
   const Scene s = load_scene(models + "/S2_A0.062.toml");
-  EXPECT_THROW(stability_scan(s, 1, true, {"drive.nonsense", 0.0, 1.0, 2}, std::nullopt, {}, {}), std::invalid_argument);
+  EXPECT_THROW(stability_scan(s, 1, true, {"drive.nonsense", 0.0, 1.0, 2}, std::nullopt, {}, {}), InputError);
   EXPECT_THROW(stability_scan(s, 1, true, {"species.heavy.restitution", 0.5, 1.5, 2}, std::nullopt, {}, {}),
-               std::invalid_argument);
+               InputError);
 }
 
 TEST(Basins, LaunchesNearTheStableFixedPointAllReachIt) {

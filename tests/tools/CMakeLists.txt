@@ -292,7 +292,7 @@ if(MPIEXEC_PROGRAM)
   add_test(NAME cli.mpi_other_commands_refuse_to_run_on_ranks
            COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:shallowbox> check ${m}/S1.toml)
   set_tests_properties(cli.mpi_other_commands_refuse_to_run_on_ranks PROPERTIES LABELS mpi ENVIRONMENT "${mpienv}"
-                       PASS_REGULAR_EXPRESSION "under mpirun only scan, lattice-scan, simulate --seeds and calibrate split their work")
+                       PASS_REGULAR_EXPRESSION "under mpirun only scan, lattice-scan, simulate --seeds, sweep and calibrate split their work")
 else()
   message(WARNING "no mpirun: the MPI scan tests are left out (install openmpi-bin)")
 endif()

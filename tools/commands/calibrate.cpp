@@ -223,11 +223,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       for (const auto& r : a->against) targets.push_back(load_calibration_target(r, scene.lattice, a->skip, oo.statistics));
       if (a->threads > 0) omp_set_num_threads(a->threads);
       std::optional<LatticeObjective> objective;
-      try {
-        objective.emplace(targets, free, oo);
-      } catch (const std::invalid_argument& e) {
-        throw BadInput(e.what());
-      }
+      objective.emplace(targets, free, oo);
       CalibrationOptions co;
       co.method = method_from_string(a->method);
       co.max_evaluations = a->evaluations;

@@ -77,12 +77,8 @@ void register_continue(CLI::App& app, CommandRunner& run) {
       const int sp = species_or_throw(scene, a->species);
       const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
       std::optional<maps::ModelParameter> param, param2;
-      try {
-        param.emplace(a->param, scene, sp);
-        if (!a->curve_param.empty()) param2.emplace(a->curve_param, scene, sp);
-      } catch (const std::invalid_argument& e) {
-        throw BadInput(e.what());
-      }
+      param.emplace(a->param, scene, sp);
+      if (!a->curve_param.empty()) param2.emplace(a->curve_param, scene, sp);
       if (!param->allowed(a->to)) throw BadInput("--to " + number_text(a->to) + ": outside the allowed range of " + a->param);
       if (param2 && (!param2->allowed(a->curve_from) || !param2->allowed(a->curve_to)))
         throw BadInput("--curve-from/--curve-to: outside the allowed range of " + a->curve_param);

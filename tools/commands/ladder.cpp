@@ -145,12 +145,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
       for (long periods : {10000L, 100000L, 1000000L}) {
         Rung l{"burst regularity", "lattice model, " + std::to_string(periods) + " T", "mean period [T]"};
-        calibration::BurstPrediction p;
-        try {
-          p = calibration::predict_bursts(lattice_scene, {periods, 1});
-        } catch (const std::invalid_argument& e) {
-          throw BadInput(e.what());
-        }
+        const calibration::BurstPrediction p = calibration::predict_bursts(lattice_scene, {periods, 1});
         l.wall = p.wall_seconds;
         l.answer = p.bursts >= 3 ? p.value[0] : std::nan("");
         l.note = "CV " + (std::isfinite(p.value[1]) ? number_text(p.value[1]) : std::string("-")) + ", " + std::to_string(p.bursts) +

@@ -20,21 +20,6 @@ namespace shallowbox::cli {
 namespace {
 namespace fs = std::filesystem;
 
-lattice::DerivedParameters parameters_or_throw(const Scene& scene) {
-  try {
-    return lattice::lattice_parameters(scene);
-  } catch (const std::invalid_argument& e) {
-    throw BadInput(e.what());
-  }
-}
-
-lattice::ChainReaction model_or_throw(const lattice::ChainReactionParameters& p) {
-  try {
-    return lattice::ChainReaction(p);
-  } catch (const std::invalid_argument& e) {
-    throw BadInput(e.what());
-  }
-}
 
 std::vector<Column> table(const std::vector<lattice::LatticeObservables>& rows) {
   using R = lattice::LatticeObservables;
@@ -114,8 +99,8 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       if (a->periods > 0) scene.lattice->periods = a->periods;
       const fs::path dir(a->out);
       if (fs::exists(dir) && !fs::is_empty(dir)) throw BadInput("--out " + dir.string() + ": exists and is not empty");
-      const lattice::DerivedParameters d = parameters_or_throw(scene);
-      lattice::ChainReaction model = model_or_throw(d.parameters);
+      const lattice::DerivedParameters d = lattice::lattice_parameters(scene);
+      lattice::ChainReaction model(d.parameters);
       fs::create_directories(dir);
       write_resolved_scene(dir, scene);
       std::vector<lattice::LatticeObservables> rows;
@@ -206,8 +191,8 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
           Scene s = parse_scene(text, a->scene.path, set);
           if (!s.lattice) s.lattice = LatticeSettings{};
           if (a->periods > 0) s.lattice->periods = a->periods;
-          params.push_back(parameters_or_throw(s).parameters);
-          model_or_throw(params.back());
+          params.push_back(lattice::lattice_parameters(s).parameters);
+          lattice::ChainReaction validated(params.back());  // every cell checked before any runs
           scenes.push_back(std::move(s));
         }
       if (a->threads > 0) omp_set_num_threads(a->threads);

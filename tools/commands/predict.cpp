@@ -104,12 +104,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
              {"tier", "impact map"},
              {"note", "the heavy grains have no stable vertical fixed point to lock into: no locked cluster, no bursts"}};
       } else {
-        calibration::BurstPrediction pr;
-        try {
-          pr = calibration::predict_bursts(scene, {a->periods, a->replicates});
-        } catch (const std::invalid_argument& e) {
-          throw BadInput(e.what());
-        }
+        const calibration::BurstPrediction pr = calibration::predict_bursts(scene, {a->periods, a->replicates});
         const calibration::StatisticVector& v = pr.value;
         b = {{"occur", pr.occur},
              {"tier", std::string("lattice chain reaction, ") +

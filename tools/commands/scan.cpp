@@ -85,15 +85,11 @@ void register_scan(CLI::App& app, CommandRunner& run) {
             second.push_back(number_text(nv == 1 ? lo : lo + (hi - lo) * j / (nv - 1)));
           }
       } else {
-        try {
-          const auto [b, e] = ranks.block(static_cast<long>(axes[0].count) * (axes.size() > 1 ? axes[1].count : 1));
-          begin = b;
-          cells = maps::stability_scan(scene, sp, gravity, axes[0], axes.size() > 1 ? std::optional(axes[1]) : std::nullopt,
-                                       {a->initial_phase, a->initial_velocity, maps::Plate::bottom}, a->attractor, report,
-                                       {b, e});
-        } catch (const std::invalid_argument& e) {
-          throw BadInput(e.what());
-        }
+        const auto [b, e] = ranks.block(static_cast<long>(axes[0].count) * (axes.size() > 1 ? axes[1].count : 1));
+        begin = b;
+        cells = maps::stability_scan(scene, sp, gravity, axes[0], axes.size() > 1 ? std::optional(axes[1]) : std::nullopt,
+                                     {a->initial_phase, a->initial_velocity, maps::Plate::bottom}, a->attractor, report,
+                                     {b, e});
         csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "");
         const int n2 = axes.size() > 1 ? axes[1].count : 1;
         for (int i = 0; i < axes[0].count; ++i)

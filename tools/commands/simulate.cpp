@@ -206,8 +206,6 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, b
   std::optional<Sim> sim;
   try {
     make(sim);
-  } catch (const std::invalid_argument& e) {
-    throw BadInput(e.what());
   } catch (const edmd::CheckpointError& e) {
     throw BadInput(std::string(e.what()) + (fs::exists(dir / "checkpoint.previous.bin")
                                                 ? "; the checkpoint before it is kept as checkpoint.previous.bin"

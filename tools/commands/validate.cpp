@@ -70,8 +70,8 @@ void register_validate(CLI::App& app, CommandRunner& run) {
         calibration::BurstPrediction p;
         try {
           p = calibration::predict_bursts(calibration::with_calibration(r.scene, calibrated), po);
-        } catch (const std::invalid_argument& e) {
-          throw BadInput(dir + ": " + e.what());
+        } catch (const InputError& e) {
+          throw BadInput(dir + ": " + e.what());  // which run's scene it was
         }
         const bool sim_bursts = r.samples.bursts() >= 3;
         const bool training = calibrated.lattice->calibration.find(dir) != std::string::npos;

@@ -1,4 +1,5 @@
 #include "shallowbox/analysis/events.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -7,11 +8,11 @@ namespace shallowbox::analysis {
 
 BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o) {
   if (!(o.hysteresis > 0.0) || o.threshold < o.hysteresis)
-    throw std::invalid_argument("detect_bursts: expected 0 < hysteresis <= threshold");
+    throw InputError("detect_bursts: expected 0 < hysteresis <= threshold");
   BurstDetection d;
   d.quiescent.assign(x.size(), 1);
   if (x.empty()) return d;
-  if (o.baseline < 0) throw std::invalid_argument("detect_bursts: expected baseline >= 0");
+  if (o.baseline < 0) throw InputError("detect_bursts: expected baseline >= 0");
   if (o.baseline > 0) {
     d.baseline = o.baseline;
   } else {

@@ -31,7 +31,7 @@ struct BurstDetection {
   std::vector<std::uint8_t> quiescent;  // 1 outside every burst
 };
 
-// Throws std::invalid_argument for threshold < hysteresis or hysteresis <= 0.
+// Throws InputError for threshold < hysteresis or hysteresis <= 0.
 BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& options = {});
 
 }  // namespace shallowbox::analysis

@@ -1,4 +1,5 @@
 #include "shallowbox/analysis/run_statistics.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -37,15 +38,15 @@ double mean_of(const std::vector<double>& v) {
 RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) {
   const long n = static_cast<long>(x.E_Hh.size());
   for (const auto* s : {&x.E_Hv, &x.sigma_Hz, &x.delta})
-    if (static_cast<long>(s->size()) != n) throw std::invalid_argument("run_statistics: series of unequal lengths");
+    if (static_cast<long>(s->size()) != n) throw InputError("run_statistics: series of unequal lengths");
   const bool light = !x.E_Lh.empty();
-  if (light && static_cast<long>(x.E_Lh.size()) != n) throw std::invalid_argument("run_statistics: E_Lh of another length");
+  if (light && static_cast<long>(x.E_Lh.size()) != n) throw InputError("run_statistics: E_Lh of another length");
   const bool clusters = !x.cluster_size.empty();
   if (clusters)
     for (const auto* s : {&x.cluster_area_fraction, &x.cluster_offset, &x.cluster_light_inside})
       if (static_cast<long>(s->size()) != n || static_cast<long>(x.cluster_size.size()) != n)
-        throw std::invalid_argument("run_statistics: cluster series of unequal lengths");
-  if (n < 16) throw std::invalid_argument("run_statistics: at least 16 periods are needed");
+        throw InputError("run_statistics: cluster series of unequal lengths");
+  if (n < 16) throw InputError("run_statistics: at least 16 periods are needed");
 
   RunStatistics r;
   r.periods = n;

@@ -68,7 +68,7 @@ struct RunStatistics {
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }
 };
 
-// Throws std::invalid_argument for series of unequal lengths, fewer than 16 samples, or bad
+// Throws InputError for series of unequal lengths, fewer than 16 samples, or bad
 // burst or Welch options.
 RunStatistics run_statistics(const RunSeries& series, const RunStatisticsOptions& options = {});
 

@@ -1,4 +1,5 @@
 #include "shallowbox/analysis/spectrum.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <gsl/gsl_fft_real.h>
 
@@ -58,9 +59,9 @@ Spectrum welch(const std::vector<double>& x, double dt, long segment, double ove
 }  // namespace
 
 Spectrum welch_psd(const std::vector<double>& x, double dt, const WelchOptions& o) {
-  if (x.size() < 8) throw std::invalid_argument("welch_psd: at least 8 samples needed");
-  if (!(o.overlap >= 0.0 && o.overlap < 1.0)) throw std::invalid_argument("welch_psd: overlap must be in [0, 1)");
-  if (o.segment < 8) throw std::invalid_argument("welch_psd: segment must be at least 8 samples");
+  if (x.size() < 8) throw InputError("welch_psd: at least 8 samples needed");
+  if (!(o.overlap >= 0.0 && o.overlap < 1.0)) throw InputError("welch_psd: overlap must be in [0, 1)");
+  if (o.segment < 8) throw InputError("welch_psd: segment must be at least 8 samples");
   return welch(x, dt, o.segment, o.overlap, o.window);
 }
 

@@ -29,7 +29,7 @@ struct Spectrum {
   double resolution() const { return frequency.size() > 1 ? frequency[1] - frequency[0] : 0.0; }
 };
 
-// Throws std::invalid_argument if the series has fewer than 8 samples.
+// Throws InputError if the series has fewer than 8 samples.
 Spectrum welch_psd(const std::vector<double>& x, double sample_interval, const WelchOptions& options = {});
 
 struct SpectralPeak {

@@ -1,4 +1,5 @@
 #include "shallowbox/calibration/burst_statistics.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +32,8 @@ void BurstSamples::append(const BurstSamples& other) {
 
 BurstSamples burst_samples(const std::vector<double>& E_Hh, const std::vector<double>& delta,
                            const BurstStatisticsOptions& options) {
-  if (E_Hh.size() != delta.size()) throw std::invalid_argument("burst_samples: E_Hh and delta of unequal length");
-  if (options.jump_window < 1) throw std::invalid_argument("burst_samples: jump_window must be >= 1");
+  if (E_Hh.size() != delta.size()) throw InputError("burst_samples: E_Hh and delta of unequal length");
+  if (options.jump_window < 1) throw InputError("burst_samples: jump_window must be >= 1");
   const analysis::BurstDetection d = analysis::detect_bursts(E_Hh, options.bursts);
   BurstSamples s;
   s.periods = static_cast<long>(E_Hh.size());

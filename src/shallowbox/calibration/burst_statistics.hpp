@@ -41,7 +41,7 @@ struct BurstStatisticsOptions {
   long jump_window = 50;  // periods
 };
 
-// Bursts of one series; E_Hh and delta of equal length.  Throws std::invalid_argument for
+// Bursts of one series; E_Hh and delta of equal length.  Throws InputError for
 // unequal lengths or bad burst options.
 BurstSamples burst_samples(const std::vector<double>& E_Hh, const std::vector<double>& delta,
                            const BurstStatisticsOptions& options = {});

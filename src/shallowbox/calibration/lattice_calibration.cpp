@@ -1,4 +1,5 @@
 #include "shallowbox/calibration/lattice_calibration.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -39,7 +40,7 @@ const FittableKey& find_key(const std::string& key) {
     if (key == f.key) return f;
   std::string names;
   for (const auto& f : fittable) names += (names.empty() ? "" : ", ") + std::string(f.key);
-  throw std::invalid_argument("lattice." + key + ": not a fittable lattice parameter; fittable: " + names);
+  throw InputError("lattice." + key + ": not a fittable lattice parameter; fittable: " + names);
 }
 
 double* field(LatticeSettings& l, const std::string& key) {
@@ -103,24 +104,24 @@ void finish_target(CalibrationTarget& t) {
 LatticeObjective::LatticeObjective(std::vector<CalibrationTarget> targets, std::vector<FreeParameter> free,
                                    ObjectiveOptions options)
     : targets_(std::move(targets)), free_(std::move(free)), options_(options) {
-  if (targets_.empty()) throw std::invalid_argument("calibration: no target run");
-  if (free_.empty()) throw std::invalid_argument("calibration: no free parameter");
-  if (options_.replicates < 1) throw std::invalid_argument("calibration: replicates must be >= 1");
+  if (targets_.empty()) throw InputError("calibration: no target run");
+  if (free_.empty()) throw InputError("calibration: no free parameter");
+  if (options_.replicates < 1) throw InputError("calibration: replicates must be >= 1");
   for (std::size_t i = 0; i < free_.size(); ++i) {
     const FreeParameter& f = free_[i];
     const KeyRange r = find_key(f.key).range;
     for (std::size_t j = 0; j < i; ++j)
-      if (free_[j].key == f.key) throw std::invalid_argument("lattice." + f.key + ": given twice as a free parameter");
+      if (free_[j].key == f.key) throw InputError("lattice." + f.key + ": given twice as a free parameter");
     const std::string where = "lattice." + f.key + " bounds " + text(f.lower) + ":" + text(f.upper);
-    if (!(f.lower < f.upper)) throw std::invalid_argument(where + ": expected lower < upper");
+    if (!(f.lower < f.upper)) throw InputError(where + ": expected lower < upper");
     if ((r.min_open ? f.lower <= r.min : f.lower < r.min) || f.upper > r.max)
-      throw std::invalid_argument(where + ": outside the key's range " + text(r.min) + (r.min_open ? " < " : " <= ") +
+      throw InputError(where + ": outside the key's range " + text(r.min) + (r.min_open ? " < " : " <= ") +
                                   f.key + " <= " + text(r.max));
-    if (f.log_scale && f.lower <= 0) throw std::invalid_argument(where + ": a logarithmic search needs lower > 0");
+    if (f.log_scale && f.lower <= 0) throw InputError(where + ": a logarithmic search needs lower > 0");
   }
   for (std::size_t t = 0; t < targets_.size(); ++t) {
     if (targets_[t].samples.bursts() < 3)
-      throw std::invalid_argument(targets_[t].name + ": " + std::to_string(targets_[t].samples.bursts()) +
+      throw InputError(targets_[t].name + ": " + std::to_string(targets_[t].samples.bursts()) +
                                   " bursts; calibration needs at least 3 in every run");
     lattice::lattice_parameters(scene_with(t, to_values(std::vector<double>(free_.size(), 0.5))));  // throws if not derivable
   }
@@ -219,7 +220,7 @@ Method method_from_string(const std::string& name) {
   if (name == "neldermead") return Method::nelder_mead;
   if (name == "crs2") return Method::crs2;
   if (name == "direct") return Method::direct;
-  throw std::invalid_argument("method " + name + ": expected bobyqa, neldermead (local) or crs2, direct (global)");
+  throw InputError("method " + name + ": expected bobyqa, neldermead (local) or crs2, direct (global)");
 }
 
 std::string to_string(Method m) {
@@ -321,7 +322,7 @@ CalibrationResult calibrate(const LatticeObjective& objective, const Calibration
       start_values.push_back(v);
     }
   }
-  if (static_cast<int>(start_values.size()) != n) throw std::invalid_argument("calibrate: start has the wrong size");
+  if (static_cast<int>(start_values.size()) != n) throw InputError("calibrate: start has the wrong size");
   std::vector<double> u = objective.to_unit(start_values);
   Minimiser minimiser(objective, &progress);
   result.chi2_start = minimiser(u);

@@ -34,7 +34,7 @@ struct FreeParameter {
 std::vector<FreeParameter> default_free_parameters();
 // The keys that can be fitted (numeric [lattice] model parameters).
 const std::vector<std::string>& fittable_keys();
-// Read / write a fittable key of LatticeSettings; std::invalid_argument naming the allowed
+// Read / write a fittable key of LatticeSettings; InputError naming the allowed
 // keys for any other.
 double lattice_value(const LatticeSettings& l, const std::string& key);
 void set_lattice_value(LatticeSettings& l, const std::string& key, double value);
@@ -76,7 +76,7 @@ struct Evaluation {
 
 class LatticeObjective {
  public:
-  // Throws std::invalid_argument for an unknown key, bounds outside the key's range, no
+  // Throws InputError for an unknown key, bounds outside the key's range, no
   // target, or a target scene whose lattice parameters cannot be derived.
   LatticeObjective(std::vector<CalibrationTarget> targets, std::vector<FreeParameter> free, ObjectiveOptions options);
   int dimension() const { return static_cast<int>(free_.size()); }
@@ -100,7 +100,7 @@ class LatticeObjective {
 };
 
 enum class Method { bobyqa, nelder_mead, crs2, direct };
-// "bobyqa", "neldermead", "crs2", "direct"; std::invalid_argument otherwise.
+// "bobyqa", "neldermead", "crs2", "direct"; InputError otherwise.
 Method method_from_string(const std::string& name);
 std::string to_string(Method m);
 

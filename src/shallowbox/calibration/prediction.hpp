@@ -30,7 +30,7 @@ struct BurstPrediction {
 // Burst detection with the scene's [analysis] levels (threshold, hysteresis, min gap).
 BurstStatisticsOptions burst_statistics_options(const Scene& scene);
 
-// Throws std::invalid_argument when the lattice parameters cannot be derived.
+// Throws InputError when the lattice parameters cannot be derived.
 BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options = {});
 
 // `target`'s physics with `calibrated`'s [lattice] and [analysis] sections: a calibration

@@ -23,6 +23,7 @@
 
 #include "shallowbox/core/collision.hpp"
 #include "shallowbox/core/contact_time.hpp"
+#include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/waveform.hpp"
 
 namespace shallowbox {
@@ -194,7 +195,7 @@ struct Scene {
 
 // Bad input: every problem found, one message per line, each "where: key = value:
 // expected ..." with where = file:line (or "file: --set k=v" for an override).
-class SceneError : public std::runtime_error {
+class SceneError : public InputError {
  public:
   explicit SceneError(std::vector<std::string> messages);
   const std::vector<std::string>& messages() const { return messages_; }

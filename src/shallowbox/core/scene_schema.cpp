@@ -16,7 +16,7 @@
 namespace shallowbox {
 
 SceneError::SceneError(std::vector<std::string> messages)
-    : std::runtime_error([&] {
+    : InputError([&] {
         std::string all;
         for (const auto& m : messages) all += (all.empty() ? "" : "\n") + m;
         return all;

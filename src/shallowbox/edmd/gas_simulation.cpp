@@ -1,4 +1,5 @@
 #include "shallowbox/edmd/gas_simulation.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <cstring>
 #include <fstream>
@@ -10,7 +11,7 @@
 namespace shallowbox::edmd {
 
 GasComposition GasSimulation::composition(const Scene& scene) {
-  if (scene.box.has_plates()) throw std::invalid_argument("GasSimulation needs a box.kind = \"periodic_3d\" scene");
+  if (scene.box.has_plates()) throw InputError("GasSimulation needs a box.kind = \"periodic_3d\" scene");
   GasComposition c;
   const int n = static_cast<int>(scene.species.size());
   for (int s = 0; s < n; ++s) {

@@ -26,7 +26,7 @@ struct GasObservables {
 
 class GasSimulation {
  public:
-  // Throws std::invalid_argument if the scene is not periodic_3d or its spheres do not fit.
+  // Throws InputError if the scene is not periodic_3d or its spheres do not fit.
   GasSimulation(const Scene& scene, std::uint64_t seed, std::int64_t checkpoint_every);
   // Resume; throws std::runtime_error naming the file if unreadable or for another scene.
   GasSimulation(const Scene& scene, const std::filesystem::path& checkpoint, std::int64_t checkpoint_every);

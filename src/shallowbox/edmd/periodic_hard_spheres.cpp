@@ -1,4 +1,5 @@
 #include "shallowbox/edmd/periodic_hard_spheres.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,25 +51,25 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
       throw std::logic_error("body layout differs from the pair filter's [r, t, v, -]");
   }
   const std::size_t n = positions.size();
-  if (velocities.size() != n) throw std::invalid_argument("positions and velocities differ in number");
+  if (velocities.size() != n) throw InputError("positions and velocities differ in number");
   if (n >= (std::size_t{1} << (31 - image_bits)))  // the pair scan packs a sphere's index with its image
-    throw std::invalid_argument(std::to_string(n) + " spheres: at most " + std::to_string((1 << (31 - image_bits)) - 1) +
+    throw InputError(std::to_string(n) + " spheres: at most " + std::to_string((1 << (31 - image_bits)) - 1) +
                                 " in one periodic box");
   const std::size_t species = composition_.masses.size();
-  if (composition_.species.size() != n) throw std::invalid_argument("composition: one species per sphere expected");
+  if (composition_.species.size() != n) throw InputError("composition: one species per sphere expected");
   if (composition_.restitution.size() != species * species)
-    throw std::invalid_argument("composition: a species x species restitution table expected");
+    throw InputError("composition: a species x species restitution table expected");
   for (int s : composition_.species)
-    if (s < 0 || static_cast<std::size_t>(s) >= species) throw std::invalid_argument("composition: species index out of range");
+    if (s < 0 || static_cast<std::size_t>(s) >= species) throw InputError("composition: species index out of range");
   for (double m : composition_.masses)
-    if (!(m > 0.0)) throw std::invalid_argument("composition: masses must be > 0");
+    if (!(m > 0.0)) throw InputError("composition: masses must be > 0");
   for (double a : composition_.restitution)
-    if (!(a > 0.0 && a <= 1.0)) throw std::invalid_argument("composition: restitution must be in (0, 1]");
+    if (!(a > 0.0 && a <= 1.0)) throw InputError("composition: restitution must be in (0, 1]");
   double widest = 0.0;
   for (int d = 0; d < 3; ++d) {
     if (!(box_(d) >= 3.0) || !std::isfinite(box_(d)))
-      throw std::invalid_argument("box side " + std::to_string(box_(d)) + " sigma: at least 3 sigma needed for the cell lists");
-    if (box_(d) > 30000.0) throw std::invalid_argument("box side above 30000 sigma");
+      throw InputError("box side " + std::to_string(box_(d)) + " sigma: at least 3 sigma needed for the cell lists");
+    if (box_(d) > 30000.0) throw InputError("box side above 30000 sigma");
     cells_[d] = static_cast<int>(std::floor(box_(d)));  // cells at least sigma = 1 wide
     cell_size_[d] = box_(d) / cells_[d];
     widest = std::max(widest, cell_size_[d]);
@@ -94,7 +95,7 @@ void BasicPeriodicHardSpheres<Heap>::setup(std::vector<Vec3> positions, std::vec
   prediction_.assign(n, {});
   event_time_.assign(n, never);
   rebuild_events();
-  if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping spheres");
+  if (overlaps(1e-12) > 0) throw InputError("initial configuration has overlapping spheres");
 }
 
 template <class Heap>
@@ -474,7 +475,7 @@ GasState lattice_gas(int n_per_side, double phi, std::uint64_t seed) {
   GasState g;
   const double n = static_cast<double>(n_per_side);
   const double side = std::cbrt(n * n * n * (pi / 6.0) / phi);
-  if (side / n < 1.0) throw std::invalid_argument("packing fraction too high for a simple-cubic start (max pi/6)");
+  if (side / n < 1.0) throw InputError("packing fraction too high for a simple-cubic start (max pi/6)");
   g.box = Eigen::Vector3d::Constant(side);
   std::mt19937_64 rng(seed);
   const double a = side / n;
@@ -498,7 +499,7 @@ GasState random_gas(const Eigen::Vector3d& box, const std::vector<double>& masse
   };
   while (sites() < count) a *= 0.999;
   if (a < 1.0 + 1e-9)
-    throw std::invalid_argument(std::to_string(count) + " spheres do not fit a simple-cubic start in this box (pitch " +
+    throw InputError(std::to_string(count) + " spheres do not fit a simple-cubic start in this box (pitch " +
                                 std::to_string(a) + " sigma < 1)");
   std::mt19937_64 rng(seed);
   std::vector<std::size_t> site(sites());

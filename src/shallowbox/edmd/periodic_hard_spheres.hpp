@@ -43,7 +43,7 @@ struct GasComposition {
 template <class Heap>
 class BasicPeriodicHardSpheres {
  public:
-  // One species of unit mass.  Throws std::invalid_argument when the box is too small
+  // One species of unit mass.  Throws InputError when the box is too small
   // (< 3 sigma per side), sizes differ, or two spheres overlap.
   BasicPeriodicHardSpheres(const Eigen::Vector3d& box, std::vector<Vec3> positions, std::vector<Vec3> velocities,
                            double restitution = 1.0);
@@ -163,7 +163,7 @@ GasState lattice_gas(int n_per_side, double packing_fraction, std::uint64_t seed
 
 // `count` spheres of the given masses (per sphere) at random sites of the smallest simple-
 // cubic lattice that holds them in `box`, Maxwellian velocities at kT = 1 (seeded), zero
-// total momentum.  Throws std::invalid_argument if the lattice pitch would be below sigma.
+// total momentum.  Throws InputError if the lattice pitch would be below sigma.
 GasState random_gas(const Eigen::Vector3d& box, const std::vector<double>& masses, std::uint64_t seed);
 
 // Enskog collision frequency per particle, 4 n sigma^2 g(sigma) sqrt(pi kT/m), with the

@@ -1,4 +1,5 @@
 #include "shallowbox/edmd/shallow_box.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,16 +28,16 @@ ShallowBox<Drive, Rough, Bowl>::ShallowBox(const Scene& scene, std::vector<Grain
       grain_(std::move(grains)) {
   periodic_ = scene.box.boundaries == HorizontalBoundary::periodic;
   collapse_ = scene.collapse;
-  if (!scene.box.has_plates()) throw std::invalid_argument("ShallowBox needs a shallow box with plates");
+  if (!scene.box.has_plates()) throw InputError("ShallowBox needs a shallow box with plates");
   if (scene.box.bottom == BottomShape::bowl) {
-    if constexpr (!Bowl) throw std::invalid_argument("engine variant without a bowl given a bowl-bottom scene");
+    if constexpr (!Bowl) throw InputError("engine variant without a bowl given a bowl-bottom scene");
     bowl_ = scene.box.bowl();
   }
   if constexpr (!Rough)
-    if (!scene_is_smooth(scene)) throw std::invalid_argument("smooth engine variant given a scene with friction");
+    if (!scene_is_smooth(scene)) throw InputError("smooth engine variant given a scene with friction");
   cells_x_ = static_cast<int>(std::floor(length_x_));
   cells_y_ = static_cast<int>(std::floor(length_y_));
-  if (cells_x_ < 3 || cells_y_ < 3) throw std::invalid_argument("box side < 3 sigma: too small for the cell lists");
+  if (cells_x_ < 3 || cells_y_ < 3) throw InputError("box side < 3 sigma: too small for the cell lists");
   cell_x_ = length_x_ / cells_x_;
   cell_y_ = length_y_ / cells_y_;
   for (const Species& s : scene.species) {
@@ -59,24 +60,24 @@ ShallowBox<Drive, Rough, Bowl>::ShallowBox(const Scene& scene, std::vector<Grain
   const double lid = drive_.position(0.0) + height_ - grain_radius;
   for (std::size_t i = 0; i < n; ++i) {
     Grain& g = grain_[i];
-    if (g.species < 0 || g.species >= n_species_) throw std::invalid_argument("grain with an unknown species index");
+    if (g.species < 0 || g.species >= n_species_) throw InputError("grain with an unknown species index");
     double bottom = drive_.position(0.0) + grain_radius;
     if (Bowl && bowl_) {
       const double dx = g.position.x() - bowl_->centre_x, dy = g.position.y() - bowl_->centre_y;
       bottom += bowl_->curvature * (dx * dx + dy * dy);
     }
     if (!(g.position.z() >= bottom && g.position.z() <= lid))
-      throw std::invalid_argument("grain " + std::to_string(i) + " is not between the plates at t = 0");
+      throw InputError("grain " + std::to_string(i) + " is not between the plates at t = 0");
     if (periodic_) {
       g.position.x() -= length_x_ * std::floor(g.position.x() / length_x_);
       g.position.y() -= length_y_ * std::floor(g.position.y() / length_y_);
     } else if (!(g.position.x() >= grain_radius && g.position.x() <= length_x_ - grain_radius &&
                  g.position.y() >= grain_radius && g.position.y() <= length_y_ - grain_radius)) {
-      throw std::invalid_argument("grain " + std::to_string(i) + " is not inside the side walls");
+      throw InputError("grain " + std::to_string(i) + " is not inside the side walls");
     }
     insert_in_cell(static_cast<int>(i), cell_of(g.position));
   }
-  if (overlaps(1e-12) > 0) throw std::invalid_argument("initial configuration has overlapping grains");
+  if (overlaps(1e-12) > 0) throw InputError("initial configuration has overlapping grains");
   for (std::size_t i = 0; i < n; ++i) predict(static_cast<int>(i));
   heap_.build(event_time_);
 }
@@ -486,7 +487,7 @@ typename ShallowBox<Drive, Rough, Bowl>::State ShallowBox<Drive, Rough, Bowl>::s
 template <class Drive, bool Rough, bool Bowl>
 void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
   const std::size_t n = grain_.size();
-  auto refuse = [](const std::string& why) { throw std::invalid_argument("checkpoint state " + why); };
+  auto refuse = [](const std::string& why) { throw InputError("checkpoint state " + why); };
   if (st.grains.size() != n || st.last_collision.size() != n || st.collision_count.size() != n || st.cell.size() != n ||
       st.next.size() != n || st.prev.size() != n || st.event.size() != n || st.event_time.size() != n ||
       st.heap.size() != n)

@@ -98,12 +98,12 @@ bool scene_is_smooth(const Scene& scene);
 
 // Rough: friction and spin (core's full law) or the smooth limit only.  Bowl: the bowl
 // bottom is possible, or the scene is known flat.  The general variant <Drive, true, true>
-// runs any shallow scene; the others refuse a scene they cannot run (std::invalid_argument)
+// runs any shallow scene; the others refuse a scene they cannot run (InputError)
 // and cost nothing for what they leave out (PERFORMANCE.md measures the difference).
 template <class Drive, bool Rough = true, bool Bowl = true>
 class ShallowBox {
  public:
-  // Throws std::invalid_argument for grains outside the box or overlapping, or an unknown
+  // Throws InputError for grains outside the box or overlapping, or an unknown
   // species index.
   ShallowBox(const Scene& scene, std::vector<Grain> grains, const ShallowBoxOptions& options = {});
 
@@ -137,7 +137,7 @@ class ShallowBox {
   // The engine's whole state at a period boundary, for checkpoints (EngineState).
   using State = EngineState;
   State state();  // requires local_time() == 0 (a period boundary)
-  // Continue from a state of an engine of the same scene; throws std::invalid_argument if
+  // Continue from a state of an engine of the same scene; Throws InputError if
   // it does not fit this engine (grain or cell counts, indices, overlaps).
   void restore(const State& s);
 

@@ -1,4 +1,5 @@
 #include "shallowbox/edmd/simulation.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +23,7 @@ std::vector<Grain> random_mixture(const Scene& scene, std::uint64_t seed) {
   const long sites = static_cast<long>(nx) * ny;
   const long n = scene.grain_count();
   if (n > sites)
-    throw std::invalid_argument("cannot place " + std::to_string(n) + " grains on " + std::to_string(sites) +
+    throw InputError("cannot place " + std::to_string(n) + " grains on " + std::to_string(sites) +
                                 " lattice sites of pitch 1.01 sigma (a denser start is not implemented)");
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
@@ -337,7 +338,7 @@ Simulation::Simulation(const Scene& scene, const std::filesystem::path& checkpoi
   try {
     engine_.emplace(make_engine(scene, st.grains, options.general_engine));
     std::visit([&](auto& e) { e.restore(st); }, *engine_);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     fail(e.what());
   }
   attach();

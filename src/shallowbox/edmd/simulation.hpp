@@ -34,8 +34,8 @@ struct PeriodObservables {
 };
 
 // A checkpoint that cannot be resumed from (unreadable, corrupt, another run's).
-struct CheckpointError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct CheckpointError : InputError {
+  using InputError::InputError;
 };
 
 struct SimulationOptions {
@@ -48,7 +48,7 @@ struct SimulationOptions {
 class Simulation {
  public:
   // The scene's heavy and light species (Scene::heavy_species, light_species: by role, not
-  // name) give the H and L observables (another species contributes only to counts and E_rot).  Throws std::invalid_argument if the
+  // name) give the H and L observables (another species contributes only to counts and E_rot).  Throws InputError if the
   // grains cannot be placed.
   Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options = {});
   // Resume from a checkpoint written by write_checkpoint.  Throws CheckpointError naming the
@@ -98,7 +98,7 @@ double lone_grain_vertical_energy(const Scene& scene, int species, int transient
 
 // Random mixing: grains on a jittered square lattice of pitch >= 1.01 sigma in the
 // horizontal plane, at random heights between the plates, species shuffled, velocities
-// random (|v| ~ 0.1 sigma omega), no spin.  Throws std::invalid_argument if they do not fit.
+// random (|v| ~ 0.1 sigma omega), no spin.  Throws InputError if they do not fit.
 std::vector<Grain> random_mixture(const Scene& scene, std::uint64_t seed);
 
 }  // namespace shallowbox::edmd

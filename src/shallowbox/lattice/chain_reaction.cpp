@@ -1,4 +1,5 @@
 #include "shallowbox/lattice/chain_reaction.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@ namespace shallowbox::lattice {
 
 namespace {
 void require(bool ok, const char* name, double value, const char* range) {
-  if (!ok) throw std::invalid_argument(std::string("lattice.") + name + " = " + std::to_string(value) + ": expected " + range);
+  if (!ok) throw InputError(std::string("lattice.") + name + " = " + std::to_string(value) + ": expected " + range);
 }
 // splitmix64, to seed xoshiro256** from one number (Vigna's recommendation).
 std::uint64_t splitmix(std::uint64_t& x) {

@@ -55,7 +55,7 @@ struct LatticeObservables {
 
 class ChainReaction {
  public:
-  // Throws std::invalid_argument naming a parameter outside its range.
+  // Throws InputError naming a parameter outside its range.
   explicit ChainReaction(const ChainReactionParameters& p);
   void step();  // one period
   void run(long periods, std::vector<LatticeObservables>* rows = nullptr);

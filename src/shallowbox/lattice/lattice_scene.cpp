@@ -1,4 +1,5 @@
 #include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <cmath>
 #include <complex>
@@ -34,13 +35,13 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     p.sites = scene.species[heavy].count;
     d.sites_source = "count of the heavy species (" + scene.species[heavy].name + ")";
   } else {
-    throw std::invalid_argument("lattice.sites: not set and the scene has no heavy species to derive it from");
+    throw InputError("lattice.sites: not set and the scene has no heavy species to derive it from");
   }
   const bool need_maps = !l.excitation_energy || !l.relaxation_rate;
   std::optional<maps::PeriodicOrbit> fixed_point;
   if (need_maps) {
     if (heavy < 0 || !scene.box.has_plates())
-      throw std::invalid_argument(
+      throw InputError(
           "lattice.excitation_energy and lattice.relaxation_rate: not set, and the scene has no heavy species in a "
           "shallow box to derive them from");
     const maps::SingleGrainModel model = maps::single_grain_model(scene, heavy, scene.drive.gravity);
@@ -52,7 +53,7 @@ DerivedParameters lattice_parameters(const Scene& scene) {
         break;
       }
     if (!fixed_point)
-      throw std::invalid_argument(
+      throw InputError(
           "lattice.excitation_energy and lattice.relaxation_rate: the heavy grains have no stable period-1 fixed point "
           "here; set both in [lattice]");
   }

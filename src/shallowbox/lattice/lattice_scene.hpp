@@ -16,7 +16,7 @@ struct DerivedParameters {
   std::string excitation_energy_source, relaxation_source, sites_source;  // "scene" or how derived
 };
 
-// Throws std::invalid_argument with the key to set when a value can be neither read nor
+// Throws InputError with the key to set when a value can be neither read nor
 // derived (no heavy species, no stable fixed point).
 DerivedParameters lattice_parameters(const Scene& scene);
 

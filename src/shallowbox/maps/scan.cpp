@@ -1,4 +1,5 @@
 #include "shallowbox/maps/scan.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -128,9 +129,9 @@ std::vector<Attractor> stability_scan(const Scene& scene, int species, bool grav
   const std::optional<ModelParameter> p2 = axis2 ? std::optional<ModelParameter>(ModelParameter(axis2->key, scene, species))
                                                  : std::nullopt;
   auto check = [](const ModelParameter& p, const ScanAxis& a) {
-    if (a.count < 1) throw std::invalid_argument("--param " + a.key + ": expected at least 1 point");
+    if (a.count < 1) throw InputError("--param " + a.key + ": expected at least 1 point");
     if (!p.allowed(a.from) || !p.allowed(a.to))
-      throw std::invalid_argument("--param " + a.key + "=" + std::to_string(a.from) + ":" + std::to_string(a.to) +
+      throw InputError("--param " + a.key + "=" + std::to_string(a.from) + ":" + std::to_string(a.to) +
                                   ": outside the allowed range of " + a.key);
   };
   check(p1, axis1);

@@ -66,7 +66,7 @@ struct CellRange {
 // Cells in row-major order: axis1 outer, axis2 inner (a single axis: count2 = 1).  Every
 // cell starts from `initial`: its time, plate, and its velocity taken *relative* to the
 // plate (so the same launch at every amplitude).
-// Throws std::invalid_argument for an unknown key or a value outside its range.
+// Throws InputError for an unknown key or a value outside its range.
 std::vector<Attractor> stability_scan(const Scene& scene, int species, bool gravity, const ScanAxis& axis1,
                                       const std::optional<ScanAxis>& axis2, const ImpactPoint& initial,
                                       const AttractorOptions& options, const ScanProgress& progress = {},

@@ -1,4 +1,5 @@
 #include "shallowbox/maps/single_grain.hpp"
+#include "shallowbox/core/errors.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -35,7 +36,7 @@ ModelParameter::ModelParameter(std::string_view key, const Scene& scene, int spe
   else {
     std::string keys;
     for (const auto& k : model_parameter_keys(scene, species)) keys += (keys.empty() ? "" : ", ") + k;
-    throw std::invalid_argument("--param " + std::string(key) + ": expected a parameter of the single-grain model: " + keys);
+    throw InputError("--param " + std::string(key) + ": expected a parameter of the single-grain model: " + keys);
   }
 }
 

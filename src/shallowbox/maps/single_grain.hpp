@@ -43,7 +43,7 @@ SingleGrainModel single_grain_model(const Scene& scene, int species, bool gravit
 // dynamic_friction, mass} for the model's species.
 class ModelParameter {
  public:
-  // Throws std::invalid_argument naming the key and the allowed ones.
+  // Throws InputError naming the key and the allowed ones.
   ModelParameter(std::string_view key, const Scene& scene, int species);
   double get(const SingleGrainModel& m) const;
   void set(SingleGrainModel& m, double value) const;
