@@ -1,10 +1,11 @@
 #pragma once
-// Scans across the processes of an MPI job (Open MPI: `mpirun -np K shallowbox scan ...`).
-// MPI is started only when the process was launched by mpirun (its environment says so);
-// otherwise this is a single rank and no MPI call is made, so every other use of
-// shallowbox pays nothing.  A scan's cells are split into K contiguous blocks, rank r
-// computes block r (with its OpenMP threads), and rank 0 gathers the blocks' output rows
-// in rank order and writes the one output file: the same bytes as a single-process run.
+// Work split across the processes of an MPI job (Open MPI: `mpirun -np K shallowbox ...`):
+// scan and lattice-scan cells, sweep runs, simulate --seeds ensembles, calibrate's lattice
+// runs.  MPI is started only when the process was launched by mpirun (its environment says
+// so); otherwise this is a single rank and no MPI call is made, so every other use of
+// shallowbox pays nothing.  The work is split into K contiguous blocks, rank r does block r
+// (with its threads), and rank 0 gathers the blocks' output in rank order and writes the
+// files: the same bytes as a single-process run.
 #include <string>
 #include <utility>
 

@@ -149,14 +149,6 @@ bool has_column(const fs::path& path, const std::string& name) {
   return H5Lexists(in.file, name.c_str(), H5P_DEFAULT) > 0;
 }
 
-std::string read_attribute(const fs::path& path, const std::string& object, const std::string& name) {
-  ReadHdf5 in(path);
-  const hid_t o = H5Oopen(in.file, object.c_str(), H5P_DEFAULT);
-  if (o < 0) throw std::runtime_error(path.string() + ": no object '" + object + "'");
-  std::string v = read_string_attribute(o, name);
-  H5Oclose(o);
-  return v;
-}
 
 void write_snapshot(const fs::path& path, const Snapshot& s) {
   AtomicHdf5 out(path);

@@ -26,7 +26,6 @@ void write_table(const std::filesystem::path& path, const std::vector<Column>& c
 // naming file and dataset if missing.
 std::vector<double> read_column(const std::filesystem::path& path, const std::string& name);
 bool has_column(const std::filesystem::path& path, const std::string& name);
-std::string read_attribute(const std::filesystem::path& path, const std::string& object, const std::string& name);
 
 // The grains at one instant.
 struct Snapshot {

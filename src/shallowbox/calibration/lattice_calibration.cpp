@@ -75,15 +75,6 @@ std::vector<FreeParameter> default_free_parameters() {
           {"excitation_share", 0.005, 1.0, true}};
 }
 
-const std::vector<std::string>& fittable_keys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k;
-    for (const auto& f : fittable) k.emplace_back(f.key);
-    return k;
-  }();
-  return keys;
-}
-
 double lattice_value(const LatticeSettings& l, const std::string& key) {
   find_key(key);
   if (key == "relaxation_rate") return l.relaxation_rate.value_or(std::nan(""));

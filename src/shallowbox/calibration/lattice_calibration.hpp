@@ -32,8 +32,6 @@ struct FreeParameter {
 
 // The keys calibrate fits unless told otherwise, with their bounds.
 std::vector<FreeParameter> default_free_parameters();
-// The keys that can be fitted (numeric [lattice] model parameters).
-const std::vector<std::string>& fittable_keys();
 // Read / write a fittable key of LatticeSettings; InputError naming the allowed
 // keys for any other.
 double lattice_value(const LatticeSettings& l, const std::string& key);

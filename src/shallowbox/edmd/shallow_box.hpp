@@ -9,8 +9,8 @@
 // less than t_c ago (TC model) or the normal approach is slower than the cutoff; each use is
 // counted.  Time is kept as whole periods plus a local time in [0, 2 pi): every period all
 // stored times shift back by 2 pi (the drive is periodic), so a run of 10^7 periods keeps
-// its phases as exact as in period 1.  (Issue 4; observables and the run front end are
-// still to come.)
+// its phases as exact as in period 1.  Simulation (simulation.hpp) runs a scene on it and
+// records the observables.
 //
 // Events per grain: pair collision (neighbours in the 9 surrounding cells of the xy cell
 // grid: a box under 2 sigma high holds one layer of cells), xy cell crossing (linear: all

@@ -192,11 +192,6 @@ void ChainReaction::run(long periods, std::vector<LatticeObservables>* rows) {
   }
 }
 
-double ChainReaction::reached_fraction() const {
-  return static_cast<double>(std::count(reached_.begin(), reached_.end(), std::uint8_t{1})) /
-         static_cast<double>(std::max(1L, heavy_));
-}
-
 bool ChainReaction::front_spanned() const {
   // Reached sites touching the leftmost and the rightmost heavy columns (within one spacing).
   double lo = 1e300, hi = -1e300;

@@ -64,9 +64,7 @@ class ChainReaction {
   const LatticeObservables& last() const { return last_; }
   long heavy_sites() const { return heavy_; }
   long edge_sites() const;
-  // Largest cluster of sites ever excited since `reset_reached()`, as a fraction of heavy
-  // sites, and whether it touches opposite sides (a spanning front).
-  double reached_fraction() const;
+  // Whether the sites excited since `reset_reached()` touch opposite sides (a spanning front).
   bool front_spanned() const;
   void reset_reached();
   // Excite the heavy site nearest the cluster's left end (smallest x, then |y|): the start

@@ -1,6 +1,6 @@
 #pragma once
 // The lattice model's parameters for a scene: its [lattice] section, with what is unset
-// derived from the scene (lattice_settings in core/scene.hpp): the cluster size from the
+// derived from the scene (LatticeSettings in core/scene.hpp): the cluster size from the
 // heavy species' count, the energy of an excited grain and the relaxation rate from the
 // heavy grains' fixed point in the maps tier.
 

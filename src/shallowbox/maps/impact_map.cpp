@@ -34,10 +34,6 @@ ContactResult contact_with(const Drive& d, const SingleGrainModel& m, Plate p, d
 
 }  // namespace
 
-double contact_height(const SingleGrainModel& model, const Waveform& drive, Plate p, double t) {
-  return std::visit([&](const auto& d) { return plate_height(d, model, p, t); }, drive);
-}
-
 template <class Drive>
 Flight next_impact(const Drive& d, const SingleGrainModel& m, const ImpactPoint& from, std::optional<Plate> target,
                    const FlightOptions& o) {

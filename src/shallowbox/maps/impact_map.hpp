@@ -77,9 +77,6 @@ Flight next_impact(const Drive& drive, const SingleGrainModel& model, const Impa
 Flight next_bottom_impact(const SingleGrainModel& model, const ImpactPoint& from, const FlightOptions& options = {},
                           int max_impacts = 1000);
 
-// Position of the centre at contact with plate p at time t.
-double contact_height(const SingleGrainModel& model, const Waveform& drive, Plate p, double t);
-
 // Full state after an impact: vertical state plus horizontal velocity, spin, position.
 struct FullState {
   ImpactPoint vertical;
