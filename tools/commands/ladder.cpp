@@ -35,8 +35,8 @@ double timed(F&& f) {
   return std::chrono::duration<double>(clock_type::now() - start).count();
 }
 
-double stable_energy(const maps::SingleGrainModel& m) {
-  for (const auto& o : maps::find_periodic_orbits(m, 1, {}, {"bt"}))
+double stable_energy(const maps::SingleGrainModel& m, const maps::OrbitOptions& options) {
+  for (const auto& o : maps::find_periodic_orbits(m, 1, options, {"bt"}))
     if (o.stable()) return o.vertical_energy;
   return std::nan("");
 }
@@ -78,7 +78,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       const maps::SingleGrainModel no_g = maps::single_grain_model(scene, sp, false);
       double reference = 0;
       Rung ref{q1, scene.drive.gravity ? "impact map, gravity (reference)" : "impact map (reference)", "E_v"};
-      ref.wall = timed([&] { reference = stable_energy(with_g); });
+      ref.wall = timed([&] { reference = stable_energy(with_g, maps::orbit_options(scene)); });
       ref.answer = reference;
       ref.error = 0;
       if (!std::isfinite(reference)) throw BadInput("--species " + a->species + ": no stable period-1 fixed point here; the ladder needs one");
@@ -91,13 +91,14 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       });
       closed.note = "upper branch";
       Rung map0{q1, "impact map, no gravity", "E_v"};
-      map0.wall = timed([&] { map0.answer = stable_energy(no_g); });
+      map0.wall = timed([&] { map0.answer = stable_energy(no_g, maps::orbit_options(scene)); });
       rungs.push_back(closed);
       rungs.push_back(map0);
       rungs.push_back(ref);
       for (auto integrator : {maps::SoftIntegrator::odeint, maps::SoftIntegrator::cvode})
         for (double K : {1e4, 1e5, 1e6}) {
           maps::SoftContactOptions o;
+          o.orbit = maps::orbit_options(scene);
           o.stiffness = K;
           o.transient_periods = 60;
           o.average_periods = 10;

@@ -44,14 +44,7 @@ DerivedParameters lattice_parameters(const Scene& scene) {
       throw InputError(
           "lattice.excitation_energy and lattice.relaxation_rate: not set, and the scene has no heavy species in a "
           "shallow box to derive them from");
-    const maps::SingleGrainModel model = maps::single_grain_model(scene, heavy, scene.drive.gravity);
-    maps::OrbitOptions options;
-    if (scene.maps) options.tolerance = scene.maps->tolerance, options.max_iterations = scene.maps->max_iterations;
-    for (auto& o : maps::find_periodic_orbits(model, 1, options, {"bt"}))
-      if (o.stable()) {
-        fixed_point = o;
-        break;
-      }
+    fixed_point = maps::stable_fixed_point(scene, heavy, scene.drive.gravity);
     if (!fixed_point)
       throw InputError(
           "lattice.excitation_energy and lattice.relaxation_rate: the heavy grains have no stable period-1 fixed point "

@@ -108,7 +108,7 @@ SoftContactResult soft_contact_energy(const SingleGrainModel& model, const SoftC
   }
   PeriodicOrbit hard;
   bool found = false;
-  for (auto& orbit : find_periodic_orbits(model, 1, {}, {"bt"}))
+  for (auto& orbit : find_periodic_orbits(model, 1, o.orbit, {"bt"}))
     if (orbit.stable()) {
       hard = orbit;
       found = true;

@@ -20,6 +20,7 @@
 
 #include <string>
 
+#include "shallowbox/maps/periodic_orbit.hpp"
 #include "shallowbox/maps/single_grain.hpp"
 
 namespace shallowbox::maps {
@@ -31,6 +32,7 @@ struct SoftContactOptions {
   double relative_tolerance = 1e-10, absolute_tolerance = 1e-12;
   int transient_periods = 100, average_periods = 20;
   SoftIntegrator integrator = SoftIntegrator::cvode;
+  OrbitOptions orbit;  // the hard-contact fixed point it starts from (orbit_options(scene) for a scene's)
 };
 
 struct SoftContactResult {
