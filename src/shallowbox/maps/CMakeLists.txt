@@ -6,7 +6,8 @@ add_library(shallowbox_maps
   periodic_orbit.cpp
   continuation.cpp
   scan.cpp
-  soft_contact.cpp)
+  soft_contact.cpp
+  bowl_drift.cpp)
 add_library(shallowbox::maps ALIAS shallowbox_maps)
 find_package(OpenMP REQUIRED)
 find_package(SUNDIALS REQUIRED CONFIG)
