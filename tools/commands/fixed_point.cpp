@@ -6,6 +6,7 @@
 
 #include "../cli_common.hpp"
 #include "maps_common.hpp"
+#include "shallowbox/maps/bowl_drift.hpp"
 #include "shallowbox/maps/closed_form.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
 
@@ -107,12 +108,28 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
                             o.message.c_str());
         }
       }
+      const bool bowl = scene.box.bottom == BottomShape::bowl;
+      const double curvature = scene.box.bowl().curvature;
       if (a->json) {
         nlohmann::json out = {{"scene", a->scene.path}, {"species", a->species}, {"gravity", model.gravity > 0.0},
                               {"units", {{"phase", "rad"}, {"velocity", "sigma omega"}, {"energy", "m_L (sigma omega)^2"},
                                          {"time", "1/omega"}}}};
         out["fixed_points"] = nlohmann::json::array();
-        for (const auto& o : orbits) out["fixed_points"].push_back(orbit_json(o));
+        for (const auto& o : orbits) {
+          nlohmann::json j = orbit_json(o);
+          if (bowl && o.sequence == "bt" && o.period == 1) {
+            const maps::BowlDrift d = maps::bowl_drift(model, o, curvature);
+            j["bowl_drift"] = d.ok ? nlohmann::json{{"rate", d.rate},
+                                                    {"e_folding", d.e_folding_periods()},
+                                                    {"inward_velocity_per_slope", d.inward_velocity_per_slope},
+                                                    {"after_bottom_per_slope", d.after_bottom_per_slope},
+                                                    {"after_lid_per_slope", d.after_lid_per_slope},
+                                                    {"note", "dr/dt = -rate r for a grain on this orbit in the scene's bowl; "
+                                                             "rate in 1/T, e_folding in T, velocities per unit slope in sigma omega"}}
+                                   : nlohmann::json{{"note", d.message}};
+          }
+          out["fixed_points"].push_back(std::move(j));
+        }
         if (model.gravity == 0.0 && a->period == 1) {
           nlohmann::json cf = nlohmann::json::array();
           for (const auto& c : maps::zero_gravity_fixed_points(model))
@@ -144,6 +161,14 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
                     o.stable() ? "yes" : "no");
       }
       if (orbits.empty()) std::printf("# no periodic orbit of period %d found\n", a->period);
+      if (bowl)
+        for (const auto& o : orbits)
+          if (o.sequence == "bt" && o.period == 1 && o.stable()) {
+            const maps::BowlDrift d = maps::bowl_drift(model, o, curvature);
+            if (d.ok)
+              std::printf("# the bowl gathers a grain on the stable bt orbit as dr/dt = -r / (%.3g T) (maps::bowl_drift)\n",
+                          d.e_folding_periods());
+          }
       return exit_ok;
     };
   });
