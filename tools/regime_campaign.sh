@@ -3,7 +3,7 @@
 # the full simulator show the paper's S2 bursts (a PSD(delta) peak near 400 T at A = 0.062,
 # none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
-#   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split s1 (see below), or all
+#   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -37,12 +37,17 @@ for s in "$@"; do
       # light grains' how hot their gas stays.
       stage beta_split --param "$b_H=-0.5,0,0.3,0.6,0.94" --param "$b_L=-0.9,-0.6,-0.3,0,0.5,0.97" \
         --set box.bowl_drop=0.02 --seeds 1:2 --periods 40000 ;;&
+    focus|all)
+      # Where the bursts are regular (beta0_H ~ 0.6) the period is the time the bowl takes to
+      # gather the heavy grains again: the bowl's strength against the heavy grains' beta0.
+      stage focus --param "$b_H=0.45,0.6,0.75" --param box.bowl_drop=0.02,0.04,0.06,0.08 --set "$b_L=-0.3" \
+        --seeds 1:2 --periods 40000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, two seeds.
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:2 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus s1 all)" >&2; exit 2 ;;
   esac
 done
