@@ -142,10 +142,12 @@ TEST(Continuation, FlipIsLocatedAndBranchSwitchingFindsThePeriodTwoOrbit) {
 }
 
 TEST(Continuation, StickSlipIsReportedWhereFrictionVanishes) {
-  const S2Heavy s = s2("biparabolic", true);
+  S2Heavy s = s2("biparabolic", true);
+  // mu_d = 0 in the scene, so that mu_s may go all the way down (the loader keeps mu_d <= mu_s).
+  s.scene.species[static_cast<std::size_t>(s.heavy)].coefficients.dynamic_friction = 0.0;
   const ModelParameter mu_s("species.heavy.static_friction", s.scene, s.heavy);
   SingleGrainModel m = s.model;
-  m.wall.dynamic_friction = 0.0;  // keep mu_d <= mu_s all the way down
+  m.wall.dynamic_friction = 0.0;
   PeriodicOrbit stable;
   for (const auto& o : find_periodic_orbits(m, 1, {}, {"bt"}))
     if (o.stable()) stable = o;

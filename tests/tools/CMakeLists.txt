@@ -377,3 +377,14 @@ shallowbox_cli_test(roles_picture_colours_by_role 0 ARGS picture ${sim}/steel/sn
   STDOUT "461 grains")
 set_tests_properties(cli.roles_picture_colours_by_role PROPERTIES DEPENDS cli.roles_simulate_renamed_species)
 shallowbox_file_test(roles_picture_has_170_blue_grains ${sim}/steel.svg cli.roles_picture_colours_by_role "-DCOUNT_OF=#1f4fd8" -DCOUNT=170)
+
+# Scans and continuation reject exactly what the loader rejects, with its message (mu_d <= mu_s).
+shallowbox_cli_test(scan_refuses_what_check_refuses 2 NO_STDOUT
+  ARGS scan ${m}/S2_A0.062.toml --species heavy --param species.heavy.dynamic_friction=0.02:0.5:2 --out ${scan_out}_mu.csv
+  STDERR "--set species.heavy.dynamic_friction=0.5: species.heavy.dynamic_friction = 0.5: expected species.heavy.dynamic_friction <= static_friction \\(= 0.1\\)")
+shallowbox_cli_test(scan_refuses_a_corner_of_the_grid_check_refuses 2 NO_STDOUT
+  ARGS scan ${m}/S2_A0.062.toml --species heavy --param species.heavy.static_friction=0.05:0.2:3
+  --param species.heavy.dynamic_friction=0.0:0.1:3 --out ${scan_out}_mu2.csv STDERR "expected species.heavy.dynamic_friction <= static_friction")
+shallowbox_cli_test(continue_refuses_an_end_check_refuses 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param species.heavy.static_friction --from 0.1 --to 0
+  --out ${CMAKE_CURRENT_BINARY_DIR}/mu_branch.csv STDERR "--to:.*expected species.heavy.dynamic_friction <= static_friction \\(= 0\\)")

@@ -77,11 +77,13 @@ void register_continue(CLI::App& app, CommandRunner& run) {
       const int sp = species_or_throw(scene, a->species);
       const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
       std::optional<maps::ModelParameter> param, param2;
-      param.emplace(a->param, scene, sp);
-      if (!a->curve_param.empty()) param2.emplace(a->curve_param, scene, sp);
-      if (!param->allowed(a->to)) throw BadInput("--to " + number_text(a->to) + ": outside the allowed range of " + a->param);
-      if (param2 && (!param2->allowed(a->curve_from) || !param2->allowed(a->curve_to)))
-        throw BadInput("--curve-from/--curve-to: outside the allowed range of " + a->curve_param);
+      param.emplace(a->param, scene, sp, a->scene.path);
+      if (!a->curve_param.empty()) param2.emplace(a->curve_param, scene, sp, a->scene.path);
+      // The loader's own rules and message for the other end (--from was loaded above).
+      if (const std::string why = param->why_not(a->to); !why.empty()) throw BadInput("--to:\n" + why);
+      if (param2)
+        for (double v : {a->curve_from, a->curve_to})
+          if (const std::string why = param2->why_not(v); !why.empty()) throw BadInput("--curve-from/--curve-to:\n" + why);
       if (a->param == "drive.frequency" && model.gravity == 0.0)
         throw BadInput("--param drive.frequency: the frequency matters only with gravity (drop --no-gravity)");
 

@@ -89,7 +89,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
         begin = b;
         cells = maps::stability_scan(scene, sp, gravity, axes[0], axes.size() > 1 ? std::optional(axes[1]) : std::nullopt,
                                      {a->initial_phase, a->initial_velocity, maps::Plate::bottom}, a->attractor, report,
-                                     {b, e});
+                                     {b, e}, a->scene.path);
         csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "");
         const int n2 = axes.size() > 1 ? axes[1].count : 1;
         for (int i = 0; i < axes[0].count; ++i)

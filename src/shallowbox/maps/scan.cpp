@@ -1,4 +1,7 @@
+#include <cstdio>
 #include "shallowbox/maps/scan.hpp"
+
+#include "shallowbox/core/toml_format.hpp"
 #include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
@@ -123,19 +126,32 @@ Attractor find_attractor(const SingleGrainModel& model, const ImpactPoint& initi
 
 std::vector<Attractor> stability_scan(const Scene& scene, int species, bool gravity, const ScanAxis& axis1,
                                       const std::optional<ScanAxis>& axis2, const ImpactPoint& initial,
-                                      const AttractorOptions& options, const ScanProgress& progress, const CellRange& range) {
+                                      const AttractorOptions& options, const ScanProgress& progress, const CellRange& range,
+                                      std::string_view source) {
   const SingleGrainModel base = single_grain_model(scene, species, gravity);
-  const ModelParameter p1(axis1.key, scene, species);
-  const std::optional<ModelParameter> p2 = axis2 ? std::optional<ModelParameter>(ModelParameter(axis2->key, scene, species))
-                                                 : std::nullopt;
-  auto check = [](const ModelParameter& p, const ScanAxis& a) {
-    if (a.count < 1) throw InputError("--param " + a.key + ": expected at least 1 point");
-    if (!p.allowed(a.from) || !p.allowed(a.to))
-      throw InputError("--param " + a.key + "=" + std::to_string(a.from) + ":" + std::to_string(a.to) +
-                                  ": outside the allowed range of " + a.key);
-  };
-  check(p1, axis1);
-  if (axis2) check(*p2, *axis2);
+  const ModelParameter p1(axis1.key, scene, species, source);
+  const std::optional<ModelParameter> p2 =
+      axis2 ? std::optional<ModelParameter>(ModelParameter(axis2->key, scene, species, source)) : std::nullopt;
+  // Every value of each axis, and the grid's corners (the loader's cross-key rules are
+  // monotone in each key), go through the loader: a scan computes only valid scenes.
+  auto refuse = [](const std::string& why) { throw InputError("--param: " + why); };
+  for (const auto* a : {&axis1, axis2 ? &*axis2 : nullptr}) {
+    if (!a) continue;
+    if (a->count < 1) throw InputError("--param " + a->key + ": expected at least 1 point");
+    const ModelParameter& p = a == &axis1 ? p1 : *p2;
+    for (int i = 0; i < a->count; ++i)
+      if (const std::string why = p.why_not(a->value(i)); !why.empty()) refuse(why);
+  }
+  if (axis2)
+    for (double v1 : {axis1.from, axis1.to})
+      for (double v2 : {axis2->from, axis2->to}) {
+        try {
+          parse_scene(to_toml(scene), std::string(source) + " (resolved, as check prints it)",
+                      {axis1.key + "=" + detail::shortest_number(v1), axis2->key + "=" + detail::shortest_number(v2)});
+        } catch (const SceneError& e) {
+          refuse(e.what());
+        }
+      }
   const int n2 = axis2 ? axis2->count : 1;
   return parallel_cells(
       static_cast<long>(axis1.count) * n2,

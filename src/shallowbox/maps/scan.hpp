@@ -66,11 +66,12 @@ struct CellRange {
 // Cells in row-major order: axis1 outer, axis2 inner (a single axis: count2 = 1).  Every
 // cell starts from `initial`: its time, plate, and its velocity taken *relative* to the
 // plate (so the same launch at every amplitude).
-// Throws InputError for an unknown key or a value outside its range.
+// Throws InputError for an unknown key or a value the scene loader refuses (every axis
+// value and the grid's corners are checked; the message is the loader's, naming `source`).
 std::vector<Attractor> stability_scan(const Scene& scene, int species, bool gravity, const ScanAxis& axis1,
                                       const std::optional<ScanAxis>& axis2, const ImpactPoint& initial,
                                       const AttractorOptions& options, const ScanProgress& progress = {},
-                                      const CellRange& range = {});
+                                      const CellRange& range = {}, std::string_view source = "scene");
 
 // Basins: the attractor from each initial condition just after a bottom impact, on a grid
 // of phases (-pi, pi] x relative velocities [v_lo, v_hi] (sigma omega), at fixed parameters.

@@ -1,7 +1,9 @@
 #include "shallowbox/maps/single_grain.hpp"
 #include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/toml_format.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace shallowbox::maps {
@@ -23,7 +25,8 @@ std::vector<std::string> model_parameter_keys(const Scene& scene, int species) {
           s + "static_friction", s + "dynamic_friction", s + "mass"};
 }
 
-ModelParameter::ModelParameter(std::string_view key, const Scene& scene, int species) : key_(key) {
+ModelParameter::ModelParameter(std::string_view key, const Scene& scene, int species, std::string_view source)
+    : key_(key), scene_text_(to_toml(scene)), source_(std::string(source) + " (resolved, as check prints it)") {
   const std::string s = "species." + scene.species[species].name + ".";
   if (key == "drive.amplitude") kind_ = Kind::amplitude;
   else if (key == "drive.frequency") kind_ = Kind::frequency;
@@ -38,6 +41,18 @@ ModelParameter::ModelParameter(std::string_view key, const Scene& scene, int spe
     for (const auto& k : model_parameter_keys(scene, species)) keys += (keys.empty() ? "" : ", ") + k;
     throw InputError("--param " + std::string(key) + ": expected a parameter of the single-grain model: " + keys);
   }
+  const ContactCoefficients& c = scene.species[species].coefficients;
+  other_friction_ = kind_ == Kind::dynamic_friction ? c.static_friction : c.dynamic_friction;
+}
+
+std::string ModelParameter::why_not(double v) const {
+  if (!std::isfinite(v)) return key_ + " = " + std::to_string(v) + ": expected a finite number";
+  try {
+    parse_scene(scene_text_, source_, {key_ + "=" + detail::shortest_number(v)});
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 double ModelParameter::get(const SingleGrainModel& m) const {
@@ -67,17 +82,7 @@ void ModelParameter::set(SingleGrainModel& m, double v) const {
   }
 }
 
-bool ModelParameter::allowed(double v) const {
-  if (!std::isfinite(v)) return false;
-  switch (kind_) {
-    case Kind::amplitude: case Kind::frequency: case Kind::mass: return v > 0.0;
-    case Kind::height: return v > 1.0 && v < 2.0;
-    case Kind::restitution: return v > 0.0 && v <= 1.0;
-    case Kind::tangential_restitution: return v >= -1.0 && v <= 1.0;
-    case Kind::static_friction: case Kind::dynamic_friction: return v >= 0.0;
-  }
-  return false;
-}
+
 
 }  // namespace shallowbox::maps
 
@@ -85,8 +90,9 @@ namespace shallowbox::maps {
 
 std::pair<double, double> ModelParameter::range() const {
   switch (kind_) {
-    case Kind::amplitude: case Kind::frequency: case Kind::mass:
-    case Kind::static_friction: case Kind::dynamic_friction: return {0.0, HUGE_VAL};
+    case Kind::amplitude: case Kind::frequency: case Kind::mass: return {0.0, HUGE_VAL};
+    case Kind::static_friction: return {other_friction_, HUGE_VAL};  // mu_s >= mu_d
+    case Kind::dynamic_friction: return {0.0, other_friction_};      // mu_d <= mu_s
     case Kind::height: return {1.0, 2.0};
     case Kind::restitution: return {0.0, 1.0};
     case Kind::tangential_restitution: return {-1.0, 1.0};

@@ -43,13 +43,19 @@ SingleGrainModel single_grain_model(const Scene& scene, int species, bool gravit
 // dynamic_friction, mass} for the model's species.
 class ModelParameter {
  public:
-  // Throws InputError naming the key and the allowed ones.
-  ModelParameter(std::string_view key, const Scene& scene, int species);
+  // Throws InputError naming the key and the allowed ones.  `source` names the scene in
+  // messages (its file, as the loader does).
+  ModelParameter(std::string_view key, const Scene& scene, int species, std::string_view source = "scene");
   double get(const SingleGrainModel& m) const;
   void set(SingleGrainModel& m, double value) const;
-  // Whether a value is physically allowed (the same ranges as the scene loader), and the
-  // closure of that range.
-  bool allowed(double value) const;
+  // Why the scene with this key set to `value` is not a valid scene: the loader's own message
+  // (as `shallowbox check ... --set KEY=VALUE` prints it), empty when it is valid.  The
+  // loader sees the whole scene, so cross-key rules (mu_d <= mu_s, grains that fit a lower
+  // box, ...) hold too.
+  std::string why_not(double value) const;
+  bool allowed(double value) const { return why_not(value).empty(); }
+  // The closure of the allowed range along this key alone (for continuation's end points;
+  // the cross-key rules with the scene's other values included, e.g. mu_d <= the scene's mu_s).
   std::pair<double, double> range() const;
   const std::string& key() const { return key_; }
 
@@ -58,6 +64,8 @@ class ModelParameter {
                     dynamic_friction, mass };
   Kind kind_;
   std::string key_;
+  std::string scene_text_, source_;  // the resolved scene, for why_not
+  double other_friction_ = 0.0;      // the species' mu_s (for mu_d) or mu_d (for mu_s)
 };
 
 std::vector<std::string> model_parameter_keys(const Scene& scene, int species);
