@@ -388,3 +388,9 @@ shallowbox_cli_test(scan_refuses_a_corner_of_the_grid_check_refuses 2 NO_STDOUT
 shallowbox_cli_test(continue_refuses_an_end_check_refuses 2 NO_STDOUT
   ARGS continue ${m}/S2_A0.062.toml --species heavy --param species.heavy.static_friction --from 0.1 --to 0
   --out ${CMAKE_CURRENT_BINARY_DIR}/mu_branch.csv STDERR "--to:.*expected species.heavy.dynamic_friction <= static_friction \\(= 0\\)")
+
+# A run directory is one run: a second simulate started into a directory another one is
+# writing is refused (exit 2), the first finishes untouched.
+add_test(NAME cli.simulate_second_process_into_the_same_directory_is_refused
+  COMMAND bash -c "rm -rf '${sim}/race'; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 3000 --out '${sim}/race' > /dev/null & first=$!; sleep 0.3; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.055.toml' --periods 3000 --out '${sim}/race' 2> '${sim}/race.err'; second=$?; wait $first; f=$?; grep -Eq 'another simulate is writing into this directory|exists and is not empty' '${sim}/race.err' && [ $second = 2 ] && [ $f = 0 ] && grep -q 'amplitude = 0.062' '${sim}/race/scene.toml'")
+set_tests_properties(cli.simulate_second_process_into_the_same_directory_is_refused PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)

@@ -10,6 +10,7 @@
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "../run_files.hpp"
+#include "../run_lock.hpp"
 #include "simulate_run.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/gas_simulation.hpp"
@@ -221,6 +222,11 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, b
 }  // namespace
 
 int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
+  // The directory is this run's alone while it runs (a second simulate into it is refused),
+  // and a fresh run starts in an empty one.
+  const DirectoryLock lock(dir, "simulate");
+  if (!resuming && !DirectoryLock::empty_but_the_lock(dir))
+    throw BadInput("--out " + dir.string() + ": exists and is not empty");
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
   const std::int64_t every = scene.simulation->checkpoint_every;
@@ -355,7 +361,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       Scene scene = resuming ? load_scene(dir / "scene.toml") : a->scene.load();
       if (!scene.simulation) scene.simulation = SimulationSettings{};
       if (a->periods > 0) scene.simulation->periods = a->periods;
-      if (!resuming && fs::exists(dir) && !fs::is_empty(dir))
+      if (!resuming && fs::exists(dir) && !DirectoryLock::empty_but_the_lock(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
       return simulate_one(scene, dir, resuming);
     };

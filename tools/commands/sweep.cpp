@@ -4,19 +4,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fcntl.h>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <sstream>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
 #include "../run_analysis.hpp"
+#include "../run_lock.hpp"
 #include "shallowbox/core/output.hpp"
 #include "simulate_run.hpp"
 
@@ -126,25 +124,6 @@ std::pair<double, double> mean_sd(const std::vector<double>& v) {
   return {m, n > 1 ? std::sqrt(std::max(0.0, (s2 - static_cast<double>(n) * m * m) / static_cast<double>(n - 1))) : std::nan("")};
 }
 
-// Holds an exclusive lock on DIR/.sweep.lock for the life of the sweep.
-class DirectoryLock {
- public:
-  explicit DirectoryLock(const fs::path& dir) {
-    fd_ = ::open((dir / ".sweep.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw BadInput("--out " + dir.string() + ": cannot create its lock file (" + std::strerror(errno) + ")");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw BadInput("--out " + dir.string() + ": another sweep is running in this directory");
-    }
-  }
-  ~DirectoryLock() { ::close(fd_); }
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 struct Args {
   SceneArguments scene;
   std::vector<std::string> params;
@@ -212,7 +191,7 @@ int run_sweep(const Args& a) {
   const fs::path dir(a.out);
   fs::create_directories(dir);
   std::optional<DirectoryLock> lock;
-  if (ranks.root()) lock.emplace(dir);
+  if (ranks.root()) lock.emplace(dir, "sweep");
   // The plan: what makes the runs these runs.  A directory holding another plan is refused.
   json plan = {{"scene", to_toml(base)}, {"periods", a.periods}, {"seeds", {first_seed, last_seed}}, {"axes", json::array()}};
   for (const auto& ax : axes) plan["axes"].push_back({{"key", ax.key}, {"values", ax.values}});
@@ -226,7 +205,7 @@ int run_sweep(const Args& a) {
     if (previous != plan)
       throw BadInput("--out " + dir.string() + ": holds another sweep (its sweep_plan.json differs: scene, axes, seeds or periods)");
   } else if (ranks.root()) {
-    if (!fs::is_empty(dir) && !(fs::exists(dir / ".sweep.lock") && std::distance(fs::directory_iterator(dir), {}) == 1))
+    if (!DirectoryLock::empty_but_the_lock(dir))
       throw BadInput("--out " + dir.string() + ": exists, is not empty and is not a sweep directory");
     write_file_atomically(dir / "sweep_plan.json", plan.dump(2) + "\n");
   }
