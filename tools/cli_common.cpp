@@ -1,3 +1,5 @@
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include "cli_common.hpp"
 
@@ -77,6 +79,41 @@ bool run_plot_script(const std::string& name, const std::vector<std::string>& ar
   std::string command = "/usr/bin/python3 " + quoted(script.string());
   for (const auto& a : args) command += " " + quoted(a);
   return std::system((command + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+namespace {
+CLI::Validator integer_range(long lo, long hi, const std::string& what) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        errno = 0;
+        char* end = nullptr;
+        const long long v = std::strtoll(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+          return text + ": expected " + what + ", an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+        return "";
+      },
+      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+}  // namespace
+
+const CLI::Validator& period_count() {
+  static const CLI::Validator v = integer_range(1, 1000000000000L, "a number of periods");
+  return v;
+}
+const CLI::Validator& period_offset() {
+  static const CLI::Validator v = integer_range(0, 1000000000000L, "a number of periods");
+  return v;
+}
+const CLI::Validator& positive_real() {
+  static const CLI::Validator v(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0)) return text + ": expected a finite number > 0";
+        return "";
+      },
+      "POSITIVE");
+  return v;
 }
 
 }  // namespace shallowbox::cli

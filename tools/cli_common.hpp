@@ -32,6 +32,13 @@ struct SceneArguments {
   Scene load() const;  // throws SceneError
 };
 
+// Checks for the commands' numeric flags, with messages that say what is expected: a count
+// of periods 1 .. 10^12 (a run of more would take years; also catches values that overflow),
+// a number of periods to skip or merge 0 .. 10^12, a finite positive real.
+const CLI::Validator& period_count();
+const CLI::Validator& period_offset();
+const CLI::Validator& positive_real();
+
 // A number for CSV and messages: 12 significant digits, no trailing zeros.
 std::string number_text(double x);
 // A number for JSON output: null when it is not finite (NaN marks "undefined" throughout).

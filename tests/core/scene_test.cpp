@@ -214,7 +214,7 @@ TEST(SceneBadInput, WrongTypesAreRejected) {
   EXPECT_REJECTED_WITH(replace(minimal, "amplitude = 0.062", "amplitude = \"big\""),
                        "test.toml:10: drive.amplitude = \"big\": expected a number: drive.amplitude > 0");
   EXPECT_REJECTED_WITH(replace(minimal, "count = 10", "count = 10.5"),
-                       "test.toml:16: species.light.count = 10.5: expected an integer species.light.count >= 0");
+                       "test.toml:16: species.light.count = 10.5: expected an integer 0 <= species.light.count <= 2147483647");
   EXPECT_REJECTED_WITH("drive = 3\n" + replace(minimal, "[drive]", "[drivex]"),
                        "test.toml:1: drive = 3: expected a table [drive]");
 }
@@ -257,7 +257,7 @@ TEST(SceneBadInput, OutOfRangeAndNonFiniteNumbersAreRejected) {
 
 TEST(SceneBadInput, NegativeCountsAreRejected) {
   EXPECT_REJECTED_WITH(replace(minimal, "count = 5", "count = -3"),
-                       "test.toml:25: species.heavy.count = -3: expected an integer species.heavy.count >= 0");
+                       "test.toml:25: species.heavy.count = -3: expected an integer 0 <= species.heavy.count <= 2147483647");
 }
 
 TEST(SceneBadInput, DynamicFrictionAboveStaticIsRejected) {

@@ -97,6 +97,15 @@ shallowbox_cli_test(simulate_refuses_a_used_directory 2 NO_STDOUT
   ARGS simulate ${m}/S2_A0.062.toml --periods 5 --out ${sim}/straight STDERR "exists and is not empty")
 shallowbox_cli_test(simulate_bad_override_exits_2 2 NO_STDOUT
   ARGS simulate ${m}/S2_A0.062.toml --set simulation.periods=0 --out ${sim}/bad STDERR "simulation.periods = 0: expected an integer")
+# Numeric flags out of range or overflowing are refused by the parser, naming what is expected.
+shallowbox_cli_test(simulate_refuses_an_overflowing_period_count 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --periods 99999999999999999999 --out ${sim}/overflow
+  STDERR "99999999999999999999: expected a number of periods, an integer from 1 to 1000000000000")
+shallowbox_cli_test(analyze_refuses_an_infinite_threshold 2 NO_STDOUT
+  ARGS analyze ${sim}/none --threshold inf STDERR "inf: expected a finite number > 0")
+shallowbox_cli_test(scene_refuses_a_count_past_32_bits 2 NO_STDOUT
+  ARGS check ${m}/S2_A0.062.toml --set species.light.count=3000000000
+  STDERR "species.light.count = 3000000000: expected an integer 0 <= species.light.count <= 2147483647")
 set_tests_properties(cli.simulate_s2 cli.simulate_s2_first_half cli.simulate_bad_override_exits_2 PROPERTIES FIXTURES_REQUIRED sim_clean)
 set_tests_properties(cli.simulate_s2_resume PROPERTIES DEPENDS cli.simulate_s2_first_half FIXTURES_REQUIRED sim_clean)
 set_tests_properties(cli.simulate_refuses_a_used_directory PROPERTIES DEPENDS cli.simulate_s2 FIXTURES_REQUIRED sim_clean)

@@ -52,12 +52,12 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
   cmd->add_flag("--json", a->json, "Print the analysis as JSON");
   cmd->add_flag("--no-plots", a->no_plots, "Do not draw the PNG figures");
   cmd->add_option("--threshold", a->threshold, "Burst start level, x the reference (default: the scene's burst_threshold)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_real());
   cmd->add_option("--hysteresis", a->hysteresis, "Burst end level, x the reference (default: the scene's burst_hysteresis)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_real());
   cmd->add_option("--skip", a->skip, "Leave out the first SKIP periods (the mixing transient); times stay absolute")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(CLI::NonNegativeNumber);
+      ->check(period_offset());
+  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(period_offset());
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for the PSD peak's significance (default 200)")
       ->check(CLI::Range(0, 100000));
   cmd->callback([&run, a] {

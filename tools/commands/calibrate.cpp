@@ -168,21 +168,21 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       ->check(CLI::IsMember({"bobyqa", "neldermead", "crs2", "direct"}));
   cmd->add_option("--evaluations", a->evaluations, "Objective evaluations (default 150)")->check(CLI::Range(4, 1000000));
   cmd->add_option("--replicates", a->replicates, "Lattice runs per target and evaluation (default 4)")->check(CLI::Range(1, 10000));
-  cmd->add_option("--periods", a->periods, "Periods T per lattice run (default: as long as the run)")->check(CLI::PositiveNumber);
+  cmd->add_option("--periods", a->periods, "Periods T per lattice run (default: as long as the run)")->check(period_count());
   cmd->add_option("--seed", a->seed, "First seed of the common random numbers (default 1)");
   cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap refits for the uncertainty (default 0: Gauss-Newton only)")
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--statistics", a->statistics,
                   "Statistics to match (default all): mean_period cv mean_size size_cv mean_peak delta_jump")
       ->check(CLI::IsMember({"mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump"}));
-  cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000)")->check(period_offset());
   cmd->add_option("--threshold", a->threshold, "Burst start, x the run's median E_Hh (default: the scene's burst_threshold)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_real());
   cmd->add_option("--hysteresis", a->hysteresis, "Burst end, x median (default: the scene's burst_hysteresis)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(CLI::NonNegativeNumber);
+      ->check(positive_real());
+  cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(period_offset());
   cmd->add_option("--jump-window", a->jump_window, "Periods before/after a burst for the delta jump (default 50)")
-      ->check(CLI::PositiveNumber);
+      ->check(period_count());
   cmd->add_option("--error-floor", a->floor, "Relative error floor of every statistic (default 0.05)")->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores; results do not depend on it)")
       ->check(CLI::Range(1, 1024));

@@ -64,7 +64,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
   a->scene.add_to(*cmd);
   cmd->add_option("--species", a->species, "Species of the fixed-point question (default heavy)");
   cmd->add_option("--against", a->against, "A simulate run directory (regularity reference; its bursts are measured here)");
-  cmd->add_option("--skip", a->skip, "Periods of the --against run left out (default 1000)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--skip", a->skip, "Periods of the --against run left out (default 1000)")->check(period_offset());
   cmd->add_option("--out", a->out, "CSV file for the table");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {

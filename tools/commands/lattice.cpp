@@ -90,7 +90,7 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
-  cmd->add_option("--periods", a->periods, "Periods T to run (default [lattice] periods)")->check(CLI::PositiveNumber);
+  cmd->add_option("--periods", a->periods, "Periods T to run (default [lattice] periods)")->check(period_count());
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)")->required();
   cmd->callback([&run, a] {
     run = [a] {
@@ -168,7 +168,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice), a scene key")->required();
-  cmd->add_option("--periods", a->periods, "Periods T per cell (default [lattice] periods)")->check(CLI::PositiveNumber);
+  cmd->add_option("--periods", a->periods, "Periods T per cell (default [lattice] periods)")->check(period_count());
   cmd->add_option("--out", a->out, "Output CSV file")->required();
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->callback([&run, a] {

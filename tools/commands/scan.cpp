@@ -44,7 +44,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
   cmd->add_option("--initial-phase", a->initial_phase, "Launch phase (rad), default 0");
   cmd->add_option("--initial-velocity", a->initial_velocity,
-                  "Launch velocity relative to the bottom plate (sigma omega), default 0.3")->check(CLI::PositiveNumber);
+                  "Launch velocity relative to the bottom plate (sigma omega), default 0.3")->check(positive_real());
   cmd->add_option("--transient", a->attractor.transient_periods, "Transient in drive periods (default 400)")
       ->check(CLI::Range(0, 10000000));
   cmd->add_option("--max-period", a->attractor.max_period, "Longest period sought, in T (default 16)")->check(CLI::Range(1, 1000));

@@ -342,7 +342,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       ->type_name("KEY=VALUE")
       ->take_all();
   cmd->add_option("--periods", a->periods, "Periods to run (in total, with --resume); default [simulation] periods")
-      ->check(CLI::PositiveNumber);
+      ->check(period_count());
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)");
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--seeds", a->seeds, "An ensemble FIRST:LAST of [simulation] seeds into DIR/seed_K (with --out)");

@@ -405,8 +405,8 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
       ->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--threads", a->threads, "Runs at once on this process (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--threshold", a->threshold, "Burst start level, x the scene's burst reference (default: its [analysis])")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--hysteresis", a->hysteresis, "Burst end level (default: the scene's [analysis])")->check(CLI::PositiveNumber);
+      ->check(positive_real());
+  cmd->add_option("--hysteresis", a->hysteresis, "Burst end level (default: the scene's [analysis])")->check(positive_real());
   cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's)")
       ->check(CLI::Range(0L, 1000000000L));
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for each PSD peak's significance (default 200)")

@@ -39,9 +39,9 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("calibrated", a->calibrated, "A calibrated scene (from shallowbox calibrate)")->required();
   cmd->add_option("--against", a->against, "Simulator run directories")->required()->expected(1, -1);
   cmd->add_option("--out", a->out, "CSV file for the table");
-  cmd->add_option("--skip", a->skip, "Periods of each run left out (default 1000)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--skip", a->skip, "Periods of each run left out (default 1000)")->check(period_offset());
   cmd->add_option("--periods", a->periods, "Periods per lattice replicate (default: the run's analysed length, >= 10^5)")
-      ->check(CLI::PositiveNumber);
+      ->check(period_count());
   cmd->add_option("--replicates", a->replicates, "Lattice replicates (default 8)")->check(CLI::Range(1, 100000));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {

@@ -68,7 +68,7 @@ double Scene::packing_fraction() const {
 
 long max_grains_that_fit(const BoxSettings& box) {
   if (!box.has_plates())
-    return static_cast<long>(std::floor(box.length_x) * std::floor(box.length_y) * std::floor(box.length_z));
+    return static_cast<long>(std::min(std::floor(box.length_x) * std::floor(box.length_y) * std::floor(box.length_z), 1e18));
   const double h = box.gap();
   const double d2 = 1.0 - h * h;  // squared least horizontal distance of two centres
   const double d = std::sqrt(d2);
@@ -76,7 +76,8 @@ long max_grains_that_fit(const BoxSettings& box) {
   // diameter d about them lie in that region widened by d/2 on every side.
   const double wx = box.boundaries == HorizontalBoundary::periodic ? box.length_x : box.length_x - 1.0 + d;
   const double wy = box.boundaries == HorizontalBoundary::periodic ? box.length_y : box.length_y - 1.0 + d;
-  return static_cast<long>(std::floor(2.0 / std::sqrt(3.0) * wx * wy / d2));
+  // In double, clamped: a box of 3e9 x 3e9 sigma would overflow a long.
+  return static_cast<long>(std::min(std::floor(2.0 / std::sqrt(3.0) * wx * wy / d2), 1e18));
 }
 
 namespace {

@@ -149,10 +149,10 @@ class TableReader {
   }
 
   long integer(std::string_view key, std::optional<long> fallback, long min_value,
-               std::string_view meaning) {
+               std::string_view meaning, long max_value = 1000000000000000L) {
     const std::string path = key_path(key);
-    const std::string expected = "an integer " + path + " >= " + std::to_string(min_value) +
-                                 (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
+    const std::string expected = "an integer " + std::to_string(min_value) + " <= " + path + " <= " +
+                                 std::to_string(max_value) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
     const toml::node* node = find(key);
     if (!node) {
       if (!fallback) errors_.missing(table_.source(), path, expected);
@@ -163,7 +163,10 @@ class TableReader {
       errors_.bad_value(*node, path, expected);
       return fallback.value_or(min_value);
     }
-    if (i->get() < min_value) errors_.bad_value(*node, path, expected);
+    if (i->get() < min_value || i->get() > max_value) {
+      errors_.bad_value(*node, path, expected);
+      return fallback.value_or(min_value);
+    }
     return static_cast<long>(i->get());
   }
 
@@ -396,7 +399,9 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
         errors.bad_value(*name_node, label + ".name", "a name no other species has");
     }
     s.mass = r.number("mass", std::nullopt, greater_than(0.0), "m/m_L");
-    s.count = r.integer("count", std::nullopt, 0, "number of grains");
+    // At most 2^31 - 1 (the engines index grains with 32-bit integers); the sum over species
+    // then fits a long, and the fit check below refuses what the box cannot hold.
+    s.count = r.integer("count", std::nullopt, 0, "number of grains", 2147483647L);
     s.coefficients = read_coefficients(r, std::nullopt);
     if (r.has("role")) {
       s.role = static_cast<SpeciesRole>(r.choice("role", {"none", "heavy", "light"}, 0));
@@ -474,8 +479,8 @@ MapsSettings read_maps(const toml::table& t, Errors& errors) {
   TableReader r(t, "maps", errors);
   MapsSettings m;
   m.tolerance = r.number("tolerance", m.tolerance, open_interval(0.0, 1.0), "Newton tolerance on |P(x) - x|");
-  m.max_iterations = static_cast<int>(r.integer("max_iterations", m.max_iterations, 1, "Newton iterations"));
-  m.phase_samples = static_cast<int>(r.integer("phase_samples", m.phase_samples, 1, "starting phases scanned"));
+  m.max_iterations = static_cast<int>(r.integer("max_iterations", m.max_iterations, 1, "Newton iterations", 100000000L));
+  m.phase_samples = static_cast<int>(r.integer("phase_samples", m.phase_samples, 1, "starting phases scanned", 100000000L));
   r.finish();
   return m;
 }
@@ -489,7 +494,7 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   LatticeSettings l;
   l.seed = read_seed(r, l.seed);
   l.periods = r.integer("periods", l.periods, 1, "drive periods T to run");
-  if (r.has("sites")) l.sites = r.integer("sites", std::nullopt, 7, "lattice sites of the cluster");
+  if (r.has("sites")) l.sites = r.integer("sites", std::nullopt, 7, "lattice sites of the cluster", 100000000L);
   const Bound fraction = closed_interval(0.0, 1.0);
   l.impurity_fraction = r.number("impurity_fraction", l.impurity_fraction, fraction, "share of sites holding light grains");
   l.hole_fraction = r.number("hole_fraction", l.hole_fraction, fraction, "share of empty sites");
