@@ -1,5 +1,9 @@
 # Tests mirror src/: tests/<module>/<file>_test.cpp.  Labels: "fast" (the default run and
-# the sanitizer run), "slow" (validations, excluded from the default run: ctest -L slow).
+# the sanitizer run), "slow" (validations, excluded from the default run: ctest -L slow),
+# "statistical" (in the default run but not the sanitizer run: a statistical or numerical
+# property checked over 10^4-10^6 repeats of code that "fast" tests run too; under the
+# sanitizers they took half the run's time). A test executable names its statistical tests
+# with REPEATED "Suite.Test:Suite.*".
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -11,14 +15,21 @@ target_link_libraries(shallowbox_test_pch PRIVATE GTest::gtest Eigen3::Eigen Ope
 target_precompile_headers(shallowbox_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <cmath> <string> <vector>)
 
 function(shallowbox_test name)
-  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;REPEATED" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL fast)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main OpenMP::OpenMP_CXX shallowbox_warnings)
   target_precompile_headers(${name} REUSE_FROM shallowbox_test_pch)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${T_LABEL})
+  if(T_REPEATED)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${T_REPEATED}" TEST_LIST ${name}_other
+                         PROPERTIES LABELS ${T_LABEL})
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${T_REPEATED}" TEST_LIST ${name}_repeated
+                         PROPERTIES LABELS statistical)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${T_LABEL})
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -43,9 +43,9 @@ for s in "$@"; do
       stage focus --param "$b_H=0.45,0.6,0.75" --param box.bowl_drop=0.02,0.04,0.06,0.08 --set "$b_L=-0.3" \
         --seeds 1:2 --periods 40000 ;;&
     s1|all)
-      # The paper's S1 (dense, periodic, flat): 10^5 T, two seeds.
+      # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
-      "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:2 --periods 100000 \
+      "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
     beta_both|beta_split|focus) ;;
     *) echo "unknown stage $s (stages: beta_both beta_split focus s1 all)" >&2; exit 2 ;;

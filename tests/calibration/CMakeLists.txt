@@ -1,4 +1,5 @@
 shallowbox_test(calibration_burst_statistics_test SOURCES burst_statistics_test.cpp LIBS shallowbox::calibration)
 shallowbox_test(calibration_lattice_calibration_test SOURCES lattice_calibration_test.cpp
-                LIBS shallowbox::calibration shallowbox::lattice)
+                LIBS shallowbox::calibration shallowbox::lattice
+                REPEATED "LatticeCalibration.BootstrapIntervalBracketsTheEstimate:LatticeCalibration.RecoversTheParametersOfASyntheticRunWithinItsUncertainty:LatticeCalibration.GlobalMethodThenPolishReachesTheSameMinimumRegion")
 target_compile_definitions(calibration_lattice_calibration_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

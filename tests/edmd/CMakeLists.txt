@@ -1,4 +1,5 @@
-shallowbox_test(edmd_periodic_hard_spheres_test SOURCES periodic_hard_spheres_test.cpp LIBS shallowbox::edmd)
+shallowbox_test(edmd_periodic_hard_spheres_test SOURCES periodic_hard_spheres_test.cpp LIBS shallowbox::edmd
+  REPEATED "PeriodicHardSpheres.CollisionRateAtPackingFractionPointTwoMatchesEnskogWithinTwoPercent:PeriodicHardSpheres.ElasticGasConservesEnergyOverAMillionCollisionsAndMomentumExactly")
 # Cross-tier: the simulator's single grain against the maps tier's fixed point.
 shallowbox_test(edmd_shallow_box_test SOURCES shallow_box_test.cpp LIBS shallowbox::edmd shallowbox::maps)
 shallowbox_test(edmd_shallow_box_slow_test SOURCES shallow_box_slow_test.cpp LIBS shallowbox::edmd shallowbox::maps LABEL slow)
