@@ -31,11 +31,21 @@ def num(r, key):
     return math.nan
 
 
-panels = [("burst_rate", "burst rate [1/T]", "viridis"), ("cv", "CV of burst intervals", "magma_r"),
+def short(key):
+    """species.heavy.x -> heavy x; a linked axis species.heavy.x+species.light.x -> heavy+light x."""
+    parts = [k.split(".") for k in key.split("+")]
+    if len(parts) > 1 and all(p[-1] == parts[0][-1] and len(p) == 3 for p in parts):
+        return "+".join(p[1] for p in parts) + " " + parts[0][-1]
+    return "+".join(".".join(p[1:]) if p[0] == "species" else ".".join(p) for p in parts)
+
+
+axes = [short(a) for a in axes]
+panels = [("burst_rate", "burst rate [1/T]", "viridis"), ("mean_period", "mean burst interval [T]", "cividis"),
+          ("cv", "CV of burst intervals", "magma_r"),
           ("psd_delta_significant", "seeds with a significant PSD($\\delta$) peak", "Greens")]
 title = f"{meta['scene']}: {meta['periods']} T per run, seeds {meta['seeds'][0]}-{meta['seeds'][1]}"
 if len(axes) == 2:
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.4), constrained_layout=True)
+    fig, ax = plt.subplots(1, 4, figsize=(20, 4.6), constrained_layout=True)
     for a, (key, label, cmap) in zip(ax, panels):
         grid = np.full((len(values[0]), len(values[1])), np.nan)
         for r in rows:
@@ -47,14 +57,18 @@ if len(axes) == 2:
         a.set_yticks(range(len(values[0])), [f"{v:g}" for v in values[0]])
         a.set_xlabel(axes[1])
         a.set_ylabel(axes[0])
+        lo, hi = im.get_clim()
         for i in range(grid.shape[0]):
             for j in range(grid.shape[1]):
                 if np.isfinite(grid[i, j]):
-                    a.text(j, i, f"{grid[i, j]:.2g}", ha="center", va="center", fontsize=7, color="w")
+                    # Text in the colour that stands out against the cell's.
+                    r, g, b, _ = im.cmap(im.norm(grid[i, j]))
+                    a.text(j, i, f"{grid[i, j]:.2g}", ha="center", va="center", fontsize=7,
+                           color="k" if 0.299 * r + 0.587 * g + 0.114 * b > 0.5 else "w")
         fig.colorbar(im, ax=a, label=label)
         a.set_title(label, fontsize=10)
 else:
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4), constrained_layout=True)
+    fig, ax = plt.subplots(1, 4, figsize=(20, 4), constrained_layout=True)
     x = values[0]
     for a, (key, label, _) in zip(ax, panels):
         y = [num(r, key) for r in rows]
