@@ -16,7 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temporary_beside(const fs::path& path) { return path.string() + ".tmp" + std::to_string(::getpid()); }
 
 void string_attribute(hid_t object, const std::string& name, const std::string& value) {
   const hid_t type = H5Tcopy(H5T_C_S1);
@@ -47,29 +46,40 @@ void dataset(hid_t file, const std::string& name, hid_t type, const void* data, 
   H5Sclose(space);
 }
 
-// Opens an HDF5 file for writing at a temporary; `finish` renames it into place.
+// An HDF5 file built in memory (the core driver, no backing store) and written out by
+// write_file_atomically: a failed write (disk full, permissions) is reported like every other
+// output's, leaves the previous file in place, and leaves HDF5 with no half-written open file
+// to flush at exit (closing one whose write failed crashed in HDF5's exit handlers).
 struct AtomicHdf5 {
-  fs::path path, tmp;
-  hid_t file;
-  explicit AtomicHdf5(const fs::path& p) : path(p), tmp(temporary_beside(p)) {
-    file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  fs::path path;
+  hid_t file = -1;
+  explicit AtomicHdf5(const fs::path& p) : path(p) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our messages, not HDF5's stack dumps
+    const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_core(access, 1 << 20, /*backing_store=*/0);
+    file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+    H5Pclose(access);
     if (file < 0) throw std::runtime_error(path.string() + ": cannot create HDF5 file");
   }
   void finish() {
-    const herr_t closed = H5Fclose(file);
+    std::string image;
+    bool ok = H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0;
+    const ssize_t size = ok ? H5Fget_file_image(file, nullptr, 0) : -1;
+    if (size > 0) {
+      image.resize(static_cast<std::size_t>(size));
+      ok = H5Fget_file_image(file, image.data(), image.size()) == size;
+    } else {
+      ok = false;
+    }
+    ok = H5Fclose(file) >= 0 && ok;
     file = -1;
-    if (closed < 0) {
-      fs::remove(tmp);
-      throw std::runtime_error(path.string() + ": HDF5 write failed");
-    }
-    fs::rename(tmp, path);
+    if (!ok) throw std::runtime_error(path.string() + ": HDF5 could not build the file");
+    write_file_atomically(path, image);
   }
+  AtomicHdf5(const AtomicHdf5&) = delete;
+  AtomicHdf5& operator=(const AtomicHdf5&) = delete;
   ~AtomicHdf5() {
-    if (file >= 0) {
-      H5Fclose(file);
-      std::error_code ec;
-      fs::remove(tmp, ec);
-    }
+    if (file >= 0) H5Fclose(file);
   }
 };
 

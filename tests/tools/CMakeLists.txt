@@ -403,3 +403,9 @@ shallowbox_cli_test(continue_refuses_an_end_check_refuses 2 NO_STDOUT
 add_test(NAME cli.simulate_second_process_into_the_same_directory_is_refused
   COMMAND bash -c "rm -rf '${sim}/race'; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 3000 --out '${sim}/race' > /dev/null & first=$!; sleep 0.3; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.055.toml' --periods 3000 --out '${sim}/race' 2> '${sim}/race.err'; second=$?; wait $first; f=$?; grep -Eq 'another simulate is writing into this directory|exists and is not empty' '${sim}/race.err' && [ $second = 2 ] && [ $f = 0 ] && grep -q 'amplitude = 0.062' '${sim}/race/scene.toml'")
 set_tests_properties(cli.simulate_second_process_into_the_same_directory_is_refused PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+
+# A write that fails mid-run (a file-size limit standing in for a full disk) ends cleanly and
+# the run resumes bitwise.
+add_test(NAME cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/write_failure_test.sh $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/write_failure)
+set_tests_properties(cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
