@@ -65,9 +65,16 @@ analysis::RunSeries read_run_series(const fs::path& dir, long skip) {
   if (has_column(table, "cluster_size")) {
     s.cluster_size = read_column(table, "cluster_size");
     s.cluster_area_fraction = read_column(table, "cluster_area_fraction");
-    s.cluster_offset = read_column(table, "cluster_offset");
+    s.cluster_offset = read_column(table, "cluster_offset", Values::any_number);  // NaN: a cluster round the box
     s.cluster_light_inside = read_column(table, "cluster_light_inside");
   }
+  for (const auto& [v, name] : std::initializer_list<std::pair<const std::vector<double>*, const char*>>{
+           {&s.E_Hv, "E_Hv"}, {&s.E_Lh, "E_Lh"}, {&s.sigma_Hz, "sigma_Hz"}, {&s.delta, "delta"},
+           {&s.cluster_size, "cluster_size"}, {&s.cluster_area_fraction, "cluster_area_fraction"},
+           {&s.cluster_offset, "cluster_offset"}, {&s.cluster_light_inside, "cluster_light_inside"}})
+    if (!v->empty() && v->size() != s.E_Hh.size())
+      throw BadInput(table.string() + ": dataset '" + name + "' has " + std::to_string(v->size()) + " rows, E_Hh " +
+                       std::to_string(s.E_Hh.size()));
   for (auto* v : {&s.E_Hh, &s.E_Hv, &s.E_Lh, &s.sigma_Hz, &s.delta, &s.cluster_size, &s.cluster_area_fraction,
                   &s.cluster_offset, &s.cluster_light_inside})
     drop(*v, skip);

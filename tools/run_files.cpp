@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
+#include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
 
 namespace shallowbox::cli {
@@ -87,23 +89,47 @@ struct ReadHdf5 {
   hid_t file;
   explicit ReadHdf5(const fs::path& path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our messages, not HDF5's stack dumps
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path.string() + ": no such file");
     file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) throw std::runtime_error(path.string() + ": cannot open as an HDF5 file");
+    if (file < 0) throw InputError(path.string() + ": cannot open as an HDF5 file");
   }
   ~ReadHdf5() { H5Fclose(file); }
 };
 
-std::vector<double> read_doubles(hid_t file, const fs::path& path, const std::string& name, hsize_t* cols = nullptr) {
+// A numeric dataset of rank 1 or 2 as doubles, checked before anything is allocated or used:
+// present, numbers (integer or float), rank 1 or 2, no more values than the file stores, read
+// without error, and (unless `values` is any_number) finite.  Anything else is an InputError
+// naming the file and dataset: the file is the user's input.
+std::vector<double> read_doubles(hid_t file, const fs::path& path, const std::string& name, hsize_t* cols = nullptr,
+                                 Values values = Values::finite) {
+  auto bad = [&](const std::string& what) -> void {
+    throw InputError(path.string() + ": dataset '" + name + "' " + what);
+  };
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) bad("is missing");
   const hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
-  if (d < 0) throw std::runtime_error(path.string() + ": no dataset '" + name + "'");
-  const hid_t space = H5Dget_space(d);
+  if (d < 0) bad("cannot be opened (not a dataset?)");
+  const hid_t type = H5Dget_type(d), space = H5Dget_space(d);
+  struct Close {
+    hid_t d, type, space;
+    ~Close() { H5Sclose(space), H5Tclose(type), H5Dclose(d); }
+  } close{d, type, space};
+  const H5T_class_t kind = H5Tget_class(type);
+  if (kind != H5T_INTEGER && kind != H5T_FLOAT) bad("does not hold numbers");
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 1 || rank > 2) bad("has rank " + std::to_string(rank) + " (expected 1, or 2 for N x 3)");
   hsize_t dims[2] = {0, 1};
-  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
-  if (cols) *cols = rank > 1 ? dims[1] : 1;
-  std::vector<double> v(dims[0] * (rank > 1 ? dims[1] : 1));
-  if (!v.empty()) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Sclose(space);
-  H5Dclose(d);
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (cols) *cols = dims[1];
+  const double claimed = static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(H5Tget_size(type));
+  if (claimed > static_cast<double>(H5Dget_storage_size(d)) + 0.5)
+    bad("claims " + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " values but the file stores only " +
+        std::to_string(H5Dget_storage_size(d)) + " bytes of them");
+  std::vector<double> v(dims[0] * dims[1]);
+  if (!v.empty() && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) bad("cannot be read");
+  if (values == Values::finite)
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i])) bad("has a non-finite value at row " + std::to_string(i / dims[1]));
   return v;
 }
 
@@ -149,9 +175,12 @@ void write_table(const fs::path& path, const std::vector<Column>& columns,
   out.finish();
 }
 
-std::vector<double> read_column(const fs::path& path, const std::string& name) {
+std::vector<double> read_column(const fs::path& path, const std::string& name, Values values) {
   ReadHdf5 in(path);
-  return read_doubles(in.file, path, name);
+  hsize_t cols = 1;
+  auto v = read_doubles(in.file, path, name, &cols, values);
+  if (cols != 1) throw InputError(path.string() + ": dataset '" + name + "' is not a column (it has " + std::to_string(cols) + " per row)");
+  return v;
 }
 
 bool has_column(const fs::path& path, const std::string& name) {
@@ -199,7 +228,7 @@ Snapshot read_snapshot(const fs::path& path) {
   hsize_t cols = 0;
   auto vectors = [&](const char* name) {
     const auto flat = read_doubles(in.file, path, name, &cols);
-    if (cols != 3) throw std::runtime_error(path.string() + ": dataset '" + name + "' is not N x 3");
+    if (cols != 3) throw InputError(path.string() + ": dataset '" + name + "' is not N x 3");
     std::vector<Eigen::Vector3d> v(flat.size() / 3);
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = Eigen::Vector3d(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
     return v;
@@ -207,7 +236,10 @@ Snapshot read_snapshot(const fs::path& path) {
   s.position = vectors("position");
   s.velocity = vectors("velocity");
   s.spin = vectors("spin");
-  for (double x : read_doubles(in.file, path, "species")) s.species.push_back(static_cast<int>(x));
+  for (double x : read_doubles(in.file, path, "species")) {
+    if (x < 0 || x > 1e6 || x != std::floor(x)) throw InputError(path.string() + ": dataset 'species' holds a value that is not a species index");
+    s.species.push_back(static_cast<int>(x));
+  }
   s.species_masses = read_doubles(in.file, path, "species_mass");
   s.period = static_cast<std::int64_t>(read_real_attribute(in.file, "period"));
   s.time = read_real_attribute(in.file, "time");
@@ -226,10 +258,15 @@ Snapshot read_snapshot(const fs::path& path) {
     s.species_roles.clear();
     for (const auto& n : s.species_names) s.species_roles.push_back(n == "heavy" || n == "light" ? n : "none");
   }
-  if (s.species.size() != s.position.size()) throw std::runtime_error(path.string() + ": species and positions differ in length");
+  if (s.species.size() != s.position.size() || s.velocity.size() != s.position.size() || s.spin.size() != s.position.size())
+    throw InputError(path.string() + ": species, position, velocity and spin differ in length");
+  if (s.species_masses.size() != s.species_names.size())
+    throw InputError(path.string() + ": species_mass and the species_names attribute differ in length");
   for (int k : s.species)
     if (k < 0 || static_cast<std::size_t>(k) >= s.species_names.size())
-      throw std::runtime_error(path.string() + ": species index out of range of species_names");
+      throw InputError(path.string() + ": species index out of range of species_names");
+  for (double x : {s.time, s.box(0), s.box(1), s.box(2)})
+    if (!std::isfinite(x)) throw InputError(path.string() + ": non-finite time or box length attribute");
   return s;
 }
 

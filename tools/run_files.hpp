@@ -22,9 +22,12 @@ struct Column {
 // attributes (name, value) such as the time unit.
 void write_table(const std::filesystem::path& path, const std::vector<Column>& columns,
                  const std::vector<std::pair<std::string, std::string>>& file_attributes);
-// A double dataset of a table (integer datasets are converted); throws std::runtime_error
-// naming file and dataset if missing.
-std::vector<double> read_column(const std::filesystem::path& path, const std::string& name);
+// A double dataset of a table (integer datasets are converted), checked: present, numeric,
+// 1-D, fully stored, and finite unless `values` is any_number (columns where NaN means
+// "undefined"); throws InputError naming the file and dataset.
+enum class Values { finite, any_number };
+std::vector<double> read_column(const std::filesystem::path& path, const std::string& name,
+                                Values values = Values::finite);
 bool has_column(const std::filesystem::path& path, const std::string& name);
 
 // The grains at one instant.

@@ -409,3 +409,9 @@ set_tests_properties(cli.simulate_second_process_into_the_same_directory_is_refu
 add_test(NAME cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/write_failure_test.sh $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/write_failure)
 set_tests_properties(cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+
+# Readers validate what they read: damaged observables and snapshots are refused (exit 2),
+# naming file and dataset (Debian's python3-h5py writes the damaged files).
+add_test(NAME cli.damaged_hdf5_files_are_refused
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_hdf5_test.py $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/bad_hdf5)
+set_tests_properties(cli.damaged_hdf5_files_are_refused PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
