@@ -81,6 +81,31 @@ bool run_plot_script(const std::string& name, const std::vector<std::string>& ar
   return std::system((command + " > /dev/null 2>&1").c_str()) == 0;
 }
 
+void check_output_file(const std::filesystem::path& path, const std::string& extension, bool force) {
+  namespace fs = std::filesystem;
+  if (force) return;
+  if (path.extension() != extension)
+    throw BadInput("--out " + path.string() + ": this command writes a " + extension + " file (name it *" + extension +
+                   ", or add --force)");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return;
+  if (fs::is_directory(path, ec)) throw BadInput("--out " + path.string() + ": is a directory, expected a file");
+  // The files a run, an ensemble or a sweep writes into its directory.
+  static const char* const run_files[] = {"checkpoint.bin", "checkpoint.previous.bin", "observables.h5", "summary.json",
+                                          "scene.toml", "analysis.json", "sweep_plan.json", "sweep.csv", "sweep.json",
+                                          "ensemble.json", ".lock"};
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const std::string name = path.filename().string();
+  for (const char* f : run_files)
+    if (name == f)
+      throw BadInput("--out " + path.string() + ": would replace " + name + " of the run directory " + dir.string() +
+                     "; choose another name, or add --force");
+}
+
+void add_force_flag(CLI::App& command, bool& force) {
+  command.add_flag("--force", force, "Write --out even where it is refused (another extension, a run directory's file)");
+}
+
 namespace {
 CLI::Validator integer_range(long lo, long hi, const std::string& what) {
   return CLI::Validator(

@@ -32,6 +32,15 @@ struct SceneArguments {
   Scene load() const;  // throws SceneError
 };
 
+// An output file of a command (--out FILE): `extension` is the kind it writes (".csv", ".svg").
+// Unless `force`, refuses (BadInput, exit 2) a name with another extension, and an existing file
+// named as one a run, ensemble or sweep writes (checkpoint.bin, observables.h5, sweep.csv, ...):
+// a command's table never replaces a run's data.  Called before any work, so a refusal costs
+// nothing.
+void check_output_file(const std::filesystem::path& path, const std::string& extension, bool force);
+// Adds --force (for check_output_file) to `command`.
+void add_force_flag(CLI::App& command, bool& force);
+
 // Checks for the commands' numeric flags, with messages that say what is expected: a count
 // of periods 1 .. 10^12 (a run of more would take years; also catches values that overflow),
 // a number of periods to skip or merge 0 .. 10^12, a finite positive real.

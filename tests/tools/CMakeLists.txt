@@ -133,6 +133,19 @@ set_tests_properties(cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones
 shallowbox_cli_test(picture_of_a_snapshot 0 ARGS picture ${sim}/straight/snapshots/snapshot_00000020.h5 --out ${sim}/top.svg
   STDOUT "top.svg: period 20, 461 grains")
 set_tests_properties(cli.picture_of_a_snapshot PROPERTIES DEPENDS cli.simulate_s2)
+# Outputs never replace a run's data: picture onto observables.h5, scan onto checkpoint.bin.
+shallowbox_cli_test(picture_refuses_to_replace_a_runs_data 2 NO_STDOUT
+  ARGS picture ${sim}/straight/snapshots/snapshot_00000020.h5 --out ${sim}/straight/observables.h5
+  STDERR "this command writes a .svg file")
+shallowbox_cli_test(scan_refuses_to_replace_a_checkpoint 2 NO_STDOUT
+  ARGS scan ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.05:0.07:2 --out ${sim}/straight/checkpoint.bin
+  STDERR "this command writes a .csv file")
+set_tests_properties(cli.picture_refuses_to_replace_a_runs_data cli.scan_refuses_to_replace_a_checkpoint
+  PROPERTIES DEPENDS cli.simulate_s2 FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.refused_outputs_left_the_run_intact
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/straight/checkpoint.bin ${sim}/resumed/checkpoint.bin)
+set_tests_properties(cli.refused_outputs_left_the_run_intact PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean
+  DEPENDS "cli.picture_refuses_to_replace_a_runs_data;cli.scan_refuses_to_replace_a_checkpoint;cli.simulate_s2_resume")
 shallowbox_file_test(picture_draws_every_grain_heavy_blue_light_red ${sim}/top.svg cli.picture_of_a_snapshot
   "-DREGEX=170 heavy \\(blue\\), 291 light \\(red\\)" -DCOUNT_OF=<circle -DCOUNT=461)
 shallowbox_file_test(picture_colours_heavy_blue ${sim}/top.svg cli.picture_of_a_snapshot "-DCOUNT_OF=#1f4fd8" -DCOUNT=170)
@@ -342,6 +355,9 @@ shallowbox_cli_test(sweep_runs_a_grid_of_seeds 0 ARGS ${sweep_args}
 set_tests_properties(cli.sweep_runs_a_grid_of_seeds PROPERTIES FIXTURES_REQUIRED sweep_clean)
 shallowbox_cli_test(sweep_rerun_keeps_finished_runs 0 ARGS ${sweep_args} STDOUT "8/8 .*already done")
 set_tests_properties(cli.sweep_rerun_keeps_finished_runs PROPERTIES DEPENDS cli.sweep_runs_a_grid_of_seeds)
+shallowbox_cli_test(ladder_refuses_to_replace_a_sweeps_table 2 NO_STDOUT
+  ARGS ladder ${m}/S2_A0.062.toml --out ${sweep}/grid/sweep.csv STDERR "would replace sweep.csv of the run directory")
+set_tests_properties(cli.ladder_refuses_to_replace_a_sweeps_table PROPERTIES DEPENDS cli.sweep_rerun_keeps_finished_runs)
 shallowbox_file_test(sweep_csv_has_a_row_per_run_and_per_cell ${sweep}/grid/sweep.csv cli.sweep_runs_a_grid_of_seeds
   "-DREGEX=^kind,cell,species.heavy.tangential_restitution,species.light.tangential_restitution\\+species.heavy.restitution,seed,periods_analysed\\[T\\],bursts,burst_rate\\[1/T\\],mean_period\\[T\\],cv,.*\nrun,0,0.3,0.9,1,50,.*\ncell,3,0.5,0.94,,50,"
   -DCOUNT_OF=run, -DCOUNT=8)

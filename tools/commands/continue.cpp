@@ -49,6 +49,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
     int period = 1;
     std::vector<std::string> sequences;
     std::string out;
+    bool force = false;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
@@ -68,9 +69,11 @@ void register_continue(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--curve-from", a->curve_from, "Second parameter's range start");
   cmd->add_option("--curve-to", a->curve_to, "Second parameter's range end");
   cmd->add_option("--out", a->out, "CSV file of the branches");
+  add_force_flag(*cmd, a->force);
   cmd->add_flag("--json", a->json, "Print JSON on standard output");
   cmd->callback([&run, a] {
     run = [a] {
+      if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       std::vector<std::string> sets = a->scene.overrides;
       sets.push_back(a->param + "=" + number_text(a->from));
       Scene scene = load_scene(a->scene.path, sets);  // --from validated like any key

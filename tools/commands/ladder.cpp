@@ -57,7 +57,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
   struct Args {
     SceneArguments scene;
     std::string species = "heavy", out, against;
-    bool json = false;
+    bool json = false, force = false;
     long skip = 1000;
   };
   auto a = std::make_shared<Args>();
@@ -66,9 +66,11 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--against", a->against, "A simulate run directory (regularity reference; its bursts are measured here)");
   cmd->add_option("--skip", a->skip, "Periods of the --against run left out (default 1000)")->check(period_offset());
   cmd->add_option("--out", a->out, "CSV file for the table");
+  add_force_flag(*cmd, a->force);
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {
     run = [a] {
+      if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       const Scene scene = a->scene.load();
       const int sp = species_or_throw(scene, a->species);
       std::vector<Rung> rungs;

@@ -164,15 +164,18 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
     std::string out;
     long periods = 0;
     int threads = 0;
+    bool force = false;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice), a scene key")->required();
   cmd->add_option("--periods", a->periods, "Periods T per cell (default [lattice] periods)")->check(period_count());
   cmd->add_option("--out", a->out, "Output CSV file")->required();
+  add_force_flag(*cmd, a->force);
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->callback([&run, a] {
     run = [a] {
+      check_output_file(a->out, ".csv", a->force);
       const Scene base = a->scene.load();
       if (a->params.size() > 2) throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT");
       std::vector<maps::ScanAxis> axes;

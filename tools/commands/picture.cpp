@@ -18,13 +18,16 @@ void register_picture(CLI::App& app, CommandRunner& run) {
   struct Args {
     std::string snapshot, out;
     double scale = 12.0;
+    bool force = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("snapshot", a->snapshot, "Snapshot file (HDF5)")->required();
   cmd->add_option("--out", a->out, "SVG file to write");
+  add_force_flag(*cmd, a->force);
   cmd->add_option("--scale", a->scale, "Pixels per sigma (default 12)")->check(CLI::Range(1.0, 200.0));
   cmd->callback([&run, a] {
     run = [a] {
+      if (!a->out.empty()) check_output_file(a->out, ".svg", a->force);
       namespace fs = std::filesystem;
       if (!fs::exists(a->snapshot)) throw BadInput(a->snapshot + ": no such snapshot file");
       Snapshot s;

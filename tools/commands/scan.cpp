@@ -28,6 +28,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   struct Args {
     SceneArguments scene;
     std::string species, out, basins;
+    bool force = false;
     std::vector<std::string> params;
     bool no_gravity = false;
     double initial_phase = 0.0, initial_velocity = 0.3;
@@ -41,6 +42,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--basins", a->basins,
                   "Basins instead: NPHASE:VLO:VHI:NVEL launches, relative velocity VLO..VHI (sigma omega)");
   cmd->add_option("--out", a->out, "Output CSV file")->required();
+  add_force_flag(*cmd, a->force);
   cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
   cmd->add_option("--initial-phase", a->initial_phase, "Launch phase (rad), default 0");
   cmd->add_option("--initial-velocity", a->initial_velocity,
@@ -51,6 +53,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->callback([&run, a] {
     run = [a] {
+      check_output_file(a->out, ".csv", a->force);
       const Scene scene = a->scene.load();
       const int sp = species_or_throw(scene, a->species);
       const bool gravity = !a->no_gravity && scene.drive.gravity;

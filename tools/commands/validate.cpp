@@ -33,12 +33,13 @@ void register_validate(CLI::App& app, CommandRunner& run) {
     std::vector<std::string> against;
     long skip = 1000, periods = 0;
     int replicates = 8;
-    bool json = false;
+    bool json = false, force = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("calibrated", a->calibrated, "A calibrated scene (from shallowbox calibrate)")->required();
   cmd->add_option("--against", a->against, "Simulator run directories")->required()->expected(1, -1);
   cmd->add_option("--out", a->out, "CSV file for the table");
+  add_force_flag(*cmd, a->force);
   cmd->add_option("--skip", a->skip, "Periods of each run left out (default 1000)")->check(period_offset());
   cmd->add_option("--periods", a->periods, "Periods per lattice replicate (default: the run's analysed length, >= 10^5)")
       ->check(period_count());
@@ -46,6 +47,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {
     run = [a] {
+      if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       const Scene calibrated = load_scene(a->calibrated);
       if (!calibrated.lattice) throw BadInput(a->calibrated + ": no [lattice] section: not a calibrated scene");
       const calibration::BurstStatisticsOptions so = calibration::burst_statistics_options(calibrated);
