@@ -3,7 +3,8 @@
 # the full simulator show the paper's S2 bursts (a PSD(delta) peak near 400 T at A = 0.062,
 # none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
-#   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus s1 (see below), or all
+#   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus ship_amplitude ship_flat
+#                                         ship_box s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -42,12 +43,22 @@ for s in "$@"; do
       # gather the heavy grains again: the bowl's strength against the heavy grains' beta0.
       stage focus --param "$b_H=0.45,0.6,0.75" --param box.bowl_drop=0.02,0.04,0.06,0.08 --set "$b_L=-0.3" \
         --seeds 1:2 --periods 40000 ;;&
+    ship_amplitude|all)
+      # The shipped scene (models/S2_A0.062.toml: beta0_H 0.45, beta0_L -0.3, bowl 0.04, chosen
+      # from focus) over the paper's amplitudes, four seeds: a peak at 0.062, none at 0.055?
+      stage ship_amplitude --param drive.amplitude=0.05,0.055,0.058,0.062,0.066,0.07,0.075 --seeds 1:4 --periods 40000 ;;&
+    ship_flat|all)
+      # The same without the bowl: still bursts, less regular (the paper)?
+      stage ship_flat --set box.bottom=flat --param drive.amplitude=0.055,0.062 --seeds 1:4 --periods 40000 ;;&
+    ship_box|all)
+      # The box side: 28.7 sigma is the paper's rho = 0.44 at N = 461; 33 is in ship_amplitude.
+      stage ship_box --param box.length_x+box.length_y=28.7,30.8 --seeds 1:2 --periods 40000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split|focus) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split focus s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box s1 all)" >&2; exit 2 ;;
   esac
 done

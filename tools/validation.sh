@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# docs/VALIDATION.md from scratch: (1) the simulator runs, S2 with tangential restitution
-# beta0 = 0.5 (the variant that bursts, docs/REPRODUCTION.md): two training scenes and six
-# held-out ones, 10^5 T each (~4 min on 2 cores with -j2; skipped if already there);
-# (2) the calibration of the lattice model on the two training runs (~20 s);
-# (3) the calibrated lattice carried to every run's scene, predicted and compared
-# (docs/validation/validation.csv), also against the bundled S2 runs of tools/reproduce_paper.sh
-# when they exist.
+# docs/VALIDATION.md from scratch: (1) the simulator runs of the bundled S2 (the paper's regime,
+# docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and six held-out ones, 40 000 T
+# each (~10 min on 2 cores with -j2; skipped if already there); (2) the calibration of the
+# lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
+# run's scene, predicted and compared (docs/validation/validation.csv), also against the
+# bundled S2 runs of tools/reproduce_paper.sh when they exist.  Bursts are measured as the
+# scenes' [analysis] says (against the heavy fixed point's vertical energy).
 #   tools/validation.sh [-j2]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -13,20 +13,19 @@ sb=build/release/tools/shallowbox
 jobs=1
 [ "${1:-}" = -j2 ] && jobs=2
 mkdir -p runs/validation docs/validation
-b05="--set species.heavy.tangential_restitution=0.5 --set species.light.tangential_restitution=0.5"
 every="--set simulation.snapshot_every=10000 --set simulation.checkpoint_every=10000"
-periods=100000
+periods=40000
 runs=(
   # calibration (training) scenes
-  "train_062 models/S2_A0.062.toml $b05"
-  "train_055 models/S2_A0.055.toml $b05"
-  # held out: other amplitudes, no bowl, other beta0, other impurity supply (light count)
-  "held_058 models/S2_A0.062.toml $b05 --set drive.amplitude=0.058"
-  "held_066 models/S2_A0.062.toml $b05 --set drive.amplitude=0.066"
-  "held_062_flat models/S2_A0.062.toml $b05 --set box.bottom=flat"
-  "held_062_beta04 models/S2_A0.062.toml --set species.heavy.tangential_restitution=0.4 --set species.light.tangential_restitution=0.4"
-  "held_062_beta06 models/S2_A0.062.toml --set species.heavy.tangential_restitution=0.6 --set species.light.tangential_restitution=0.6"
-  "held_062_light200 models/S2_A0.062.toml $b05 --set species.light.count=200"
+  "train_062 models/S2_A0.062.toml"
+  "train_055 models/S2_A0.055.toml"
+  # held out: other amplitudes, no bowl, another heavy beta0, a stronger bowl, fewer light grains
+  "held_058 models/S2_A0.062.toml --set drive.amplitude=0.058"
+  "held_066 models/S2_A0.062.toml --set drive.amplitude=0.066"
+  "held_062_flat models/S2_A0.062.toml --set box.bottom=flat"
+  "held_062_betaH06 models/S2_A0.062.toml --set species.heavy.tangential_restitution=0.6"
+  "held_062_bowl006 models/S2_A0.062.toml --set box.bowl_drop=0.06"
+  "held_062_light200 models/S2_A0.062.toml --set species.light.count=200"
 )
 one() {
   set -- $1
@@ -43,19 +42,18 @@ printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -I{} bash -c 'one "$@"' _ {}
 # The fit: four rates against mean period, CV, peak E_Hh and delta jump of both training
 # runs, from a start in the regime of cluster-wide, compaction-gated bursts (docs/VALIDATION.md).
 rm -rf runs/validation/calibration
-"$sb" calibrate models/S2_A0.062.toml $b05 \
+"$sb" calibrate models/S2_A0.062.toml \
   --set lattice.trigger_gating=1 --set lattice.compaction_width=0.005 --set lattice.propagation=1 \
-  --set lattice.edge_trigger=3e-5 --set lattice.recompression_rate=5e-4 --set lattice.excitation_share=0.3 \
-  --set analysis.welch_segment=32768 \
-  --against runs/validation/train_062 runs/validation/train_055 --threshold 100 --hysteresis 10 --min-gap 500 \
+  --set lattice.edge_trigger=1e-4 --set lattice.recompression_rate=2.5e-3 --set lattice.excitation_share=0.3 \
+  --against runs/validation/train_062 runs/validation/train_055 --skip 2000 \
   --statistics mean_period cv mean_peak delta_jump \
-  --free edge_trigger=1e-6:1e-3:log --free recompression_rate=1e-4:0.005:log --free expansion=0.02:0.9 \
+  --free edge_trigger=1e-6:1e-2:log --free recompression_rate=1e-4:0.05:log --free expansion=0.02:0.9 \
   --free excitation_share=0.005:1:log --bootstrap 10 --out runs/validation/calibration | tee docs/validation/calibration.txt
 cp runs/validation/calibration/calibration.json docs/validation/calibration.json
 
 against=(runs/validation/train_062 runs/validation/train_055 runs/validation/held_058 runs/validation/held_066
-         runs/validation/held_062_flat runs/validation/held_062_beta04 runs/validation/held_062_beta06
+         runs/validation/held_062_flat runs/validation/held_062_betaH06 runs/validation/held_062_bowl006
          runs/validation/held_062_light200)
 for r in runs/s2_062_bowl runs/s2_055_bowl; do [ -f "$r/summary.json" ] && against+=("$r"); done
-"$sb" validate runs/validation/calibration/scene.toml --against "${against[@]}" --out docs/validation/validation.csv \
+"$sb" validate runs/validation/calibration/scene.toml --skip 2000 --against "${against[@]}" --out docs/validation/validation.csv \
   | tee docs/validation/validation.txt

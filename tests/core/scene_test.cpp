@@ -89,7 +89,7 @@ TEST(Scene, BundledScenesMatchThePapersTable) {
     const Scene s2 = load_scene(models + name);
     EXPECT_EQ(s2.box.boundaries, HorizontalBoundary::walls);
     EXPECT_EQ(s2.box.bottom, BottomShape::bowl);
-    EXPECT_DOUBLE_EQ(s2.box.bowl_drop, 0.01);
+    EXPECT_DOUBLE_EQ(s2.box.bowl_drop, 0.04);  // [fitted] (docs/REGIME.md); the paper says 1%
     EXPECT_DOUBLE_EQ(s2.box.height, 1.78);
     const int l = s2.species_index("light"), h = s2.species_index("heavy");
     EXPECT_DOUBLE_EQ(s2.species[h].mass, 7.8);
@@ -98,9 +98,12 @@ TEST(Scene, BundledScenesMatchThePapersTable) {
     EXPECT_DOUBLE_EQ(s2.species[l].coefficients.normal_restitution, 0.97);
     EXPECT_DOUBLE_EQ(s2.species[h].coefficients.normal_restitution, 0.94);
     EXPECT_DOUBLE_EQ(s2.drive.frequency, 11.0);
-    // The bowl: the centre's gap at the middle of a side wall is 1% of L_z smaller.
+    // The tangential restitutions the regime campaign chose (the paper gives none).
+    EXPECT_DOUBLE_EQ(s2.species[h].coefficients.tangential_restitution, 0.45);
+    EXPECT_DOUBLE_EQ(s2.species[l].coefficients.tangential_restitution, -0.3);
+    // The bowl: the centre's gap at the middle of a side wall is 4% of L_z smaller.
     const BowlShape b = s2.box.bowl();
-    EXPECT_NEAR(b.curvature * 16.5 * 16.5, 0.01 * 1.78, 1e-15);
+    EXPECT_NEAR(b.curvature * 16.5 * 16.5, 0.04 * 1.78, 1e-15);
     // Mixing rule: the L-H pair takes the arithmetic mean.
     EXPECT_DOUBLE_EQ(s2.pair_coefficients(l, h).normal_restitution, 0.955);
   }

@@ -142,7 +142,8 @@ TEST(LatticeScene, UnsetParametersComeFromTheScenesHeavyFixedPoint) {
   const DerivedParameters d = lattice_parameters(s);
   EXPECT_EQ(d.parameters.sites, 170);
   EXPECT_NEAR(d.parameters.excitation_energy, 0.322, 1e-3);  // the maps tier's E_v
-  EXPECT_NEAR(d.parameters.relaxation_rate, 0.06, 1e-6);      // 1 - |transverse multiplier| = 1 - beta0
+  // The transverse multipliers are a complex pair of modulus beta0 = 0.45: 1 - |multiplier|.
+  EXPECT_NEAR(d.parameters.relaxation_rate, 0.55, 1e-6);
   EXPECT_NEAR(d.parameters.quiescent_energy, 0.01 * d.parameters.excitation_energy, 1e-15);
   // The calibrated shares scale what the maps tier gives.
   s.lattice = LatticeSettings{};

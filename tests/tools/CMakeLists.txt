@@ -19,7 +19,7 @@ endfunction()
 set(m ${PROJECT_SOURCE_DIR}/models)
 set(resolved ${CMAKE_CURRENT_BINARY_DIR}/S2_resolved.toml)
 shallowbox_cli_test(check_prints_resolved_scene 0 ARGS check ${m}/S2_A0.062.toml
-  STDOUT "\\[box\\].*bowl_drop = 0.01.*\\[drive\\].*amplitude = 0.062.*\\[\\[species\\]\\].*name = \"heavy\""
+  STDOUT "\\[box\\].*bowl_drop = 0.04.*\\[drive\\].*amplitude = 0.062.*\\[\\[species\\]\\].*name = \"heavy\""
   OUT_FILE ${resolved})
 # The printed scene is itself a valid scene that resolves to the same text.
 shallowbox_cli_test(resolved_scene_checks_again 0 ARGS check ${resolved} STDOUT "amplitude = 0.062")
@@ -242,7 +242,7 @@ set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQ
 shallowbox_file_test(calibrate_writes_its_report ${sim}/calibrated/calibration.json cli.calibrate_against_a_lattice_run
   "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.recompression_rate\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
 shallowbox_file_test(calibrate_writes_a_calibrated_scene ${sim}/calibrated/scene.toml cli.calibrate_against_a_lattice_run
-  "-DREGEX=recompression_rate = 0\\.000[4-6].*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_min_gap = 500")
+  "-DREGEX=recompression_rate = 0\\.000[4-6].*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50\n")
 shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 50000
   STDOUT "Bursts \\(lattice chain reaction, calibrated: shallowbox calibrate.*yes: mean period [0-9.]+ T")
 set_tests_properties(cli.predict_from_a_calibrated_scene PROPERTIES DEPENDS cli.calibrate_against_a_lattice_run)
@@ -395,7 +395,8 @@ shallowbox_cli_test(roles_fixed_point_of_the_heavy_role 0 ARGS fixed-point ${ste
 shallowbox_cli_test(roles_simulate_renamed_species 0 ARGS simulate ${steel} --periods 30 --out ${sim}/steel
   STDOUT "30 periods")
 set_tests_properties(cli.roles_simulate_renamed_species PROPERTIES FIXTURES_REQUIRED sim_clean)
-shallowbox_cli_test(roles_analyze_sees_the_heavy_grains 0 ARGS analyze ${sim}/steel --json --no-plots
+# (levels above the short run's mixing transient, so that it has periods between bursts)
+shallowbox_cli_test(roles_analyze_sees_the_heavy_grains 0 ARGS analyze ${sim}/steel --json --no-plots --threshold 0.5 --hysteresis 0.2
   STDOUT "\"E_Hv_between_bursts\": 0\\.[1-9].*\"fixed_point_energy\": 0\\.32")
 set_tests_properties(cli.roles_analyze_sees_the_heavy_grains PROPERTIES DEPENDS cli.roles_simulate_renamed_species)
 shallowbox_cli_test(roles_picture_colours_by_role 0 ARGS picture ${sim}/steel/snapshots/snapshot_00000000.h5 --out ${sim}/steel.svg

@@ -16,6 +16,7 @@
 #include "../run_files.hpp"
 #include "run_bursts.hpp"
 #include "shallowbox/calibration/lattice_calibration.hpp"
+#include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
 
@@ -98,9 +99,11 @@ RunBursts read_run_bursts(const std::string& run_dir, long skip, const BurstStat
     throw BadInput("--skip " + std::to_string(skip) + ": " + run_dir + " has only " + std::to_string(e.size()) + " periods");
   e.erase(e.begin(), e.begin() + skip);
   d.erase(d.begin(), d.begin() + skip);
-  BurstStatisticsOptions o = options;
-  o.bursts.baseline = 0;  // the run's own median
-  r.baseline = analysis::detect_bursts(e, o.bursts).baseline;
+  BurstStatisticsOptions median = options;
+  median.bursts.baseline = 0;  // the run's own median: its quiet level
+  r.baseline = analysis::detect_bursts(e, median.bursts).baseline;
+  const BurstStatisticsOptions o = calibration::for_scene(median, r.scene);
+  r.detection_baseline = o.bursts.baseline > 0 ? o.bursts.baseline : r.baseline;
   r.samples = burst_samples(e, d, o);
   std::ifstream in(dir / "summary.json");
   if (in) r.wall_seconds = nlohmann::json::parse(in).value("wall_seconds", 0.0);
@@ -119,10 +122,11 @@ CalibrationTarget load_calibration_target(const std::string& run_dir, const std:
   t.scene = std::move(r.scene);
   t.scene.lattice = lattice;
   t.baseline = r.baseline;
+  t.detection_baseline = r.detection_baseline;
   t.samples = std::move(r.samples);
   if (t.samples.bursts() < 3)
     throw BadInput("--against " + run_dir + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
-                   " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " + number_text(t.baseline) +
+                   " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " + number_text(t.detection_baseline) +
                    "); calibration needs at least 3 in every run: run it longer or lower --threshold");
   finish_target(t);
   return t;
@@ -204,6 +208,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       oo.statistics.bursts.hysteresis = a->hysteresis > 0 ? a->hysteresis : as.burst_hysteresis;
       oo.statistics.bursts.min_gap = a->min_gap >= 0 ? a->min_gap : as.burst_min_gap;
       oo.statistics.jump_window = a->jump_window;
+      oo.statistics.fixed_point_reference = as.burst_reference == BurstReference::fixed_point;
       if (oo.statistics.bursts.hysteresis > oo.statistics.bursts.threshold)
         throw BadInput("--hysteresis " + number_text(oo.statistics.bursts.hysteresis) + ": expected at most the threshold " +
                        number_text(oo.statistics.bursts.threshold));

@@ -11,6 +11,7 @@ struct RunBursts {
   Scene scene;                        // the run's scene.toml
   calibration::BurstSamples samples;  // after the skipped transient
   double baseline = 0;                // median E_Hh
+  double detection_baseline = 0;      // what its bursts were measured against (median or fixed point)
   double wall_seconds = 0;            // from summary.json (0 if absent)
 };
 

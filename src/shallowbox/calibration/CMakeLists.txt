@@ -3,4 +3,4 @@ add_library(shallowbox::calibration ALIAS shallowbox_calibration)
 find_package(NLopt REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)
 target_link_libraries(shallowbox_calibration PUBLIC shallowbox::core shallowbox::analysis Eigen3::Eigen
-                      PRIVATE shallowbox::lattice NLopt::nlopt OpenMP::OpenMP_CXX shallowbox_warnings)
+                      PRIVATE shallowbox::lattice shallowbox::maps NLopt::nlopt OpenMP::OpenMP_CXX shallowbox_warnings)

@@ -39,6 +39,10 @@ struct BurstSamples {
 struct BurstStatisticsOptions {
   analysis::BurstOptions bursts;
   long jump_window = 50;  // periods
+  // Bursts measured against the heavy species' fixed-point vertical energy of each run's own
+  // scene ([analysis] burst_reference = "fixed_point"; calibration::for_scene sets
+  // bursts.baseline) rather than against the series' median.
+  bool fixed_point_reference = false;
 };
 
 // Bursts of one series; E_Hh and delta of equal length.  Throws InputError for

@@ -182,7 +182,8 @@ Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
     std::vector<double> e(rows.size()), d(rows.size());
     for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, d[k] = rows[k].delta;
     BurstStatisticsOptions so = options_.statistics;
-    so.bursts.baseline = targets_[t].baseline;  // judged against the run's quiet level
+    // Judged against what the run was: its quiet level, or its scene's fixed point.
+    so.bursts.baseline = targets_[t].detection_baseline > 0 ? targets_[t].detection_baseline : targets_[t].baseline;
     return burst_samples(e, d, so);
   });
   Evaluation ev;

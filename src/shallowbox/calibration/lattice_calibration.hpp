@@ -43,6 +43,8 @@ struct CalibrationTarget {
   Scene scene;
   BurstSamples samples;  // after the transient
   double baseline = 0;   // median E_Hh of the run (the lattice's quiescent level is set to it)
+  double detection_baseline = 0;  // what bursts of the run and of the model are measured against:
+                                  // the median, or the heavy fixed point's E_v (for_scene)
   StatisticVector value{}, error{};
 };
 // Fills value and error from samples (bootstrap).

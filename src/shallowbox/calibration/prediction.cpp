@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/maps/periodic_orbit.hpp"
 
 namespace shallowbox::calibration {
 
@@ -25,7 +26,19 @@ BurstStatisticsOptions burst_statistics_options(const Scene& scene) {
   so.bursts.threshold = as.burst_threshold;
   so.bursts.hysteresis = as.burst_hysteresis;
   so.bursts.min_gap = as.burst_min_gap;
+  so.fixed_point_reference = as.burst_reference == BurstReference::fixed_point;
   return so;
+}
+
+BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& scene) {
+  if (!options.fixed_point_reference) return options;
+  const int heavy = scene.heavy_species();
+  const auto orbit = heavy >= 0 && scene.box.has_plates() ? maps::stable_fixed_point(scene, heavy, scene.drive.gravity)
+                                                          : std::nullopt;
+  if (!orbit)
+    throw InputError("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
+  options.bursts.baseline = orbit->vertical_energy;
+  return options;
 }
 
 BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options) {
@@ -33,7 +46,7 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   const lattice::DerivedParameters d = lattice::lattice_parameters(scene);
   const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
   const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
-  const BurstStatisticsOptions so = burst_statistics_options(scene);
+  const BurstStatisticsOptions so = for_scene(burst_statistics_options(scene), scene);
   const int R = options.replicates;
   std::vector<BurstSamples> samples(static_cast<std::size_t>(R));
   std::vector<analysis::Spectrum> spectra(static_cast<std::size_t>(R));

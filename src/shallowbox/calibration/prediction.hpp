@@ -29,6 +29,10 @@ struct BurstPrediction {
 
 // Burst detection with the scene's [analysis] levels (threshold, hysteresis, min gap).
 BurstStatisticsOptions burst_statistics_options(const Scene& scene);
+// `options` for the series of a run of `scene`: with a fixed-point reference the baseline is
+// the heavy species' stable fixed point's vertical energy in `scene` (each run its own: the
+// fixed point moves with amplitude and gap); otherwise unchanged.  InputError if there is none.
+BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& scene);
 
 // Throws InputError when the lattice parameters cannot be derived.
 BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options = {});
