@@ -9,7 +9,7 @@
 #   tools/validation.sh [-j2]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-sb=build/release/tools/shallowbox
+sb=${SB:-build/release/tools/shallowbox}
 jobs=1
 [ "${1:-}" = -j2 ] && jobs=2
 mkdir -p runs/validation docs/validation
