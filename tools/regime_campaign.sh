@@ -21,11 +21,16 @@ levels="--set analysis.burst_reference=fixed_point --set analysis.burst_threshol
         --skip 2000"
 b_H=species.heavy.tangential_restitution
 b_L=species.light.tangential_restitution
-stage() {
-  local name=$1; shift
+# The first three stages explored around S2 as it was bundled before the campaign chose the
+# regime (commit 9e3a6bb: beta0 = alpha, bowl 1%); the ship_* stages use the bundled scene.
+git show 9e3a6bb:models/S2_A0.062.toml > "$out/S2_A0.062_before_campaign.toml"
+stage_on() {
+  local base=$1 name=$2; shift 2
   echo "== $name"
-  "$sb" sweep models/S2_A0.062.toml $levels "$@" --out "$out/$name" | tee -a "$out/$name.log"
+  "$sb" sweep "$base" $levels "$@" --out "$out/$name" | tee -a "$out/$name.log"
 }
+stage() { stage_on "$out/S2_A0.062_before_campaign.toml" "$@"; }
+ship() { stage_on models/S2_A0.062.toml "$@"; }
 for s in "$@"; do
   case "$s" in
     beta_both|all)
@@ -46,13 +51,13 @@ for s in "$@"; do
     ship_amplitude|all)
       # The shipped scene (models/S2_A0.062.toml: beta0_H 0.45, beta0_L -0.3, bowl 0.04, chosen
       # from focus) over the paper's amplitudes, four seeds: a peak at 0.062, none at 0.055?
-      stage ship_amplitude --param drive.amplitude=0.05,0.055,0.058,0.062,0.066,0.07,0.075 --seeds 1:4 --periods 40000 ;;&
+      ship ship_amplitude --param drive.amplitude=0.05,0.055,0.058,0.062,0.066,0.07,0.075 --seeds 1:4 --periods 40000 ;;&
     ship_flat|all)
       # The same without the bowl: still bursts, less regular (the paper)?
-      stage ship_flat --set box.bottom=flat --param drive.amplitude=0.055,0.062 --seeds 1:4 --periods 40000 ;;&
+      ship ship_flat --set box.bottom=flat --param drive.amplitude=0.055,0.062 --seeds 1:4 --periods 40000 ;;&
     ship_box|all)
       # The box side: 28.7 sigma is the paper's rho = 0.44 at N = 461; 33 is in ship_amplitude.
-      stage ship_box --param box.length_x+box.length_y=28.7,30.8 --seeds 1:2 --periods 40000 ;;&
+      ship ship_box --param box.length_x+box.length_y=28.7,30.8 --seeds 1:2 --periods 40000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"

@@ -108,8 +108,9 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
     for (long t = b.start; t < next; ++t)
       if (x.delta[t] > x.delta[top]) top = t;
     const double level = before + o.recompaction_level * (x.delta[top] - before);
+    // Sought from the energy's peak on (delta may settle before E_Hh peaks: then it is 0).
     long back = -1;
-    for (long t = top; t < next; ++t)
+    for (long t = std::max(top, b.peak); t < next; ++t)
       if (x.delta[t] <= level) {
         back = t;
         break;

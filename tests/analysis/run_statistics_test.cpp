@@ -1,0 +1,81 @@
+#include "shallowbox/analysis/run_statistics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "shallowbox/core/errors.hpp"
+
+namespace shallowbox::analysis {
+namespace {
+
+// A relaxation oscillation drawn by hand: every 500 T a burst (E_Hh 100x its quiet level for
+// 20 T, peak 10 T in; sigma_Hz 20x), delta jumping to 9 sigma and relaxing linearly back to
+// 6.5 sigma over 400 T, then waiting.  E_Lh twice E_Hh while quiet.
+RunSeries sawtooth(long n = 6000, long period = 500) {
+  RunSeries s;
+  for (long t = 0; t < n; ++t) {
+    const long k = t % period, start = 250;
+    const long since = k - start;
+    const bool burst = since >= 0 && since < 20;
+    s.E_Hh.push_back(burst ? (since == 10 ? 2e-3 : 1e-3) : 1e-5);
+    s.E_Lh.push_back(burst ? 5e-4 : 2e-5);
+    s.E_Hv.push_back(burst ? 0.25 : 0.32);
+    s.sigma_Hz.push_back(burst ? 0.2 : 0.01);
+    double d = 6.5;
+    if (since >= 0 && since < 10) d = 6.5 + 2.5 * static_cast<double>(since + 1) / 10.0;
+    if (since >= 10 && since < 410) d = 9.0 - 2.5 * static_cast<double>(since - 10) / 400.0;
+    if (k < start && t >= period) {  // the tail of the previous cycle
+      const long prev = k + period - start;
+      if (prev < 410) d = 9.0 - 2.5 * static_cast<double>(prev - 10) / 400.0;
+    }
+    s.delta.push_back(d);
+  }
+  return s;
+}
+
+RunStatisticsOptions levels() {
+  RunStatisticsOptions o;
+  o.bursts.threshold = 20.0;  // x the median E_Hh (1e-5)
+  o.bursts.hysteresis = 5.0;
+  o.peak.surrogates = 0;
+  return o;
+}
+
+TEST(RunStatistics, RecompactionAndWaitOfAHandDrawnRelaxationOscillation) {
+  const RunStatistics r = run_statistics(sawtooth(), levels());
+  ASSERT_EQ(r.detection.bursts.size(), 12u);
+  EXPECT_NEAR(r.intervals.mean, 500.0, 1e-9);
+  EXPECT_NEAR(r.intervals.cv, 0.0, 1e-12);
+  // Back within 10 % of the jump (delta <= 6.75) 360 T after the peak; the next burst 130 T later.
+  EXPECT_NEAR(r.recompaction_time, 360.0, 1.0);
+  EXPECT_NEAR(r.wait_after_recompaction, 130.0, 1.0);
+  EXPECT_EQ(r.bursts_before_recompaction, 0);
+  EXPECT_NEAR(r.sigma_Hz_jump, 20.0, 1e-9);
+  EXPECT_NEAR(r.E_Lh_before / r.E_Hh_before, 2.0, 1e-9);
+  EXPECT_NEAR(r.E_Hv_between, 0.32, 1e-12);
+}
+
+TEST(RunStatistics, RecompactionIsNeverNegativeWhenDeltaSettlesBeforeTheEnergyPeaks) {
+  // delta spikes at the burst's start and is back before E_Hh peaks (a burst of the light gas
+  // that the heavy grains only feel late): the re-compaction time is then zero, not negative.
+  RunSeries s = sawtooth();
+  for (std::size_t t = 0; t < s.delta.size(); ++t) {
+    const long since = static_cast<long>(t % 500) - 250;
+    s.delta[t] = since == 0 ? 9.0 : 6.5;
+    if (since >= 0 && since < 20) s.E_Hh[t] = since == 15 ? 2e-3 : 1e-3;
+  }
+  const RunStatistics r = run_statistics(s, levels());
+  ASSERT_GE(r.detection.bursts.size(), 10u);
+  EXPECT_GE(r.recompaction_time, 0.0);
+  EXPECT_NEAR(r.recompaction_time, 0.0, 1e-9);
+}
+
+TEST(RunStatistics, UnequalLengthsAreRefused) {
+  RunSeries s = sawtooth(100);
+  s.delta.pop_back();
+  EXPECT_THROW(run_statistics(s, levels()), InputError);
+}
+
+}  // namespace
+}  // namespace shallowbox::analysis
