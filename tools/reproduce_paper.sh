@@ -4,7 +4,7 @@
 # the old reading beta0 = alpha, with the other collapse rule; and S1; each simulated and
 # analysed into runs/NAME (observables.h5, snapshots/, analysis.json, PNGs) with the scenes'
 # own [analysis] levels (bursts against the heavy fixed point).
-# About 20 min on one core (each S2 of 40 000 T ~2 min, S1 ~5 min); two at a time with -j2:
+# About 12 min on one core (each S2 of 20 000 T ~1 min, S1 ~5 min); two at a time with -j2:
 #   tools/reproduce_paper.sh [-j2]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -14,14 +14,14 @@ jobs=1
 mkdir -p runs
 every="--set simulation.snapshot_every=2000 --set simulation.checkpoint_every=2000"
 runs=(
-  "s2_062_bowl models/S2_A0.062.toml --periods 40000 $every"
-  "s2_055_bowl models/S2_A0.055.toml --periods 40000 $every"
-  "s2_062_flat models/S2_A0.062.toml --periods 40000 --set box.bottom=flat $every"
-  "s2_055_flat models/S2_A0.055.toml --periods 40000 --set box.bottom=flat $every"
-  "s2_062_rho044 models/S2_A0.062.toml --periods 40000 --set box.length_x=28.69 --set box.length_y=28.69 $every"
-  "s2_062_bowl1pc models/S2_A0.062.toml --periods 40000 --set box.bowl_drop=0.01 $every"
-  "s2_062_beta_alpha models/S2_A0.062.toml --periods 40000 --set species.heavy.tangential_restitution=0.94 --set species.light.tangential_restitution=0.97 $every"
-  "s2_062_cutoff models/S2_A0.062.toml --periods 40000 --set collapse.model=restitution_cutoff $every"
+  "s2_062_bowl models/S2_A0.062.toml --periods 20000 $every"
+  "s2_055_bowl models/S2_A0.055.toml --periods 20000 $every"
+  "s2_062_flat models/S2_A0.062.toml --periods 20000 --set box.bottom=flat $every"
+  "s2_055_flat models/S2_A0.055.toml --periods 20000 --set box.bottom=flat $every"
+  "s2_062_rho044 models/S2_A0.062.toml --periods 20000 --set box.length_x=28.69 --set box.length_y=28.69 $every"
+  "s2_062_bowl1pc models/S2_A0.062.toml --periods 20000 --set box.bowl_drop=0.01 $every"
+  "s2_062_beta_alpha models/S2_A0.062.toml --periods 20000 --set species.heavy.tangential_restitution=0.94 --set species.light.tangential_restitution=0.97 $every"
+  "s2_062_cutoff models/S2_A0.062.toml --periods 20000 --set collapse.model=restitution_cutoff $every"
   "s1 models/S1.toml --periods 10000 --set simulation.snapshot_every=1000 --set simulation.checkpoint_every=1000"
 )
 one() {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/VALIDATION.md from scratch: (1) the simulator runs of the bundled S2 (the paper's regime,
-# docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and six held-out ones, 40 000 T
-# each (~10 min on 2 cores with -j2; skipped if already there); (2) the calibration of the
+# docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and six held-out ones,
+# each of 20 000 T (~6 min on 2 cores with -j2; skipped if already there); (2) the calibration of the
 # lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
 # run's scene, predicted and compared (docs/validation/validation.csv), also against the
 # bundled S2 runs of tools/reproduce_paper.sh when they exist.  Bursts are measured as the
@@ -14,7 +14,7 @@ jobs=1
 [ "${1:-}" = -j2 ] && jobs=2
 mkdir -p runs/validation docs/validation
 every="--set simulation.snapshot_every=10000 --set simulation.checkpoint_every=10000"
-periods=40000
+periods=20000
 runs=(
   # calibration (training) scenes
   "train_062 models/S2_A0.062.toml"
