@@ -23,7 +23,7 @@ fig, ax = plt.subplots(5, 1, sharex=True, figsize=(9, 9.5))
 for axis in ax:
     for b in a.get("burst_list", []):
         if b["end"] >= t0 and b["start"] <= t1:
-            axis.axvspan(b["start"], b["end"], color="orange", alpha=0.25, lw=0)
+            axis.axvspan(max(b["start"], t0), min(b["end"], t1), color="orange", alpha=0.25, lw=0)
 ax[0].semilogy(t, np.maximum(col["E_Hh"], 1e-12), lw=0.8, label="$E_{Hh}$ (heavy)")
 ax[0].semilogy(t, np.maximum(col["E_Lh"], 1e-12), lw=0.8, label="$E_{Lh}$ (light)", alpha=0.8)
 ax[0].set_ylabel(r"[$m_L(\sigma\omega)^2$]")
@@ -44,6 +44,7 @@ if "cluster_size" in col:
     twin.plot(t, col["cluster_area_fraction"], lw=0.8, color="C1")
     twin.set_ylabel("area fraction", color="C1")
 ax[4].set_xlabel("t [T]")
+ax[4].set_xlim(t[0], t[-1])
 ax[0].set_title(f"{run}: periods {t0}-{t1}", fontsize=9)
 fig.tight_layout()
 fig.savefig(out, dpi=100)
