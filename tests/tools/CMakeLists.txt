@@ -432,3 +432,22 @@ set_tests_properties(cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise
 add_test(NAME cli.damaged_hdf5_files_are_refused
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_hdf5_test.py $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/bad_hdf5)
 set_tests_properties(cli.damaged_hdf5_files_are_refused PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+
+# Runs that would not finish are refused before anything is written (exit 2), unless --force.
+shallowbox_cli_test(simulate_refuses_a_drive_that_cannot_lift_a_grain 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --set drive.amplitude=1e-3 --periods 2 --out ${sim}/gamma_below_1
+  STDERR "peak acceleration is 0.098[0-9]* g < 1 g, so they cannot lift a grain")
+shallowbox_cli_test(simulate_refuses_a_gap_below_the_minimum 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --set box.bottom=flat --set box.height=1.001 --periods 2 --out ${sim}/tiny_gap
+  STDERR "gap L_z - sigma = 0.001 sigma is below 0.01 sigma")
+shallowbox_cli_test(sweep_refuses_a_cell_that_cannot_lift_a_grain 2 NO_STDOUT
+  ARGS sweep ${m}/S2_A0.062.toml --param drive.amplitude=0.001,0.062 --seeds 1:1 --periods 20 --skip 0 --out ${sim}/sweep_gamma
+  STDERR "sweep cell_0000 \\(drive.amplitude = 0.001\\): drive.amplitude = 0.001.* g < 1 g")
+shallowbox_cli_test(simulate_runs_a_refused_scene_with_force 0
+  ARGS simulate ${m}/S2_A0.062.toml --set drive.amplitude=0.004 --periods 2 --force --out ${sim}/gamma_forced STDOUT "2 periods")
+set_tests_properties(cli.simulate_refuses_a_drive_that_cannot_lift_a_grain cli.simulate_refuses_a_gap_below_the_minimum
+  cli.sweep_refuses_a_cell_that_cannot_lift_a_grain cli.simulate_runs_a_refused_scene_with_force PROPERTIES FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.refused_runs_wrote_nothing
+         COMMAND bash -c "! test -e '${sim}/gamma_below_1' && ! test -e '${sim}/tiny_gap' && ! test -e '${sim}/sweep_gamma/sweep_plan.json'")
+set_tests_properties(cli.refused_runs_wrote_nothing PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean
+  DEPENDS "cli.simulate_refuses_a_drive_that_cannot_lift_a_grain;cli.simulate_refuses_a_gap_below_the_minimum;cli.sweep_refuses_a_cell_that_cannot_lift_a_grain")

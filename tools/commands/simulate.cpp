@@ -221,6 +221,21 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, b
 
 }  // namespace
 
+void check_feasible(const Scene& scene) {
+  if (!scene.box.has_plates()) return;
+  const DriveSettings& d = scene.drive;
+  if (d.gravity && d.peak_acceleration_over_g() < 1.0)
+    throw BadInput("drive.amplitude = " + number_text(d.amplitude) + ", drive.frequency = " + number_text(d.frequency) +
+                   ": the plates' peak acceleration is " + number_text(d.peak_acceleration_over_g()) +
+                   " g < 1 g, so they cannot lift a grain off the bottom (grains rest and every period costs 10^5-10^6 "
+                   "plate contacts): raise the amplitude or the frequency, or add --force");
+  const double gap = scene.box.height - 1.0;
+  if (gap < min_gap)
+    throw BadInput("box.height = " + number_text(scene.box.height) + ": the gap L_z - sigma = " + number_text(gap) +
+                   " sigma is below " + number_text(min_gap) +
+                   " sigma (every grain touches both plates nearly always; the event rate diverges): add --force to run it anyway");
+}
+
 int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
   // The directory is this run's alone while it runs (a second simulate into it is refused),
   // and a fresh run starts in an empty one.
@@ -257,6 +272,7 @@ namespace {
 struct SimulateArguments {
   SceneArguments scene;
   std::string out, resume, seeds;
+  bool force = false;
   long periods = 0;
 };
 
@@ -267,6 +283,7 @@ int run_ensemble(const SimulateArguments& a) {
   if (std::sscanf(a.seeds.c_str(), "%ld:%ld%c", &first, &last, &tail) != 2 || first < 0 || last < first)
     throw BadInput("--seeds " + a.seeds + ": expected FIRST:LAST with 0 <= FIRST <= LAST, e.g. 1:32");
   Scene scene = a.scene.load();
+  if (!a.force) check_feasible(scene);
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   if (a.periods > 0) scene.simulation->periods = a.periods;
   const long target = scene.simulation->periods;
@@ -346,6 +363,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)");
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--seeds", a->seeds, "An ensemble FIRST:LAST of [simulation] seeds into DIR/seed_K (with --out)");
+  cmd->add_flag("--force", a->force, "Run a scene refused as one that would not finish (peak acceleration < g, gap < 0.01 sigma)");
   cmd->callback([&run_command, a] {
     run_command = [a] {
       const bool resuming = !a->resume.empty();
@@ -359,6 +377,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       if (resuming && !fs::exists(dir / "checkpoint.bin"))
         throw BadInput("--resume " + dir.string() + ": no checkpoint.bin there (not a simulate run directory?)");
       Scene scene = resuming ? load_scene(dir / "scene.toml") : a->scene.load();
+      if (!resuming && !a->force) check_feasible(scene);
       if (!scene.simulation) scene.simulation = SimulationSettings{};
       if (a->periods > 0) scene.simulation->periods = a->periods;
       if (!resuming && fs::exists(dir) && !DirectoryLock::empty_but_the_lock(dir))

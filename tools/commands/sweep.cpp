@@ -132,7 +132,7 @@ struct Args {
   int threads = 0, surrogates = 200;
   double threshold = 0, hysteresis = 0;
   long min_gap = -1;
-  bool no_plot = false;
+  bool no_plot = false, force = false;
 };
 
 int run_sweep(const Args& a) {
@@ -175,6 +175,7 @@ int run_sweep(const Args& a) {
     }
     try {
       scene_of[c] = load_scene(a.scene.path, overrides);
+      if (!a.force) check_feasible(scene_of[c]);
       analysis_of[c] = run_analysis(scene_of[c], levels, a.surrogates);
     } catch (const SceneError& e) {
       throw BadInput("sweep " + cell_name(c) + " (" + where + "):\n" + e.what());
@@ -412,6 +413,7 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for each PSD peak's significance (default 200)")
       ->check(CLI::Range(0, 100000));
   cmd->add_flag("--no-plot", a->no_plot, "Do not draw sweep.png");
+  cmd->add_flag("--force", a->force, "Run cells refused as runs that would not finish (peak acceleration < g, gap < 0.01 sigma)");
   cmd->callback([&run, a] { run = [a] { return run_sweep(*a); }; });
 }
 

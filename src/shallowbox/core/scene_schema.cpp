@@ -277,7 +277,10 @@ BoxSettings read_box(const toml::table& t, Errors& errors) {
   const double h = box.gap();
   // The corners, at sqrt(2) times the wall distance, get twice the drop: keep their gap > 0.
   const double max_drop = (h > 0.0 ? h : 0.0) / (2.0 * box.height);
-  box.bowl_drop = r.number("bowl_drop", 0.01, left_open(0.0, max_drop),
+  // Its range depends on the gap only where it is used (docs/scenes.md): with a flat bottom any
+  // positive value is kept, unused.
+  box.bowl_drop = r.number("bowl_drop", 0.01,
+                           box.bottom == BottomShape::bowl ? left_open(0.0, max_drop) : greater_than(0.0),
                            "fraction of L_z by which a bowl bottom narrows the gap at the middle "
                            "of a side wall; the corners must keep a gap > 0");
   if (box.bottom == BottomShape::bowl && box.boundaries == HorizontalBoundary::periodic) {
