@@ -129,6 +129,30 @@ const CLI::Validator& period_offset() {
   static const CLI::Validator v = integer_range(0, 1000000000000L, "a number of periods");
   return v;
 }
+const CLI::Validator& finite_real() {
+  static const CLI::Validator v(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(x)) return text + ": expected a finite number";
+        return "";
+      },
+      "REAL");
+  return v;
+}
+
+CLI::Validator real_range(double lo, double hi) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(x >= lo && x <= hi))
+          return text + ": expected a number from " + number_text(lo) + " to " + number_text(hi);
+        return "";
+      },
+      "REAL in [" + number_text(lo) + ", " + number_text(hi) + "]");
+}
+
 const CLI::Validator& positive_real() {
   static const CLI::Validator v(
       [](std::string& text) -> std::string {

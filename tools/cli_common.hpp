@@ -47,6 +47,9 @@ void add_force_flag(CLI::App& command, bool& force);
 const CLI::Validator& period_count();
 const CLI::Validator& period_offset();
 const CLI::Validator& positive_real();
+// A finite real, and one in [lo, hi] (CLI::Range lets NaN through).
+const CLI::Validator& finite_real();
+CLI::Validator real_range(double lo, double hi);
 
 // A number for CSV and messages: 12 significant digits, no trailing zeros.
 std::string number_text(double x);

@@ -451,3 +451,19 @@ add_test(NAME cli.refused_runs_wrote_nothing
          COMMAND bash -c "! test -e '${sim}/gamma_below_1' && ! test -e '${sim}/tiny_gap' && ! test -e '${sim}/sweep_gamma/sweep_plan.json'")
 set_tests_properties(cli.refused_runs_wrote_nothing PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean
   DEPENDS "cli.simulate_refuses_a_drive_that_cannot_lift_a_grain;cli.simulate_refuses_a_gap_below_the_minimum;cli.sweep_refuses_a_cell_that_cannot_lift_a_grain")
+
+# check refuses the gas scenes simulate could not start; a gas in which no two spheres met has
+# no mean free time (null, not 0); a directory is not a scene.
+shallowbox_cli_test(check_refuses_a_gas_its_start_cannot_hold 2 NO_STDOUT
+  ARGS check ${m}/validation/hard_sphere_gas.toml --set species.gas.count=27 --set box.length_x=3
+  STDERR "species counts total = 27: expected at most 8 spheres")
+shallowbox_cli_test(simulate_two_spheres_without_a_collision 0
+  ARGS simulate ${m}/validation/hard_sphere_gas.toml --set species.gas.count=2 --periods 2 --out ${sim}/two_spheres STDOUT "2 periods")
+set_tests_properties(cli.simulate_two_spheres_without_a_collision PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_file_test(two_spheres_have_no_mean_free_time ${sim}/two_spheres/summary.json cli.simulate_two_spheres_without_a_collision
+  "-DREGEX=\"mean_free_time\": null")
+shallowbox_cli_test(check_refuses_a_directory_as_scene 2 NO_STDOUT ARGS check ${m} STDERR "is a directory, expected a scene file")
+shallowbox_cli_test(scan_refuses_the_same_key_on_both_axes 2 NO_STDOUT
+  ARGS scan ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.05:0.07:2 --param drive.amplitude=0.05:0.07:2 --out ${sim}/twice.csv
+  STDERR "drive.amplitude twice")
+shallowbox_cli_test(picture_refuses_a_nan_scale 2 NO_STDOUT ARGS picture ${m}/none.h5 --scale nan STDERR "--scale: nan: expected a number from 1 to 200")

@@ -187,7 +187,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(period_offset());
   cmd->add_option("--jump-window", a->jump_window, "Periods before/after a burst for the delta jump (default 50)")
       ->check(period_count());
-  cmd->add_option("--error-floor", a->floor, "Relative error floor of every statistic (default 0.05)")->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--error-floor", a->floor, "Relative error floor of every statistic (default 0.05)")->check(real_range(0.0, 10.0));
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   cmd->callback([&run, a] {

@@ -58,16 +58,16 @@ void register_continue(CLI::App& app, CommandRunner& run) {
                   "Scene key to vary: drive.amplitude, drive.frequency, box.height, or\n"
                   "species.NAME.{restitution, tangential_restitution, static_friction, dynamic_friction, mass}")
       ->required();
-  cmd->add_option("--from", a->from, "Start value (the orbits are found there)")->required();
-  cmd->add_option("--to", a->to, "End value")->required();
+  cmd->add_option("--from", a->from, "Start value (the orbits are found there)")->required()->check(finite_real());
+  cmd->add_option("--to", a->to, "End value")->required()->check(finite_real());
   cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
   cmd->add_option("--period", a->period, "Drive periods of the orbits (default 1)")->check(CLI::Range(1, 16));
   cmd->add_option("--sequence", a->sequences, "Only these impact sequences (e.g. bt)")->take_all();
   cmd->add_flag("--switch-branches", a->switch_branches,
                 "Also follow the period-doubled branch born at each flip and the second branch at each branch point");
   cmd->add_option("--curve-param", a->curve_param, "Second parameter: continue every fold and flip in (KEY, KEY2)");
-  cmd->add_option("--curve-from", a->curve_from, "Second parameter's range start");
-  cmd->add_option("--curve-to", a->curve_to, "Second parameter's range end");
+  cmd->add_option("--curve-from", a->curve_from, "Second parameter's range start")->check(finite_real());
+  cmd->add_option("--curve-to", a->curve_to, "Second parameter's range end")->check(finite_real());
   cmd->add_option("--out", a->out, "CSV file of the branches");
   add_force_flag(*cmd, a->force);
   cmd->add_flag("--json", a->json, "Print JSON on standard output");

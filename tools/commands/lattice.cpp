@@ -180,6 +180,8 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
       if (a->params.size() > 2) throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT");
       std::vector<maps::ScanAxis> axes;
       for (const auto& p : a->params) axes.push_back(parse_scan_axis(p));
+      if (axes.size() == 2 && axes[0].key == axes[1].key)
+        throw BadInput("--param " + axes[0].key + " twice: the two axes must be different keys");
       if (axes.empty()) throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT");
       const maps::ScanAxis first = axes.front();
       const int n1 = first.count, n2 = axes.size() > 1 ? axes.back().count : 1;

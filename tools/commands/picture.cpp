@@ -24,7 +24,7 @@ void register_picture(CLI::App& app, CommandRunner& run) {
   cmd->add_option("snapshot", a->snapshot, "Snapshot file (HDF5)")->required();
   cmd->add_option("--out", a->out, "SVG file to write");
   add_force_flag(*cmd, a->force);
-  cmd->add_option("--scale", a->scale, "Pixels per sigma (default 12)")->check(CLI::Range(1.0, 200.0));
+  cmd->add_option("--scale", a->scale, "Pixels per sigma (default 12)")->check(real_range(1.0, 200.0));
   cmd->callback([&run, a] {
     run = [a] {
       if (!a->out.empty()) check_output_file(a->out, ".svg", a->force);

@@ -44,7 +44,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--out", a->out, "Output CSV file")->required();
   add_force_flag(*cmd, a->force);
   cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
-  cmd->add_option("--initial-phase", a->initial_phase, "Launch phase (rad), default 0");
+  cmd->add_option("--initial-phase", a->initial_phase, "Launch phase (rad), default 0")->check(finite_real());
   cmd->add_option("--initial-velocity", a->initial_velocity,
                   "Launch velocity relative to the bottom plate (sigma omega), default 0.3")->check(positive_real());
   cmd->add_option("--transient", a->attractor.transient_periods, "Transient in drive periods (default 400)")
@@ -60,8 +60,12 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       if (a->threads > 0) omp_set_num_threads(a->threads);
       if (a->basins.empty() && (a->params.empty() || a->params.size() > 2))
         throw BadInput("--param: expected one or two axes KEY=FROM:TO:COUNT (or --basins)");
+      if (!a->basins.empty() && !a->params.empty())
+        throw BadInput("--basins scans launch phase x velocity at the scene's values: no --param with it");
       std::vector<maps::ScanAxis> axes;
       for (const auto& p : a->params) axes.push_back(parse_scan_axis(p));
+      if (axes.size() == 2 && axes[0].key == axes[1].key)
+        throw BadInput("--param " + axes[0].key + " twice: the two axes must be different keys");
       const MpiRanks& ranks = mpi_ranks();
       Progress progress(ranks.size() > 1 ? "scan (rank 0's block)" : "scan");
       auto report = [&](long done, long total) {

@@ -181,7 +181,8 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
     summary["time_unit"] = "sigma sqrt(m_L/kT0)";
     summary["packing_fraction"] = scene.packing_fraction();
     summary["pair_collisions"] = sim.collisions();
-    summary["mean_free_time"] = sim.mean_free_time();
+    // Undefined (null) until two spheres have met.
+    summary["mean_free_time"] = sim.collisions() > 0 ? nlohmann::json(sim.mean_free_time()) : nlohmann::json(nullptr);
     summary["mean_free_time_enskog"] = sim.enskog_mean_free_time();
     summary["mean_free_time_note"] =
         "N t / (2 collisions) over the whole run; Enskog with the Carnahan-Starling contact value, one species of unit mass";

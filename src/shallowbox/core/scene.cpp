@@ -67,8 +67,12 @@ double Scene::packing_fraction() const {
 }
 
 long max_grains_that_fit(const BoxSettings& box) {
+  // The gas's simple-cubic start: floor(L / a) sites per side at a pitch a a little (0.1 %, the
+  // start's search step) above sigma.
   if (!box.has_plates())
-    return static_cast<long>(std::min(std::floor(box.length_x) * std::floor(box.length_y) * std::floor(box.length_z), 1e18));
+    return static_cast<long>(std::min(std::floor(box.length_x / 1.001) * std::floor(box.length_y / 1.001) *
+                                          std::floor(box.length_z / 1.001),
+                                      1e18));
   const double h = box.gap();
   const double d2 = 1.0 - h * h;  // squared least horizontal distance of two centres
   const double d = std::sqrt(d2);

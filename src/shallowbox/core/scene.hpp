@@ -218,7 +218,7 @@ std::string to_toml(const Scene& scene);
 // Largest number of grains the box can hold: in projection two centres are at least
 // sqrt(sigma^2 - h^2) apart, and discs of that diameter pack at most hexagonally.  A
 // necessary condition, used to reject impossible scenes.  For a periodic_3d box: the sites
-// of the simple-cubic start, floor(L_x) floor(L_y) floor(L_z).
+// of the simple-cubic start, floor(L/1.001) per side (its pitch must exceed sigma).
 long max_grains_that_fit(const BoxSettings& box);
 
 }  // namespace shallowbox

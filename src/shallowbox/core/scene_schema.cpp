@@ -299,8 +299,9 @@ DriveSettings read_drive(const toml::table& t, Errors& errors) {
   d.amplitude = r.number("amplitude", std::nullopt, greater_than(0.0), "A/sigma");
   d.gravity = r.boolean("gravity", true);
   d.frequency = r.number("frequency", d.gravity ? std::nullopt : std::optional<double>(0.0),
-                         d.gravity ? greater_than(0.0) : at_least(0.0),
-                         "omega sqrt(sigma/g); required when drive.gravity = true");
+                         d.gravity ? left_open(0.0, 1e6) : at_least(0.0),
+                         "omega sqrt(sigma/g); required when drive.gravity = true (at most 10^6: g = 1/frequency^2 "
+                         "must stay a number)");
   r.finish();
   return d;
 }
@@ -724,8 +725,8 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
                  std::to_string(n) + ": expected at most " + std::to_string(fit) +
                  (scene.box.has_plates() ? " grains, the most that fit in this box (projected centres at least "
                                            "sqrt(1 - h^2) apart, hexagonal packing)"
-                                         : " spheres, the sites of the simple-cubic start (floor(L_x) floor(L_y) "
-                                           "floor(L_z))"));
+                                         : " spheres, the sites of the simple-cubic start (floor(L/1.001) per side: its "
+                                           "pitch must exceed sigma)"));
     }
   }
   if (!errors.empty()) throw SceneError(errors.take());
@@ -733,6 +734,8 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw SceneError({path.string() + ": is a directory, expected a scene file (TOML)"});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError({path.string() + ": cannot open scene file"});
   std::ostringstream text;
