@@ -358,7 +358,7 @@ TEST(Scene, PeriodicGasBoxHasNoPlatesAndReloadsToTheSameScene) {
   EXPECT_EQ(s.box.length_z, 10.0);
   EXPECT_FALSE(s.drive.gravity);
   EXPECT_NEAR(s.packing_fraction(), 100 * 3.14159265358979 / 6 / 1000, 1e-12);
-  EXPECT_EQ(max_grains_that_fit(s.box), 1000);
+  EXPECT_EQ(max_grains_that_fit(s.box), 729);  // 9^3: the start's pitch must exceed sigma (10 sites of 1.0 would touch)
   EXPECT_EQ(parse_scene(to_toml(s), "resolved.toml"), s);
   const Scene bundled = load_scene(SHALLOWBOX_MODELS_DIR "/validation/hard_sphere_gas.toml");
   EXPECT_NEAR(bundled.packing_fraction(), 0.2, 1e-5);
@@ -375,7 +375,7 @@ TEST(SceneBadInput, PeriodicGasBoxRefusesPlatesFrictionCollapseRulesAndSmallSide
                        "box.length_x = 2.5: expected box.length_x >= 3");
   EXPECT_REJECTED_WITH(replace(gas, "length_x = 10.0", "length_x = 10.0\nheight = 1.5"), "box.height");
   EXPECT_REJECTED_WITH(replace(gas, "count = 100", "count = 1001"),
-                       "expected at most 1000 spheres, the sites of the simple-cubic start");
+                       "expected at most 729 spheres, the sites of the simple-cubic start");
   EXPECT_REJECTED_WITH(replace(gas, "kind = \"periodic_3d\"", "kind = \"torus\""),
                        "box.kind = \"torus\": expected one of \"shallow\", \"periodic_3d\"");
 }

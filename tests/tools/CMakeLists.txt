@@ -242,7 +242,7 @@ set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQ
 shallowbox_file_test(calibrate_writes_its_report ${sim}/calibrated/calibration.json cli.calibrate_against_a_lattice_run
   "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.recompression_rate\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
 shallowbox_file_test(calibrate_writes_a_calibrated_scene ${sim}/calibrated/scene.toml cli.calibrate_against_a_lattice_run
-  "-DREGEX=recompression_rate = 0\\.000[4-6].*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50\n")
+  "-DREGEX=recompression_rate = 0\\.000[4-6].*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50 ")
 shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 50000
   STDOUT "Bursts \\(lattice chain reaction, calibrated: shallowbox calibrate.*yes: mean period [0-9.]+ T")
 set_tests_properties(cli.predict_from_a_calibrated_scene PROPERTIES DEPENDS cli.calibrate_against_a_lattice_run)
@@ -467,3 +467,9 @@ shallowbox_cli_test(scan_refuses_the_same_key_on_both_axes 2 NO_STDOUT
   ARGS scan ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.05:0.07:2 --param drive.amplitude=0.05:0.07:2 --out ${sim}/twice.csv
   STDERR "drive.amplitude twice")
 shallowbox_cli_test(picture_refuses_a_nan_scale 2 NO_STDOUT ARGS picture ${m}/none.h5 --scale nan STDERR "--scale: nan: expected a number from 1 to 200")
+
+# Resuming to the length a run already has changes nothing (summary.json byte for byte) and
+# clears the temporaries a killed write left behind.
+add_test(NAME cli.simulate_resume_to_the_reached_length_changes_nothing
+         COMMAND bash -c "set -e; d='${sim}/reached'; rm -rf \"$d\"; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 10 --out \"$d\" > /dev/null; cp \"$d/summary.json\" \"$d.before\"; touch \"$d/observables.h5.tmp12345\" \"$d/snapshots/snapshot_00000010.h5.tmp9\"; '$<TARGET_FILE:shallowbox>' simulate --resume \"$d\" --periods 10 | grep -q 'already has them'; cmp \"$d/summary.json\" \"$d.before\"; ! ls \"$d\" \"$d/snapshots\" | grep -q tmp")
+set_tests_properties(cli.simulate_resume_to_the_reached_length_changes_nothing PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)

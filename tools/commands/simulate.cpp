@@ -215,6 +215,10 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, b
   }
   if (resuming && sim->periods() > target)
     throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
+  if (resuming && sim->periods() == target) {  // nothing to do: leave the run's files as they are
+    if (!quiet) std::printf("%ld periods: %s already has them\n", target, dir.c_str());
+    return exit_ok;
+  }
   fs::create_directories(dir);
   write_resolved_scene(dir, scene);
   return run(*sim, scene, dir, target, resuming, quiet);
@@ -243,6 +247,19 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
   const DirectoryLock lock(dir, "simulate");
   if (!resuming && !DirectoryLock::empty_but_the_lock(dir))
     throw BadInput("--out " + dir.string() + ": exists and is not empty");
+  // Temporaries of an earlier process killed mid-write (FILE.tmpPID, every write's first step):
+  // with the lock held, none is being written, so they are stale.
+  if (resuming)
+    for (const fs::path& d : {dir, dir / "snapshots"}) {
+      std::error_code ec;
+      for (const auto& f : fs::directory_iterator(d, ec)) {
+        const std::string name = f.path().filename().string();
+        const auto at = name.rfind(".tmp");
+        if (at != std::string::npos && at + 4 < name.size() &&
+            name.find_first_not_of("0123456789", at + 4) == std::string::npos)
+          fs::remove(f.path(), ec);
+      }
+    }
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
   const std::int64_t every = scene.simulation->checkpoint_every;
