@@ -92,7 +92,13 @@ std::string num(double x) { return detail::toml_float(x); }
 class Writer {
  public:
   void header(std::string_view h) { os_ << "\n" << h << "\n"; }
-  void comment(std::string_view c) { os_ << "# " << c << "\n"; }
+  // TOML comments may not hold control characters (a species name may, escaped): shown as '?'.
+  void comment(std::string_view c) {
+    std::string line(c);
+    for (char& ch : line)
+      if ((static_cast<unsigned char>(ch) < 0x20 && ch != '\t') || ch == 0x7f) ch = '?';
+    os_ << "# " << line << "\n";
+  }
   void key(std::string_view k, const std::string& v, std::string_view note = {}) {
     std::string line = std::string(k) + " = " + v;
     if (!note.empty()) line.append(std::max<std::size_t>(1, 34 - std::min<std::size_t>(line.size(), 33)), ' ') += "# " + std::string(note);

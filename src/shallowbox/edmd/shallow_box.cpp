@@ -504,7 +504,8 @@ void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
     const PredictedEvent& e = st.event[i];
     if (static_cast<int>(e.type) > static_cast<int>(EventType::side_wall) ||
         (e.type == EventType::pair && (e.partner < 0 || e.partner >= grains)) ||
-        ((e.type == EventType::cell || e.type == EventType::side_wall) && (e.partner < 0 || e.partner > 1)))
+        ((e.type == EventType::cell || e.type == EventType::side_wall) && (e.partner < 0 || e.partner > 1)) ||
+        e.direction < -1 || e.direction > 1)
       refuse("has a corrupt event prediction");
   }
   for (int c = 0; c < cells; ++c)
@@ -540,6 +541,16 @@ void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
   events_ = st.events;
   collapse_rule_uses_ = st.collapse_rule_uses;
   if (overlaps(1e-12) > 0) refuse("has overlapping grains");
+  // Horizontally inside the box and inside the cell it is listed in (to rounding: a grain can
+  // sit on a cell boundary whose crossing is due now); the cell-crossing events rely on it.
+  const double tol = 1e-9;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = grain_[i].position.x(), y = grain_[i].position.y();
+    const int cx = cell_[i] % cells_x_, cy = cell_[i] / cells_x_;
+    if (!(x >= cx * cell_x_ - tol && x <= (cx + 1) * cell_x_ + tol && y >= cy * cell_y_ - tol &&
+          y <= (cy + 1) * cell_y_ + tol))
+      refuse("has a grain outside the cell it is listed in");
+  }
 }
 
 bool scene_is_smooth(const Scene& scene) {
