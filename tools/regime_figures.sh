@@ -30,4 +30,5 @@ A0.062 $in/ship_amplitude/cell_0003/seed_1
 A0.055 $in/ship_amplitude/cell_0001/seed_1
 A0.062_flat $in/ship_flat/cell_0001/seed_1
 old_reading $in/beta_both/cell_0033/seed_1
+S1 $in/s1/cell_0000/seed_1
 EOF
