@@ -19,6 +19,8 @@ for threads in 1 2; do
   awk -v t="$threads" -v a="$start" -v b="$end" -v r="${rate[$threads]}" 'BEGIN { printf "threads %d: %.1f s, %.0f periods/s\n", t, b - a, r }'
 done
 awk -v a="${rate[1]}" -v b="${rate[2]}" 'BEGIN { printf "speed-up on 2 threads: %.2f\n", b / a }'
-# wall_seconds differs; every other column must agree
-cut -d, -f1-34 "$work/t1/sweep.csv" > "$work/a" && cut -d, -f1-34 "$work/t2/sweep.csv" > "$work/b"
+# wall_seconds (and its spread) differs; every other column must agree
+drop_wall='NR == 1 { for (i = 1; i <= NF; ++i) keep[i] = $i !~ /^wall_seconds/ }
+           { line = ""; for (i = 1; i <= NF; ++i) if (keep[i]) line = line $i ","; print line }'
+awk -F, "$drop_wall" "$work/t1/sweep.csv" > "$work/a" && awk -F, "$drop_wall" "$work/t2/sweep.csv" > "$work/b"
 cmp -s "$work/a" "$work/b" && echo "sweep.csv identical with 1 and 2 threads (but the timing columns)" || { echo "sweep.csv differs"; exit 1; }

@@ -35,6 +35,7 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
     if (!a.fixed_point_energy)
       throw BadInput("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
     b.baseline = *a.fixed_point_energy;
+    b.size_above_median = true;  // sizes above the quiet level, not the fixed point
   }
   a.options.welch.segment = settings.welch_segment;
   a.options.peak.max_frequency = 1.0 / settings.psd_min_period;

@@ -68,3 +68,20 @@ TEST(BurstDetection, AGivenBaselineReplacesTheMedian) {
   EXPECT_EQ(d.bursts[0].start, 20);
   EXPECT_EQ(d.bursts[0].end, 100);
 }
+
+TEST(BurstDetection, AScaleBaselineMeasuresSizesAboveTheQuietLevel) {
+  // Levels as fractions of a fixed point's energy (baseline 0.3): the bursts are found by it,
+  // their sizes are integrals above the series' quiet level (1e-5), not above 0.3.
+  std::vector<double> x(1000, 1e-5);
+  for (int t = 100; t < 110; ++t) x[static_cast<std::size_t>(t)] = 0.01;
+  BurstOptions o;
+  o.baseline = 0.3;
+  o.threshold = 0.01;
+  o.hysteresis = 0.003;
+  o.size_above_median = true;
+  const BurstDetection d = detect_bursts(x, o);
+  ASSERT_EQ(d.bursts.size(), 1u);
+  EXPECT_NEAR(d.bursts[0].size, 10 * (0.01 - 1e-5), 1e-12);
+  o.size_above_median = false;
+  EXPECT_LT(detect_bursts(x, o).bursts[0].size, 0.0);  // above the scale: meaningless, negative
+}

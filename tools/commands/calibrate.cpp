@@ -180,7 +180,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
                   "Statistics to match (default all): mean_period cv mean_size size_cv mean_peak delta_jump")
       ->check(CLI::IsMember({"mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump"}));
   cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000)")->check(period_offset());
-  cmd->add_option("--threshold", a->threshold, "Burst start, x the run's median E_Hh (default: the scene's burst_threshold)")
+  cmd->add_option("--threshold", a->threshold, "Burst start, x the scene's burst reference: the run's median E_Hh or the heavy fixed point's E_v (default: the scene's burst_threshold)")
       ->check(positive_real());
   cmd->add_option("--hysteresis", a->hysteresis, "Burst end, x median (default: the scene's burst_hysteresis)")
       ->check(positive_real());

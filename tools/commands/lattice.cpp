@@ -10,6 +10,7 @@
 #include "../progress.hpp"
 #include "../run_files.hpp"
 #include "shallowbox/analysis/events.hpp"
+#include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/analysis/spectrum.hpp"
 #include "shallowbox/analysis/statistics.hpp"
 #include "shallowbox/core/output.hpp"
@@ -53,10 +54,8 @@ Regularity regularity(const Scene& scene, const std::vector<lattice::LatticeObse
   const AnalysisSettings s = scene.analysis.value_or(AnalysisSettings{});
   std::vector<double> e;
   for (const auto& r : rows) e.push_back(r.E_Hh);
-  analysis::BurstOptions bo;
-  bo.threshold = s.burst_threshold;
-  bo.hysteresis = s.burst_hysteresis;
-  bo.min_gap = s.burst_min_gap;
+  // The scene's [analysis] levels and reference (its median, or the heavy fixed point).
+  const analysis::BurstOptions bo = calibration::for_scene(calibration::burst_statistics_options(scene), scene).bursts;
   const auto d = analysis::detect_bursts(e, bo);
   std::vector<double> t;
   for (const auto& b : d.bursts) t.push_back(static_cast<double>(b.peak));

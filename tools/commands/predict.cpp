@@ -136,7 +136,8 @@ void register_predict(CLI::App& app, CommandRunner& run) {
           b["expected_model_error"] = {{"mean_period", nullptr}, {"cv", nullptr},
                                        {"source", "unknown: no held-out validation recorded in [lattice] expected_*_error"}};
         const AnalysisSettings as = scene.analysis.value_or(AnalysisSettings{});
-        b["detection"] = {{"threshold", as.burst_threshold}, {"hysteresis", as.burst_hysteresis}, {"min_gap", as.burst_min_gap}};
+        b["detection"] = {{"reference", as.burst_reference == BurstReference::median ? "median" : "fixed_point"},
+                          {"threshold", as.burst_threshold}, {"hysteresis", as.burst_hysteresis}, {"min_gap", as.burst_min_gap}};
         b["excitation_energy"] = pr.excitation_energy;
         b["relaxation_rate"] = pr.relaxation_rate;
         b["wall_seconds"] = pr.wall_seconds;

@@ -30,6 +30,12 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
   }
   }
   const double on = o.threshold * d.baseline, off = o.hysteresis * d.baseline;
+  double quiet = d.baseline;
+  if (o.size_above_median) {
+    std::vector<double> sorted(x);
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    quiet = sorted[sorted.size() / 2];
+  }
   const long n = static_cast<long>(x.size());
   for (long t = 0; t < n;) {
     if (!(x[t] > on)) {
@@ -49,7 +55,7 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
     b.peak = b.start;
     for (long k = b.start; k < b.end; ++k) {
       if (x[k] > x[b.peak]) b.peak = k;
-      b.size += x[k] - d.baseline;
+      b.size += x[k] - quiet;
       d.quiescent[k] = 0;
     }
     b.peak_value = x[b.peak];

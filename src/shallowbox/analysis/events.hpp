@@ -3,7 +3,7 @@
 // when x rises above threshold x baseline and ends when it falls back below hysteresis x
 // baseline, the baseline being the series' median (robust to the bursts themselves).
 // Units: indices are sample numbers (periods); size is the integral of (x - baseline) over
-// the burst, in x units x samples.
+// the burst (x - the series' median with size_above_median), in x units x samples.
 
 #include <cstdint>
 #include <vector>
@@ -17,6 +17,9 @@ struct BurstOptions {
   // > 0: this baseline instead of the series' median (e.g. a model judged against the
   // quiescent level of the run it is fitted to, whatever fraction of time it bursts).
   double baseline = 0;
+  // Sizes above the series' median rather than the baseline: for a baseline that is a scale
+  // (the fixed point's vertical energy) and not the quiet level, which would make them negative.
+  bool size_above_median = false;
 };
 
 struct Burst {

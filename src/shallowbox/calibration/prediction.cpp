@@ -38,6 +38,7 @@ BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& sc
   if (!orbit)
     throw InputError("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
   options.bursts.baseline = orbit->vertical_energy;
+  options.bursts.size_above_median = true;  // the fixed point is a scale, not the quiet level
   return options;
 }
 
