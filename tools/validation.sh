@@ -41,14 +41,16 @@ printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -I{} bash -c 'one "$@"' _ {}
 
 # The fit: four rates against mean period, CV, peak E_Hh and delta jump of both training
 # runs, from a start in the regime of cluster-wide, compaction-gated bursts (docs/VALIDATION.md).
+# Each lattice run is 10^5 T, as `predict` runs it: the lattice's statistics drift with the run
+# length (at 18 000 T its CV is 0.17, at 10^5 T 0.27 for the same parameters).
 rm -rf runs/validation/calibration
 "$sb" calibrate models/S2_A0.062.toml \
   --set lattice.trigger_gating=1 --set lattice.compaction_width=0.005 --set lattice.propagation=1 \
   --set lattice.edge_trigger=1e-4 --set lattice.recompression_rate=2.5e-3 --set lattice.excitation_share=0.3 \
-  --against runs/validation/train_062 runs/validation/train_055 --skip 2000 \
+  --against runs/validation/train_062 runs/validation/train_055 --skip 2000 --periods 100000 --evaluations 200 \
   --statistics mean_period cv mean_peak delta_jump \
   --free edge_trigger=1e-6:1e-2:log --free recompression_rate=1e-4:0.05:log --free expansion=0.02:0.9 \
-  --free excitation_share=0.005:1:log --bootstrap 10 --out runs/validation/calibration | tee docs/validation/calibration.txt
+  --free excitation_share=0.005:1:log --bootstrap 4 --out runs/validation/calibration | tee docs/validation/calibration.txt
 cp runs/validation/calibration/calibration.json docs/validation/calibration.json
 
 against=(runs/validation/train_062 runs/validation/train_055 runs/validation/held_058 runs/validation/held_066
