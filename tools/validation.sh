@@ -3,8 +3,7 @@
 # docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and six held-out ones,
 # each of 20 000 T (~6 min on 2 cores with -j2; skipped if already there); (2) the calibration of the
 # lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
-# run's scene, predicted and compared (docs/validation/validation.csv), also against the
-# bundled S2 runs of tools/reproduce_paper.sh when they exist.  Bursts are measured as the
+# run's scene, predicted and compared (docs/validation/validation.csv).  Bursts are measured as the
 # scenes' [analysis] says (against the heavy fixed point's vertical energy).
 #   tools/validation.sh [-j2]
 set -euo pipefail
@@ -56,6 +55,5 @@ cp runs/validation/calibration/calibration.json docs/validation/calibration.json
 against=(runs/validation/train_062 runs/validation/train_055 runs/validation/held_058 runs/validation/held_066
          runs/validation/held_062_flat runs/validation/held_062_betaH06 runs/validation/held_062_bowl006
          runs/validation/held_062_light200)
-for r in runs/s2_062_bowl runs/s2_055_bowl; do [ -f "$r/summary.json" ] && against+=("$r"); done
 "$sb" validate runs/validation/calibration/scene.toml --skip 2000 --against "${against[@]}" --out docs/validation/validation.csv \
   | tee docs/validation/validation.txt

@@ -237,12 +237,12 @@ set_tests_properties(cli.lattice_run_for_calibration PROPERTIES FIXTURES_REQUIRE
 shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --set lattice.recompression_rate=3e-3
   --against ${sim}/lattice_long --skip 0 --free recompression_rate=1e-4:0.05:log --statistics mean_period cv --replicates 2
   --method direct --evaluations 25 --out ${sim}/calibrated
-  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(direct\\).*lattice.recompression_rate +0\\.000[4-6][0-9]* +[0-9.e-]+ +\\[0.0001, 0.05\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
+  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(direct\\).*lattice.recompression_rate +0\\.002[0-9]* +[0-9.e-]+ +\\[0.0001, 0.05\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
 set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.lattice_run_for_calibration)
 shallowbox_file_test(calibrate_writes_its_report ${sim}/calibrated/calibration.json cli.calibrate_against_a_lattice_run
   "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.recompression_rate\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
 shallowbox_file_test(calibrate_writes_a_calibrated_scene ${sim}/calibrated/scene.toml cli.calibrate_against_a_lattice_run
-  "-DREGEX=recompression_rate = 0\\.000[4-6].*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50 ")
+  "-DREGEX=recompression_rate = 0\\.002.*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50 ")
 shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 50000
   STDOUT "Bursts \\(lattice chain reaction, calibrated: shallowbox calibrate.*yes: mean period [0-9.]+ T")
 set_tests_properties(cli.predict_from_a_calibrated_scene PROPERTIES DEPENDS cli.calibrate_against_a_lattice_run)
@@ -260,9 +260,9 @@ shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STD
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9.]+ T \\(\\+- [0-9.]+ statistical\\) \\+- 19% \\(held out\\), CV 0\\.[0-9]+ .*\\+- 38% \\(held out\\).*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9.]+ T \\(\\+- [0-9.]+ statistical\\) \\+- 23% \\(held out\\), CV 0\\.[0-9]+ .*\\+- 28% \\(held out\\).*Answered in [0-9.]+ s")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.38,\n *\"mean_period\": 0.19,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.28,\n *\"mean_period\": 0.23,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")

@@ -184,6 +184,7 @@ Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
     BurstStatisticsOptions so = options_.statistics;
     // Judged against what the run was: its quiet level, or its scene's fixed point.
     so.bursts.baseline = targets_[t].detection_baseline > 0 ? targets_[t].detection_baseline : targets_[t].baseline;
+    so.bursts.size_above_median = options_.statistics.fixed_point_reference;
     return burst_samples(e, d, so);
   });
   Evaluation ev;
