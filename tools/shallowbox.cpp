@@ -1,5 +1,6 @@
 // shallowbox: command-line front end.  Each subcommand lives in tools/commands/ and
 // registers itself here; main owns the exit-status convention.
+#include <filesystem>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -81,6 +82,11 @@ int main(int argc, char** argv) {
       return exit_bad_input;
     } catch (const shallowbox::InputError& e) {  // the libraries' and the commands' bad input alike
       std::cerr << "shallowbox: " << e.what() << "\n";
+      return exit_bad_input;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A path the user gave that cannot be made or read (no such parent, no permission).
+      std::cerr << "shallowbox: " << (e.path1().empty() ? std::string() : e.path1().string() + ": ") << e.code().message()
+                << "\n";
       return exit_bad_input;
     } catch (const std::exception& e) {
       // A run-time failure may hit one rank only: every rank says it.

@@ -473,3 +473,12 @@ shallowbox_cli_test(picture_refuses_a_nan_scale 2 NO_STDOUT ARGS picture ${m}/no
 add_test(NAME cli.simulate_resume_to_the_reached_length_changes_nothing
          COMMAND bash -c "set -e; d='${sim}/reached'; rm -rf \"$d\"; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 10 --out \"$d\" > /dev/null; cp \"$d/summary.json\" \"$d.before\"; touch \"$d/observables.h5.tmp12345\" \"$d/snapshots/snapshot_00000010.h5.tmp9\"; '$<TARGET_FILE:shallowbox>' simulate --resume \"$d\" --periods 10 | grep -q 'already has them'; cmp \"$d/summary.json\" \"$d.before\"; ! ls \"$d\" \"$d/snapshots\" | grep -q tmp")
 set_tests_properties(cli.simulate_resume_to_the_reached_length_changes_nothing PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+
+# Exit policy (docs/cli.md): a path the user gave that cannot be created is bad input (2).
+shallowbox_cli_test(simulate_out_that_cannot_be_created_exits_2 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --periods 2 --out /proc/no_such_dir/run STDERR "/proc/no_such_dir/run: No such file or directory")
+shallowbox_cli_test(scan_out_that_cannot_be_created_exits_2 2 NO_STDOUT
+  ARGS scan ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.05:0.07:2 --out /proc/no_such_dir/scan.csv
+  STDERR "cannot create file \\(No such file or directory\\)")
+shallowbox_cli_test(check_refuses_an_astronomical_mass 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set species.heavy.mass=1e300
+  STDERR "species.heavy.mass = 1e\\+300: expected 1e-09 <= species.heavy.mass <= 1e\\+09")

@@ -1,6 +1,10 @@
 #include "shallowbox/core/output.hpp"
 
+#include "shallowbox/core/errors.hpp"
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -17,7 +21,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     throw std::runtime_error(path.string() + ": " + what);
   };
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) fail("cannot create file");
+  if (!f) {  // the path the user named: no such directory, no permission (exit 2, not a run-time failure)
+    const std::string why = std::strerror(errno);
+    throw InputError(path.string() + ": cannot create file (" + why + ")");
+  }
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
                        std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   if (std::fclose(f) != 0 || !written) fail("write failed (disk full?)");

@@ -402,7 +402,7 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
       if (!names.insert(s.name).second)
         errors.bad_value(*name_node, label + ".name", "a name no other species has");
     }
-    s.mass = r.number("mass", std::nullopt, greater_than(0.0), "m/m_L");
+    s.mass = r.number("mass", std::nullopt, closed_interval(1e-9, 1e9), "m/m_L; 10^-9 .. 10^9 keeps energies and impulses finite");
     // At most 2^31 - 1 (the engines index grains with 32-bit integers); the sum over species
     // then fits a long, and the fit check below refuses what the box cannot hold.
     s.count = r.integer("count", std::nullopt, 0, "number of grains", 2147483647L);
