@@ -62,6 +62,7 @@ case "$mode" in
       configure_and_build "$asan_build" Sanitize -DSHALLOWBOX_BENCHMARKS=OFF  # benchmarks: Release only
       say "fast tests under AddressSanitizer + UndefinedBehaviorSanitizer"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+        LSAN_OPTIONS=suppressions="$here/tests/lsan_suppressions.txt" \
         ctest --test-dir "$asan_build" -j "$jobs" --output-on-failure -L fast
     fi ;;
   *)

@@ -550,6 +550,13 @@ void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
     if (!(x >= cx * cell_x_ - tol && x <= (cx + 1) * cell_x_ + tol && y >= cy * cell_y_ - tol &&
           y <= (cy + 1) * cell_y_ + tol))
       refuse("has a grain outside the cell it is listed in");
+    // A cell crossing goes the way the grain moves, and between walls never out of the box.
+    const PredictedEvent& e = event_[i];
+    if (e.type == EventType::cell) {
+      const int d = e.partner, c = d == 0 ? cx : cy, cells_d = d == 0 ? cells_x_ : cells_y_;
+      if (!(grain_[i].velocity(d) * e.direction > 0.0) || (!periodic_ && (c + e.direction < 0 || c + e.direction >= cells_d)))
+        refuse("has a cell crossing against the grain's motion or out of the box");
+    }
   }
 }
 
