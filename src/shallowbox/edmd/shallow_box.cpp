@@ -557,6 +557,20 @@ void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
       if (!(grain_[i].velocity(d) * e.direction > 0.0) || (!periodic_ && (c + e.direction < 0 || c + e.direction >= cells_d)))
         refuse("has a cell crossing against the grain's motion or out of the box");
     }
+    // Horizontal flight is straight between events, and leaving the cell (or, between walls,
+    // touching one) is always among the events predicted: the grain's next event can come no
+    // later than that.  (A later one would carry the grain through a wall unnoticed.)
+    double bound = std::numeric_limits<double>::infinity();
+    const double lo[2] = {cx * cell_x_, cy * cell_y_}, hi[2] = {(cx + 1) * cell_x_, (cy + 1) * cell_y_};
+    const double wall_hi[2] = {length_x_ - 0.5, length_y_ - 0.5};
+    for (int d = 0; d < 2; ++d) {
+      const double r = grain_[i].position(d), v = grain_[i].velocity(d);
+      if (v == 0.0) continue;
+      bound = std::min(bound, v > 0 ? (hi[d] - r) / v : (r - lo[d]) / -v);
+      if (!periodic_) bound = std::min(bound, v > 0 ? (wall_hi[d] - r) / v : (r - 0.5) / -v);
+    }
+    if (event_time_[i] > std::max(bound, 0.0) + 1e-6)
+      refuse("has an event prediction later than the grain leaves its cell");
   }
 }
 
