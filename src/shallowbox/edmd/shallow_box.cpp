@@ -557,6 +557,9 @@ void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
       if (!(grain_[i].velocity(d) * e.direction > 0.0) || (!periodic_ && (c + e.direction < 0 || c + e.direction >= cells_d)))
         refuse("has a cell crossing against the grain's motion or out of the box");
     }
+    // A side wall is met moving towards it, and only between walls.
+    if (e.type == EventType::side_wall && (periodic_ || !(grain_[i].velocity(e.partner) * e.direction > 0.0)))
+      refuse("has a side-wall collision against the grain's motion");
     // Horizontal flight is straight between events, and leaving the cell (or, between walls,
     // touching one) is always among the events predicted: the grain's next event can come no
     // later than that.  (A later one would carry the grain through a wall unnoticed.)
