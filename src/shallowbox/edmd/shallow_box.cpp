@@ -297,8 +297,14 @@ void ShallowBox<Drive, Rough, Bowl>::process_top() {
       c[d] += e.direction;
       if (c[d] < 0) c[d] += n, grain_[i].position(d) += length;
       else if (c[d] >= n) c[d] -= n, grain_[i].position(d) -= length;
-      SB_ASSERT(periodic_ || (c[d] >= 0 && c[d] < n && std::abs(grain_[i].position(d) - 0.5 * length) < 0.5 * length),
-                "a grain crossed a side wall");
+      if (!periodic_ && !(c[d] >= 0 && c[d] < n && std::abs(grain_[i].position(d) - 0.5 * length) < 0.5 * length)) {
+        // Cheap enough to check in every build (one comparison per crossing): a state whose
+        // predictions were damaged would otherwise carry a grain out of the box unnoticed.
+        std::ostringstream os;
+        os << "engine inconsistency: grain " << i << " crossed a side wall (axis " << d << ", at " << grain_[i].position(d)
+           << " sigma)";
+        throw std::runtime_error(os.str());
+      }
       remove_from_cell(i);
       insert_in_cell(i, c[1] * cells_x_ + c[0]);
       break;
