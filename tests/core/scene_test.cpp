@@ -255,7 +255,7 @@ TEST(SceneBadInput, OutOfRangeAndNonFiniteNumbersAreRejected) {
   EXPECT_REJECTED_WITH(replace(minimal, "frequency = 11.0", "frequency = nan"),
                        "drive.frequency = nan: expected a finite number");
   EXPECT_REJECTED_WITH(replace(minimal, "length_x = 20.0", "length_x = inf"), "box.length_x = inf: expected a finite number");
-  EXPECT_REJECTED_WITH(replace(minimal, "mass = 7.8", "mass = 0"), "species.heavy.mass = 0: expected species.heavy.mass > 0");
+  EXPECT_REJECTED_WITH(replace(minimal, "mass = 7.8", "mass = 0"), "species.heavy.mass = 0: expected 1e-09 <= species.heavy.mass <= 1e+09");
 }
 
 TEST(SceneBadInput, NegativeCountsAreRejected) {
@@ -334,7 +334,7 @@ TEST(ResolvedSceneFile, IsWrittenAtomicallyBesideTheResults) {
   EXPECT_EQ(load_scene(path), s);
   for (const auto& entry : std::filesystem::directory_iterator(dir / "run"))
     EXPECT_EQ(entry.path().filename(), "scene.toml") << "left a temporary behind";
-  EXPECT_THROW(write_file_atomically(dir / "no" / "such" / "dir" / "x", "y"), std::runtime_error);
+  EXPECT_THROW(write_file_atomically(dir / "no" / "such" / "dir" / "x", "y"), InputError);  // a path the user named: bad input
   std::filesystem::remove_all(dir);
 }
 
