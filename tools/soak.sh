@@ -3,17 +3,17 @@
 # side by side on two cores, then the verdict: the run ended normally (an event in the past
 # stops it with "engine inconsistency"), summary.json counts zero overlaps (pairs, grain-plate,
 # grain-wall: checked at the end and in every checkpoint restored) and the events reached.
-# About 12 min on 2 cores.  Results in runs/soak/{s2,s1}.
+# About 15 min on 2 cores.  Results in runs/soak/{s2,s1}.
 #   tools/soak.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 sb=${SB:-build/release/tools/shallowbox}
 mkdir -p runs/soak
 every="--set simulation.snapshot_every=100000 --set simulation.checkpoint_every=10000"
-# ~1540 events per period for S2 in its burst regime, ~62 000 for S1.
+# ~1540 events per period for S2 in its burst regime, ~14 000 for S1 once its cluster has formed.
 "$sb" simulate models/S2_A0.062.toml --periods 660000 $every --out runs/soak/s2 > runs/soak/s2.log 2>&1 &
 s2=$!
-"$sb" simulate models/S1.toml --periods 16500 $every --out runs/soak/s1 > runs/soak/s1.log 2>&1 &
+"$sb" simulate models/S1.toml --periods 75000 $every --out runs/soak/s1 > runs/soak/s1.log 2>&1 &
 s1=$!
 status=0
 for pair in "s2 $s2" "s1 $s1"; do
