@@ -129,39 +129,34 @@ const CLI::Validator& period_offset() {
   static const CLI::Validator v = integer_range(0, 1000000000000L, "a number of periods");
   return v;
 }
-const CLI::Validator& finite_real() {
-  static const CLI::Validator v(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double x = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(x)) return text + ": expected a finite number";
-        return "";
-      },
-      "REAL");
-  return v;
-}
-
-CLI::Validator real_range(double lo, double hi) {
+namespace {
+// A real number for which `ok` holds, else "TEXT: expected WHAT".
+template <class Ok>
+CLI::Validator real_check(Ok ok, const std::string& what, const std::string& type) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         char* end = nullptr;
         const double x = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !(x >= lo && x <= hi))
-          return text + ": expected a number from " + number_text(lo) + " to " + number_text(hi);
-        return "";
+        return !text.empty() && *end == '\0' && ok(x) ? std::string() : text + ": expected " + what;
       },
-      "REAL in [" + number_text(lo) + ", " + number_text(hi) + "]");
+      type);
+}
+}  // namespace
+
+const CLI::Validator& finite_real() {
+  static const CLI::Validator v = real_check([](double x) { return std::isfinite(x); }, "a finite number", "REAL");
+  return v;
+}
+
+CLI::Validator real_range(double lo, double hi) {
+  return real_check([=](double x) { return x >= lo && x <= hi; },
+                    "a number from " + number_text(lo) + " to " + number_text(hi),
+                    "REAL in [" + number_text(lo) + ", " + number_text(hi) + "]");
 }
 
 const CLI::Validator& positive_real() {
-  static const CLI::Validator v(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double x = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0)) return text + ": expected a finite number > 0";
-        return "";
-      },
-      "POSITIVE");
+  static const CLI::Validator v =
+      real_check([](double x) { return std::isfinite(x) && x > 0.0; }, "a finite number > 0", "POSITIVE");
   return v;
 }
 

@@ -235,9 +235,9 @@ void check_feasible(const Scene& scene) {
                    " g < 1 g, so they cannot lift a grain off the bottom (grains rest and every period costs 10^5-10^6 "
                    "plate contacts): raise the amplitude or the frequency, or add --force");
   const double gap = scene.box.height - 1.0;
-  if (gap < min_gap)
+  if (gap < min_plate_gap)
     throw BadInput("box.height = " + number_text(scene.box.height) + ": the gap L_z - sigma = " + number_text(gap) +
-                   " sigma is below " + number_text(min_gap) +
+                   " sigma is below " + number_text(min_plate_gap) +
                    " sigma (every grain touches both plates nearly always; the event rate diverges): add --force to run it anyway");
 }
 

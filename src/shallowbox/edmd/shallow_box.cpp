@@ -571,12 +571,12 @@ void ShallowBox<Drive, Rough, Bowl>::restore(const State& st) {
     // later than that.  (A later one would carry the grain through a wall unnoticed.)
     double bound = std::numeric_limits<double>::infinity();
     const double lo[2] = {cx * cell_x_, cy * cell_y_}, hi[2] = {(cx + 1) * cell_x_, (cy + 1) * cell_y_};
-    const double wall_hi[2] = {length_x_ - 0.5, length_y_ - 0.5};
+    const double wall_hi[2] = {length_x_ - grain_radius, length_y_ - grain_radius};
     for (int d = 0; d < 2; ++d) {
       const double r = grain_[i].position(d), v = grain_[i].velocity(d);
       if (v == 0.0) continue;
       bound = std::min(bound, v > 0 ? (hi[d] - r) / v : (r - lo[d]) / -v);
-      if (!periodic_) bound = std::min(bound, v > 0 ? (wall_hi[d] - r) / v : (r - 0.5) / -v);
+      if (!periodic_) bound = std::min(bound, v > 0 ? (wall_hi[d] - r) / v : (r - grain_radius) / -v);
     }
     if (event_time_[i] > std::max(bound, 0.0) + 1e-6)
       refuse("has an event prediction later than the grain leaves its cell");
