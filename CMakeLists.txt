@@ -17,6 +17,14 @@ set(CMAKE_CXX_FLAGS_SANITIZE
     CACHE STRING "Flags of the Sanitize build type" FORCE)
 set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "" FORCE)
 set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "" FORCE)
+# Build time (CI has 2 cores): the sanitizer build compiles each library as unity batches of
+# up to four sources, so the headers (Eigen, GSL, SUNDIALS, toml++) are parsed and their
+# templates instantiated once per batch rather than once per file.  Release keeps one object
+# per source: its optimised code and the measured speeds in docs/PERFORMANCE.md stay as they were.
+if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 4)
+endif()
 
 option(SHALLOWBOX_WERROR "Treat warnings as errors" ON)
 add_library(shallowbox_warnings INTERFACE)

@@ -10,6 +10,11 @@ include(GoogleTest)
 # GoogleTest and Eigen parsed once for every test executable (build time).
 # (Every test is built with OpenMP so that all share the header's compile flags.)
 find_package(OpenMP REQUIRED)
+# In the sanitizer build the test code itself is instrumented but not optimised (the libraries
+# it calls keep -O1): half the sanitizer build's compile time was the tests' own objects.
+if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  add_compile_options(-O0)
+endif()
 add_library(shallowbox_test_pch OBJECT test_pch.cpp)
 target_link_libraries(shallowbox_test_pch PRIVATE GTest::gtest Eigen3::Eigen OpenMP::OpenMP_CXX shallowbox_warnings)
 target_precompile_headers(shallowbox_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <cmath> <string> <vector>)
@@ -20,6 +25,9 @@ function(shallowbox_test name)
     set(T_LABEL fast)
   endif()
   add_executable(${name} ${T_SOURCES})
+  if(T_LABEL STREQUAL "slow" AND CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)  # the sanitizer run is -L fast
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main OpenMP::OpenMP_CXX shallowbox_warnings)
   target_precompile_headers(${name} REUSE_FROM shallowbox_test_pch)
   if(T_REPEATED)

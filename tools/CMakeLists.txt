@@ -44,9 +44,9 @@ endif()
 # null dereferences inside libstdc++'s std::string that are not there.
 # In the sanitizer build they are not optimised (still instrumented) and not precompiled (g++
 # refuses an optimised precompiled header in an -O0 compile): the fastest way to build them there.
-get_target_property(shallowbox_sources shallowbox SOURCES)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  set_source_files_properties(${shallowbox_sources} PROPERTIES COMPILE_OPTIONS "-O1;-Wno-null-dereference")
+  target_compile_options(shallowbox PRIVATE -O1 -Wno-null-dereference)
 elseif(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
-  set_source_files_properties(${shallowbox_sources} PROPERTIES COMPILE_OPTIONS "-O0")
+  target_compile_options(shallowbox PRIVATE -O0)
 endif()
+set_target_properties(shallowbox PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 10)

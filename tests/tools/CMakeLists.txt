@@ -471,7 +471,7 @@ shallowbox_cli_test(picture_refuses_a_nan_scale 2 NO_STDOUT ARGS picture ${m}/no
 # Resuming to the length a run already has changes nothing (summary.json byte for byte) and
 # clears the temporaries a killed write left behind.
 add_test(NAME cli.simulate_resume_to_the_reached_length_changes_nothing
-         COMMAND bash -c "set -e; d='${sim}/reached'; rm -rf \"$d\"; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 10 --out \"$d\" > /dev/null; cp \"$d/summary.json\" \"$d.before\"; touch \"$d/observables.h5.tmp12345\" \"$d/snapshots/snapshot_00000010.h5.tmp9\"; '$<TARGET_FILE:shallowbox>' simulate --resume \"$d\" --periods 10 | grep -q 'already has them'; cmp \"$d/summary.json\" \"$d.before\"; ! ls \"$d\" \"$d/snapshots\" | grep -q tmp")
+         COMMAND bash -c "set -e; d='${sim}/reached'; rm -rf \"$d\"; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 10 --out \"$d\" > /dev/null; cp \"$d/summary.json\" \"$d.before\"; touch \"$d/observables.h5.tmp12345\" \"$d/snapshots/snapshot_00000010.h5.tmp9\"; '$<TARGET_FILE:shallowbox>' simulate --resume \"$d\" --periods 10 | grep -q 'already has them'; cmp \"$d/summary.json\" \"$d.before\"; test -z \"$(find \"$d\" -name '*.tmp*')\"")
 set_tests_properties(cli.simulate_resume_to_the_reached_length_changes_nothing PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 
 # Exit policy (docs/cli.md): a path the user gave that cannot be created is bad input (2).
