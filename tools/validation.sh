@@ -5,7 +5,7 @@
 # lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
 # run's scene, predicted and compared (docs/validation/validation.csv).  Bursts are measured as the
 # scenes' [analysis] says (against the heavy fixed point's vertical energy).
-#   tools/validation.sh [-j2]
+#   tools/validation.sh [-j2]        (SB_VALIDATION_STAGE=simulate: only the simulator runs)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 sb=${SB:-build/release/tools/shallowbox}
@@ -25,6 +25,11 @@ runs=(
   "held_062_betaH06 models/S2_A0.062.toml --set species.heavy.tangential_restitution=0.6"
   "held_062_bowl006 models/S2_A0.062.toml --set box.bowl_drop=0.06"
   "held_062_light200 models/S2_A0.062.toml --set species.light.count=200"
+  # held out: the mass ratio, the lid height, the box size at the same coverage, the light beta0
+  "held_062_mass5 models/S2_A0.062.toml --set species.heavy.mass=5.0"
+  "held_062_h170 models/S2_A0.062.toml --set box.height=1.70"
+  "held_062_box40 models/S2_A0.062.toml --set box.length_x=40 --set box.length_y=40 --set species.light.count=427 --set species.heavy.count=250"
+  "held_062_betaL01 models/S2_A0.062.toml --set species.light.tangential_restitution=-0.1"
 )
 one() {
   set -- $1
@@ -37,23 +42,24 @@ one() {
 export -f one
 export sb periods every
 printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -I{} bash -c 'one "$@"' _ {}
+[ "${SB_VALIDATION_STAGE:-all}" = simulate ] && exit 0
 
-# The fit: four rates against mean period, CV, peak E_Hh and delta jump of both training
-# runs, from a start in the regime of cluster-wide, compaction-gated bursts (docs/VALIDATION.md).
+# The fit: four constants against mean period, CV, peak E_Hh and delta jump of both training
+# runs (docs/VALIDATION.md); what the model derives from the scene (the bowl's gathering, the
+# relaxation, the excitation energy's scale, the light-grain density) is not fitted.
 # Each lattice run is 10^5 T, as `predict` runs it: the lattice's statistics drift with the run
-# length (at 18 000 T its CV is 0.17, at 10^5 T 0.27 for the same parameters).
+# length (docs/lattice.md).
 rm -rf runs/validation/calibration
 "$sb" calibrate models/S2_A0.062.toml \
-  --set lattice.trigger_gating=1 --set lattice.compaction_width=0.005 --set lattice.propagation=1 \
-  --set lattice.edge_trigger=1e-4 --set lattice.recompression_rate=2.5e-3 --set lattice.excitation_share=0.3 \
   --against runs/validation/train_062 runs/validation/train_055 --skip 2000 --periods 100000 --evaluations 200 \
   --statistics mean_period cv mean_peak delta_jump \
-  --free edge_trigger=1e-6:1e-2:log --free recompression_rate=1e-4:0.05:log --free expansion=0.02:0.9 \
+  --free light_trigger=1e-5:0.1:log --free compaction_threshold=0.5:0.999 --free expansion=0.02:0.9 \
   --free excitation_share=0.005:1:log --bootstrap 4 --out runs/validation/calibration | tee docs/validation/calibration.txt
 cp runs/validation/calibration/calibration.json docs/validation/calibration.json
 
 against=(runs/validation/train_062 runs/validation/train_055 runs/validation/held_058 runs/validation/held_066
          runs/validation/held_062_flat runs/validation/held_062_betaH06 runs/validation/held_062_bowl006
-         runs/validation/held_062_light200)
+         runs/validation/held_062_light200 runs/validation/held_062_mass5 runs/validation/held_062_h170
+         runs/validation/held_062_box40 runs/validation/held_062_betaL01)
 "$sb" validate runs/validation/calibration/scene.toml --skip 2000 --against "${against[@]}" --out docs/validation/validation.csv \
-  | tee docs/validation/validation.txt
+  --write-scene docs/validation/validated_scene.toml --force | tee docs/validation/validation.txt

@@ -7,7 +7,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 sb=${1:-build/release/tools/shallowbox}
 out=${2:-build/notebooks/lattice_regularity}
 rm -rf "$out" && mkdir -p "$out"
-scene=models/S2_A0.062.toml
+# The lattice-only scene (every model parameter explicit, none derived from the bowl) at the
+# S2 cluster size: the model on its own, its regimes as functions of its parameters.
+scene="models/lattice/cluster_only.toml --set lattice.sites=170"
 # Phase diagram of burst regularity: impurity fraction x edge/impurity trigger rate.
 "$sb" lattice-scan $scene --param lattice.impurity_fraction=0:0.45:10 --param lattice.edge_trigger=1e-5:1e-3:10 \
   --periods 60000 --out "$out/scan_triggers.csv" > /dev/null

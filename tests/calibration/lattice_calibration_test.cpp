@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
 
 using namespace shallowbox;
@@ -141,4 +142,40 @@ TEST(LatticeCalibration, UnitCubeMapsBoundsLinearlyOrLogarithmically) {
   const std::vector<double> u = o.to_unit(v);
   EXPECT_NEAR(u[0], 0.5, 1e-14);
   EXPECT_NEAR(u[1], 0.5, 1e-14);
+}
+
+// The applicability domain: each physics number's range over the validation's scenes, and a
+// scene's departures from it (by key, with the value and the range).
+TEST(PredictionDomain, AValidationsRangesAndTheScenesOutsideThem) {
+  const Scene a = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const Scene b = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"drive.amplitude=0.055", "box.height=1.7"});
+  const auto domain = validated_domain({a, b});
+  auto range = [&](const std::string& key) {
+    for (const auto& r : domain)
+      if (r.key == key) return std::pair{r.min, r.max};
+    return std::pair{std::nan(""), std::nan("")};
+  };
+  EXPECT_EQ(range("drive.amplitude"), (std::pair{0.055, 0.062}));
+  EXPECT_EQ(range("box.height"), (std::pair{1.7, 1.78}));
+  EXPECT_EQ(range("species.heavy.mass"), (std::pair{7.8, 7.8}));
+  Scene inside = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"drive.amplitude=0.058"});
+  inside.lattice->domain = domain;
+  EXPECT_TRUE(outside_domain(inside).empty());
+  Scene out = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"drive.amplitude=0.07", "species.heavy.mass=5"});
+  out.lattice->domain = domain;
+  const auto d = outside_domain(out);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].key, "drive.amplitude");
+  EXPECT_EQ(d[0].value, 0.07);
+  EXPECT_EQ(d[0].max, 0.062);
+  EXPECT_EQ(d[1].key, "species.heavy.mass");
+  EXPECT_FALSE(d[1].unvalidated);
+  // A key the validation never saw is named as never validated.
+  out.lattice->domain.erase(out.lattice->domain.begin());  // box.bowl_drop, first in to_toml's order
+  bool named = false;
+  for (const auto& x : outside_domain(out)) named = named || (x.key == "box.bowl_drop" && x.unvalidated);
+  EXPECT_TRUE(named);
+  // No recorded domain: nothing to be outside of.
+  out.lattice->domain.clear();
+  EXPECT_TRUE(outside_domain(out).empty());
 }

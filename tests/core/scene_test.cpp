@@ -175,6 +175,56 @@ TEST(Scene, CalibrationKeysAreValidated) {
   EXPECT_NE(message("calibration = 3").find("lattice.calibration"), std::string::npos);
 }
 
+TEST(Scene, DerivedLatticeKeysAndTheValidatedDomainAreValidated) {
+  auto message = [](const std::string& lines) {
+    try {
+      parse_scene(minimal + "[lattice]\n" + lines + "\n", "c.toml");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("light_trigger = 1e-3\nedge_trigger = 1e-4")
+                .find("lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger"),
+            std::string::npos);
+  EXPECT_NE(message("gathering_rate = 2").find("lattice.gathering_rate = 2: expected 0 <= lattice.gathering_rate <= 1"),
+            std::string::npos);
+  EXPECT_NE(message("gathering_share = -1").find("lattice.gathering_share = -1"), std::string::npos);
+  EXPECT_NE(message("[lattice.domain]\n\"box.height\" = [1.8, 1.7]")
+                .find("lattice.domain.\"box.height\" = [...]: expected [min, max], two finite numbers with min <= max"),
+            std::string::npos);
+  EXPECT_NE(message("[lattice.domain]\n\"box.height\" = 1.7").find("expected [min, max]"), std::string::npos);
+  EXPECT_NE(message("domain = 3").find("lattice.domain = 3: expected a table"), std::string::npos);
+  // What is written reads back the same.
+  const Scene s = parse_scene(minimal + "[lattice]\nlight_trigger = 1e-3\ngathering_share = 0.8\n"
+                                        "[lattice.domain]\n\"box.height\" = [1.7, 1.78]\n\"species.heavy.mass\" = [5, 7.8]\n",
+                              "d.toml");
+  ASSERT_EQ(s.lattice->domain.size(), 2u);
+  EXPECT_EQ(s.lattice->domain[1].key, "species.heavy.mass");
+  EXPECT_EQ(s.lattice->domain[1].min, 5.0);
+  EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
+}
+
+TEST(Scene, PhysicsNumbersNameEveryNumberOfThePhysicsByDottedKey) {
+  const Scene s = load_scene(models + "/S2_A0.062.toml");
+  const auto numbers = physics_numbers(s);
+  auto value = [&](const std::string& key) {
+    for (const auto& [k, v] : numbers)
+      if (k == key) return v;
+    return std::nan("");
+  };
+  EXPECT_EQ(value("box.height"), 1.78);
+  EXPECT_EQ(value("drive.amplitude"), 0.062);
+  EXPECT_EQ(value("species.heavy.mass"), 7.8);
+  EXPECT_EQ(value("species.light.count"), 291.0);
+  EXPECT_EQ(value("species.heavy.tangential_restitution"), 0.45);
+  for (const auto& [k, v] : numbers) {  // not the tiers' settings
+    EXPECT_NE(k.rfind("lattice.", 0), 0u) << k;
+    EXPECT_NE(k.rfind("simulation.", 0), 0u) << k;
+    EXPECT_NE(k.rfind("analysis.", 0), 0u) << k;
+  }
+}
+
 TEST(Scene, SectionsATierDoesNotUseStayOut) {
   const Scene s = parse_scene(minimal, "m.toml");
   EXPECT_FALSE(s.maps || s.lattice || s.simulation || s.analysis);

@@ -159,3 +159,85 @@ TEST(LatticeScene, UnsetParametersComeFromTheScenesHeavyFixedPoint) {
   EXPECT_EQ(e.relaxation_source, "scene");
   EXPECT_EQ(e.parameters.sites, *only.lattice->sites);
 }
+
+// The bowl's gathering: a site expanded to c = 1 - e grows as c exp(2 K t) (the cluster's
+// radius shrinks as exp(-K t)) and is compact again after ln(1 / (1 - e)) / (2 K) periods;
+// without a bowl and without recompression it never is (a flat bottom has no net drift).
+TEST(ChainReaction, TheBowlGathersAnExpandedSiteBackInTheDriftTime) {
+  for (const double K : {0.0, 1.0 / 1561, 1.0 / 300}) {
+    ChainReactionParameters p;
+    p.sites = 61;
+    p.impurity_fraction = 0.0;
+    p.edge_trigger = p.impurity_trigger = 0.0;
+    p.propagation = 0.0;  // the seeded grain alone
+    p.expansion = 0.45;
+    p.relaxation_rate = 1.0;  // back on the fixed point one period later
+    p.recompression_rate = 0.0;
+    p.gathering_rate = K;
+    ChainReaction m(p);
+    m.seed_front_at_left();
+    const double n = static_cast<double>(m.heavy_sites());
+    auto site = [&] { return n * m.last().mean_compaction - (n - 1.0); };  // the one site not at 1
+    m.step();  // relaxes (checked from the step after its excitation), then grows once
+    long t = 1;
+    double previous = site();
+    EXPECT_NEAR(previous, (1.0 - p.expansion) * std::exp(2.0 * K), 1e-12);
+    while (site() < 1.0 - 1e-12 && t < 100000) {
+      m.step(), ++t;
+      if (site() < 1.0 - 1e-12) {
+        EXPECT_NEAR(site() / previous, std::exp(2.0 * K), 1e-9);
+        previous = site();
+      }
+    }
+    if (K == 0.0) {
+      EXPECT_EQ(t, 100000);
+      EXPECT_NEAR(site(), 1.0 - p.expansion, 1e-12);
+    } else {
+      EXPECT_NEAR(static_cast<double>(t), std::log(1.0 / (1.0 - p.expansion)) / (2.0 * K), 1.0);
+    }
+  }
+}
+
+TEST(LatticeScene, TheBowlsGatheringIsTheHeavyFixedPointsBowlDrift) {
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const DerivedParameters d = lattice_parameters(s);
+  // docs/REGIME.md: the maps tier's bowl drift e-folds in 1561 T on the bundled S2.
+  EXPECT_NEAR(1.0 / d.single_grain_drift, 1561.0, 1.0);
+  EXPECT_DOUBLE_EQ(d.parameters.gathering_rate, s.lattice->gathering_share * d.single_grain_drift);
+  EXPECT_NE(d.gathering_source.find("bowl drift"), std::string::npos) << d.gathering_source;
+  // The drift follows the curvature: a 6 % bowl gathers 1.5 times faster than a 4 % one.
+  Scene stronger = s;
+  stronger.box.bowl_drop = 0.06;
+  EXPECT_NEAR(lattice_parameters(stronger).parameters.gathering_rate / d.parameters.gathering_rate, 1.5, 1e-9);
+  s.lattice->gathering_share = 0.5;
+  EXPECT_DOUBLE_EQ(lattice_parameters(s).parameters.gathering_rate, 0.5 * d.single_grain_drift);
+  Scene flat = s;
+  flat.box.bottom = BottomShape::flat;
+  const DerivedParameters f = lattice_parameters(flat);
+  EXPECT_EQ(f.parameters.gathering_rate, 0.0);
+  EXPECT_NE(f.gathering_source.find("flat bottom"), std::string::npos);
+  s.lattice->gathering_rate = 0.01;
+  EXPECT_EQ(lattice_parameters(s).parameters.gathering_rate, 0.01);
+  EXPECT_EQ(lattice_parameters(s).gathering_source, "scene");
+}
+
+TEST(LatticeScene, TheEdgeTriggerFollowsTheLightGrainDensity) {
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  ASSERT_TRUE(s.lattice->light_trigger);
+  const DerivedParameters d = lattice_parameters(s);
+  // 291 light grains in the 33 x 33 box less 170 close-packed heavy discs (sqrt(3)/2 each).
+  const double n_L = 291.0 / (33.0 * 33.0 - 170.0 * std::sqrt(3.0) / 2.0);
+  EXPECT_NEAR(d.light_density, n_L, 1e-12);
+  EXPECT_NEAR(d.parameters.edge_trigger, *s.lattice->light_trigger * n_L, 1e-15);
+  s.species[static_cast<std::size_t>(s.light_species())].count = 200;
+  EXPECT_NEAR(lattice_parameters(s).parameters.edge_trigger / d.parameters.edge_trigger, 200.0 / 291.0, 1e-12);
+  // No light species: nothing to derive the trigger from.
+  Scene heavy_only = s;
+  heavy_only.species.erase(heavy_only.species.begin() + heavy_only.light_species());
+  try {
+    lattice_parameters(heavy_only);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lattice.light_trigger"), std::string::npos) << e.what();
+  }
+}

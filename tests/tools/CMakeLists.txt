@@ -232,19 +232,19 @@ shallowbox_cli_test(lattice_run_for_calibration 0 ARGS lattice ${m}/S2_A0.062.to
   STDOUT "100000 periods")
 # (label mpi too: the MPI calibration tests use its run, and 'ctest -L mpi' should run alone)
 set_tests_properties(cli.lattice_run_for_calibration PROPERTIES FIXTURES_REQUIRED sim_clean LABELS "fast;mpi")
-# The run's recompression rate is the scene's 5.03e-4; the fit starts at 3e-3 (globally: the
-# period does not depend on the rate there, a local method would see a flat objective).
-shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --set lattice.recompression_rate=3e-3
-  --against ${sim}/lattice_long --skip 0 --free recompression_rate=1e-4:0.05:log --statistics mean_period cv --replicates 2
+# The run's gathering is the scene's derived bowl drift (gathering_share 1); the fit starts at
+# twice that and must find it again.
+shallowbox_cli_test(calibrate_against_a_lattice_run 0 ARGS calibrate ${m}/S2_A0.062.toml --set lattice.gathering_share=2
+  --against ${sim}/lattice_long --skip 0 --free gathering_share=0.2:5:log --statistics mean_period cv --replicates 2
   --method direct --evaluations 25 --out ${sim}/calibrated
-  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(direct\\).*lattice.recompression_rate +0\\.002[0-9]* +[0-9.e-]+ +\\[0.0001, 0.05\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
+  STDOUT "chi2 [0-9.e+-]+ -> [0-9.e+-]+ in [0-9]+ evaluations \\(direct\\).*lattice.gathering_share +(0\\.9[0-9]*|1\\.0[0-9]*) +[0-9.e-]+ +\\[0.2, 5\\].*mean_period +run .*model .*written: .*calibrated/scene.toml")
 set_tests_properties(cli.calibrate_against_a_lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.lattice_run_for_calibration)
 shallowbox_file_test(calibrate_writes_its_report ${sim}/calibrated/calibration.json cli.calibrate_against_a_lattice_run
-  "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.recompression_rate\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
+  "-DREGEX=\"chi2\": [0-9.e+-]+,.*\"degrees_of_freedom\": 1,.*\"key\": \"lattice.gathering_share\",.*\"standard_error\": [0-9.e-]+,.*\"targets\": \\[.*\"bursts\": [0-9]+,.*\"mean_period\": {.*\"model\": [0-9.]+,.*\"run\": [0-9.]+")
 shallowbox_file_test(calibrate_writes_a_calibrated_scene ${sim}/calibrated/scene.toml cli.calibrate_against_a_lattice_run
-  "-DREGEX=recompression_rate = 0\\.002.*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50 ")
+  "-DREGEX=gathering_share = (0\\.9|1\\.0).*quiescent_share = .*calibration = \"shallowbox calibrate \\(direct, chi2 .*\\[analysis\\].*burst_reference = \"fixed_point\".*burst_min_gap = 50 ")
 shallowbox_cli_test(predict_from_a_calibrated_scene 0 ARGS predict ${sim}/calibrated/scene.toml --replicates 2 --periods 50000
-  STDOUT "Bursts \\(lattice chain reaction, calibrated: shallowbox calibrate.*yes: mean period [0-9.]+ T")
+  STDOUT "Bursts \\(lattice chain reaction, calibrated \\(\\[lattice\\] calibration\\)\\):\n  yes: mean period [0-9.]+ T")
 set_tests_properties(cli.predict_from_a_calibrated_scene PROPERTIES DEPENDS cli.calibrate_against_a_lattice_run)
 shallowbox_cli_test(calibrate_refuses_a_run_without_bursts 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/straight
   --skip 0 --threshold 1e6 --hysteresis 10 --out ${sim}/cal_bad STDERR "0 bursts after 0 periods .*calibration needs at least 3 in every run")
@@ -260,9 +260,22 @@ shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STD
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9.]+ T \\(\\+- [0-9.]+ statistical\\) \\+- 23% \\(held out\\), CV 0\\.[0-9]+ .*\\+- 28% \\(held out\\).*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 24%, CV \\+- 42%.*Answered in [0-9.]+ s")
+# Outside the validated domain it says so first, by how much, and prints no held-out error bars.
+shallowbox_cli_test(predict_outside_the_validated_domain_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5
+  --set species.heavy.restitution=0.9 --replicates 2 --periods 20000
+  STDOUT "^[^\n]*S2_A0.062.toml\nOUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n  box.height = 1.5: 11.8% below the validated 1.7 to 1.78\n  species.heavy.restitution = 0.9: 4.3% below the validated 0.94 \\(never varied\\)\nFixed points.*yes: mean period [0-9]+ T.*expected model error: unknown: the scene lies outside the validated domain")
+shallowbox_cli_test(predict_json_lists_the_domain_departures 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5 --json
+  --replicates 2 --periods 20000
+  STDOUT "\"domain\": {\n *\"inside\": false,\n *\"outside\": \\[\n *{\n *\"key\": \"box.height\",\n *\"validated\": \\[\n *1.7,\n *1.78\n *\\],\n *\"value\": 1.5")
+# A flat bottom: the derived model has nothing to recompact the cluster, and says so.
+shallowbox_cli_test(predict_flat_bottom_says_bursts_do_not_recur 0 ARGS predict ${m}/S2_A0.062.toml --set box.bottom=flat
+  --replicates 2 --periods 20000
+  STDOUT "no: fewer than 3 bursts per run of 20000 periods .*: bursts do not recur; nothing recompacts the cluster after a burst \\(no bowl")
+shallowbox_cli_test(check_refuses_a_trigger_given_twice 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set lattice.edge_trigger=1e-3
+  STDERR "lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.28,\n *\"mean_period\": 0.23,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.42,\n *\"mean_period\": 0.24,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")
@@ -322,11 +335,14 @@ endif()
 # Validation: a calibrated scene carried to a run's scene; here the run is the lattice's own at
 # the same parameters (other seeds), so the prediction must agree within its noise.
 shallowbox_cli_test(validate_against_a_run 0 ARGS validate ${m}/S2_A0.062.toml --against ${sim}/lattice_long --skip 0
-  --replicates 2 --periods 50000 --out ${sim}/validation.csv
+  --replicates 2 --periods 50000 --out ${sim}/validation.csv --write-scene ${sim}/validated.toml
   STDOUT "lattice_long +held-out +[0-9]+ +[0-9]+ .*held-out runs compared: 1; RMS relative error: mean period 0\\.[0-2][0-9]*, CV 0\\.[0-3].*agrees in 1 of 1")
 set_tests_properties(cli.validate_against_a_run PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_file_test(validate_writes_its_table ${sim}/validation.csv cli.validate_against_a_run
   "-DREGEX=^# shallowbox validate .*\nrun,role,sim_periods,sim_bursts,sim_mean_period,sim_mean_period_se,sim_cv,sim_cv_se,model_periods,model_bursts,model_mean_period,model_mean_period_se,model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds,model_wall_seconds,speedup\n.*lattice_long,held-out,100000,")
+# ... and the calibrated scene with the held-out errors and the domain of the runs' scenes.
+shallowbox_file_test(validate_writes_the_validated_scene ${sim}/validated.toml cli.validate_against_a_run
+  "-DREGEX=expected_period_error = 0\\.[0-9].*\\[lattice.domain\\]\n\"box.bowl_drop\" = \\[0.04, 0.04\\]\n\"box.height\" = \\[1.78, 1.78\\]")
 shallowbox_cli_test(validate_needs_a_calibrated_scene 2 NO_STDOUT ARGS validate ${m}/S1.toml --against ${m} STDERR "no \\[lattice\\] section")
 
 # Ensembles: one run per seed, ensemble.json merging their summaries; rerunning resumes.

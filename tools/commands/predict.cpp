@@ -20,6 +20,21 @@ namespace fs = std::filesystem;
 
 double largest_modulus(const std::array<std::complex<double>, 2>& z) { return std::max(std::abs(z[0]), std::abs(z[1])); }
 
+// x rounded to its error: the error's leading digit sets the last one kept, with 2 to 3
+// significant digits (480 for 478 +- 23 %, 0.10 for 0.0971 +- 40 %).
+std::string rounded(double x, double error) {
+  if (!std::isfinite(x)) return "-";
+  if (x == 0) return "0";
+  const double e = std::isfinite(error) && error > 0 ? error : std::abs(x) * 0.01;
+  const int lead = static_cast<int>(std::floor(std::log10(std::abs(x))));
+  const int digits = std::clamp(lead - static_cast<int>(std::floor(std::log10(e))) + 1, 2, 3);
+  const int last = lead - digits + 1;  // decade of the last digit kept
+  char b[48];
+  if (last >= 0) std::snprintf(b, sizeof b, "%.0f", std::round(x / std::pow(10.0, last)) * std::pow(10.0, last));
+  else std::snprintf(b, sizeof b, "%.*f", -last, x);
+  return b;
+}
+
 }  // namespace
 
 void register_predict(CLI::App& app, CommandRunner& run) {
@@ -97,6 +112,16 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       nlohmann::json b;
       const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
       const bool calibrated = !ls.calibration.empty();
+      // Where the held-out errors were measured, and whether this scene lies there.
+      const std::vector<calibration::DomainDeparture> outside = calibration::outside_domain(scene);
+      nlohmann::json domain = {{"recorded", !ls.domain.empty()}, {"inside", !ls.domain.empty() && outside.empty()}};
+      nlohmann::json departures = nlohmann::json::array();
+      for (const auto& d : outside)
+        departures.push_back(d.unvalidated ? nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", nullptr}}
+                                           : nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", {d.min, d.max}}});
+      domain["outside"] = departures;
+      out["domain"] = domain;
+      const bool errors_apply = !ls.domain.empty() && outside.empty();
       if (scene.heavy_species() < 0) {
         b = {{"occur", nullptr}, {"tier", "none"}, {"note", "the scene has no heavy species: no cluster to burst"}};
       } else if (!heavy_locks && !ls.excitation_energy) {
@@ -108,7 +133,8 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         const calibration::StatisticVector& v = pr.value;
         b = {{"occur", pr.occur},
              {"tier", std::string("lattice chain reaction, ") +
-                          (calibrated ? "calibrated: " + ls.calibration : "uncalibrated (defaults and [lattice] values; run shallowbox calibrate)")},
+                          (calibrated ? "calibrated ([lattice] calibration)" : "uncalibrated (defaults and [lattice] values; run shallowbox calibrate)")},
+             {"calibration", calibrated ? nlohmann::json(ls.calibration) : nlohmann::json(nullptr)},
              {"bursts_found", pr.bursts},
              {"periods_simulated", pr.periods},
              {"replicates", a->replicates},
@@ -125,13 +151,22 @@ void register_predict(CLI::App& app, CommandRunner& run) {
           b["delta_jump"] = number_or_null(v[5]);
         } else {
           b["mean_period_lower_bound"] = static_cast<double>(pr.periods) / (static_cast<double>(pr.bursts) + 1.0);
-          b["note"] = "fewer than 3 bursts in " + std::to_string(pr.periods) + " periods: bursts are rare or absent";
+          b["note"] = "fewer than 3 bursts per run of " + std::to_string(a->periods) + " periods (" + std::to_string(pr.bursts) +
+                      " in " + std::to_string(a->replicates) + " runs): bursts do not recur";
+          if (pr.gathering_rate == 0 && pr.recompression_rate == 0)
+            b["note"] = b["note"].get<std::string>() +
+                        "; nothing recompacts the cluster after a burst (no bowl to gather it, recompression_rate 0)";
         }
-        if (ls.expected_period_error || ls.expected_cv_error)
+        if ((ls.expected_period_error || ls.expected_cv_error) && errors_apply)
           b["expected_model_error"] = {{"mean_period", number_or_null(ls.expected_period_error.value_or(std::nan("")))},
                                        {"cv", number_or_null(ls.expected_cv_error.value_or(std::nan("")))},
                                        {"relative", true},
                                        {"source", "held-out scenes against the simulator (docs/VALIDATION.md)"}};
+        else if (ls.expected_period_error || ls.expected_cv_error)
+          b["expected_model_error"] = {
+              {"mean_period", nullptr}, {"cv", nullptr},
+              {"source", ls.domain.empty() ? "unknown: the calibration records no validated domain ([lattice.domain])"
+                                           : "unknown: the scene lies outside the validated domain (see domain.outside)"}};
         else
           b["expected_model_error"] = {{"mean_period", nullptr}, {"cv", nullptr},
                                        {"source", "unknown: no held-out validation recorded in [lattice] expected_*_error"}};
@@ -140,6 +175,10 @@ void register_predict(CLI::App& app, CommandRunner& run) {
                           {"threshold", as.burst_threshold}, {"hysteresis", as.burst_hysteresis}, {"min_gap", as.burst_min_gap}};
         b["excitation_energy"] = pr.excitation_energy;
         b["relaxation_rate"] = pr.relaxation_rate;
+        b["gathering_rate"] = pr.gathering_rate;
+        b["recompression_rate"] = pr.recompression_rate;
+        b["edge_trigger"] = pr.edge_trigger;
+        b["rates_unit"] = "per period T";
         b["wall_seconds"] = pr.wall_seconds;
       }
       out["bursts"] = b;
@@ -149,6 +188,19 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         return exit_ok;
       }
       std::printf("%s\n", a->scene.path.c_str());
+      if (!outside.empty()) {
+        std::printf("OUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n");
+        for (const auto& d : outside) {
+          if (d.unvalidated) {
+            std::printf("  %s = %s: never validated\n", d.key.c_str(), number_text(d.value).c_str());
+            continue;
+          }
+          const double edge = d.value < d.min ? d.min : d.max, by = edge != 0 ? (d.value - edge) / std::abs(edge) : 0.0;
+          std::printf("  %s = %s: %s%% %s the validated %s%s\n", d.key.c_str(), number_text(d.value).c_str(),
+                      number_text(std::round(std::abs(by) * 1000) / 10).c_str(), d.value < d.min ? "below" : "above",
+                      number_text(d.min).c_str(), d.min == d.max ? " (never varied)" : (" to " + number_text(d.max)).c_str());
+        }
+      }
       std::printf("Fixed points (%s):\n", fps.empty() ? "-" : fps.front()["tier"].get<std::string>().c_str());
       for (const auto& f : fps) {
         if (!f["found"].get<bool>()) {
@@ -163,19 +215,27 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       }
       std::printf("Bursts (%s):\n", b["tier"].get<std::string>().c_str());
       if (b["occur"].is_boolean() && b["occur"].get<bool>()) {
-        auto pct = [](const nlohmann::json& rel) {
-          return rel.is_number() ? " +- " + number_text(std::round(1000 * rel.get<double>()) / 10) + "% (held out)" : std::string();
-        };
+        // Each number rounded to its error: the held-out model error where it applies, else the
+        // replicates' statistical error (the model's own scatter, not its distance from the simulator).
+        const auto& me = b["expected_model_error"];
         const auto& se = b["statistical_error"];
-        std::printf("  yes: mean period %.4g T (+- %.2g statistical)%s, CV %.3g (+- %.2g)%s, %s\n", b["mean_period"].get<double>(),
-                    se["mean_period"].is_number() ? se["mean_period"].get<double>() : 0.0,
-                    pct(b["expected_model_error"]["mean_period"]).c_str(), b["cv"].is_number() ? b["cv"].get<double>() : 0.0,
-                    se["cv"].is_number() ? se["cv"].get<double>() : 0.0, pct(b["expected_model_error"]["cv"]).c_str(),
+        const double period = b["mean_period"].get<double>(), cv = b["cv"].is_number() ? b["cv"].get<double>() : std::nan("");
+        auto absolute = [](const nlohmann::json& rel, const nlohmann::json& stat, double x) {
+          return rel.is_number() ? rel.get<double>() * x : stat.is_number() ? stat.get<double>() : std::nan("");
+        };
+        const double ep = absolute(me["mean_period"], se["mean_period"], period), ec = absolute(me["cv"], se["cv"], cv);
+        std::printf("  yes: mean period %s T, CV %s, %s\n", rounded(period, ep).c_str(), rounded(cv, ec).c_str(),
                     b["regularity"].get<std::string>().c_str());
+        if (me["mean_period"].is_number())
+          std::printf("  expected error (held-out scenes, docs/VALIDATION.md): period +- %s%%, CV +- %s%%\n",
+                      number_text(std::round(100 * me["mean_period"].get<double>())).c_str(),
+                      number_text(std::round(100 * me["cv"].get<double>())).c_str());
+        else
+          std::printf("  expected model error: %s; statistical: period +- %s T, CV +- %s\n", me["source"].get<std::string>().c_str(),
+                      rounded(ep, ep / 10).c_str(), rounded(ec, ec / 10).c_str());
         if (b["psd_peak_period"].is_number())
-          std::printf("  PSD peak of E_Hh at %.4g T (Q %.2g)\n", b["psd_peak_period"].get<double>(), b["psd_peak_q"].get<double>());
-        if (!b["expected_model_error"]["mean_period"].is_number())
-          std::printf("  expected model error: %s\n", b["expected_model_error"]["source"].get<std::string>().c_str());
+          std::printf("  PSD peak of E_Hh at %s T (Q %.2g)\n", rounded(b["psd_peak_period"].get<double>(), ep).c_str(),
+                      b["psd_peak_q"].get<double>());
       } else {
         std::printf("  %s%s\n", b["occur"].is_boolean() ? "no: " : "", b["note"].get<std::string>().c_str());
       }

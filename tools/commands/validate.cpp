@@ -27,9 +27,12 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       "bursts are measured with the same detection levels after --skip periods. One CSV row per\n"
       "run: role (training if the calibration names the run, else held-out), bursts, mean period\n"
       "[T] and CV with standard errors from both, relative errors, wall times [s] and the speed-up.\n"
-      "Prints a table and the RMS relative errors over the held-out runs where both burst.");
+      "Prints a table and the RMS relative errors over the held-out runs where both burst.\n"
+      "--write-scene FILE: CALIBRATED with those errors as [lattice] expected_period_error /\n"
+      "expected_cv_error and [lattice.domain] (every physics number's range over the runs'\n"
+      "scenes), the file 'shallowbox predict' reads to say where its error bars hold.");
   struct Args {
-    std::string calibrated, out;
+    std::string calibrated, out, write_scene;
     std::vector<std::string> against;
     long skip = 1000, periods = 0;
     int replicates = 8;
@@ -39,6 +42,8 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("calibrated", a->calibrated, "A calibrated scene (from shallowbox calibrate)")->required();
   cmd->add_option("--against", a->against, "Simulator run directories")->required()->expected(1, -1);
   cmd->add_option("--out", a->out, "CSV file for the table");
+  cmd->add_option("--write-scene", a->write_scene,
+                  "TOML file: the calibrated scene with the held-out errors and the validated domain");
   add_force_flag(*cmd, a->force);
   cmd->add_option("--skip", a->skip, "Periods of each run left out (default 1000)")->check(period_offset());
   cmd->add_option("--periods", a->periods, "Periods per lattice replicate (default: the run's analysed length, >= 10^5)")
@@ -48,6 +53,8 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->callback([&run, a] {
     run = [a] {
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
+      if (!a->write_scene.empty()) check_output_file(a->write_scene, ".toml", a->force);
+      std::vector<Scene> run_scenes;
       const Scene calibrated = load_scene(a->calibrated);
       if (!calibrated.lattice) throw BadInput(a->calibrated + ": no [lattice] section: not a calibrated scene");
       const calibration::BurstStatisticsOptions so = calibration::burst_statistics_options(calibrated);
@@ -64,6 +71,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       for (std::size_t k = 0; k < a->against.size(); ++k) {
         const std::string& dir = a->against[k];
         const RunBursts r = read_run_bursts(dir, a->skip, so);
+        run_scenes.push_back(r.scene);
         const calibration::StatisticVector sv = calibration::summarize(r.samples);
         const calibration::StatisticVector se = calibration::bootstrap_errors(r.samples);
         calibration::PredictionOptions po;
@@ -107,6 +115,15 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       const double rms_p = n_both > 0 ? std::sqrt(sum_p / n_both) : std::nan("");
       const double rms_c = n_both > 0 ? std::sqrt(sum_c / n_both) : std::nan("");
       if (!a->out.empty()) write_file_atomically(a->out, csv.str());
+      if (!a->write_scene.empty()) {
+        if (n_both == 0) throw BadInput("--write-scene: no held-out run where both tiers burst: no error to record");
+        Scene validated = calibrated;
+        validated.lattice->expected_period_error = rms_p;
+        validated.lattice->expected_cv_error = rms_c;
+        validated.lattice->domain = calibration::validated_domain(run_scenes);
+        write_file_atomically(a->write_scene, "# shallowbox validate " + a->calibrated + ": the calibrated scene with its held-out errors\n"
+                                              "# and the domain they were measured on\n" + to_toml(validated));
+      }
       const nlohmann::json out = {{"calibrated_scene", a->calibrated},
                                   {"runs", rows},
                                   {"held_out_compared", n_both},

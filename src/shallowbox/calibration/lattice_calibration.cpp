@@ -32,8 +32,17 @@ constexpr FittableKey fittable[] = {
     {"expansion", {0, 1, false}},          {"recompression_rate", {0, 1, false}},
     {"impurity_fraction", {0, 1, false}},  {"hole_fraction", {0, 1, false}},
     {"relaxation_rate", {0, 1, false}},    {"excitation_share", {0, 1, true}},
-    {"trigger_gating", {0, 1, false}},
+    {"trigger_gating", {0, 1, false}},     {"gathering_rate", {0, 1, false}},
+    {"gathering_share", {0, 100, false}},  {"light_trigger", {0, 1e6, false}},
 };
+
+// The keys that are optional in LatticeSettings (unset: derived).
+std::optional<double>* optional_field(LatticeSettings& l, const std::string& key) {
+  if (key == "relaxation_rate") return &l.relaxation_rate;
+  if (key == "gathering_rate") return &l.gathering_rate;
+  if (key == "light_trigger") return &l.light_trigger;
+  return nullptr;
+}
 
 const FittableKey& find_key(const std::string& key) {
   for (const auto& f : fittable)
@@ -56,6 +65,7 @@ double* field(LatticeSettings& l, const std::string& key) {
   if (key == "hole_fraction") return &l.hole_fraction;
   if (key == "excitation_share") return &l.excitation_share;
   if (key == "trigger_gating") return &l.trigger_gating;
+  if (key == "gathering_share") return &l.gathering_share;
   return nullptr;
 }
 
@@ -77,13 +87,13 @@ std::vector<FreeParameter> default_free_parameters() {
 
 double lattice_value(const LatticeSettings& l, const std::string& key) {
   find_key(key);
-  if (key == "relaxation_rate") return l.relaxation_rate.value_or(std::nan(""));
+  if (auto* o = optional_field(const_cast<LatticeSettings&>(l), key)) return o->value_or(std::nan(""));
   return *field(const_cast<LatticeSettings&>(l), key);
 }
 
 void set_lattice_value(LatticeSettings& l, const std::string& key, double value) {
   find_key(key);
-  if (key == "relaxation_rate") l.relaxation_rate = value;
+  if (auto* o = optional_field(l, key)) *o = value;
   else *field(l, key) = value;
 }
 

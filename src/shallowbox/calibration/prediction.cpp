@@ -1,5 +1,6 @@
 #include "shallowbox/calibration/prediction.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -82,7 +83,9 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   out.value = summarize(pooled);
   out.bursts = pooled.bursts();
   out.periods = pooled.periods;
-  out.occur = out.bursts >= 3;
+  // Bursts recur: at least 3 per replicate on average (as a simulator run needs 3 in its
+  // length).  A cluster that bursts once and never recompacts (a flat bottom) does not.
+  out.occur = out.bursts >= 3L * R;
   out.period_error = standard_error(periods);
   out.cv_error = standard_error(cvs);
   analysis::Spectrum mean = spectra[0];
@@ -94,6 +97,9 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   out.peak = analysis::find_peak(mean, first, 1.0, w, po);
   out.excitation_energy = d.parameters.excitation_energy;
   out.relaxation_rate = d.parameters.relaxation_rate;
+  out.gathering_rate = d.parameters.gathering_rate;
+  out.recompression_rate = d.parameters.recompression_rate;
+  out.edge_trigger = d.parameters.edge_trigger;
   out.site_updates = updates;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -104,6 +110,33 @@ Scene with_calibration(const Scene& target, const Scene& calibrated) {
   s.lattice = calibrated.lattice;
   s.analysis = calibrated.analysis;
   return s;
+}
+
+std::vector<LatticeSettings::DomainRange> validated_domain(const std::vector<Scene>& scenes) {
+  std::vector<LatticeSettings::DomainRange> out;
+  for (const Scene& s : scenes)
+    for (const auto& [key, value] : physics_numbers(s)) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const auto& r) { return r.key == key; });
+      if (it == out.end()) out.push_back({key, value, value});
+      else it->min = std::min(it->min, value), it->max = std::max(it->max, value);
+    }
+  return out;
+}
+
+std::vector<DomainDeparture> outside_domain(const Scene& scene) {
+  std::vector<DomainDeparture> out;
+  if (!scene.lattice || scene.lattice->domain.empty()) return out;
+  const auto& domain = scene.lattice->domain;
+  for (const auto& [key, value] : physics_numbers(scene)) {
+    auto it = std::find_if(domain.begin(), domain.end(), [&](const auto& r) { return r.key == key; });
+    if (it == domain.end()) {
+      out.push_back({key, value, value, value, true});
+      continue;
+    }
+    const double slack = 1e-9 * std::max(std::abs(it->min), std::abs(it->max));
+    if (value < it->min - slack || value > it->max + slack) out.push_back({key, value, it->min, it->max, false});
+  }
+  return out;
 }
 
 }  // namespace shallowbox::calibration

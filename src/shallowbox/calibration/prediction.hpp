@@ -17,12 +17,13 @@ struct PredictionOptions {
 };
 
 struct BurstPrediction {
-  bool occur = false;      // at least 3 bursts pooled
+  bool occur = false;      // bursts recur: at least 3 per replicate on average
   long bursts = 0, periods = 0;
   StatisticVector value{};                 // pooled (summarize)
   double period_error = 0, cv_error = 0;   // standard errors over the replicates (NaN: too few)
   analysis::SpectralPeak peak;             // of the replicates' mean Welch PSD of E_Hh
-  double excitation_energy = 0, relaxation_rate = 0;
+  double excitation_energy = 0, relaxation_rate = 0;          // what the lattice ran with (derived or set)
+  double gathering_rate = 0, recompression_rate = 0, edge_trigger = 0;  // per period
   long long site_updates = 0;
   double wall_seconds = 0;
 };
@@ -41,5 +42,18 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
 // carried to another scene (cluster size, fixed-point energy and relaxation are derived
 // again from the target's own physics unless the calibrated scene fixed them).
 Scene with_calibration(const Scene& target, const Scene& calibrated);
+
+// The applicability domain of a validation: for every physics number (core's
+// physics_numbers) of `scenes` its [min, max] over them.
+std::vector<LatticeSettings::DomainRange> validated_domain(const std::vector<Scene>& scenes);
+// Where `scene` lies outside its [lattice.domain]: each key whose value is outside the range
+// (relative slack 1e-9), and each physics number the domain does not name (never varied,
+// never validated).  Empty when inside or when no domain is recorded.
+struct DomainDeparture {
+  std::string key;
+  double value = 0, min = 0, max = 0;
+  bool unvalidated = false;  // the key is not in the domain at all
+};
+std::vector<DomainDeparture> outside_domain(const Scene& scene);
 
 }  // namespace shallowbox::calibration

@@ -216,7 +216,8 @@ std::string to_toml(const Scene& s) {
     else w.comment("sites: derived, the count of species \"heavy\"");
     w.key("impurity_fraction", num(l.impurity_fraction));
     w.key("hole_fraction", num(l.hole_fraction));
-    w.key("edge_trigger", num(l.edge_trigger), "per period");
+    if (!l.light_trigger) w.key("edge_trigger", num(l.edge_trigger), "per period");
+    else w.comment("edge_trigger: derived, light_trigger x the light-grain density");
     w.key("impurity_trigger", num(l.impurity_trigger), "per period and impurity neighbour");
     w.key("propagation", num(l.propagation));
     w.key("compaction_threshold", num(l.compaction_threshold));
@@ -225,6 +226,10 @@ std::string to_toml(const Scene& s) {
     w.key("expansion", num(l.expansion));
     w.key("recompression_rate", num(l.recompression_rate), "per period");
     w.key("trigger_gating", num(l.trigger_gating), "0: triggers ignore compaction, 1: gated like fronts");
+    if (l.gathering_rate) w.key("gathering_rate", num(*l.gathering_rate), "per period");
+    else w.comment("gathering_rate: derived, gathering_share x the heavy fixed point's bowl drift (maps tier; 0 if flat)");
+    w.key("gathering_share", num(l.gathering_share));
+    if (l.light_trigger) w.key("light_trigger", num(*l.light_trigger), "sigma^2 per period: edge_trigger / light density");
     if (l.relaxation_rate) w.key("relaxation_rate", num(*l.relaxation_rate), "per period");
     else w.comment("relaxation_rate: derived, 1 - |transverse multiplier| of the heavy fixed point");
     if (l.excitation_energy) w.key("excitation_energy", num(*l.excitation_energy), "m_L (sigma omega)^2");
@@ -236,6 +241,15 @@ std::string to_toml(const Scene& s) {
     if (!l.calibration.empty()) w.key("calibration", toml_string(l.calibration));
     if (l.expected_period_error) w.key("expected_period_error", num(*l.expected_period_error), "relative");
     if (l.expected_cv_error) w.key("expected_cv_error", num(*l.expected_cv_error), "relative");
+    if (!l.domain.empty()) {
+      w.header("[lattice.domain]");
+      for (const auto& range : l.domain) {
+        std::string bounds = num(range.min);  // appended, not "[" + ...: g++ 12 -Wrestrict misfires on that
+        bounds.insert(0, 1, '[');
+        bounds.append(", ").append(num(range.max)).append("]");
+        w.key(toml_string(range.key), bounds);
+      }
+    }
   }
   if (s.simulation) {
     w.header("[simulation]");

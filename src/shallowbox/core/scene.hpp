@@ -122,6 +122,13 @@ struct LatticeSettings {
   double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05, impurity_damping = 0.5;
   double expansion = 0.5, recompression_rate = 5e-3;  // recompression per period
   double trigger_gating = 0.0;  // triggers gated by compaction like fronts (0: not, 1: fully)
+  // The bowl's inward drift K per period (dr/dt = -K r); unset: gathering_share x the heavy
+  // fixed point's single-grain bowl drift (maps tier), 0 on a flat bottom.
+  std::optional<double> gathering_rate;
+  double gathering_share = 1.0;
+  // Triggers from the light-grain gas (its density n_L in the area the close-packed cluster
+  // leaves free, 1/sigma^2): when set, edge_trigger = light_trigger n_L (sigma^2 per period).
+  std::optional<double> light_trigger;
   std::optional<double> relaxation_rate, excitation_energy;
   // E_Hh of a locked cluster, m_L (sigma omega)^2; unset: 1% of excitation_energy, so that
   // the analysis' burst threshold (5x baseline) means ~5% of the cluster excited.
@@ -136,6 +143,14 @@ struct LatticeSettings {
   // (unset: uncalibrated, error unknown).
   std::string calibration;
   std::optional<double> expected_period_error, expected_cv_error;
+  // The region of scene space the expected errors were measured on ([lattice.domain]: a
+  // dotted scene key and its [min, max] over the validation's scenes).
+  struct DomainRange {
+    std::string key;
+    double min = 0, max = 0;
+    bool operator==(const DomainRange&) const = default;
+  };
+  std::vector<DomainRange> domain;
   bool operator==(const LatticeSettings&) const = default;
 };
 struct SimulationSettings {
@@ -214,6 +229,11 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
 // The fully resolved scene as TOML: every default filled in, derived quantities as
 // comments.  parse_scene(to_toml(s)) == s.
 std::string to_toml(const Scene& scene);
+
+// Every number of the scene's physics ([box], [drive], [[species]] as species.NAME.KEY,
+// [pairs], [collapse]; not the tiers' settings) by dotted key, defaults filled in, in the
+// order to_toml writes them: what a validation's domain ([lattice.domain]) is measured in.
+std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene);
 
 // Largest number of grains the box can hold: in projection two centres are at least
 // sqrt(sigma^2 - h^2) apart, and discs of that diameter pack at most hexagonally.  A

@@ -513,6 +513,40 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   l.expansion = r.number("expansion", l.expansion, fraction, "compaction lost by a site when its grain is excited");
   l.recompression_rate = r.number("recompression_rate", l.recompression_rate, fraction, "per period");
   l.trigger_gating = r.number("trigger_gating", l.trigger_gating, fraction, "how far triggers are gated by compaction");
+  if (r.has("gathering_rate"))
+    l.gathering_rate = r.number("gathering_rate", std::nullopt, fraction, "the bowl's inward drift K per period, dr/dt = -K r");
+  l.gathering_share = r.number("gathering_share", l.gathering_share, closed_interval(0.0, 100.0),
+                               "the cluster's bowl drift over a lone grain's (maps tier)");
+  if (r.has("light_trigger"))
+    l.light_trigger = r.number("light_trigger", std::nullopt, closed_interval(0.0, 1e6),
+                               "edge trigger per period per light-grain density, sigma^2");
+  if (r.has("light_trigger") && r.has("edge_trigger"))
+    errors.add(errors.where(t.source()) +
+               ": lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger "
+               "(times the light-grain density); give one");
+  if (const toml::node* d = r.find("domain")) {
+    if (!d->is_table()) {
+      errors.bad_value(*d, "lattice.domain", "a table of dotted scene keys, each = [min, max]");
+    } else {
+      for (const auto& [key, node] : *d->as_table()) {
+        const std::string path = "lattice.domain.\"" + std::string(key.str()) + "\"";
+        const toml::array* a = node.as_array();
+        std::optional<double> lo, hi;
+        if (a && a->size() == 2) {
+          auto num = [](const toml::node& n) -> std::optional<double> {
+            if (auto f = n.as_floating_point()) return f->get();
+            if (auto i = n.as_integer()) return static_cast<double>(i->get());
+            return std::nullopt;
+          };
+          lo = num((*a)[0]), hi = num((*a)[1]);
+        }
+        if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || *lo > *hi)
+          errors.bad_value(node, path, "[min, max], two finite numbers with min <= max (the validated range of that key)");
+        else
+          l.domain.push_back({std::string(key.str()), *lo, *hi});
+      }
+    }
+  }
   if (r.has("relaxation_rate"))
     l.relaxation_rate = r.number("relaxation_rate", std::nullopt, fraction, "excited grains relaxing per period");
   if (r.has("excitation_energy"))
@@ -741,6 +775,25 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scene(text.str(), path.string(), overrides);
+}
+
+std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene) {
+  const std::string text = to_toml(scene);
+  const toml::table doc = toml::parse(std::string_view(text), std::string_view("resolved scene"));
+  std::vector<std::pair<std::string, double>> out;
+  auto add = [&out](const std::string& prefix, const toml::table& t) {
+    for (const auto& [key, node] : t) {
+      if (auto f = node.as_floating_point()) out.emplace_back(prefix + std::string(key.str()), f->get());
+      else if (auto i = node.as_integer()) out.emplace_back(prefix + std::string(key.str()), static_cast<double>(i->get()));
+    }
+  };
+  for (const char* section : {"box", "drive", "pairs", "collapse"})
+    if (const toml::table* t = doc[section].as_table()) add(std::string(section) + ".", *t);
+  if (const toml::array* species = doc["species"].as_array())
+    for (const auto& node : *species)
+      if (const toml::table* t = node.as_table())
+        add("species." + std::string(t->get("name") ? t->get("name")->value_or(std::string_view("?")) : "?") + ".", *t);
+  return out;
 }
 
 }  // namespace shallowbox

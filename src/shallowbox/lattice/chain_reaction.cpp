@@ -39,6 +39,7 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
                          {"propagation", p.propagation}, {"impurity_damping", p.impurity_damping},
                          {"expansion", p.expansion}, {"recompression_rate", p.recompression_rate},
                          {"relaxation_rate", p.relaxation_rate}, {"compaction_threshold", p.compaction_threshold},
+                         {"gathering_rate", p.gathering_rate},
                          {"trigger_gating", p.trigger_gating}})
     require(v >= 0 && v <= 1, name, v, "a probability or fraction in [0, 1]");
   require(p.compaction_width > 0, "compaction_width", p.compaction_width, "> 0");
@@ -161,12 +162,14 @@ void ChainReaction::step() {
     }
   }
   excited_list_.insert(excited_list_.end(), next_active_.begin(), next_active_.end());
-  // 5. recompression of every site not excited (vectorisable: one FMA per site)
+  // 5. recompression and the bowl's gathering of every site not excited (vectorisable; with
+  //    gathering_rate 0 the factor is 1 and min(1, c) = c: the relaxation law alone, bitwise)
   const std::size_t n = compaction_.size();
-  const double r = p_.recompression_rate;
+  const double r = p_.recompression_rate, gather = std::exp(2.0 * p_.gathering_rate);
   for (std::size_t k = 0; k < n; ++k) {
-    const double grow = excited_[k] ? 0.0 : r;
-    compaction_[k] += grow * (1.0 - compaction_[k]);
+    const bool grows = !excited_[k];
+    const double c = compaction_[k] + (grows ? r : 0.0) * (1.0 - compaction_[k]);
+    compaction_[k] = grows ? std::min(1.0, c * gather) : c;
   }
   std::swap(active_, next_active_);
   ++periods_;

@@ -17,7 +17,9 @@
 //   3. a newly excited grain expands its site: c -> (1 - expansion) c;
 //   4. an excited grain relaxes back to the fixed point with probability relaxation_rate
 //      per period (checked from the step after its excitation);
-//   5. every non-excited site recompresses: c -> c + recompression_rate (1 - c).
+//   5. every non-excited site recompresses: c -> c + recompression_rate (1 - c), then the
+//      bowl gathers it: c -> min(1, c exp(2 gathering_rate)) (the cluster's radius shrinks
+//      as exp(-gathering_rate t), its area fraction grows as the square of that).
 // Observables per step, named as the simulator's: E_Hh = excited fraction x
 // excitation_energy + quiescent_energy, E_Hv = quiescent fraction x excitation_energy,
 // delta = delta_0 / sqrt(mean heavy compaction), sigma_Hz = excited fraction x
@@ -41,6 +43,7 @@ struct ChainReactionParameters {
   // grain has room and is not kicked off its fixed point).  Probability x (1 - g + g s(c)).
   double trigger_gating = 0.0;
   double expansion = 0.5, recompression_rate = 5e-3, relaxation_rate = 0.06;  // per period
+  double gathering_rate = 0.0;  // per period: the bowl's inward drift K, dr/dt = -K r
   double excitation_energy = 0.32;  // horizontal energy of an excited grain, m_L (sigma omega)^2
   double quiescent_energy = 1e-5;   // E_Hh of a locked cluster (sets the burst baseline)
   double gap = 0.78;                // L_z - sigma, for the sigma_Hz proxy

@@ -5,6 +5,7 @@
 #include <complex>
 #include <stdexcept>
 
+#include "shallowbox/maps/bowl_drift.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
 #include "shallowbox/maps/single_grain.hpp"
 
@@ -37,7 +38,30 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   } else {
     throw InputError("lattice.sites: not set and the scene has no heavy species to derive it from");
   }
-  const bool need_maps = !l.excitation_energy || !l.relaxation_rate;
+  // The light-grain gas: its density in the area the heavy cluster, close-packed, leaves free.
+  const int light = scene.light_species();
+  if (l.light_trigger) {
+    if (light < 0 || heavy < 0 || !scene.box.has_plates())
+      throw InputError(std::string("lattice.light_trigger") +
+                       ": derives the edge trigger from the light-grain density, but the scene has no " +
+                       (heavy < 0 ? "heavy" : light < 0 ? "light" : "shallow box with a") + " species" +
+                       (scene.box.has_plates() ? "" : " (a periodic_3d gas)"));
+    const double area = scene.box.length_x * scene.box.length_y,
+                 cluster = static_cast<double>(scene.species[heavy].count) * std::sqrt(3.0) / 2.0;
+    if (!(area > cluster))
+      throw InputError("lattice.light_trigger: the heavy grains close-packed (" + std::to_string(cluster) +
+                       " sigma^2) fill the box (" + std::to_string(area) + " sigma^2): no room for a light gas");
+    d.light_density = static_cast<double>(scene.species[light].count) / (area - cluster);
+  }
+  if (l.light_trigger) {
+    p.edge_trigger = std::min(1.0, *l.light_trigger * d.light_density);
+    d.trigger_source = "light_trigger x light-grain density";
+  } else {
+    d.trigger_source = "scene";
+  }
+  const bool bowl = scene.box.has_plates() && scene.box.bottom == BottomShape::bowl;
+  const bool need_gathering = !l.gathering_rate && bowl;
+  const bool need_maps = !l.excitation_energy || !l.relaxation_rate || need_gathering;
   std::optional<maps::PeriodicOrbit> fixed_point;
   if (need_maps) {
     if (heavy < 0 || !scene.box.has_plates())
@@ -47,8 +71,25 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     fixed_point = maps::stable_fixed_point(scene, heavy, scene.drive.gravity);
     if (!fixed_point)
       throw InputError(
-          "lattice.excitation_energy and lattice.relaxation_rate: the heavy grains have no stable period-1 fixed point "
-          "here; set both in [lattice]");
+          std::string(need_gathering && l.excitation_energy && l.relaxation_rate
+                          ? "lattice.gathering_rate"
+                          : "lattice.excitation_energy and lattice.relaxation_rate") +
+          ": the heavy grains have no stable period-1 fixed point here to derive it from; set it in [lattice]");
+  }
+  if (l.gathering_rate) {
+    p.gathering_rate = *l.gathering_rate;
+    d.gathering_source = "scene";
+  } else if (!bowl) {
+    p.gathering_rate = 0.0;
+    d.gathering_source = "flat bottom: no bowl, no gathering";
+  } else {
+    const maps::BowlDrift drift =
+        maps::bowl_drift(maps::single_grain_model(scene, heavy, scene.drive.gravity), *fixed_point, scene.box.bowl().curvature);
+    if (!drift.ok) throw InputError("lattice.gathering_rate: not set, and the bowl drift cannot be derived: " + drift.message);
+    d.single_grain_drift = drift.rate;
+    p.gathering_rate = std::min(1.0, l.gathering_share * drift.rate);
+    d.gathering_source = l.gathering_share == 1.0 ? "the heavy fixed point's bowl drift (maps tier)"
+                                                   : "gathering_share x the heavy fixed point's bowl drift (maps tier)";
   }
   if (l.excitation_energy) {
     p.excitation_energy = *l.excitation_energy;

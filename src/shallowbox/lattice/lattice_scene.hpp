@@ -2,7 +2,9 @@
 // The lattice model's parameters for a scene: its [lattice] section, with what is unset
 // derived from the scene (LatticeSettings in core/scene.hpp): the cluster size from the
 // heavy species' count, the energy of an excited grain and the relaxation rate from the
-// heavy grains' fixed point in the maps tier.
+// heavy grains' fixed point in the maps tier, the bowl's gathering from that fixed point's
+// bowl drift (maps::bowl_drift), the edge trigger from the light-grain density when
+// [lattice] gives it per density (docs/lattice.md, "Derived rates").
 
 #include <string>
 
@@ -14,6 +16,9 @@ namespace shallowbox::lattice {
 struct DerivedParameters {
   ChainReactionParameters parameters;
   std::string excitation_energy_source, relaxation_source, sites_source;  // "scene" or how derived
+  std::string gathering_source, trigger_source;
+  double single_grain_drift = 0;  // the maps tier's bowl drift rate K of a lone heavy grain, 1/T (0: none)
+  double light_density = 0;       // n_L: light grains per unit area the close-packed cluster leaves free, 1/sigma^2
 };
 
 // Throws InputError with the key to set when a value can be neither read nor
