@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/VALIDATION.md from scratch: (1) the simulator runs of the bundled S2 (the paper's regime,
 # docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and six held-out ones,
-# each of 20 000 T (~6 min on 2 cores with -j2; skipped if already there); (2) the calibration of the
+# each of 10^5 T (~2-3 min each, ~15 min for all on 2 cores with -j2; extended if shorter); (2) the calibration of the
 # lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
 # run's scene, predicted and compared (docs/validation/validation.csv).  Bursts are measured as the
 # scenes' [analysis] says (against the heavy fixed point's vertical energy).
@@ -13,7 +13,7 @@ jobs=1
 [ "${1:-}" = -j2 ] && jobs=2
 mkdir -p runs/validation docs/validation
 every="--set simulation.snapshot_every=10000 --set simulation.checkpoint_every=10000"
-periods=20000
+periods=100000
 runs=(
   # calibration (training) scenes
   "train_062 models/S2_A0.062.toml"
@@ -34,7 +34,11 @@ runs=(
 one() {
   set -- $1
   local name=$1; shift
-  [ -f "runs/validation/$name/summary.json" ] && { echo "$name: present"; return; }
+  if [ -f "runs/validation/$name/summary.json" ]; then  # a shorter run is extended, bitwise as if straight
+    "$sb" simulate --resume "runs/validation/$name" --periods "$periods" >> "runs/validation/$name.log" 2>&1
+    echo "$name: $periods periods"
+    return
+  fi
   rm -rf "runs/validation/$name"
   "$sb" simulate "$@" --periods "$periods" $every --out "runs/validation/$name" > "runs/validation/$name.log" 2>&1
   echo "$name: done"

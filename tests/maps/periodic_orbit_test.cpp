@@ -266,3 +266,33 @@ TEST(Sequences, OneCanonicalSequencePerOrbitFamily) {
   const std::vector<std::string> expected{"b", "bb", "bt", "bbb", "bbt", "btt"};
   EXPECT_EQ(s, expected);
 }
+
+// The count a search states before it starts is the count it tries (Burnside's necklaces
+// less the all-lid one), and it about doubles per impact.
+TEST(Sequences, TheirCountIsKnownWithoutListingThem) {
+  for (int m = 1; m <= 14; ++m)
+    EXPECT_EQ(canonical_sequence_count(m), static_cast<double>(canonical_sequences(m).size())) << m;
+  EXPECT_NEAR(canonical_sequence_count(33) / canonical_sequence_count(32), 2.0, 0.1);
+}
+
+// The search reports its progress in impacts, monotone, ending at the total it announced.
+TEST(Sequences, TheSearchReportsItsProgressToTheEnd) {
+  OrbitOptions o;
+  o.phase_samples = 4;
+  o.velocity_samples = 1;
+  std::vector<std::pair<double, double>> seen;
+  const auto plain = find_periodic_orbits(s2_heavy(true), 2, o);
+  const auto reported = find_periodic_orbits(s2_heavy(true), 2, o, {}, [&](double done, double total) { seen.emplace_back(done, total); });
+  ASSERT_EQ(seen.size(), canonical_sequences(4).size());
+  double impacts = 0;
+  for (const auto& s : canonical_sequences(4)) impacts += static_cast<double>(s.size());
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    EXPECT_EQ(seen[k].second, impacts);
+    if (k > 0) {
+      EXPECT_GT(seen[k].first, seen[k - 1].first);
+    }
+  }
+  EXPECT_EQ(seen.back().first, impacts);
+  ASSERT_EQ(plain.size(), reported.size());  // reporting changes nothing found
+  for (std::size_t k = 0; k < plain.size(); ++k) EXPECT_EQ(plain[k].sequence, reported[k].sequence);
+}

@@ -260,7 +260,7 @@ shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STD
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 24%, CV \\+- 42%.*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 32%, CV \\+- 46%.*Answered in [0-9.]+ s")
 # Outside the validated domain it says so first, by how much, and prints no held-out error bars.
 shallowbox_cli_test(predict_outside_the_validated_domain_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5
   --set species.heavy.restitution=0.9 --replicates 2 --periods 20000
@@ -275,7 +275,7 @@ shallowbox_cli_test(predict_flat_bottom_says_bursts_do_not_recur 0 ARGS predict 
 shallowbox_cli_test(check_refuses_a_trigger_given_twice 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set lattice.edge_trigger=1e-3
   STDERR "lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.42,\n *\"mean_period\": 0.24,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.46,\n *\"mean_period\": 0.32,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")

@@ -1,10 +1,12 @@
 // shallowbox fixed-point SCENE --species NAME: every periodic orbit of one grain.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "../cli_common.hpp"
+#include "../progress.hpp"
 #include "maps_common.hpp"
 #include "shallowbox/maps/bowl_drift.hpp"
 #include "shallowbox/maps/closed_form.hpp"
@@ -94,7 +96,31 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
       const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, !a->no_gravity && scene.drive.gravity);
       std::vector<maps::PeriodicOrbit> orbits;
       if (a->guess.empty()) {
-        orbits = maps::find_periodic_orbits(model, a->period, maps::orbit_options(scene), a->sequences);
+        // The cost, stated before the search and measured while it runs: the default search of
+        // period N tries every impact sequence of up to 2N impacts (their number quadruples with
+        // each period) from every starting point.
+        const maps::OrbitOptions options = maps::orbit_options(scene);
+        const double sequences = a->sequences.empty() ? maps::canonical_sequence_count(2 * a->period)
+                                                      : static_cast<double>(a->sequences.size());
+        const double solves = sequences * options.phase_samples * options.velocity_samples;
+        if (solves > 2e4)
+          std::fprintf(stderr,
+                       "fixed-point: period %d: %.3g impact sequences (up to %d impacts) x %d starting points = %.3g Newton "
+                       "solves; progress and ETA follow (on a terminal; in a log every minute)\n",
+                       a->period, sequences, 2 * a->period, options.phase_samples * options.velocity_samples, solves);
+        const auto start = std::chrono::steady_clock::now();
+        const bool tty = ::isatty(2) != 0;
+        double last_report = 0;
+        auto progress = [&](double done, double total) {
+          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (done >= total || s - last_report < (tty ? 0.5 : 60.0) || s < 2.0) return;
+          last_report = s;
+          const double eta = s * (total - done) / done;  // work counted in impacts: later sequences are longer
+          std::fprintf(stderr, "%sfixed-point: %.1f%% of the search after %s, about %s to go%s", tty ? "\r" : "",
+                       100 * done / total, Progress::duration(s).c_str(), Progress::duration(eta).c_str(), tty ? "   " : "\n");
+        };
+        orbits = maps::find_periodic_orbits(model, a->period, options, a->sequences, progress);
+        if (tty && last_report > 0) std::fprintf(stderr, "\n");
       } else {
         double phase = 0.0, v = 0.0;
         char tail = 0;

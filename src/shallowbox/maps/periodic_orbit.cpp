@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 #include "shallowbox/maps/closed_form.hpp"
@@ -244,21 +245,46 @@ PeriodicOrbit find_periodic_orbit(const SingleGrainModel& m, std::string_view se
   return o;
 }
 
-std::vector<std::string> canonical_sequences(int max_impacts) {
-  std::vector<std::string> out;
+namespace {
+// Calls f(sequence) for each canonical sequence of m <= max_impacts, shortest first.
+template <class F>
+void for_each_canonical_sequence(int max_impacts, F&& f) {
+  std::string s, rot;
   for (int m = 1; m <= max_impacts; ++m) {
-    for (unsigned bits = 0; bits < (1u << (m - 1)); ++bits) {
-      std::string s = "b";
-      for (int k = 0; k < m - 1; ++k) s += (bits >> k & 1u) ? 't' : 'b';
+    for (unsigned long bits = 0; bits < (1ul << (m - 1)); ++bits) {
+      s.assign(1, 'b');
+      for (int k = 0; k < m - 1; ++k) s += (bits >> k & 1ul) ? 't' : 'b';
       bool least = true;
       for (int r = 1; r < m && least; ++r) {
-        const std::string rot = s.substr(r) + s.substr(0, r);
-        if (rot[0] == 'b' && rot < s) least = false;
+        if (s[static_cast<std::size_t>(r)] != 'b') continue;  // a rotation must start with 'b'
+        rot.assign(s, static_cast<std::size_t>(r)).append(s, 0, static_cast<std::size_t>(r));
+        if (rot < s) least = false;
       }
-      if (least) out.push_back(s);
+      if (least) f(s);
     }
   }
+}
+}  // namespace
+
+std::vector<std::string> canonical_sequences(int max_impacts) {
+  std::vector<std::string> out;
+  for_each_canonical_sequence(max_impacts, [&](const std::string& s) { out.push_back(s); });
   return out;
+}
+
+double canonical_sequence_count(int max_impacts) {
+  double total = 0;
+  for (int m = 1; m <= max_impacts; ++m) {
+    double necklaces = 0;
+    for (int d = 1; d <= m; ++d) {
+      if (m % d != 0) continue;
+      int phi = 0;  // Euler's totient of d
+      for (int k = 1; k <= d; ++k) phi += std::gcd(k, d) == 1;
+      necklaces += phi * std::ldexp(1.0, m / d);
+    }
+    total += necklaces / m - 1.0;  // less the all-lid necklace
+  }
+  return total;
 }
 
 namespace {
@@ -291,8 +317,7 @@ bool same_orbit(const PeriodicOrbit& a, const PeriodicOrbit& b) {
 }  // namespace
 
 std::vector<PeriodicOrbit> find_periodic_orbits(const SingleGrainModel& m, int period, const OrbitOptions& opt,
-                                                std::vector<std::string> sequences) {
-  if (sequences.empty()) sequences = canonical_sequences(2 * period);
+                                                std::vector<std::string> sequences, const SearchProgress& progress) {
   std::vector<PeriodicOrbit> found;
   const Waveform drive = m.drive();
   auto consider = [&](const std::string& seq, const ImpactPoint& guess) {
@@ -302,7 +327,15 @@ std::vector<PeriodicOrbit> find_periodic_orbits(const SingleGrainModel& m, int p
       if (same_orbit(f, o)) return;
     found.push_back(std::move(o));
   };
-  for (const std::string& seq : sequences) {
+  // Work in impacts: the default search's total from the count of each length.
+  double total = 0, done = 0;
+  if (progress) {
+    if (sequences.empty())
+      for (int k = 1; k <= 2 * period; ++k) total += (canonical_sequence_count(k) - canonical_sequence_count(k - 1)) * k;
+    else
+      for (const auto& s : sequences) total += static_cast<double>(s.size());
+  }
+  auto search = [&](const std::string& seq) {
     if (seq == "bt" && period == 1)
       for (const ClosedFormOrbit& c : zero_gravity_fixed_points(m))
         consider(seq, {c.bottom_impact_phase, c.speed, Plate::bottom});  // leaves the bottom at +u
@@ -313,7 +346,11 @@ std::vector<PeriodicOrbit> find_periodic_orbits(const SingleGrainModel& m, int p
         consider(seq, {phase, velocity(drive, phase) + w, Plate::bottom});
       }
     }
-  }
+    if (progress) progress(done += static_cast<double>(seq.size()), total);
+  };
+  if (sequences.empty()) for_each_canonical_sequence(2 * period, search);
+  else
+    for (const std::string& seq : sequences) search(seq);
   std::sort(found.begin(), found.end(), [](const PeriodicOrbit& a, const PeriodicOrbit& b) {
     if (a.sequence.size() != b.sequence.size()) return a.sequence.size() < b.sequence.size();
     if (a.sequence != b.sequence) return a.sequence < b.sequence;

@@ -15,6 +15,7 @@
 // orbit gives them.  Horizontal position and omega_z are neutral (multiplier 1) and not
 // listed.  Energies in m_L (sigma omega)^2, phases in rad (plate phase, (-pi, pi]).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -83,14 +84,23 @@ std::optional<OrbitResidual> orbit_residual(const SingleGrainModel& model, std::
 // Sequences of m <= max_impacts plates starting with 'b', one per orbit family (the least
 // rotation that starts with 'b').
 std::vector<std::string> canonical_sequences(int max_impacts);
+// How many there are, without listing them: binary necklaces of each length m (Burnside:
+// (1/m) sum over d | m of phi(d) 2^(m/d)) less the all-lid one.  The default search of
+// period N tries canonical_sequence_count(2N) sequences; the count about doubles per impact.
+double canonical_sequence_count(int max_impacts);
 
 // Every valid orbit of exactly `period` drive periods (orbits of a smaller period are left
 // out), found by Newton from the zero-gravity closed form and a scan of starting phases
 // and velocities; sequences default to canonical_sequences(2 * period).  Sorted by
 // sequence, then phase.
+// The default sequences are generated one at a time (period 16 has 2.7e8 of them).
+// `progress(done, total)`, if given, after each sequence: the work done and to do, counted
+// in impacts (a sequence's Newton solves cost about its length each).
+using SearchProgress = std::function<void(double done, double total)>;
 std::vector<PeriodicOrbit> find_periodic_orbits(const SingleGrainModel& model, int period,
                                                 const OrbitOptions& options = {},
-                                                std::vector<std::string> sequences = {});
+                                                std::vector<std::string> sequences = {},
+                                                const SearchProgress& progress = {});
 
 // Newton and scan settings from the scene's [maps] section (its defaults when absent): the one
 // place a Scene becomes OrbitOptions.
