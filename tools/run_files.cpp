@@ -40,7 +40,11 @@ void dataset(hid_t file, const std::string& name, hid_t type, const void* data, 
              const std::string& units, const std::string& meaning) {
   const hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
-  const hid_t d = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  // No modification times in the object headers: the same run gives the same bytes, whenever.
+  const hid_t create = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(create, false);
+  const hid_t d = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, create, H5P_DEFAULT);
+  H5Pclose(create);
   if (rows > 0) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
   string_attribute(d, "units", units);
   string_attribute(d, "meaning", meaning);

@@ -498,3 +498,16 @@ shallowbox_cli_test(scan_out_that_cannot_be_created_exits_2 2 NO_STDOUT
   STDERR "cannot create file \\(No such file or directory\\)")
 shallowbox_cli_test(check_refuses_an_astronomical_mass 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set species.heavy.mass=1e300
   STDERR "species.heavy.mass = 1e\\+300: expected 1e-09 <= species.heavy.mass <= 1e\\+09")
+
+# The same run gives the same bytes whenever it runs (no modification times in the HDF5 files).
+add_test(NAME cli.simulate_output_bytes_do_not_depend_on_the_time
+         COMMAND bash -c "set -e; d='${sim}/bytes'; rm -rf \"$d\"_a \"$d\"_b; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 5 --out \"$d\"_a > /dev/null; sleep 1.1; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 5 --out \"$d\"_b > /dev/null; cmp \"$d\"_a/observables.h5 \"$d\"_b/observables.h5; cmp \"$d\"_a/snapshots/snapshot_00000000.h5 \"$d\"_b/snapshots/snapshot_00000000.h5")
+set_tests_properties(cli.simulate_output_bytes_do_not_depend_on_the_time PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+# A period that does not end is said so, with what the scene makes of it (here a drive of
+# 10^5 g; the watch's interval shortened to 1 s).
+add_test(NAME cli.simulate_says_when_a_period_does_not_end
+         COMMAND bash -c "out=$(SHALLOWBOX_SLOW_PERIOD_SECONDS=1 timeout 3 '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --set drive.amplitude=1e3 --periods 1 --force --out '${sim}/violent' 2>&1); echo \"$out\"; echo \"$out\" | grep -q 'simulate: warning: the plates. peak acceleration is 98079 g' && echo \"$out\" | grep -q 'simulate: period 1 has run for [12]s and has not ended'")
+set_tests_properties(cli.simulate_says_when_a_period_does_not_end PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+shallowbox_cli_test(simulate_refuses_a_drive_whose_periods_would_take_hours 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --set drive.amplitude=1e3 --periods 3 --out ${sim}/too_violent
+  STDERR "drive.amplitude = 1000, drive.frequency = 11: the plates' peak acceleration is 98079 g > 10000 g: .*add --force")

@@ -1,9 +1,16 @@
 // shallowbox simulate SCENE --periods N --out DIR   |   shallowbox simulate --resume DIR --periods N
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <sstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <stop_token>
+#include <thread>
 #include <unistd.h>
 
 #include "../cli_common.hpp"
@@ -123,6 +130,57 @@ const char* collapse_name(CollapseModel m) {
   return m == CollapseModel::none ? "none" : m == CollapseModel::tc ? "tc" : "restitution_cutoff";
 }
 
+// A period that does not end is said so: every 30 s of one period (SHALLOWBOX_SLOW_PERIOD_SECONDS
+// to change it), a line on standard error with how long it has run and what the scene makes of it.  The watching thread reads only
+// the wall clock and the count of finished periods (an atomic), never the simulation.
+class SlowPeriodWatch {
+ public:
+  explicit SlowPeriodWatch(std::string hint) : hint_(std::move(hint)) {
+    if (const char* e = std::getenv("SHALLOWBOX_SLOW_PERIOD_SECONDS"); e && std::atof(e) > 0) seconds_ = std::atof(e);
+    thread_ = std::jthread([this](std::stop_token stop) { watch(stop); });
+  }
+  void finished(long periods) { periods_.store(periods, std::memory_order_relaxed); }
+
+ private:
+  void watch(std::stop_token stop) {
+    std::mutex m;
+    std::unique_lock lock(m);
+    long seen = periods_.load(std::memory_order_relaxed);
+    auto since = std::chrono::steady_clock::now();
+    std::condition_variable_any wake;
+    while (!stop.stop_requested()) {
+      // Returns early (false) when the run ends and stop is requested.
+      wake.wait_for(lock, stop, std::chrono::duration<double>(seconds_), [] { return false; });
+      if (stop.stop_requested()) break;
+      const long now = periods_.load(std::memory_order_relaxed);
+      if (now != seen) {
+        seen = now, since = std::chrono::steady_clock::now();
+        continue;
+      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+      std::fprintf(stderr, "simulate: period %ld has run for %s and has not ended%s%s\n", seen + 1,
+                   Progress::duration(s).c_str(), told_ ? "" : "; ", told_ ? "" : hint_.c_str());
+      told_ = true;
+    }
+  }
+  std::string hint_;
+  bool told_ = false;
+  double seconds_ = 30.0;
+  std::atomic<long> periods_{0};
+  std::jthread thread_;  // last: joined (stop requested) before the members it uses go
+};
+
+std::string slow_period_hint(const Scene& scene) {
+  if (!scene.box.has_plates()) return "the gas's collision rate grows with its packing fraction";
+  const double gamma = scene.drive.peak_acceleration_over_g();
+  if (scene.drive.gravity && gamma > 100.0)
+    return "the plates' peak acceleration is " + number_text(std::round(gamma)) +
+           " g: the grains' speeds, and the collisions per period, grow with the plates' speed (~A omega = " +
+           number_text(scene.drive.amplitude) + " sigma omega); the paper's scenes run at 3-5 g with ~2000 events per period";
+  return "the collisions per period grow with the grains' speeds and the packing (the bundled S2 has ~2000 per period); "
+         "the run goes on, Ctrl-C and --resume keep what is checkpointed";
+}
+
 // The run loop, the same for both box kinds: periods, checkpoints, snapshots, progress,
 // summary.  On an engine inconsistency it saves the state it stopped in and says where.
 template <class Sim>
@@ -133,9 +191,14 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
   const bool tty = !quiet && ::isatty(2) != 0;
   const fs::path snapshots = dir / "snapshots";
   if (!resuming) write_snapshot_files(snapshots, snapshot_stem(0), snapshot(scene, sim));
+  SlowPeriodWatch watch(slow_period_hint(scene));
+  watch.finished(static_cast<long>(sim.periods()));
+  if (scene.box.has_plates() && scene.drive.gravity && scene.drive.peak_acceleration_over_g() > 100.0 && !quiet)
+    std::fprintf(stderr, "simulate: warning: %s\n", slow_period_hint(scene).c_str());
   while (sim.periods() < target) {
     try {
       sim.run_period();
+      watch.finished(static_cast<long>(sim.periods()));
     } catch (const std::runtime_error& e) {
       write_snapshot_files(dir, "failure_state", snapshot(scene, sim));
       const fs::path checkpoint = dir / "checkpoint.bin";
@@ -158,6 +221,15 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
         fs::create_hard_link(dir / "checkpoint.bin", dir / "checkpoint.previous.bin");
       }
       sim.write_checkpoint(dir / "checkpoint.bin");
+    }
+    // The cost measured over the first periods, said once in logs too when the run is long.
+    if (!quiet && !tty && sim.periods() - periods0 == 10 && target - sim.periods() > 0) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = s / 10.0 * static_cast<double>(target - sim.periods());
+      if (eta > 600.0)
+        std::fprintf(stderr, "simulate: the first 10 periods took %s (%.3g events per period): the %ld asked for take about %s more\n",
+                     Progress::duration(s).c_str(), static_cast<double>(sim.events() - events0) / 10.0, target,
+                     Progress::duration(eta).c_str());
     }
     if (tty && (sim.periods() % 10 == 0 || sim.periods() == target)) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -234,6 +306,12 @@ void check_feasible(const Scene& scene) {
                    ": the plates' peak acceleration is " + number_text(d.peak_acceleration_over_g()) +
                    " g < 1 g, so they cannot lift a grain off the bottom (grains rest and every period costs 10^5-10^6 "
                    "plate contacts): raise the amplitude or the frequency, or add --force");
+  if (d.gravity && d.peak_acceleration_over_g() > max_peak_acceleration)
+    throw BadInput("drive.amplitude = " + number_text(d.amplitude) + ", drive.frequency = " + number_text(d.frequency) +
+                   ": the plates' peak acceleration is " + number_text(std::round(d.peak_acceleration_over_g())) + " g > " +
+                   number_text(max_peak_acceleration) +
+                   " g: the grains' speeds and the collisions per period grow with the plates' speed (9e5 events per period at 1e4 g, "
+                   "a period takes over 10 s at 3e4 g; the paper's scenes: 3-5 g, ~2000 events per period); add --force to run it anyway");
   const double gap = scene.box.height - 1.0;
   if (gap < min_plate_gap)
     throw BadInput("box.height = " + number_text(scene.box.height) + ": the gap L_z - sigma = " + number_text(gap) +
