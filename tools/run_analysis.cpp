@@ -28,9 +28,7 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
   if (!(b.hysteresis > 0.0) || b.hysteresis > b.threshold)
     throw BadInput("--hysteresis " + number_text(b.hysteresis) + ": expected 0 < hysteresis <= the threshold " +
                    number_text(b.threshold));
-  const int heavy = scene.heavy_species();
-  if (heavy >= 0 && scene.box.has_plates())
-    if (const auto o = maps::stable_fixed_point(scene, heavy, scene.drive.gravity)) a.fixed_point_energy = o->vertical_energy;
+  a.fixed_point_energy = maps::heavy_fixed_point_energy(scene);  // reported whatever the reference
   if (!median) {
     if (!a.fixed_point_energy)
       throw BadInput("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");

@@ -33,12 +33,10 @@ BurstStatisticsOptions burst_statistics_options(const Scene& scene) {
 
 BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& scene) {
   if (!options.fixed_point_reference) return options;
-  const int heavy = scene.heavy_species();
-  const auto orbit = heavy >= 0 && scene.box.has_plates() ? maps::stable_fixed_point(scene, heavy, scene.drive.gravity)
-                                                          : std::nullopt;
-  if (!orbit)
+  const auto energy = maps::heavy_fixed_point_energy(scene);
+  if (!energy)
     throw InputError("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
-  options.bursts.baseline = orbit->vertical_energy;
+  options.bursts.baseline = *energy;
   options.bursts.size_above_median = true;  // the fixed point is a scale, not the quiet level
   return options;
 }

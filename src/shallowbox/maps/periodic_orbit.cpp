@@ -368,6 +368,13 @@ OrbitOptions orbit_options(const Scene& scene) {
   return o;
 }
 
+std::optional<double> heavy_fixed_point_energy(const Scene& scene) {
+  const int heavy = scene.heavy_species();
+  if (heavy < 0 || !scene.box.has_plates()) return std::nullopt;
+  if (const auto o = stable_fixed_point(scene, heavy, scene.drive.gravity)) return o->vertical_energy;
+  return std::nullopt;
+}
+
 std::optional<PeriodicOrbit> stable_fixed_point(const Scene& scene, int species, bool gravity) {
   for (auto& o : find_periodic_orbits(single_grain_model(scene, species, gravity), 1, orbit_options(scene), {"bt"}))
     if (o.stable()) return std::move(o);

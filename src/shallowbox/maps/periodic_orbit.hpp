@@ -109,5 +109,9 @@ OrbitOptions orbit_options(const Scene& scene);
 // The stable period-1 bottom-lid orbit of one grain of `species` alone in the scene's box
 // (the fixed point of physics.md), found with orbit_options(scene); nullopt if it has none.
 std::optional<PeriodicOrbit> stable_fixed_point(const Scene& scene, int species, bool gravity);
+// The vertical energy of the scene's heavy species' stable fixed point (with gravity if the
+// scene has it): the burst reference of [analysis] burst_reference = "fixed_point".  nullopt
+// without a heavy species, without plates, or without a stable fixed point.
+std::optional<double> heavy_fixed_point_energy(const Scene& scene);
 
 }  // namespace shallowbox::maps
