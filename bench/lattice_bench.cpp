@@ -30,6 +30,20 @@ void BM_SiteUpdates(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(m.site_updates() - u0), benchmark::Counter::kIsRate);
 }
 
+// The same with the bowl gathering the cluster (the bundled S2's derived rate, 1/1561 per
+// period), the recompression law of the derived model.
+void BM_SiteUpdatesGathering(benchmark::State& state) {
+  ChainReactionParameters p = defaults(state.range(0));
+  p.gathering_rate = 1.0 / 1561.0;
+  p.recompression_rate = 0.0;
+  ChainReaction m(p);
+  m.run(2000);
+  const std::int64_t u0 = m.site_updates();
+  for (auto _ : state) m.run(1000);
+  state.counters["site_updates_per_second"] =
+      benchmark::Counter(static_cast<double>(m.site_updates() - u0), benchmark::Counter::kIsRate);
+}
+
 // Run in chunks until the CV's standard error (from 10 batches of bursts) is below 0.05.
 void BM_TimeToCvEstimate(benchmark::State& state) {
   for (auto _ : state) {
@@ -67,6 +81,7 @@ void BM_TimeToCvEstimate(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_SiteUpdates)->Arg(10000)->Arg(170)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SiteUpdatesGathering)->Arg(10000)->Arg(170)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeToCvEstimate)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -162,14 +162,21 @@ void ChainReaction::step() {
     }
   }
   excited_list_.insert(excited_list_.end(), next_active_.begin(), next_active_.end());
-  // 5. recompression and the bowl's gathering of every site not excited (vectorisable; with
-  //    gathering_rate 0 the factor is 1 and min(1, c) = c: the relaxation law alone, bitwise)
+  // 5. recompression and the bowl's gathering of every site not excited (vectorisable: one
+  //    FMA per site, and a multiply and a min where the bowl gathers)
   const std::size_t n = compaction_.size();
-  const double r = p_.recompression_rate, gather = std::exp(2.0 * p_.gathering_rate);
-  for (std::size_t k = 0; k < n; ++k) {
-    const bool grows = !excited_[k];
-    const double c = compaction_[k] + (grows ? r : 0.0) * (1.0 - compaction_[k]);
-    compaction_[k] = grows ? std::min(1.0, c * gather) : c;
+  const double r = p_.recompression_rate;
+  if (p_.gathering_rate == 0.0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double grow = excited_[k] ? 0.0 : r;
+      compaction_[k] += grow * (1.0 - compaction_[k]);
+    }
+  } else {
+    const double gather = std::exp(2.0 * p_.gathering_rate);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double grow = excited_[k] ? 0.0 : r, factor = excited_[k] ? 1.0 : gather;
+      compaction_[k] = std::min(1.0, (compaction_[k] + grow * (1.0 - compaction_[k])) * factor);
+    }
   }
   std::swap(active_, next_active_);
   ++periods_;
