@@ -166,7 +166,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
           b["expected_model_error"] = {
               {"mean_period", nullptr}, {"cv", nullptr},
               {"source", ls.domain.empty() ? "unknown: the calibration records no validated domain ([lattice.domain])"
-                                           : "unknown: the scene lies outside the validated domain (see domain.outside)"}};
+                                           : "unknown: the scene lies outside the validated domain (its keys are listed first; in --json under domain.outside)"}};
         else
           b["expected_model_error"] = {{"mean_period", nullptr}, {"cv", nullptr},
                                        {"source", "unknown: no held-out validation recorded in [lattice] expected_*_error"}};
