@@ -218,6 +218,10 @@ TEST(Scene, PhysicsNumbersNameEveryNumberOfThePhysicsByDottedKey) {
   EXPECT_EQ(value("species.heavy.mass"), 7.8);
   EXPECT_EQ(value("species.light.count"), 291.0);
   EXPECT_EQ(value("species.heavy.tangential_restitution"), 0.45);
+  // Species by role: renamed, the same keys.
+  const Scene renamed = load_scene(models + "/S2_A0.062.toml", {"species.heavy.name=\"steel\"", "species.light.name=\"polyamide\""});
+  ASSERT_EQ(renamed.species[static_cast<std::size_t>(renamed.heavy_species())].name, "steel");
+  EXPECT_EQ(physics_numbers(renamed), numbers);
   for (const auto& [k, v] : numbers) {  // not the tiers' settings
     EXPECT_NE(k.rfind("lattice.", 0), 0u) << k;
     EXPECT_NE(k.rfind("simulation.", 0), 0u) << k;

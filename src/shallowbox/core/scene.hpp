@@ -230,7 +230,8 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
 // comments.  parse_scene(to_toml(s)) == s.
 std::string to_toml(const Scene& scene);
 
-// Every number of the scene's physics ([box], [drive], [[species]] as species.NAME.KEY,
+// Every number of the scene's physics ([box], [drive], [[species]] as species.ROLE.KEY, i.e.
+// species.heavy.* and species.light.* by role whatever their names, other species by name,
 // [pairs], [collapse]; not the tiers' settings) by dotted key, defaults filled in, in the
 // order to_toml writes them: what a validation's domain ([lattice.domain]) is measured in.
 std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene);

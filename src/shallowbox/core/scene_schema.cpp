@@ -789,10 +789,13 @@ std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene) 
   };
   for (const char* section : {"box", "drive", "pairs", "collapse"})
     if (const toml::table* t = doc[section].as_table()) add(std::string(section) + ".", *t);
+  // Species by role (species.heavy.*, species.light.*), whatever their names; others by name.
   if (const toml::array* species = doc["species"].as_array())
-    for (const auto& node : *species)
-      if (const toml::table* t = node.as_table())
-        add("species." + std::string(t->get("name") ? t->get("name")->value_or(std::string_view("?")) : "?") + ".", *t);
+    for (std::size_t k = 0; k < species->size() && k < scene.species.size(); ++k)
+      if (const toml::table* t = (*species)[k].as_table()) {
+        const Species& s = scene.species[k];
+        add("species." + (s.role == SpeciesRole::heavy ? std::string("heavy") : s.role == SpeciesRole::light ? std::string("light") : s.name) + ".", *t);
+      }
   return out;
 }
 
