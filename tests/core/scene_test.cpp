@@ -176,14 +176,7 @@ TEST(Scene, CalibrationKeysAreValidated) {
 }
 
 TEST(Scene, DerivedLatticeKeysAndTheValidatedDomainAreValidated) {
-  auto message = [](const std::string& lines) {
-    try {
-      parse_scene(minimal + "[lattice]\n" + lines + "\n", "c.toml");
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto message = [](const std::string& lines) { return rejection(minimal + "[lattice]\n" + lines + "\n"); };
   EXPECT_NE(message("light_trigger = 1e-3\nedge_trigger = 1e-4")
                 .find("lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger"),
             std::string::npos);

@@ -48,7 +48,10 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       "'shallowbox calibrate' when its calibration key says so) over --replicates runs of --periods.\n"
       "Every answer names its tier and its expected error: the statistical error of the replicates\n"
       "and, for a calibrated scene, the model error measured on held-out scenes (the [lattice]\n"
-      "expected_period_error / expected_cv_error keys, docs/VALIDATION.md). --json prints JSON.");
+      "expected_period_error / expected_cv_error keys, docs/VALIDATION.md). Those error bars are\n"
+      "printed only inside the calibration's validated domain ([lattice.domain], written by\n"
+      "'shallowbox validate --write-scene'); outside it the keys that lie outside come first.\n"
+      "--json prints JSON.");
   struct Args {
     SceneArguments scene;
     std::string calibration;
