@@ -2,8 +2,6 @@
 add_executable(shallowbox
   shallowbox.cpp
   cli_common.cpp
-  run_files.cpp
-  run_analysis.cpp
   commands/check.cpp
   commands/fixed_point.cpp
   commands/continue.cpp
@@ -22,7 +20,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)
-target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shallowbox::edmd shallowbox::analysis shallowbox::lattice shallowbox::calibration hdf5::hdf5 CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shallowbox::edmd shallowbox::analysis shallowbox::lattice shallowbox::calibration shallowbox::runs hdf5::hdf5 CLI11::CLI11 nlohmann_json::nlohmann_json
                       OpenMP::OpenMP_CXX MPI::MPI_CXX
                       shallowbox_warnings)
 target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}")

@@ -3,3 +3,7 @@ shallowbox_test(calibration_lattice_calibration_test SOURCES lattice_calibration
                 LIBS shallowbox::calibration shallowbox::lattice
                 REPEATED "LatticeCalibration.BootstrapIntervalBracketsTheEstimate:LatticeCalibration.RecoversTheParametersOfASyntheticRunWithinItsUncertainty:LatticeCalibration.GlobalMethodThenPolishReachesTheSameMinimumRegion")
 target_compile_definitions(calibration_lattice_calibration_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+shallowbox_test(calibration_run_targets_test SOURCES run_targets_test.cpp
+                LIBS shallowbox::calibration shallowbox::runs shallowbox::lattice shallowbox::edmd)
+target_compile_definitions(calibration_run_targets_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+                           SHALLOWBOX_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")

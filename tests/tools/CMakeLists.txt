@@ -256,7 +256,7 @@ shallowbox_cli_test(calibrate_names_bounds_outside_the_range 2 NO_STDOUT ARGS ca
   --skip 0 --free propagation=0.5:2 --out ${sim}/cal_bad3 STDERR "lattice.propagation bounds 0.5:2: outside the key's range 0 <= propagation <= 1")
 set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
-  --against ${m} --out ${sim}/cal_bad4 STDERR "--against .*models: no observables.h5 and scene.toml")
+  --against ${m} --out ${sim}/cal_bad4 STDERR "models: no observables.h5 and scene.toml")
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml

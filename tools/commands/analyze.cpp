@@ -9,12 +9,12 @@
 #include <sstream>
 
 #include "../cli_common.hpp"
-#include "../run_files.hpp"
-#include "../run_analysis.hpp"
 #include "shallowbox/analysis/events.hpp"
 #include "shallowbox/analysis/spectrum.hpp"
 #include "shallowbox/analysis/statistics.hpp"
 #include "shallowbox/core/output.hpp"
+#include "shallowbox/runs/run_analysis.hpp"
+#include "shallowbox/runs/run_directory.hpp"
 
 namespace shallowbox::cli {
 
@@ -62,18 +62,19 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       ->check(CLI::Range(0, 100000));
   cmd->callback([&run, a] {
     run = [a] {
-      const fs::path dir(a->dir), table = dir / "observables.h5";
-      if (!fs::exists(table)) throw BadInput(a->dir + ": no observables.h5 (not a simulate run directory?)");
-      const Scene scene = load_scene(dir / "scene.toml");
+      const fs::path dir(a->dir);
+      const runs::RunDirectory files{dir};
+      if (!fs::exists(files.observables())) throw BadInput(a->dir + ": no observables.h5 (not a simulate run directory?)");
+      const Scene scene = load_scene(files.scene());
       if (!scene.box.has_plates()) throw BadInput(a->dir + ": a periodic_3d gas run has no bursts to analyse");
-      BurstLevels levels;
+      runs::BurstLevels levels;
       if (a->threshold > 0) levels.threshold = a->threshold;
       if (a->hysteresis > 0) levels.hysteresis = a->hysteresis;
       if (a->min_gap >= 0) levels.min_gap = a->min_gap;
-      const RunAnalysis setup = run_analysis(scene, levels, a->surrogates);
-      const analysis::RunSeries series = read_run_series(dir, a->skip);
+      const runs::RunAnalysis setup = runs::run_analysis(scene, levels, a->surrogates);
+      const analysis::RunSeries series = runs::read_series(files, a->skip);
       const analysis::RunStatistics st = analysis::run_statistics(series, setup.options);
-      nlohmann::json out = run_statistics_json(st, setup, a->skip);
+      nlohmann::json out = runs::run_statistics_json(st, setup, a->skip);
       out["run"] = a->dir;
       const long n = st.periods;
       std::ostringstream csv;
@@ -94,10 +95,10 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       }
 
       nlohmann::json seg = nlohmann::json::array();
-      if (fs::exists(dir / "snapshots"))
-        for (const auto& entry : std::vector<fs::directory_entry>(fs::directory_iterator(dir / "snapshots"), {})) {
+      if (fs::exists(files.snapshots()))
+        for (const auto& entry : std::vector<fs::directory_entry>(fs::directory_iterator(files.snapshots()), {})) {
           if (entry.path().extension() != ".h5") continue;
-          const Snapshot s = read_snapshot(entry.path());
+          const runs::Snapshot s = runs::read_snapshot(entry.path());
           std::vector<std::uint8_t> is_heavy;
           for (int k : s.species) is_heavy.push_back(s.species_roles[k] == "heavy");
           seg.push_back({{"period", s.period},

@@ -13,10 +13,9 @@
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
-#include "../run_files.hpp"
-#include "run_bursts.hpp"
 #include "shallowbox/calibration/lattice_calibration.hpp"
 #include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/calibration/run_targets.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
 
@@ -83,53 +82,6 @@ FreeParameter parse_free(const std::string& text) {
   }
   f.log_scale = parts.size() == 3;
   return f;
-}
-
-}  // namespace
-
-RunBursts read_run_bursts(const std::string& run_dir, long skip, const BurstStatisticsOptions& options) {
-  const fs::path dir(run_dir), table = dir / "observables.h5";
-  if (!fs::exists(table) || !fs::exists(dir / "scene.toml"))
-    throw BadInput("--against " + run_dir + ": no observables.h5 and scene.toml (not a simulate run directory?)");
-  RunBursts r;
-  r.scene = load_scene(dir / "scene.toml");
-  if (!r.scene.box.has_plates()) throw BadInput("--against " + run_dir + ": a periodic_3d gas run has no bursts");
-  std::vector<double> e = read_column(table, "E_Hh"), d = read_column(table, "delta");
-  if (skip + 16 > static_cast<long>(e.size()))
-    throw BadInput("--skip " + std::to_string(skip) + ": " + run_dir + " has only " + std::to_string(e.size()) + " periods");
-  e.erase(e.begin(), e.begin() + skip);
-  d.erase(d.begin(), d.begin() + skip);
-  BurstStatisticsOptions median = options;
-  median.bursts.baseline = 0;  // the run's own median: its quiet level
-  r.baseline = analysis::detect_bursts(e, median.bursts).baseline;
-  const BurstStatisticsOptions o = calibration::for_scene(median, r.scene);
-  r.detection_baseline = o.bursts.baseline > 0 ? o.bursts.baseline : r.baseline;
-  r.samples = burst_samples(e, d, o);
-  std::ifstream in(dir / "summary.json");
-  if (in) r.wall_seconds = nlohmann::json::parse(in).value("wall_seconds", 0.0);
-  return r;
-}
-
-namespace {
-
-// A simulator run as a calibration target: its scene with `lattice` as the [lattice]
-// section (the scene being calibrated supplies the model), its bursts after `skip` periods.
-CalibrationTarget load_calibration_target(const std::string& run_dir, const std::optional<LatticeSettings>& lattice,
-                                          long skip, const BurstStatisticsOptions& options) {
-  RunBursts r = read_run_bursts(run_dir, skip, options);
-  CalibrationTarget t;
-  t.name = run_dir;
-  t.scene = std::move(r.scene);
-  t.scene.lattice = lattice;
-  t.baseline = r.baseline;
-  t.detection_baseline = r.detection_baseline;
-  t.samples = std::move(r.samples);
-  if (t.samples.bursts() < 3)
-    throw BadInput("--against " + run_dir + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
-                   " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " + number_text(t.detection_baseline) +
-                   "); calibration needs at least 3 in every run: run it longer or lower --threshold");
-  finish_target(t);
-  return t;
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "../cli_common.hpp"
-#include "run_bursts.hpp"
+#include "shallowbox/calibration/run_targets.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/simulation.hpp"
 #include "shallowbox/calibration/prediction.hpp"
@@ -131,7 +131,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       std::string ref_note = "no --against run: errors not computed";
       Scene lattice_scene = scene;
       if (!a->against.empty()) {
-        const RunBursts r = read_run_bursts(a->against, a->skip, so);
+        const calibration::RunBursts r = calibration::load_run_bursts(a->against, a->skip, so);
         const calibration::StatisticVector v = calibration::summarize(r.samples);
         if (r.samples.bursts() >= 3) ref_period = v[0], ref_cv = v[1];
         Rung s{"burst regularity", "event-driven simulator (" + a->against + ")", "mean period [T]"};

@@ -8,40 +8,19 @@
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
-#include "../run_files.hpp"
 #include "shallowbox/analysis/events.hpp"
 #include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/analysis/spectrum.hpp"
 #include "shallowbox/analysis/statistics.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/runs/run_directory.hpp"
 
 namespace shallowbox::cli {
 
 namespace {
 namespace fs = std::filesystem;
 
-
-std::vector<Column> table(const std::vector<lattice::LatticeObservables>& rows) {
-  using R = lattice::LatticeObservables;
-  std::vector<Column> c;
-  auto real = [&](const char* name, const char* units, const char* meaning, double R::*field) {
-    Column col{name, units, meaning, {}, {}};
-    for (const R& r : rows) col.real.push_back(r.*field);
-    c.push_back(std::move(col));
-  };
-  constexpr const char* energy = "m_L (sigma omega)^2";
-  real("E_Hh", energy, "lattice model: excited fraction x excitation energy + quiescent energy, per heavy grain", &R::E_Hh);
-  real("E_Hv", energy, "lattice model: quiescent fraction x excitation energy, per heavy grain", &R::E_Hv);
-  real("delta", "sigma", "lattice model: cluster radius delta_0 / sqrt(mean compaction)", &R::delta);
-  real("sigma_Hz", "sigma", "lattice model proxy: excited fraction x (L_z - sigma) / 2", &R::sigma_Hz);
-  real("excited_fraction", "1", "heavy grains excited at the end of the period", &R::excited_fraction);
-  real("mean_compaction", "1", "mean compaction of the heavy sites", &R::mean_compaction);
-  Column fresh{"newly_excited", "count", "heavy grains excited in the period", {}, {}};
-  for (const R& r : rows) fresh.count.push_back(r.newly_excited);
-  c.push_back(std::move(fresh));
-  return c;
-}
 
 // Regularity of a run: bursts in E_Hh with the scene's analysis settings, their interval
 // statistics, the PSD peak.
@@ -114,8 +93,7 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
         progress(done, total);
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      write_table(dir / "observables.h5", table(rows),
-                  {{"time_unit", "one row per drive period T = 2 pi / omega"}, {"model", "lattice chain reaction"}});
+      runs::write_observables(runs::RunDirectory{dir}, rows);
       const Regularity g = regularity(scene, rows, 100);
       const auto& p = d.parameters;
       const nlohmann::json summary = {

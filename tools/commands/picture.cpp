@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "../cli_common.hpp"
-#include "../run_files.hpp"
 #include "shallowbox/core/output.hpp"
+#include "shallowbox/runs/run_files.hpp"
 
 namespace shallowbox::cli {
 
@@ -30,14 +30,14 @@ void register_picture(CLI::App& app, CommandRunner& run) {
       if (!a->out.empty()) check_output_file(a->out, ".svg", a->force);
       namespace fs = std::filesystem;
       if (!fs::exists(a->snapshot)) throw BadInput(a->snapshot + ": no such snapshot file");
-      Snapshot s;
+      runs::Snapshot s;
       try {
-        s = read_snapshot(a->snapshot);
+        s = runs::read_snapshot(a->snapshot);
       } catch (const std::runtime_error& e) {
         throw BadInput(e.what());
       }
       const fs::path out = a->out.empty() ? fs::path(a->snapshot).replace_extension(".svg") : fs::path(a->out);
-      write_file_atomically(out, top_view_svg(s, a->scale));
+      write_file_atomically(out, runs::top_view_svg(s, a->scale));
       std::printf("%s: period %lld, %zu grains\n", out.c_str(), static_cast<long long>(s.period), s.position.size());
       return exit_ok;
     };

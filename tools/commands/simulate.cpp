@@ -16,115 +16,18 @@
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
-#include "../run_files.hpp"
-#include "../run_lock.hpp"
 #include "simulate_run.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/gas_simulation.hpp"
 #include "shallowbox/edmd/simulation.hpp"
+#include "shallowbox/runs/directory_lock.hpp"
+#include "shallowbox/runs/run_directory.hpp"
 
 namespace shallowbox::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<Column> table(const std::vector<edmd::PeriodObservables>& rows) {
-  using R = edmd::PeriodObservables;
-  std::vector<Column> c;
-  auto real = [&](const char* name, const char* units, const char* meaning, double R::*field) {
-    Column col{name, units, meaning, {}, {}};
-    for (const R& r : rows) col.real.push_back(r.*field);
-    c.push_back(std::move(col));
-  };
-  auto count = [&](const char* name, const char* meaning, std::int64_t R::*field) {
-    Column col{name, "count", meaning, {}, {}};
-    for (const R& r : rows) col.count.push_back(r.*field);
-    c.push_back(std::move(col));
-  };
-  constexpr const char* energy = "m_L (sigma omega)^2";
-  real("E_Hh", energy, "horizontal kinetic energy per heavy grain, exact period average", &R::E_Hh);
-  real("E_Hv", energy, "vertical kinetic energy per heavy grain, exact period average", &R::E_Hv);
-  real("E_Lh", energy, "horizontal kinetic energy per light grain, exact period average", &R::E_Lh);
-  real("E_Lv", energy, "vertical kinetic energy per light grain, exact period average", &R::E_Lv);
-  real("E_rot", energy, "rotational kinetic energy per grain, exact period average", &R::E_rot);
-  real("delta", "sigma", "mean quadratic radius of the heavy grains, box lowest", &R::delta);
-  real("sigma_Hz", "sigma", "std of heavy-grain heights, box lowest", &R::sigma_Hz);
-  real("impulse_H", "m_L sigma omega", "vertical plate impulse on heavy grains in the period", &R::impulse_H);
-  real("impulse_L", "m_L sigma omega", "vertical plate impulse on light grains in the period", &R::impulse_L);
-  count("pair_collisions", "grain-grain collisions in the period", &R::pair_collisions);
-  count("plate_collisions", "grain-plate collisions in the period", &R::plate_collisions);
-  count("wall_collisions", "grain-side wall collisions in the period", &R::wall_collisions);
-  count("collapse_rule_uses", "collisions made elastic by the collapse rule", &R::collapse_rule_uses);
-  count("cluster_size", "heavy grains in the largest heavy cluster (bonds < 1.3 sigma), box lowest", &R::cluster_size);
-  real("cluster_area_fraction", "1", "its heavy grains' disc area over its convex hull dilated by sigma/2, box lowest",
-       &R::cluster_area_fraction);
-  real("cluster_offset", "sigma", "distance of its centre of mass from the box centre (NaN if it wraps), box lowest",
-       &R::cluster_offset);
-  count("cluster_light_inside", "light grains with >= 4 of its heavy grains within 1.3 sigma, box lowest",
-        &R::cluster_light_inside);
-  return c;
-}
-
-std::vector<Column> table(const std::vector<edmd::GasObservables>& rows) {
-  Column t{"temperature", "kT0", "kT = 2 E_kin / (3 N) at the end of the time unit", {}, {}};
-  Column c{"pair_collisions", "count", "sphere-sphere collisions in the time unit", {}, {}};
-  Column e{"events", "count", "events (collisions, cell crossings, re-predictions) in the time unit", {}, {}};
-  for (const auto& r : rows) t.real.push_back(r.temperature), c.count.push_back(r.collisions), e.count.push_back(r.events);
-  return {t, c, e};
-}
-
-Snapshot base_snapshot(const Scene& scene) {
-  Snapshot s;
-  for (const Species& sp : scene.species) {
-    s.species_names.push_back(sp.name), s.species_masses.push_back(sp.mass);
-    s.species_roles.push_back(sp.role == SpeciesRole::heavy ? "heavy" : sp.role == SpeciesRole::light ? "light" : "none");
-  }
-  if (scene.box.has_plates()) {
-    s.box = Eigen::Vector3d(scene.box.length_x, scene.box.length_y, scene.box.height);
-    s.periodic_xy = scene.box.boundaries == HorizontalBoundary::periodic;
-    s.time_unit = "1/omega";
-  } else {
-    s.box = Eigen::Vector3d(scene.box.length_x, scene.box.length_y, scene.box.length_z);
-    s.periodic_xy = s.periodic_z = true;
-    s.time_unit = "sigma sqrt(m_L/kT)";
-  }
-  return s;
-}
-
-Snapshot snapshot(const Scene& scene, edmd::Simulation& sim) {
-  Snapshot s = base_snapshot(scene);
-  s.period = sim.periods();
-  s.time = static_cast<double>(sim.periods()) * drive_period;
-  for (const edmd::Grain& g : sim.grains()) {
-    s.position.push_back(g.position), s.velocity.push_back(g.velocity), s.spin.push_back(g.spin);
-    s.species.push_back(g.species);
-  }
-  return s;
-}
-
-Snapshot snapshot(const Scene& scene, edmd::GasSimulation& sim) {
-  Snapshot s = base_snapshot(scene);
-  s.period = sim.periods();
-  s.time = sim.engine().time();
-  s.position = sim.engine().positions();
-  s.velocity = sim.engine().velocities();
-  s.spin.assign(s.position.size(), Eigen::Vector3d::Zero());
-  s.species = sim.engine().composition().species;
-  return s;
-}
-
-void write_snapshot_files(const fs::path& dir, const std::string& stem, const Snapshot& s) {
-  fs::create_directories(dir);
-  write_snapshot(dir / (stem + ".h5"), s);
-  write_extended_xyz(dir / (stem + ".xyz"), s);
-}
-
-std::string snapshot_stem(std::int64_t period) {
-  char name[32];
-  std::snprintf(name, sizeof name, "snapshot_%08lld", static_cast<long long>(period));
-  return name;
-}
 
 const char* collapse_name(CollapseModel m) {
   return m == CollapseModel::none ? "none" : m == CollapseModel::tc ? "tc" : "restitution_cutoff";
@@ -189,8 +92,9 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t events0 = sim.events(), periods0 = sim.periods();
   const bool tty = !quiet && ::isatty(2) != 0;
-  const fs::path snapshots = dir / "snapshots";
-  if (!resuming) write_snapshot_files(snapshots, snapshot_stem(0), snapshot(scene, sim));
+  const runs::RunDirectory files{dir};
+  const fs::path snapshots = files.snapshots();
+  if (!resuming) runs::write_snapshot_files(snapshots, runs::snapshot_stem(0), runs::snapshot(scene, sim));
   SlowPeriodWatch watch(slow_period_hint(scene));
   watch.finished(static_cast<long>(sim.periods()));
   if (scene.box.has_plates() && scene.drive.gravity && scene.drive.peak_acceleration_over_g() > 100.0 && !quiet)
@@ -200,8 +104,8 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
       sim.run_period();
       watch.finished(static_cast<long>(sim.periods()));
     } catch (const std::runtime_error& e) {
-      write_snapshot_files(dir, "failure_state", snapshot(scene, sim));
-      const fs::path checkpoint = dir / "checkpoint.bin";
+      runs::write_snapshot_files(dir, "failure_state", runs::snapshot(scene, sim));
+      const fs::path checkpoint = files.checkpoint();
       throw std::runtime_error(std::string(e.what()) + " in period " + std::to_string(sim.periods() + 1) +
                                "; the state it stopped in is saved as " + (dir / "failure_state.h5").string() +
                                " and .xyz" +
@@ -209,18 +113,16 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
                                                        : "; no checkpoint was written yet"));
     }
     if (sim.periods() % settings.snapshot_every == 0)
-      write_snapshot_files(snapshots, snapshot_stem(sim.periods()), snapshot(scene, sim));
+      runs::write_snapshot_files(snapshots, runs::snapshot_stem(sim.periods()), runs::snapshot(scene, sim));
     if (sim.checkpoint_due() || sim.periods() == target) {
-      write_table(dir / "observables.h5", table(sim.observables()),
-                  {{"time_unit", scene.box.has_plates() ? "one row per drive period T = 2 pi / omega"
-                                                        : "one row per time unit sigma sqrt(m_L/kT0)"}});
+      runs::write_observables(files, scene, sim.observables());
       // Keep the one before: a checkpoint.bin found corrupt still leaves a good one to go back to.
       // (A hard link, then the atomic write's rename: checkpoint.bin exists at every instant.)
-      if (fs::exists(dir / "checkpoint.bin")) {
-        fs::remove(dir / "checkpoint.previous.bin");
-        fs::create_hard_link(dir / "checkpoint.bin", dir / "checkpoint.previous.bin");
+      if (fs::exists(files.checkpoint())) {
+        fs::remove(files.previous_checkpoint());
+        fs::create_hard_link(files.checkpoint(), files.previous_checkpoint());
       }
-      sim.write_checkpoint(dir / "checkpoint.bin");
+      sim.write_checkpoint(files.checkpoint());
     }
     // The cost measured over the first periods, said once in logs too when the run is long.
     if (!quiet && !tty && sim.periods() - periods0 == 10 && target - sim.periods() > 0) {
@@ -265,7 +167,7 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
     summary["collapse_rule_uses"] = collapse;
     summary["collapse_model"] = collapse_name(scene.collapse.model);
   }
-  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(files.summary(), summary.dump(2) + "\n");
   if (!quiet)
     std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", static_cast<long long>(sim.periods()),
               static_cast<long long>(sim.events()), summary["events_per_second"].get<double>(),
@@ -281,7 +183,7 @@ int start(const Scene& scene, const fs::path& dir, long target, bool resuming, b
   try {
     make(sim);
   } catch (const edmd::CheckpointError& e) {
-    throw BadInput(std::string(e.what()) + (fs::exists(dir / "checkpoint.previous.bin")
+    throw BadInput(std::string(e.what()) + (fs::exists(runs::RunDirectory{dir}.previous_checkpoint())
                                                 ? "; the checkpoint before it is kept as checkpoint.previous.bin"
                                                 : ""));
   }
@@ -322,13 +224,13 @@ void check_feasible(const Scene& scene) {
 int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
   // The directory is this run's alone while it runs (a second simulate into it is refused),
   // and a fresh run starts in an empty one.
-  const DirectoryLock lock(dir, "simulate");
-  if (!resuming && !DirectoryLock::empty_but_the_lock(dir))
+  const runs::DirectoryLock lock(dir, "simulate");
+  if (!resuming && !runs::DirectoryLock::empty_but_the_lock(dir))
     throw BadInput("--out " + dir.string() + ": exists and is not empty");
   // Temporaries of an earlier process killed mid-write (FILE.tmpPID, every write's first step):
   // with the lock held, none is being written, so they are stale.
   if (resuming)
-    for (const fs::path& d : {dir, dir / "snapshots"}) {
+    for (const fs::path& d : {dir, runs::RunDirectory{dir}.snapshots()}) {
       std::error_code ec;
       for (const auto& f : fs::directory_iterator(d, ec)) {
         const std::string name = f.path().filename().string();
@@ -342,7 +244,7 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
   const long target = scene.simulation->periods;
   const std::int64_t every = scene.simulation->checkpoint_every;
   const std::uint64_t seed = scene.simulation->seed;
-  const fs::path checkpoint = dir / "checkpoint.bin";
+  const fs::path checkpoint = runs::RunDirectory{dir}.checkpoint();
   if (scene.box.has_plates()) {
     edmd::SimulationOptions options;
     options.checkpoint_every = every;
@@ -391,18 +293,17 @@ int run_ensemble(const SimulateArguments& a) {
   for (long k = begin; k < end; ++k) {
     const long seed = first + k;
     const fs::path run_dir = dir / ("seed_" + std::to_string(seed));
+    const runs::RunDirectory run{run_dir};
     Scene s = scene;
     s.simulation->seed = static_cast<std::uint64_t>(seed);
-    nlohmann::json done;
-    if (std::ifstream in(run_dir / "summary.json"); in) done = nlohmann::json::parse(in);
-    if (!(done.is_object() && done.value("periods", 0L) >= target)) {
-      const bool resume = fs::exists(run_dir / "checkpoint.bin");
+    nlohmann::json done = runs::read_summary(run);
+    if (done.value("periods", 0L) < target) {
+      const bool resume = fs::exists(run.checkpoint());
       if (!resume && fs::exists(run_dir) && !fs::is_empty(run_dir)) fs::remove_all(run_dir);  // killed before its first checkpoint
-      Scene to_run = resume ? load_scene(run_dir / "scene.toml") : s;
+      Scene to_run = resume ? load_scene(run.scene()) : s;
       to_run.simulation->periods = target;
       status = std::max(status, simulate_one(to_run, run_dir, resume));
-      std::ifstream in(run_dir / "summary.json");
-      done = nlohmann::json::parse(in);
+      done = runs::read_summary(run);
     }
     done["seed"] = seed;
     done["run"] = run_dir.string();
@@ -470,13 +371,13 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
         throw BadInput("--resume takes the run's own scene.toml: no SCENE or --set");
       if (!resuming && a->scene.path.empty()) throw BadInput("SCENE is required (or --resume DIR)");
       const fs::path dir = resuming ? fs::path(a->resume) : fs::path(a->out);
-      if (resuming && !fs::exists(dir / "checkpoint.bin"))
+      if (resuming && !fs::exists(runs::RunDirectory{dir}.checkpoint()))
         throw BadInput("--resume " + dir.string() + ": no checkpoint.bin there (not a simulate run directory?)");
       Scene scene = resuming ? load_scene(dir / "scene.toml") : a->scene.load();
       if (!resuming && !a->force) check_feasible(scene);
       if (!scene.simulation) scene.simulation = SimulationSettings{};
       if (a->periods > 0) scene.simulation->periods = a->periods;
-      if (!resuming && fs::exists(dir) && !DirectoryLock::empty_but_the_lock(dir))
+      if (!resuming && fs::exists(dir) && !runs::DirectoryLock::empty_but_the_lock(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
       return simulate_one(scene, dir, resuming);
     };

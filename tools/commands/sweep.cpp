@@ -13,8 +13,9 @@
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
-#include "../run_analysis.hpp"
-#include "../run_lock.hpp"
+#include "shallowbox/runs/directory_lock.hpp"
+#include "shallowbox/runs/run_analysis.hpp"
+#include "shallowbox/runs/run_directory.hpp"
 #include "shallowbox/core/output.hpp"
 #include "simulate_run.hpp"
 
@@ -157,8 +158,8 @@ int run_sweep(const Args& a) {
   const long cells = n1 * n2, seeds = last_seed - first_seed + 1, runs = cells * seeds;
   std::vector<Scene> scene_of(static_cast<std::size_t>(cells));
   std::vector<std::vector<double>> value_of(static_cast<std::size_t>(cells));
-  std::vector<RunAnalysis> analysis_of(static_cast<std::size_t>(cells));
-  BurstLevels levels;
+  std::vector<runs::RunAnalysis> analysis_of(static_cast<std::size_t>(cells));
+  runs::BurstLevels levels;
   if (a.threshold > 0) levels.threshold = a.threshold;
   if (a.hysteresis > 0) levels.hysteresis = a.hysteresis;
   if (a.min_gap >= 0) levels.min_gap = a.min_gap;
@@ -176,7 +177,7 @@ int run_sweep(const Args& a) {
     try {
       scene_of[c] = load_scene(a.scene.path, overrides);
       if (!a.force) check_feasible(scene_of[c]);
-      analysis_of[c] = run_analysis(scene_of[c], levels, a.surrogates);
+      analysis_of[c] = runs::run_analysis(scene_of[c], levels, a.surrogates);
     } catch (const SceneError& e) {
       throw BadInput("sweep " + cell_name(c) + " (" + where + "):\n" + e.what());
     } catch (const BadInput& e) {
@@ -191,7 +192,7 @@ int run_sweep(const Args& a) {
 
   const fs::path dir(a.out);
   fs::create_directories(dir);
-  std::optional<DirectoryLock> lock;
+  std::optional<runs::DirectoryLock> lock;
   if (ranks.root()) lock.emplace(dir, "sweep");
   // The plan: what makes the runs these runs.  A directory holding another plan is refused.
   json plan = {{"scene", to_toml(base)}, {"periods", a.periods}, {"seeds", {first_seed, last_seed}}, {"axes", json::array()}};
@@ -206,7 +207,7 @@ int run_sweep(const Args& a) {
     if (previous != plan)
       throw BadInput("--out " + dir.string() + ": holds another sweep (its sweep_plan.json differs: scene, axes, seeds or periods)");
   } else if (ranks.root()) {
-    if (!DirectoryLock::empty_but_the_lock(dir))
+    if (!runs::DirectoryLock::empty_but_the_lock(dir))
       throw BadInput("--out " + dir.string() + ": exists, is not empty and is not a sweep directory");
     write_file_atomically(dir / "sweep_plan.json", plan.dump(2) + "\n");
   }
@@ -230,24 +231,23 @@ int run_sweep(const Args& a) {
       const fs::path run_dir = dir / cell_name(cell) / ("seed_" + std::to_string(seed));
       Scene s = scene_of[static_cast<std::size_t>(cell)];
       s.simulation->seed = static_cast<std::uint64_t>(seed);
-      json summary;
-      if (std::ifstream in(run_dir / "summary.json"); in) summary = json::parse(in, nullptr, false);
+      const runs::RunDirectory run{run_dir};
+      json summary = runs::read_summary(run);
       bool ran = false;
-      if (!(summary.is_object() && summary.value("periods", 0L) >= a.periods)) {
-        const bool resume = fs::exists(run_dir / "checkpoint.bin");
+      if (summary.value("periods", 0L) < a.periods) {
+        const bool resume = fs::exists(run.checkpoint());
         if (!resume && fs::exists(run_dir)) fs::remove_all(run_dir);  // killed before its first checkpoint
         const int rc = simulate_one(s, run_dir, resume, true);
-        std::ifstream in(run_dir / "summary.json");
-        summary = json::parse(in);
+        summary = runs::read_summary(run);
         ran = true;
         if (rc != exit_ok) {
           std::lock_guard<std::mutex> guard(report);
           status = std::max(status, rc);
         }
       }
-      const RunAnalysis& setup = analysis_of[static_cast<std::size_t>(cell)];
-      const analysis::RunStatistics st = analysis::run_statistics(read_run_series(run_dir, a.skip), setup.options);
-      json r = run_statistics_json(st, setup, a.skip);
+      const runs::RunAnalysis& setup = analysis_of[static_cast<std::size_t>(cell)];
+      const analysis::RunStatistics st = analysis::run_statistics(runs::read_series(run, a.skip), setup.options);
+      json r = runs::run_statistics_json(st, setup, a.skip);
       r["run"] = run_dir.string();
       write_file_atomically(run_dir / "analysis.json", r.dump(2) + "\n");
       r["cell"] = cell;
@@ -345,7 +345,7 @@ int run_sweep(const Args& a) {
 
   json columns = json::object();
   for (const auto& s : statistics()) columns[s.column] = s.units;
-  const RunAnalysis& first = analysis_of[0];
+  const runs::RunAnalysis& first = analysis_of[0];
   json meta = {{"scene", a.scene.path},
                {"overrides", a.scene.overrides},
                {"axes", plan["axes"]},

@@ -8,7 +8,7 @@
 
 #include "../cli_common.hpp"
 #include "../progress.hpp"
-#include "run_bursts.hpp"
+#include "shallowbox/calibration/run_targets.hpp"
 #include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/core/output.hpp"
 
@@ -70,7 +70,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       Progress progress("validate");
       for (std::size_t k = 0; k < a->against.size(); ++k) {
         const std::string& dir = a->against[k];
-        const RunBursts r = read_run_bursts(dir, a->skip, so);
+        const calibration::RunBursts r = calibration::load_run_bursts(dir, a->skip, so);
         run_scenes.push_back(r.scene);
         const calibration::StatisticVector sv = calibration::summarize(r.samples);
         const calibration::StatisticVector se = calibration::bootstrap_errors(r.samples);

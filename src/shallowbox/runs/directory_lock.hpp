@@ -10,20 +10,20 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "cli_common.hpp"
+#include "shallowbox/core/errors.hpp"
 
-namespace shallowbox::cli {
+namespace shallowbox::runs {
 
 class DirectoryLock {
  public:
-  // Creates `dir` if needed.  BadInput if another process holds it.
+  // Creates `dir` if needed.  InputError if another process holds it.
   DirectoryLock(const std::filesystem::path& dir, const char* what) {
     std::filesystem::create_directories(dir);
     fd_ = ::open((dir / ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw BadInput(dir.string() + ": cannot create its lock file (" + std::strerror(errno) + ")");
+    if (fd_ < 0) throw InputError(dir.string() + ": cannot create its lock file (" + std::strerror(errno) + ")");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw BadInput(dir.string() + ": another " + what + " is writing into this directory");
+      throw InputError(dir.string() + ": another " + what + " is writing into this directory");
     }
   }
   ~DirectoryLock() { ::close(fd_); }
@@ -40,4 +40,4 @@ class DirectoryLock {
   int fd_ = -1;
 };
 
-}  // namespace shallowbox::cli
+}  // namespace shallowbox::runs

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace shallowbox::cli {
+namespace shallowbox::runs {
 
 // One column of a per-period table: a name, its units and meaning, and its values.
 struct Column {
@@ -51,4 +51,4 @@ void write_extended_xyz(const std::filesystem::path& path, const Snapshot& s);
 // light one red (as the paper's Figure 1), any other grey; the box outline; a caption.
 std::string top_view_svg(const Snapshot& s, double pixels_per_sigma = 12.0);
 
-}  // namespace shallowbox::cli
+}  // namespace shallowbox::runs

@@ -1,4 +1,4 @@
-#include "run_files.hpp"
+#include "shallowbox/runs/run_files.hpp"
 
 #include <hdf5.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
 
-namespace shallowbox::cli {
+namespace shallowbox::runs {
 
 namespace fs = std::filesystem;
 
@@ -325,4 +325,4 @@ std::string top_view_svg(const Snapshot& s, double scale) {
   return o.str();
 }
 
-}  // namespace shallowbox::cli
+}  // namespace shallowbox::runs

@@ -1,14 +1,21 @@
-#include "run_analysis.hpp"
+#include "shallowbox/runs/run_analysis.hpp"
 
 #include <cmath>
 
-#include "cli_common.hpp"
-#include "run_files.hpp"
+#include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/toml_format.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
+#include "shallowbox/runs/run_directory.hpp"
+#include "shallowbox/runs/run_files.hpp"
 
-namespace shallowbox::cli {
+namespace shallowbox::runs {
 
 namespace fs = std::filesystem;
+
+namespace {
+std::string number_text(double x) { return detail::shortest_number(x); }
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
 
 RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surrogates) {
   const AnalysisSettings settings = scene.analysis.value_or(AnalysisSettings{});
@@ -20,18 +27,18 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
   b.min_gap = levels.min_gap.value_or(settings.burst_min_gap);
   const bool median = a.reference == BurstReference::median;
   if (median && !(b.threshold > 1.0))
-    throw BadInput("--threshold " + number_text(b.threshold) + ": expected > 1 (a multiple of E_Hh's median)");
+    throw InputError("--threshold " + number_text(b.threshold) + ": expected > 1 (a multiple of E_Hh's median)");
   if (!median && !(b.threshold > 0.0 && b.threshold <= 1.0 && b.hysteresis <= 1.0))
-    throw BadInput("--threshold " + number_text(b.threshold) + ", --hysteresis " + number_text(b.hysteresis) +
+    throw InputError("--threshold " + number_text(b.threshold) + ", --hysteresis " + number_text(b.hysteresis) +
                    ": expected 0 < levels <= 1 (fractions of the heavy fixed point's vertical energy, burst_reference = "
                    "\"fixed_point\")");
   if (!(b.hysteresis > 0.0) || b.hysteresis > b.threshold)
-    throw BadInput("--hysteresis " + number_text(b.hysteresis) + ": expected 0 < hysteresis <= the threshold " +
+    throw InputError("--hysteresis " + number_text(b.hysteresis) + ": expected 0 < hysteresis <= the threshold " +
                    number_text(b.threshold));
   a.fixed_point_energy = maps::heavy_fixed_point_energy(scene);  // reported whatever the reference
   if (!median) {
     if (!a.fixed_point_energy)
-      throw BadInput("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
+      throw InputError("[analysis] burst_reference = \"fixed_point\": the scene's heavy species has no stable fixed point");
     b.baseline = *a.fixed_point_energy;
     b.size_above_median = true;  // sizes above the quiet level, not the fixed point
   }
@@ -39,60 +46,6 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
   a.options.peak.max_frequency = 1.0 / settings.psd_min_period;
   a.options.peak.surrogates = surrogates;
   return a;
-}
-
-namespace {
-void drop(std::vector<double>& v, long skip) {
-  v.erase(v.begin(), v.begin() + std::min<long>(skip, static_cast<long>(v.size())));
-}
-void check_length(long n, long skip) {
-  if (n - skip < 16)
-    throw BadInput("--skip " + std::to_string(skip) + ": the run has " + std::to_string(n) +
-                   " periods; at least 16 must remain for an analysis");
-}
-}  // namespace
-
-analysis::RunSeries read_run_series(const fs::path& dir, long skip) {
-  const fs::path table = dir / "observables.h5";
-  analysis::RunSeries s;
-  s.E_Hh = read_column(table, "E_Hh");
-  check_length(static_cast<long>(s.E_Hh.size()), skip);
-  s.E_Hv = read_column(table, "E_Hv");
-  if (has_column(table, "E_Lh")) s.E_Lh = read_column(table, "E_Lh");  // a lattice run has none
-  s.sigma_Hz = read_column(table, "sigma_Hz");
-  s.delta = read_column(table, "delta");
-  if (has_column(table, "cluster_size")) {
-    s.cluster_size = read_column(table, "cluster_size");
-    s.cluster_area_fraction = read_column(table, "cluster_area_fraction");
-    s.cluster_offset = read_column(table, "cluster_offset", Values::any_number);  // NaN: a cluster round the box
-    s.cluster_light_inside = read_column(table, "cluster_light_inside");
-  }
-  for (const auto& [v, name] : std::initializer_list<std::pair<const std::vector<double>*, const char*>>{
-           {&s.E_Hv, "E_Hv"}, {&s.E_Lh, "E_Lh"}, {&s.sigma_Hz, "sigma_Hz"}, {&s.delta, "delta"},
-           {&s.cluster_size, "cluster_size"}, {&s.cluster_area_fraction, "cluster_area_fraction"},
-           {&s.cluster_offset, "cluster_offset"}, {&s.cluster_light_inside, "cluster_light_inside"}})
-    if (!v->empty() && v->size() != s.E_Hh.size())
-      throw BadInput(table.string() + ": dataset '" + name + "' has " + std::to_string(v->size()) + " rows, E_Hh " +
-                       std::to_string(s.E_Hh.size()));
-  for (auto* v : {&s.E_Hh, &s.E_Hv, &s.E_Lh, &s.sigma_Hz, &s.delta, &s.cluster_size, &s.cluster_area_fraction,
-                  &s.cluster_offset, &s.cluster_light_inside})
-    drop(*v, skip);
-  return s;
-}
-
-analysis::RunSeries run_series(const std::vector<edmd::PeriodObservables>& rows, long skip) {
-  check_length(static_cast<long>(rows.size()), skip);
-  analysis::RunSeries s;
-  for (std::size_t t = static_cast<std::size_t>(skip); t < rows.size(); ++t) {
-    const auto& r = rows[t];
-    s.E_Hh.push_back(r.E_Hh), s.E_Hv.push_back(r.E_Hv), s.E_Lh.push_back(r.E_Lh), s.sigma_Hz.push_back(r.sigma_Hz);
-    s.delta.push_back(r.delta);
-    s.cluster_size.push_back(static_cast<double>(r.cluster_size));
-    s.cluster_area_fraction.push_back(r.cluster_area_fraction);
-    s.cluster_offset.push_back(r.cluster_offset);
-    s.cluster_light_inside.push_back(static_cast<double>(r.cluster_light_inside));
-  }
-  return s;
 }
 
 nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAnalysis& a, long skip) {
@@ -163,4 +116,4 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
   return out;
 }
 
-}  // namespace shallowbox::cli
+}  // namespace shallowbox::runs

@@ -1,0 +1,54 @@
+#include "shallowbox/calibration/run_targets.hpp"
+
+#include "shallowbox/analysis/events.hpp"
+#include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/toml_format.hpp"
+#include "shallowbox/runs/run_directory.hpp"
+#include "shallowbox/runs/run_files.hpp"
+
+namespace shallowbox::calibration {
+
+RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options) {
+  const runs::RunDirectory run{run_dir};
+  if (!run.readable())
+    throw InputError(run_dir.string() + ": no observables.h5 and scene.toml (not a simulate run directory?)");
+  RunBursts r;
+  r.scene = load_scene(run.scene());
+  if (!r.scene.box.has_plates()) throw InputError(run_dir.string() + ": a periodic_3d gas run has no bursts");
+  std::vector<double> e = runs::read_column(run.observables(), "E_Hh"), d = runs::read_column(run.observables(), "delta");
+  if (skip + 16 > static_cast<long>(e.size()))
+    throw InputError("--skip " + std::to_string(skip) + ": " + run_dir.string() + " has only " + std::to_string(e.size()) +
+                     " periods");
+  e.erase(e.begin(), e.begin() + skip);
+  d.erase(d.begin(), d.begin() + skip);
+  BurstStatisticsOptions median = options;
+  median.bursts.baseline = 0;  // the run's own median: its quiet level
+  r.baseline = analysis::detect_bursts(e, median.bursts).baseline;
+  const BurstStatisticsOptions o = for_scene(median, r.scene);
+  r.detection_baseline = o.bursts.baseline > 0 ? o.bursts.baseline : r.baseline;
+  r.samples = burst_samples(e, d, o);
+  r.wall_seconds = runs::read_summary(run).value("wall_seconds", 0.0);
+  return r;
+}
+
+CalibrationTarget load_calibration_target(const std::filesystem::path& run_dir, const std::optional<LatticeSettings>& lattice,
+                                          long skip, const BurstStatisticsOptions& options) {
+  RunBursts r = load_run_bursts(run_dir, skip, options);
+  CalibrationTarget t;
+  t.name = run_dir.string();
+  t.scene = std::move(r.scene);
+  t.scene.lattice = lattice;
+  t.baseline = r.baseline;
+  t.detection_baseline = r.detection_baseline;
+  t.samples = std::move(r.samples);
+  if (t.samples.bursts() < 3)
+    throw InputError(run_dir.string() + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
+                     " periods (threshold " + detail::shortest_number(options.bursts.threshold) + " x baseline " +
+                     detail::shortest_number(t.detection_baseline) +
+                     "); calibration needs at least 3 in every run: run it longer or lower --threshold");
+  finish_target(t);
+  return t;
+}
+
+}  // namespace shallowbox::calibration

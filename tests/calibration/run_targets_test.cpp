@@ -1,0 +1,101 @@
+#include "shallowbox/calibration/run_targets.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/edmd/simulation.hpp"
+#include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/runs/run_directory.hpp"
+
+using namespace shallowbox;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(SHALLOWBOX_TEST_OUTPUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+// A lattice run of the bundled S2 written as a run directory (the same files as a simulator
+// run's for E_Hh and delta): ~20 bursts in 10^4 T.
+struct LatticeRun {
+  runs::RunDirectory run;
+  Scene scene;
+  std::vector<lattice::LatticeObservables> rows;
+};
+LatticeRun lattice_run(const std::string& name) {
+  LatticeRun r{{fresh_dir(name)}, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml"), {}};
+  lattice::ChainReaction model(lattice::lattice_parameters(r.scene).parameters);
+  model.run(10000, &r.rows);
+  write_resolved_scene(r.run.dir, r.scene);
+  runs::write_observables(r.run, r.rows);
+  return r;
+}
+}  // namespace
+
+TEST(RunTargets, ARunDirectorysBurstsAreThoseOfItsSeriesMeasuredAsItsSceneSays) {
+  const LatticeRun r = lattice_run("target_run");
+  const calibration::BurstStatisticsOptions options = calibration::burst_statistics_options(r.scene);
+  const calibration::RunBursts loaded = calibration::load_run_bursts(r.run.dir, 500, options);
+  std::vector<double> e, d;
+  for (std::size_t t = 500; t < r.rows.size(); ++t) e.push_back(r.rows[t].E_Hh), d.push_back(r.rows[t].delta);
+  const calibration::BurstSamples direct = calibration::burst_samples(e, d, calibration::for_scene(options, r.scene));
+  ASSERT_GE(direct.bursts(), 3);
+  EXPECT_EQ(loaded.samples.periods, 9500);
+  EXPECT_EQ(loaded.samples.intervals, direct.intervals);
+  EXPECT_EQ(loaded.samples.sizes, direct.sizes);
+  EXPECT_EQ(loaded.samples.peaks, direct.peaks);
+  EXPECT_EQ(loaded.samples.jumps, direct.jumps);
+  EXPECT_EQ(loaded.scene, r.scene);
+  EXPECT_GT(loaded.baseline, 0.0);
+  EXPECT_EQ(loaded.wall_seconds, 0.0);  // no summary.json
+
+  const calibration::CalibrationTarget t = calibration::load_calibration_target(r.run.dir, std::nullopt, 500, options);
+  EXPECT_EQ(t.name, r.run.dir.string());
+  EXPECT_FALSE(t.scene.lattice.has_value());  // the scene being calibrated supplies the model
+  EXPECT_EQ(t.samples.intervals, direct.intervals);
+}
+
+TEST(RunTargets, ASimulatorRunDirectoryLoadsAsATarget) {
+  const Scene scene =
+      load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.count=30", "species.light.count=50"});
+  edmd::Simulation sim(scene, 2);
+  for (int k = 0; k < 30; ++k) sim.run_period();
+  const runs::RunDirectory run{fresh_dir("simulator_target")};
+  write_resolved_scene(run.dir, scene);
+  runs::write_observables(run, scene, sim.observables());
+  const calibration::RunBursts loaded =
+      calibration::load_run_bursts(run.dir, 10, calibration::burst_statistics_options(scene));
+  EXPECT_EQ(loaded.samples.periods, 20);
+  EXPECT_EQ(loaded.scene, scene);
+}
+
+TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
+  const fs::path empty = fresh_dir("not_a_run");
+  const calibration::BurstStatisticsOptions options;
+  auto message = [&](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  EXPECT_NE(message([&] { calibration::load_run_bursts(empty, 0, options); }).find(empty.string() + ": no observables.h5"),
+            std::string::npos);
+  const LatticeRun r = lattice_run("short_target");
+  EXPECT_NE(message([&] { calibration::load_run_bursts(r.run.dir, 9990, options); }).find("has only 10000 periods"),
+            std::string::npos);
+  // The first 300 periods hold at most the start's burst.
+  const LatticeRun quiet{{fresh_dir("quiet_target")}, r.scene, {r.rows.begin(), r.rows.begin() + 300}};
+  write_resolved_scene(quiet.run.dir, quiet.scene);
+  runs::write_observables(quiet.run, quiet.rows);
+  EXPECT_NE(message([&] { calibration::load_calibration_target(quiet.run.dir, std::nullopt, 0, options); })
+                .find("calibration needs at least 3 in every run"),
+            std::string::npos);
+}
