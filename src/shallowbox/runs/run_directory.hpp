@@ -1,0 +1,71 @@
+#pragma once
+// A run directory, the one format every command that writes or reads a simulator run shares
+// (simulate, sweep, analyze, picture, calibrate, validate, ladder):
+//   scene.toml                 the resolved scene (core's to_toml)
+//   observables.h5             one row per period (per time unit for a gas run), one 1-D dataset
+//                              per column with "units" and "meaning" attributes (observables_columns)
+//   checkpoint.bin             the engine's whole state, and checkpoint.previous.bin before it
+//   snapshots/snapshot_NNNNNNNN.{h5,xyz}   the grains every snapshot_every periods
+//   failure_state.{h5,xyz}     the state an engine inconsistency stopped in
+//   summary.json               written at the end of every invocation
+//   .lock                      held while a process writes (directory_lock.hpp)
+// Every file is written to a temporary and renamed: a directory never holds half a file.
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "shallowbox/analysis/run_statistics.hpp"
+#include "shallowbox/core/scene.hpp"
+#include "shallowbox/edmd/gas_simulation.hpp"
+#include "shallowbox/edmd/simulation.hpp"
+#include "shallowbox/lattice/chain_reaction.hpp"
+#include "shallowbox/runs/run_files.hpp"
+
+namespace shallowbox::runs {
+
+// The paths of a run directory's files.
+struct RunDirectory {
+  std::filesystem::path dir;
+  std::filesystem::path scene() const { return dir / "scene.toml"; }
+  std::filesystem::path observables() const { return dir / "observables.h5"; }
+  std::filesystem::path summary() const { return dir / "summary.json"; }
+  std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
+  std::filesystem::path previous_checkpoint() const { return dir / "checkpoint.previous.bin"; }
+  std::filesystem::path snapshots() const { return dir / "snapshots"; }
+  // True when scene.toml and observables.h5 are there: a run to read.
+  bool readable() const;
+};
+
+// The observables' table, one column per quantity with its units and meaning: a shallow box's
+// per-period rows, a gas's per-time-unit rows.
+std::vector<Column> observables_columns(const std::vector<edmd::PeriodObservables>& rows);
+std::vector<Column> observables_columns(const std::vector<edmd::GasObservables>& rows);
+// Writes observables.h5 (the time unit as a file attribute).
+void write_observables(const RunDirectory& run, const Scene& scene, const std::vector<edmd::PeriodObservables>& rows);
+void write_observables(const RunDirectory& run, const Scene& scene, const std::vector<edmd::GasObservables>& rows);
+// A lattice-model run (`shallowbox lattice`): the same E_Hh, E_Hv, delta, sigma_Hz columns as a
+// simulator run, so that the same analysis reads both, and the lattice's own state.
+std::vector<Column> observables_columns(const std::vector<lattice::LatticeObservables>& rows);
+void write_observables(const RunDirectory& run, const std::vector<lattice::LatticeObservables>& rows);
+
+// The grains now, with the scene's species names, roles, masses and box.
+Snapshot snapshot(const Scene& scene, edmd::Simulation& sim);
+Snapshot snapshot(const Scene& scene, edmd::GasSimulation& sim);
+// "snapshot_00001000": the file stem of the snapshot at a period.
+std::string snapshot_stem(std::int64_t period);
+// DIR/STEM.h5 and DIR/STEM.xyz (DIR created).
+void write_snapshot_files(const std::filesystem::path& dir, const std::string& stem, const Snapshot& s);
+
+// The series after the first `skip` periods: from a run directory's observables.h5 (E_Lh and
+// the cluster columns when the run has them: a lattice run has neither), or from a run's rows.
+// InputError if skip leaves < 16 periods, or a column is damaged or of another length.
+analysis::RunSeries read_series(const RunDirectory& run, long skip);
+analysis::RunSeries series(const std::vector<edmd::PeriodObservables>& rows, long skip);
+
+// summary.json as written at the end of the last invocation; an empty object when there is
+// none (a run killed before its end) or when it does not parse.
+nlohmann::json read_summary(const RunDirectory& run);
+
+}  // namespace shallowbox::runs

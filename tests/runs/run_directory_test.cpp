@@ -1,0 +1,95 @@
+#include "shallowbox/runs/run_directory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/lattice/lattice_scene.hpp"
+
+using namespace shallowbox;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(SHALLOWBOX_TEST_OUTPUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+Scene small_s2() {
+  return load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.count=30", "species.light.count=50"});
+}
+}  // namespace
+
+TEST(RunDirectory, ASimulatorRunsObservablesReadBackAsTheRowsItWrote) {
+  const Scene scene = small_s2();
+  edmd::Simulation sim(scene, 3);
+  for (int k = 0; k < 40; ++k) sim.run_period();
+  const runs::RunDirectory run{fresh_dir("simulator_run")};
+  write_resolved_scene(run.dir, scene);
+  runs::write_observables(run, scene, sim.observables());
+  ASSERT_TRUE(run.readable());
+  const analysis::RunSeries read = runs::read_series(run, 5);
+  const analysis::RunSeries direct = runs::series(sim.observables(), 5);
+  ASSERT_EQ(read.E_Hh.size(), 35u);
+  EXPECT_EQ(read.E_Hh, direct.E_Hh);
+  EXPECT_EQ(read.E_Hv, direct.E_Hv);
+  EXPECT_EQ(read.E_Lh, direct.E_Lh);
+  EXPECT_EQ(read.delta, direct.delta);
+  EXPECT_EQ(read.sigma_Hz, direct.sigma_Hz);
+  EXPECT_EQ(read.cluster_size, direct.cluster_size);
+  EXPECT_EQ(read.cluster_light_inside, direct.cluster_light_inside);
+  EXPECT_EQ(read.E_Hh.front(), sim.observables()[5].E_Hh);  // the skip drops the first rows
+}
+
+TEST(RunDirectory, EveryObservableColumnStatesItsUnitsAndMeaning) {
+  edmd::Simulation sim(small_s2(), 1);
+  sim.run_period();
+  for (const runs::Column& c : runs::observables_columns(sim.observables())) {
+    EXPECT_FALSE(c.units.empty()) << c.name;
+    EXPECT_FALSE(c.meaning.empty()) << c.name;
+    EXPECT_EQ(c.real.size() + c.count.size(), 1u) << c.name;
+  }
+}
+
+TEST(RunDirectory, ALatticeRunIsReadByTheSameReaderWithoutTheLightGrainColumns) {
+  Scene scene = small_s2();
+  scene.lattice = LatticeSettings{};
+  lattice::ChainReaction model(lattice::lattice_parameters(scene).parameters);
+  std::vector<lattice::LatticeObservables> rows;
+  model.run(100, &rows);
+  const runs::RunDirectory run{fresh_dir("lattice_run")};
+  write_resolved_scene(run.dir, scene);
+  runs::write_observables(run, rows);
+  const analysis::RunSeries s = runs::read_series(run, 0);
+  ASSERT_EQ(s.E_Hh.size(), 100u);
+  for (std::size_t t = 0; t < rows.size(); ++t) EXPECT_EQ(s.E_Hh[t], rows[t].E_Hh);
+  EXPECT_TRUE(s.E_Lh.empty());
+  EXPECT_TRUE(s.cluster_size.empty());
+}
+
+TEST(RunDirectory, ASkipThatLeavesTooFewPeriodsIsBadInputSayingSo) {
+  edmd::Simulation sim(small_s2(), 1);
+  for (int k = 0; k < 20; ++k) sim.run_period();
+  const runs::RunDirectory run{fresh_dir("short_run")};
+  runs::write_observables(run, small_s2(), sim.observables());
+  try {
+    runs::read_series(run, 10);
+    ADD_FAILURE() << "a skip of 10 in a 20-period run was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--skip 10: the run has 20 periods"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(runs::series(sim.observables(), 10), InputError);
+}
+
+TEST(RunDirectory, AMissingOrDamagedSummaryReadsAsEmpty) {
+  const runs::RunDirectory run{fresh_dir("summaries")};
+  EXPECT_TRUE(runs::read_summary(run).empty());
+  std::ofstream(run.summary()) << "{\"periods\": 12";  // cut short by a kill
+  EXPECT_TRUE(runs::read_summary(run).empty());
+  std::ofstream(run.summary()) << "{\"periods\": 12, \"wall_seconds\": 1.5}\n";
+  EXPECT_EQ(runs::read_summary(run).value("periods", 0L), 12);
+}
