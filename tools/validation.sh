@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/VALIDATION.md from scratch: (1) the simulator runs of the bundled S2 (the paper's regime,
-# docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and six held-out ones,
-# each of 10^5 T (~2-3 min each, ~15 min for all on 2 cores with -j2; extended if shorter); (2) the calibration of the
+# docs/REGIME.md): two training scenes (A = 0.062 and 0.055) and seventeen held-out ones,
+# each of 10^5 T (~2-4 min each, ~30 min for all on 2 cores with -j2; extended if shorter); (2) the calibration of the
 # lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
 # run's scene, predicted and compared (docs/validation/validation.csv).  Bursts are measured as the
 # scenes' [analysis] says (against the heavy fixed point's vertical energy).
@@ -30,6 +30,15 @@ runs=(
   "held_062_h170 models/S2_A0.062.toml --set box.height=1.70"
   "held_062_box40 models/S2_A0.062.toml --set box.length_x=40 --set box.length_y=40 --set species.light.count=427 --set species.heavy.count=250"
   "held_062_betaL01 models/S2_A0.062.toml --set species.light.tangential_restitution=-0.1"
+  # held out: where between L_z = 1.78 and 1.70 the frozen spells set in (and 1.70 again with
+  # another seed), and the mass ratio on both sides of 7.8
+  "held_062_h176 models/S2_A0.062.toml --set box.height=1.76"
+  "held_062_h174 models/S2_A0.062.toml --set box.height=1.74"
+  "held_062_h172 models/S2_A0.062.toml --set box.height=1.72"
+  "held_062_h170_seed2 models/S2_A0.062.toml --set box.height=1.70 --set simulation.seed=2"
+  "held_062_mass4 models/S2_A0.062.toml --set species.heavy.mass=4.0"
+  "held_062_mass6 models/S2_A0.062.toml --set species.heavy.mass=6.0"
+  "held_062_mass10 models/S2_A0.062.toml --set species.heavy.mass=10.0"
 )
 one() {
   set -- $1
@@ -54,7 +63,10 @@ printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -I{} bash -c 'one "$@"' _ {}
 # Each lattice run is 10^5 T, as `predict` runs it: the lattice's statistics drift with the run
 # length (docs/lattice.md).
 rm -rf runs/validation/calibration
-"$sb" calibrate models/S2_A0.062.toml \
+# The fit starts from fixed round values, not from the bundled scene's [lattice] (which holds the
+# last fit's results), so that a rerun gives the same numbers bit for bit.
+"$sb" calibrate models/S2_A0.062.toml --set lattice.light_trigger=1e-3 --set lattice.compaction_threshold=0.9 \
+  --set lattice.expansion=0.45 --set lattice.excitation_share=0.3 \
   --against runs/validation/train_062 runs/validation/train_055 --skip 2000 --periods 100000 --evaluations 200 \
   --statistics mean_period cv mean_peak delta_jump \
   --free light_trigger=1e-5:0.1:log --free compaction_threshold=0.5:0.999 --free expansion=0.02:0.9 \
@@ -64,6 +76,9 @@ cp runs/validation/calibration/calibration.json docs/validation/calibration.json
 against=(runs/validation/train_062 runs/validation/train_055 runs/validation/held_058 runs/validation/held_066
          runs/validation/held_062_flat runs/validation/held_062_betaH06 runs/validation/held_062_bowl006
          runs/validation/held_062_light200 runs/validation/held_062_mass5 runs/validation/held_062_h170
-         runs/validation/held_062_box40 runs/validation/held_062_betaL01)
+         runs/validation/held_062_box40 runs/validation/held_062_betaL01
+         runs/validation/held_062_h176 runs/validation/held_062_h174 runs/validation/held_062_h172
+         runs/validation/held_062_h170_seed2 runs/validation/held_062_mass4 runs/validation/held_062_mass6
+         runs/validation/held_062_mass10)
 "$sb" validate runs/validation/calibration/scene.toml --skip 2000 --against "${against[@]}" --out docs/validation/validation.csv \
   --write-scene docs/validation/validated_scene.toml --force | tee docs/validation/validation.txt

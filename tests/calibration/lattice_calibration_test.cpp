@@ -177,5 +177,97 @@ TEST(PredictionDomain, AValidationsRangesAndTheScenesOutsideThem) {
   EXPECT_TRUE(named);
   // No recorded domain: nothing to be outside of.
   out.lattice->domain.clear();
+  out.lattice->domain_settings.clear();
   EXPECT_TRUE(outside_domain(out).empty());
+}
+
+// A validation run's record names exactly what its scene changed; predict's neighbours of a
+// scene are the runs that changed the same number, nearest below and above (all runs at
+// those values), and nothing for a number no run changed.
+TEST(PredictionDomain, AScenesNearestValidationRunsAreThoseThatChangedTheSameNumber) {
+  const Scene calibrated = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  auto run = [&](const std::string& name, const std::vector<std::string>& set, double period_error) {
+    return validation_result(name, false, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", set), calibrated, true, true,
+                             period_error, std::nan(""));
+  };
+  const auto h170 = run("h170", {"box.height=1.70"}, -0.9), h170b = run("h170b", {"box.height=1.70", "simulation.seed=2"}, -0.8),
+             h176 = run("h176", {"box.height=1.76"}, -0.1), m5 = run("m5", {"species.heavy.mass=5"}, -0.2);
+  ASSERT_EQ(h170.changed.size(), 1u);  // the seed is not physics
+  EXPECT_EQ(h170.changed[0].key, "box.height");
+  EXPECT_EQ(h170.changed[0].value, 1.70);
+  EXPECT_EQ(h170.changed[0].reference, 1.78);
+  EXPECT_EQ(h170b.changed, h170.changed);
+  EXPECT_FALSE(h170.cv_error.has_value());  // NaN: not recorded
+  EXPECT_TRUE(run("same", {}, 0.0).changed.empty());
+
+  Scene scene = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.height=1.72", "drive.amplitude=0.06"});
+  scene.lattice->validation_runs = {h170, h176, m5, h170b};
+  const auto near = nearest_validation(scene);
+  ASSERT_EQ(near.size(), 1u);  // amplitude: no run changed it, so no neighbour is claimed
+  EXPECT_EQ(near[0].key, "box.height");
+  EXPECT_EQ(near[0].value, 1.72);
+  EXPECT_EQ(near[0].reference, 1.78);
+  ASSERT_EQ(near[0].nearest.size(), 3u);  // both runs at 1.70 below, the one at 1.76 above
+  EXPECT_EQ(near[0].nearest[0].run, "h170");
+  EXPECT_EQ(near[0].nearest[1].run, "h176");
+  EXPECT_EQ(near[0].nearest[2].run, "h170b");
+  EXPECT_EQ(near[0].nearest_value[1], 1.76);
+  // At a run's value: that run only; the calibrated scene itself: nothing to say.
+  scene = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.mass=5"});
+  scene.lattice->validation_runs = {h170, m5};
+  ASSERT_EQ(nearest_validation(scene).size(), 1u);
+  EXPECT_EQ(nearest_validation(scene)[0].nearest.size(), 1u);
+  Scene same = calibrated;
+  same.lattice->validation_runs = {h170, m5};
+  EXPECT_TRUE(nearest_validation(same).empty());
+  // The calibrated scene's own run lies at its value of every number.
+  const auto itself = validation_result("itself", true, calibrated, calibrated, true, true, -0.02, 0.1);
+  scene = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.mass=6.5"});
+  scene.lattice->validation_runs = {itself, m5};
+  ASSERT_EQ(nearest_validation(scene).size(), 1u);
+  ASSERT_EQ(nearest_validation(scene)[0].nearest.size(), 2u);
+  EXPECT_EQ(nearest_validation(scene)[0].nearest_value, (std::vector<double>{7.8, 5.0}));
+}
+
+// A setting that is not a number (the bottom's shape): recorded as such, the run that had the
+// scene's value is its neighbour, and a value no run had lies outside the validated domain.
+TEST(PredictionDomain, SettingsAreRecordedMatchedAndOutsideWhenNoRunHadThem) {
+  const Scene calibrated = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const auto flat = validation_result("flat", false, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.bottom=flat"}),
+                                      calibrated, false, false, std::nan(""), std::nan(""));
+  EXPECT_TRUE(flat.changed.empty());
+  ASSERT_EQ(flat.changed_settings.size(), 1u);
+  EXPECT_EQ(flat.changed_settings[0].key, "box.bottom");
+  EXPECT_EQ(flat.changed_settings[0].value, "flat");
+  EXPECT_EQ(flat.changed_settings[0].reference, "bowl");
+  Scene scene = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.bottom=flat"});
+  scene.lattice->validation_runs = {flat};
+  const auto near = nearest_validation(scene);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_TRUE(near[0].setting);
+  EXPECT_EQ(near[0].value_text, "flat");
+  ASSERT_EQ(near[0].nearest.size(), 1u);
+  EXPECT_EQ(near[0].nearest[0].run, "flat");
+  // The domain records each setting's validated values; another value is outside, named.
+  const auto values = validated_settings({calibrated, scene});
+  auto values_of = [&](const std::string& key) {
+    for (const auto& v : values)
+      if (v.key == key) return v.values;
+    return std::vector<std::string>{};
+  };
+  EXPECT_EQ(values_of("box.bottom"), (std::vector<std::string>{"bowl", "flat"}));
+  EXPECT_EQ(values_of("drive.waveform"), (std::vector<std::string>{"biparabolic"}));
+  scene.lattice->domain = validated_domain({calibrated, scene});
+  scene.lattice->domain_settings = values;
+  EXPECT_TRUE(outside_domain(scene).empty());
+  Scene sine = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"drive.waveform=sine"});
+  sine.lattice->domain = scene.lattice->domain;
+  sine.lattice->domain_settings = values;
+  const auto d = outside_domain(sine);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].key, "drive.waveform");
+  EXPECT_EQ(d[0].setting, "sine");
+  EXPECT_TRUE(d[0].unvalidated);
+  // Written and read back.
+  EXPECT_EQ(parse_scene(to_toml(sine), "again.toml"), sine);
 }

@@ -198,6 +198,44 @@ TEST(Scene, DerivedLatticeKeysAndTheValidatedDomainAreValidated) {
   EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
 }
 
+TEST(Scene, ValidationRecordsAreReadCheckedAndWrittenBack) {
+  auto message = [](const std::string& lines) { return rejection(minimal + "[lattice]\n" + lines + "\n"); };
+  EXPECT_NE(message("[[lattice.validation]]\nrun = \"r\"\nchanged = { \"box.height\" = 1.7 }")
+                .find("lattice.validation[0].changed.\"box.height\" = 1.7: expected [value, calibrated value], two finite numbers"),
+            std::string::npos);
+  EXPECT_NE(message("[[lattice.validation]]\nchanged = {}").find("lattice.validation[0].run is missing"), std::string::npos);
+  EXPECT_NE(message("[[lattice.validation]]\nrun = \"r\"\nperiod_error = -2")
+                .find("lattice.validation[0].period_error = -2: expected lattice.validation[0].period_error > -1"),
+            std::string::npos);
+  EXPECT_NE(message("[[lattice.validation]]\nrun = \"r\"\nmodel_burst = true").find("no such key (did you mean model_bursts?)"),
+            std::string::npos);
+  EXPECT_NE(message("validation = 3").find("lattice.validation = 3: expected [[lattice.validation]] tables"), std::string::npos);
+  EXPECT_NE(message("[[lattice.validation]]\nrun = \"r\"\nchanged_settings = { \"box.bottom\" = [\"flat\", 2] }")
+                .find("lattice.validation[0].changed_settings.\"box.bottom\" = [...]: expected [value, calibrated value], two strings"),
+            std::string::npos);
+  const Scene s = parse_scene(minimal + "[lattice]\n[[lattice.validation]]\nrun = \"runs/a\"\ntraining = true\n"
+                                        "changed = { \"box.height\" = [1.7, 1.78], \"species.heavy.mass\" = [5, 7.8] }\n"
+                                        "simulator_bursts = true\nmodel_bursts = true\nperiod_error = -0.92\n"
+                                        "[[lattice.validation]]\nrun = \"runs/b\"\nchanged = {}\n"
+                                        "changed_settings = { \"box.bottom\" = [\"flat\", \"bowl\"] }\n",
+                              "v.toml");
+  ASSERT_EQ(s.lattice->validation_runs.size(), 2u);
+  const auto& r = s.lattice->validation_runs[0];
+  EXPECT_EQ(r.run, "runs/a");
+  EXPECT_TRUE(r.training);
+  ASSERT_EQ(r.changed.size(), 2u);
+  EXPECT_EQ(r.changed[1].key, "species.heavy.mass");
+  EXPECT_EQ(r.changed[1].value, 5.0);
+  EXPECT_EQ(r.changed[1].reference, 7.8);
+  EXPECT_EQ(r.period_error, -0.92);
+  EXPECT_FALSE(r.cv_error.has_value());
+  EXPECT_FALSE(s.lattice->validation_runs[1].simulator_bursts);
+  ASSERT_EQ(s.lattice->validation_runs[1].changed_settings.size(), 1u);
+  EXPECT_EQ(s.lattice->validation_runs[1].changed_settings[0].value, "flat");
+  EXPECT_EQ(s.lattice->validation_runs[1].changed_settings[0].reference, "bowl");
+  EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
+}
+
 TEST(Scene, PhysicsNumbersNameEveryNumberOfThePhysicsByDottedKey) {
   const Scene s = load_scene(models + "/S2_A0.062.toml");
   const auto numbers = physics_numbers(s);
@@ -220,6 +258,30 @@ TEST(Scene, PhysicsNumbersNameEveryNumberOfThePhysicsByDottedKey) {
     EXPECT_NE(k.rfind("simulation.", 0), 0u) << k;
     EXPECT_NE(k.rfind("analysis.", 0), 0u) << k;
   }
+}
+
+TEST(Scene, PhysicsSettingsNameTheChoicesOfThePhysicsButNotTheSpeciesNames) {
+  const Scene s = load_scene(models + "/S2_A0.062.toml");
+  const auto settings = physics_settings(s);
+  auto value = [&](const std::string& key) {
+    for (const auto& [k, v] : settings)
+      if (k == key) return v;
+    return std::string("(absent)");
+  };
+  EXPECT_EQ(value("box.bottom"), "bowl");
+  EXPECT_EQ(value("box.boundaries"), "walls");
+  EXPECT_EQ(value("drive.waveform"), "biparabolic");
+  EXPECT_EQ(value("drive.gravity"), "true");
+  EXPECT_EQ(value("collapse.model"), "tc");
+  EXPECT_EQ(value("pairs.mixing"), "arithmetic");
+  EXPECT_EQ(value("species.heavy.name"), "(absent)");
+  EXPECT_EQ(value("species.heavy.role"), "(absent)");
+  for (const auto& [k, v] : physics_numbers(s)) EXPECT_EQ(value(k), "(absent)") << k;  // numbers are not settings
+  const Scene renamed = load_scene(models + "/S2_A0.062.toml", {"species.heavy.name=\"steel\"", "box.bottom=flat"});
+  const auto other = physics_settings(renamed);
+  ASSERT_EQ(other.size(), settings.size());
+  for (std::size_t k = 0; k < other.size(); ++k)
+    EXPECT_EQ(other[k].second == settings[k].second, other[k].first != "box.bottom") << other[k].first;
 }
 
 TEST(Scene, SectionsATierDoesNotUseStayOut) {

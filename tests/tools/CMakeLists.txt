@@ -260,14 +260,25 @@ shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STD
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 32%, CV \\+- 46%.*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 50%, CV \\+- 63%.*Answered in [0-9.]+ s")
 # Outside the validated domain it says so first, by how much, and prints no held-out error bars.
 shallowbox_cli_test(predict_outside_the_validated_domain_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5
   --set species.heavy.restitution=0.9 --replicates 2 --periods 20000
-  STDOUT "^[^\n]*S2_A0.062.toml\nOUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n  box.height = 1.5: 11.8% below the validated 1.7 to 1.78\n  species.heavy.restitution = 0.9: 4.3% below the validated 0.94 \\(never varied\\)\nFixed points.*yes: mean period [0-9]+ T.*expected model error: unknown: the scene lies outside the validated domain")
+  STDOUT "^[^\n]*S2_A0.062.toml\nOUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n  box.height = 1.5: 11.8% below the validated 1.7 to 1.78\n  species.heavy.restitution = 0.9: 4.3% below the validated 0.94 \\(never varied\\)\nNEAR WHERE THE MODEL FAILS: box.height = 1.5; [^\n]*\nFixed points.*yes: mean period [0-9]+ T.*expected model error: unknown: the scene lies outside the validated domain")
 shallowbox_cli_test(predict_json_lists_the_domain_departures 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5 --json
   --replicates 2 --periods 20000
   STDOUT "\"domain\": {\n *\"inside\": false,\n *\"outside\": \\[\n *{\n *\"key\": \"box.height\",\n *\"validated\": \\[\n *1.7,\n *1.78\n *\\],\n *\"value\": 1.5")
+# Near validation runs where the model missed, it says so first, and lists what the validation
+# measured nearest the scene (from the scene's [[lattice.validation]] records).
+shallowbox_cli_test(predict_near_where_the_model_fails_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.73
+  --replicates 2 --periods 20000
+  STDOUT "^[^\n]*S2_A0.062.toml\nNEAR WHERE THE MODEL FAILS: box.height = 1.73; the validation runs nearest it, at 1.74 \\(period -86%\\), 1.72 \\(period -92%\\).*What the validation measured nearest this scene.*\n  box.height = 1.73 \\(calibrated scene: 1.78\\): at 1.74: period -86%, CV -93%; at 1.72: period -92%, CV -96%\n")
+shallowbox_cli_test(predict_lists_the_training_run_nearest_a_scene 0 ARGS predict ${m}/S2_A0.062.toml --set species.heavy.mass=6.5
+  --replicates 2 --periods 20000
+  STDOUT "species.heavy.mass = 6.5 \\(calibrated scene: 7.8\\): at 7.8: period -2.2%, CV -28% \\(training\\); at 6: period -9.5%")
+shallowbox_cli_test(predict_names_a_setting_never_validated 0 ARGS predict ${m}/S2_A0.062.toml --set drive.waveform=sine
+  --replicates 2 --periods 20000
+  STDOUT "OUTSIDE THE VALIDATED DOMAIN[^\n]*\n  drive.waveform = \"sine\": never validated\n")
 # A flat bottom: the derived model has nothing to recompact the cluster, and says so.
 shallowbox_cli_test(predict_flat_bottom_says_bursts_do_not_recur 0 ARGS predict ${m}/S2_A0.062.toml --set box.bottom=flat
   --replicates 2 --periods 20000
@@ -275,7 +286,7 @@ shallowbox_cli_test(predict_flat_bottom_says_bursts_do_not_recur 0 ARGS predict 
 shallowbox_cli_test(check_refuses_a_trigger_given_twice 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set lattice.edge_trigger=1e-3
   STDERR "lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.46,\n *\"mean_period\": 0.32,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.629,\n *\"mean_period\": 0.501,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")

@@ -18,6 +18,14 @@ namespace {
 namespace fs = std::filesystem;
 
 
+// A relative error as "+16%" or "-92%" (2 significant digits), "-" when not recorded.
+std::string signed_percent(const std::optional<double>& e) {
+  if (!e) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.2g%%", 100 * *e);
+  return b;
+}
+
 double largest_modulus(const std::array<std::complex<double>, 2>& z) { return std::max(std::abs(z[0]), std::abs(z[1])); }
 
 // x rounded to its error: the error's leading digit sets the last one kept, with 2 to 3
@@ -120,10 +128,30 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       nlohmann::json domain = {{"recorded", !ls.domain.empty()}, {"inside", !ls.domain.empty() && outside.empty()}};
       nlohmann::json departures = nlohmann::json::array();
       for (const auto& d : outside)
-        departures.push_back(d.unvalidated ? nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", nullptr}}
-                                           : nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", {d.min, d.max}}});
+        departures.push_back(!d.setting.empty() ? nlohmann::json{{"key", d.key}, {"value", d.setting}, {"validated", nullptr}}
+                             : d.unvalidated    ? nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", nullptr}}
+                                                : nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", {d.min, d.max}}});
       domain["outside"] = departures;
       out["domain"] = domain;
+      // What the validation found nearest this scene, key by key.
+      const std::vector<calibration::NearbyValidation> nearby = calibration::nearest_validation(scene);
+      nlohmann::json near = nlohmann::json::array();
+      for (const auto& n : nearby) {
+        nlohmann::json list = nlohmann::json::array();
+        for (std::size_t k = 0; k < n.nearest.size(); ++k) {
+          const auto& r = n.nearest[k];
+          list.push_back({{"run", r.run}, {"training", r.training},
+                          {"value", n.setting ? nlohmann::json(n.value_text) : nlohmann::json(n.nearest_value[k])},
+                          {"simulator_bursts", r.simulator_bursts}, {"model_bursts", r.model_bursts},
+                          {"period_error", r.period_error ? nlohmann::json(*r.period_error) : nlohmann::json(nullptr)},
+                          {"cv_error", r.cv_error ? nlohmann::json(*r.cv_error) : nlohmann::json(nullptr)}});
+        }
+        near.push_back({{"key", n.key},
+                        {"value", n.setting ? nlohmann::json(n.value_text) : nlohmann::json(n.value)},
+                        {"calibrated_value", n.setting ? nlohmann::json(n.reference_text) : nlohmann::json(n.reference)},
+                        {"nearest_runs", list}});
+      }
+      out["nearest_validation"] = near;
       const bool errors_apply = !ls.domain.empty() && outside.empty();
       if (scene.heavy_species() < 0) {
         b = {{"occur", nullptr}, {"tier", "none"}, {"note", "the scene has no heavy species: no cluster to burst"}};
@@ -195,7 +223,8 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         std::printf("OUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n");
         for (const auto& d : outside) {
           if (d.unvalidated) {
-            std::printf("  %s = %s: never validated\n", d.key.c_str(), number_text(d.value).c_str());
+            std::printf("  %s = %s: never validated\n", d.key.c_str(),
+                        d.setting.empty() ? number_text(d.value).c_str() : ("\"" + d.setting + "\"").c_str());
             continue;
           }
           const double edge = d.value < d.min ? d.min : d.max, by = edge != 0 ? (d.value - edge) / std::abs(edge) : 0.0;
@@ -203,6 +232,23 @@ void register_predict(CLI::App& app, CommandRunner& run) {
                       number_text(std::round(std::abs(by) * 1000) / 10).c_str(), d.value < d.min ? "below" : "above",
                       number_text(d.min).c_str(), d.min == d.max ? " (never varied)" : (" to " + number_text(d.max)).c_str());
         }
+      }
+      // Said first, like the domain: where the validation runs nearest this scene show the model
+      // missing by more than 25 % on the period, or wrong about whether bursts come.
+      for (const auto& n : nearby) {
+        std::string missed;
+        for (std::size_t k = 0; k < n.nearest.size(); ++k) {
+          const auto& r = n.nearest[k];
+          const bool wrong = r.simulator_bursts != r.model_bursts || (r.period_error && std::abs(*r.period_error) > 0.25);
+          if (wrong)
+            missed += (missed.empty() ? "" : ", ") + (n.setting ? n.value_text : number_text(n.nearest_value[k])) + " (" +
+                      (r.simulator_bursts != r.model_bursts ? std::string("occurrence wrong") : "period " + signed_percent(r.period_error)) +
+                      ")";
+        }
+        if (!missed.empty())
+          std::printf("NEAR WHERE THE MODEL FAILS: %s = %s; the validation runs nearest it, at %s, show the model missing the "
+                      "simulator by more than 25%% (listed at the end)\n",
+                      n.key.c_str(), (n.setting ? n.value_text : number_text(n.value)).c_str(), missed.c_str());
       }
       std::printf("Fixed points (%s):\n", fps.empty() ? "-" : fps.front()["tier"].get<std::string>().c_str());
       for (const auto& f : fps) {
@@ -241,6 +287,29 @@ void register_predict(CLI::App& app, CommandRunner& run) {
                       b["psd_peak_q"].get<double>());
       } else {
         std::printf("  %s%s\n", b["occur"].is_boolean() ? "no: " : "", b["note"].get<std::string>().c_str());
+      }
+      if (!nearby.empty()) {
+        std::printf("What the validation measured nearest this scene (errors: (model - simulator) / simulator):\n");
+        for (const auto& n : nearby) {
+          if (n.setting)
+            std::printf("  %s = \"%s\" (calibrated scene: \"%s\"):", n.key.c_str(), n.value_text.c_str(), n.reference_text.c_str());
+          else
+            std::printf("  %s = %s (calibrated scene: %s):", n.key.c_str(), number_text(n.value).c_str(), number_text(n.reference).c_str());
+          if (n.nearest.empty()) std::printf(" no validation run had this value");
+          for (std::size_t k = 0; k < n.nearest.size(); ++k) {
+            const auto& r = n.nearest[k];
+            std::string found;
+            if (r.simulator_bursts != r.model_bursts)
+              found = r.simulator_bursts ? "the simulator bursts, the model does not" : "the model bursts, the simulator does not";
+            else if (!r.simulator_bursts)
+              found = "neither bursts (right)";
+            else
+              found = "period " + signed_percent(r.period_error) + ", CV " + signed_percent(r.cv_error);
+            std::printf("%s at %s: %s%s", k ? ";" : "", n.setting ? ("\"" + n.value_text + "\"").c_str() : number_text(n.nearest_value[k]).c_str(),
+                        found.c_str(), r.training ? " (training)" : "");
+          }
+          std::printf("\n");
+        }
       }
       std::printf("Answered in %.2f s.\n", out["wall_seconds"].get<double>());
       return exit_ok;

@@ -29,8 +29,10 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       "[T] and CV with standard errors from both, relative errors, wall times [s] and the speed-up.\n"
       "Prints a table and the RMS relative errors over the held-out runs where both burst.\n"
       "--write-scene FILE: CALIBRATED with those errors as [lattice] expected_period_error /\n"
-      "expected_cv_error and [lattice.domain] (every physics number's range over the runs'\n"
-      "scenes), the file 'shallowbox predict' reads to say where its error bars hold.");
+      "expected_cv_error, [lattice.domain] (every physics number's range over the runs'\n"
+      "scenes) and one [[lattice.validation]] record per run (what its scene changed from\n"
+      "CALIBRATED and the errors found there): the file 'shallowbox predict' reads to say where\n"
+      "its error bars hold and what the validation found nearest a scene.");
   struct Args {
     std::string calibrated, out, write_scene;
     std::vector<std::string> against;
@@ -55,6 +57,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       if (!a->write_scene.empty()) check_output_file(a->write_scene, ".toml", a->force);
       std::vector<Scene> run_scenes;
+      std::vector<LatticeSettings::ValidationResult> records;
       const Scene calibrated = load_scene(a->calibrated);
       if (!calibrated.lattice) throw BadInput(a->calibrated + ": no [lattice] section: not a calibrated scene");
       const calibration::BurstStatisticsOptions so = calibration::burst_statistics_options(calibrated);
@@ -88,6 +91,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
         const double ep = sim_bursts && p.occur ? (p.value[0] - sv[0]) / sv[0] : std::nan("");
         const double ec = sim_bursts && p.occur && std::isfinite(p.value[1]) ? (p.value[1] - sv[1]) / sv[1] : std::nan("");
         agree += sim_bursts == p.occur;
+        records.push_back(calibration::validation_result(dir, training, r.scene, calibrated, sim_bursts, p.occur, ep, ec));
         if (!training && std::isfinite(ep) && std::isfinite(ec)) sum_p += ep * ep, sum_c += ec * ec, ++n_both;
         // Time to answer: the simulator's run against the lattice's (which simulates at least as many periods).
         const double speedup = p.wall_seconds > 0 && r.wall_seconds > 0 ? r.wall_seconds / p.wall_seconds : std::nan("");
@@ -121,6 +125,8 @@ void register_validate(CLI::App& app, CommandRunner& run) {
         validated.lattice->expected_period_error = rms_p;
         validated.lattice->expected_cv_error = rms_c;
         validated.lattice->domain = calibration::validated_domain(run_scenes);
+        validated.lattice->domain_settings = calibration::validated_settings(run_scenes);
+        validated.lattice->validation_runs = records;
         write_file_atomically(a->write_scene, "# shallowbox validate " + a->calibrated + ": the calibrated scene with its held-out errors\n"
                                               "# and the domain they were measured on\n" + to_toml(validated));
       }

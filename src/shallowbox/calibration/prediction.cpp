@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <optional>
 
 #include "shallowbox/lattice/lattice_scene.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
@@ -118,21 +120,133 @@ std::vector<LatticeSettings::DomainRange> validated_domain(const std::vector<Sce
       if (it == out.end()) out.push_back({key, value, value});
       else it->min = std::min(it->min, value), it->max = std::max(it->max, value);
     }
+  // In key order, as a scene file reads them back ([lattice.domain] is a TOML table).
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+  return out;
+}
+
+namespace {
+// The calibrated scene's settings as the records give them (each change's reference).
+std::map<std::string, std::string> reference_settings(const std::vector<LatticeSettings::ValidationResult>& runs) {
+  std::map<std::string, std::string> out;
+  for (const auto& r : runs)
+    for (const auto& c : r.changed_settings) out.emplace(c.key, c.reference);
+  return out;
+}
+}  // namespace
+
+std::vector<LatticeSettings::DomainValues> validated_settings(const std::vector<Scene>& scenes) {
+  std::vector<LatticeSettings::DomainValues> out;
+  for (const Scene& s : scenes)
+    for (const auto& [key, value] : physics_settings(s)) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const auto& r) { return r.key == key; });
+      if (it == out.end()) out.push_back({key, {value}});
+      else if (std::find(it->values.begin(), it->values.end(), value) == it->values.end()) it->values.push_back(value);
+    }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
   return out;
 }
 
 std::vector<DomainDeparture> outside_domain(const Scene& scene) {
   std::vector<DomainDeparture> out;
-  if (!scene.lattice || scene.lattice->domain.empty()) return out;
+  if (!scene.lattice || (scene.lattice->domain.empty() && scene.lattice->domain_settings.empty())) return out;
   const auto& domain = scene.lattice->domain;
   for (const auto& [key, value] : physics_numbers(scene)) {
     auto it = std::find_if(domain.begin(), domain.end(), [&](const auto& r) { return r.key == key; });
     if (it == domain.end()) {
-      out.push_back({key, value, value, value, true});
+      out.push_back({key, value, value, value, true, {}});
       continue;
     }
     const double slack = 1e-9 * std::max(std::abs(it->min), std::abs(it->max));
-    if (value < it->min - slack || value > it->max + slack) out.push_back({key, value, it->min, it->max, false});
+    if (value < it->min - slack || value > it->max + slack) out.push_back({key, value, it->min, it->max, false, {}});
+  }
+  // Settings, when the domain records them: a value no validation scene had.
+  const auto& settings = scene.lattice->domain_settings;
+  if (settings.empty()) return out;
+  for (const auto& [key, value] : physics_settings(scene)) {
+    auto it = std::find_if(settings.begin(), settings.end(), [&](const auto& s) { return s.key == key; });
+    if (it == settings.end() || std::find(it->values.begin(), it->values.end(), value) == it->values.end())
+      out.push_back({key, 0, 0, 0, true, value});
+  }
+  return out;
+}
+
+LatticeSettings::ValidationResult validation_result(const std::string& run, bool training, const Scene& run_scene,
+                                                    const Scene& calibrated, bool simulator_bursts, bool model_bursts,
+                                                    double period_error, double cv_error) {
+  LatticeSettings::ValidationResult r;
+  r.run = run;
+  r.training = training;
+  r.simulator_bursts = simulator_bursts;
+  r.model_bursts = model_bursts;
+  if (std::isfinite(period_error)) r.period_error = period_error;
+  if (std::isfinite(cv_error)) r.cv_error = cv_error;
+  const auto reference = physics_numbers(calibrated);
+  for (const auto& [key, value] : physics_numbers(run_scene)) {
+    auto it = std::find_if(reference.begin(), reference.end(), [&](const auto& p) { return p.first == key; });
+    const double ref = it == reference.end() ? std::nan("") : it->second;
+    if (!(std::abs(value - ref) <= 1e-12 * std::max(std::abs(value), std::abs(ref)))) r.changed.push_back({key, value, ref});
+  }
+  const auto reference_text = physics_settings(calibrated);
+  for (const auto& [key, value] : physics_settings(run_scene)) {
+    auto it = std::find_if(reference_text.begin(), reference_text.end(), [&](const auto& p) { return p.first == key; });
+    if (it == reference_text.end() || it->second != value) r.changed_settings.push_back({key, value, it == reference_text.end() ? "" : it->second});
+  }
+  return r;
+}
+
+std::vector<NearbyValidation> nearest_validation(const Scene& scene) {
+  std::vector<NearbyValidation> out;
+  if (!scene.lattice) return out;
+  const auto& runs = scene.lattice->validation_runs;
+  std::vector<std::pair<std::string, double>> reference;  // the calibrated scene's values, as the records give them
+  for (const auto& r : runs)
+    for (const auto& c : r.changed)
+      if (std::isfinite(c.reference) &&
+          std::none_of(reference.begin(), reference.end(), [&](const auto& p) { return p.first == c.key; }))
+        reference.emplace_back(c.key, c.reference);
+  const auto numbers = physics_numbers(scene);
+  for (const auto& [key, ref] : reference) {
+    auto it = std::find_if(numbers.begin(), numbers.end(), [&](const auto& p) { return p.first == key; });
+    if (it == numbers.end()) continue;
+    const double value = it->second;
+    const double slack = 1e-9 * std::max(std::abs(value), std::abs(ref));
+    if (std::abs(value - ref) <= slack) continue;
+    NearbyValidation n{key, value, ref, {}, {}, false, {}, {}};
+    // Each run's value of `key`: the one it changed it to, or the calibrated scene's for a run of
+    // that scene itself (nothing changed); runs that changed other numbers only are not on this line.
+    auto value_of = [&](const LatticeSettings::ValidationResult& r) -> std::optional<double> {
+      if (r.changed.empty() && r.changed_settings.empty()) return ref;
+      for (const auto& c : r.changed)
+        if (c.key == key) return c.value;
+      return std::nullopt;
+    };
+    // The nearest values at or below and at or above this one, then every run at either.
+    std::optional<double> below, above;
+    for (const auto& r : runs)
+      if (const auto v = value_of(r)) {
+        if (*v <= value + slack && (!below || *v > *below)) below = *v;
+        if (*v >= value - slack && (!above || *v < *above)) above = *v;
+      }
+    for (const auto& r : runs)
+      if (const auto v = value_of(r); v && ((below && *v == *below) || (above && *v == *above)))
+        n.nearest.push_back(r), n.nearest_value.push_back(*v);
+    out.push_back(std::move(n));
+  }
+  // Settings this scene changed: the runs that had the same value.
+  for (const auto& [key, ref] : reference_settings(runs)) {
+    const auto settings = physics_settings(scene);
+    auto it = std::find_if(settings.begin(), settings.end(), [&](const auto& p) { return p.first == key; });
+    if (it == settings.end() || it->second == ref) continue;
+    NearbyValidation n;
+    n.key = key;
+    n.setting = true;
+    n.value_text = it->second;
+    n.reference_text = ref;
+    for (const auto& r : runs)
+      for (const auto& c : r.changed_settings)
+        if (c.key == key && c.value == it->second) n.nearest.push_back(r);
+    out.push_back(std::move(n));
   }
   return out;
 }

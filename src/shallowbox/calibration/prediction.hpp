@@ -46,14 +46,41 @@ Scene with_calibration(const Scene& target, const Scene& calibrated);
 // The applicability domain of a validation: for every physics number (core's
 // physics_numbers) of `scenes` its [min, max] over them.
 std::vector<LatticeSettings::DomainRange> validated_domain(const std::vector<Scene>& scenes);
+// ... and every setting's values over them (physics_settings), in the order first seen.
+std::vector<LatticeSettings::DomainValues> validated_settings(const std::vector<Scene>& scenes);
 // Where `scene` lies outside its [lattice.domain]: each key whose value is outside the range
-// (relative slack 1e-9), and each physics number the domain does not name (never varied,
-// never validated).  Empty when inside or when no domain is recorded.
+// (relative slack 1e-9), each physics number the domain does not name (never varied, never
+// validated), and each setting (physics_settings) whose value no validation scene had (when
+// the domain records settings).  Empty when inside or when no domain is recorded.
 struct DomainDeparture {
   std::string key;
   double value = 0, min = 0, max = 0;
   bool unvalidated = false;  // the key is not in the domain at all
+  std::string setting;       // a setting (physics_settings) whose value no validation run had; then `value` is unused
 };
 std::vector<DomainDeparture> outside_domain(const Scene& scene);
+
+// A validation run's record for [[lattice.validation]]: the physics numbers (core's
+// physics_numbers, species by role) `run_scene` changes from `calibrated`, and what was found
+// there.  Errors are NaN (not recorded) unless both tiers burst.
+LatticeSettings::ValidationResult validation_result(const std::string& run, bool training, const Scene& run_scene,
+                                                    const Scene& calibrated, bool simulator_bursts, bool model_bursts,
+                                                    double period_error, double cv_error);
+// For each physics number in which `scene` differs from the calibrated scene (as its
+// [[lattice.validation]] records give that scene's values), the validation runs that changed
+// the same number and lie nearest `scene`'s value: the nearest at or below it and the nearest
+// at or above it (one when a run had exactly this value).  A run of the calibrated scene
+// itself (nothing changed) lies at the calibrated value of every number.  Empty without records.
+struct NearbyValidation {
+  std::string key;
+  double value = 0, reference = 0;  // this scene's value and the calibrated scene's
+  std::vector<LatticeSettings::ValidationResult> nearest;
+  std::vector<double> nearest_value;  // each nearest run's value of `key`
+  // For a setting that is not a number (physics_settings: box.bottom, drive.waveform, ...):
+  // the runs that had this scene's value, and the values as text.
+  bool setting = false;
+  std::string value_text, reference_text;
+};
+std::vector<NearbyValidation> nearest_validation(const Scene& scene);
 
 }  // namespace shallowbox::calibration

@@ -241,7 +241,7 @@ std::string to_toml(const Scene& s) {
     if (!l.calibration.empty()) w.key("calibration", toml_string(l.calibration));
     if (l.expected_period_error) w.key("expected_period_error", num(*l.expected_period_error), "relative");
     if (l.expected_cv_error) w.key("expected_cv_error", num(*l.expected_cv_error), "relative");
-    if (!l.domain.empty()) {
+    if (!l.domain.empty() || !l.domain_settings.empty()) {
       w.header("[lattice.domain]");
       for (const auto& range : l.domain) {
         std::string bounds = num(range.min);  // appended, not "[" + ...: g++ 12 -Wrestrict misfires on that
@@ -249,6 +249,33 @@ std::string to_toml(const Scene& s) {
         bounds.append(", ").append(num(range.max)).append("]");
         w.key(toml_string(range.key), bounds);
       }
+      for (const auto& setting : l.domain_settings) {
+        std::string values;
+        for (const auto& v : setting.values) values.append(values.empty() ? "[" : ", ").append(toml_string(v));
+        w.key(toml_string(setting.key), values.append("]"));
+      }
+    }
+    for (const auto& h : l.validation_runs) {
+      w.header("[[lattice.validation]]");
+      w.key("run", toml_string(h.run));
+      w.key("training", h.training ? "true" : "false");
+      std::string changed;  // appended piece by piece (g++ 12 -Wrestrict, as above)
+      for (const auto& change : h.changed)
+        changed.append(changed.empty() ? "{ " : ", ").append(toml_string(change.key)).append(" = [").append(num(change.value))
+            .append(", ").append(num(change.reference)).append("]");
+      changed.append(changed.empty() ? "{}" : " }");
+      w.key("changed", changed, "[value here, calibrated scene's value]");
+      if (!h.changed_settings.empty()) {
+        std::string settings;
+        for (const auto& change : h.changed_settings)
+          settings.append(settings.empty() ? "{ " : ", ").append(toml_string(change.key)).append(" = [")
+              .append(toml_string(change.value)).append(", ").append(toml_string(change.reference)).append("]");
+        w.key("changed_settings", settings.append(" }"));
+      }
+      w.key("simulator_bursts", h.simulator_bursts ? "true" : "false");
+      w.key("model_bursts", h.model_bursts ? "true" : "false");
+      if (h.period_error) w.key("period_error", num(*h.period_error), "(model - simulator) / simulator");
+      if (h.cv_error) w.key("cv_error", num(*h.cv_error), "(model - simulator) / simulator");
     }
   }
   if (s.simulation) {

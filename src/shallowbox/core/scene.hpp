@@ -151,6 +151,38 @@ struct LatticeSettings {
     bool operator==(const DomainRange&) const = default;
   };
   std::vector<DomainRange> domain;
+  // ... and each setting that is not a number (physics_settings) with the values it had there
+  // (in [lattice.domain] as a list of strings: "box.bottom" = ["bowl", "flat"]).
+  struct DomainValues {
+    std::string key;
+    std::vector<std::string> values;
+    bool operator==(const DomainValues&) const = default;
+  };
+  std::vector<DomainValues> domain_settings;
+  // What the validation measured on each of its runs ([[lattice.validation]], training and
+  // held out): the physics numbers its scene changed from the calibrated scene (dotted key,
+  // its value there, the calibrated scene's value), whether each tier's bursts recur, and the
+  // relative errors (model - simulator) / simulator of the mean period and the CV (unset
+  // unless both tiers burst).  `predict` shows a scene the runs nearest it.
+  struct ValidationResult {
+    struct Change {
+      std::string key;
+      double value = 0, reference = 0;
+      bool operator==(const Change&) const = default;
+    };
+    struct SettingChange {  // a setting that is not a number (box.bottom, drive.waveform, ...)
+      std::string key, value, reference;
+      bool operator==(const SettingChange&) const = default;
+    };
+    std::string run;
+    bool training = false;
+    std::vector<Change> changed;
+    std::vector<SettingChange> changed_settings;
+    bool simulator_bursts = false, model_bursts = false;
+    std::optional<double> period_error, cv_error;
+    bool operator==(const ValidationResult&) const = default;
+  };
+  std::vector<ValidationResult> validation_runs;
   bool operator==(const LatticeSettings&) const = default;
 };
 struct SimulationSettings {
@@ -235,6 +267,9 @@ std::string to_toml(const Scene& scene);
 // [pairs], [collapse]; not the tiers' settings) by dotted key, defaults filled in, in the
 // order to_toml writes them: what a validation's domain ([lattice.domain]) is measured in.
 std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene);
+// The same sections' other settings, as text (box.bottom = "bowl", drive.waveform, drive.gravity
+// = "true", collapse.model, pairs.mixing, ...; not the species' names and roles).
+std::vector<std::pair<std::string, std::string>> physics_settings(const Scene& scene);
 
 // Largest number of grains the box can hold: in projection two centres are at least
 // sqrt(sigma^2 - h^2) apart, and discs of that diameter pack at most hexagonally.  A

@@ -493,6 +493,64 @@ std::uint64_t read_seed(TableReader& r, std::uint64_t fallback) {
   return static_cast<std::uint64_t>(r.integer("seed", static_cast<long>(fallback), 0, "random seed"));
 }
 
+// [[lattice.validation]]: what `shallowbox validate --write-scene` measured on each run.
+void read_validation_runs(const toml::node& node, LatticeSettings& l, Errors& errors) {
+  const toml::array* arr = node.as_array();
+  if (!arr || !arr->is_array_of_tables()) {
+    errors.bad_value(node, "lattice.validation", "[[lattice.validation]] tables (written by shallowbox validate --write-scene)");
+    return;
+  }
+  auto num = [](const toml::node& n) -> std::optional<double> {
+    if (auto f = n.as_floating_point()) return std::isfinite(f->get()) ? std::optional<double>(f->get()) : std::nullopt;
+    if (auto i = n.as_integer()) return static_cast<double>(i->get());
+    return std::nullopt;
+  };
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    const toml::table& t = *(*arr)[k].as_table();
+    TableReader r(t, "lattice.validation[" + std::to_string(k) + "]", errors);
+    LatticeSettings::ValidationResult h;
+    if (auto run = r.string("run", "the validation run directory")) h.run = *run;
+    else errors.missing(t.source(), r.key_path("run"), "a string (the validation run directory)");
+    if (const toml::node* c = r.find("changed")) {
+      const toml::table* changed = c->as_table();
+      if (!changed) errors.bad_value(*c, r.key_path("changed"), "a table of dotted scene keys, each = [value, calibrated value]");
+      else
+        for (const auto& [key, v] : *changed) {
+          const toml::array* pair = v.as_array();
+          std::optional<double> value, reference;
+          if (pair && pair->size() == 2) value = num((*pair)[0]), reference = num((*pair)[1]);
+          if (!value || !reference)
+            errors.bad_value(v, r.key_path("changed") + ".\"" + std::string(key.str()) + "\"",
+                             "[value, calibrated value], two finite numbers");
+          else
+            h.changed.push_back({std::string(key.str()), *value, *reference});
+        }
+    }
+    if (const toml::node* c = r.find("changed_settings")) {
+      const toml::table* changed = c->as_table();
+      if (!changed) errors.bad_value(*c, r.key_path("changed_settings"), "a table of dotted scene keys, each = [value, calibrated value]");
+      else
+        for (const auto& [key, v] : *changed) {
+          const toml::array* pair = v.as_array();
+          if (!pair || pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string())
+            errors.bad_value(v, r.key_path("changed_settings") + ".\"" + std::string(key.str()) + "\"",
+                             "[value, calibrated value], two strings");
+          else
+            h.changed_settings.push_back(
+                {std::string(key.str()), *(*pair)[0].value<std::string>(), *(*pair)[1].value<std::string>()});
+        }
+    }
+    h.training = r.boolean("training", false);
+    h.simulator_bursts = r.boolean("simulator_bursts", false);
+    h.model_bursts = r.boolean("model_bursts", false);
+    if (r.has("period_error"))
+      h.period_error = r.number("period_error", std::nullopt, greater_than(-1.0), "relative error of the mean period");
+    if (r.has("cv_error")) h.cv_error = r.number("cv_error", std::nullopt, at_least(-1.0), "relative error of the CV");
+    r.finish();
+    l.validation_runs.push_back(std::move(h));
+  }
+}
+
 LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   TableReader r(t, "lattice", errors);
   LatticeSettings l;
@@ -531,6 +589,16 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
       for (const auto& [key, node] : *d->as_table()) {
         const std::string path = "lattice.domain.\"" + std::string(key.str()) + "\"";
         const toml::array* a = node.as_array();
+        if (a && !a->empty() && (*a)[0].is_string()) {  // a setting's validated values
+          LatticeSettings::DomainValues v{std::string(key.str()), {}};
+          for (const auto& e : *a)
+            if (e.is_string()) v.values.push_back(*e.value<std::string>());
+          if (v.values.size() != a->size())
+            errors.bad_value(node, path, "[min, max] (a number) or [\"value\", ...] (a setting), not a mixed list");
+          else
+            l.domain_settings.push_back(std::move(v));
+          continue;
+        }
         std::optional<double> lo, hi;
         if (a && a->size() == 2) {
           auto num = [](const toml::node& n) -> std::optional<double> {
@@ -547,6 +615,7 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
       }
     }
   }
+  if (const toml::node* h = r.find("validation")) read_validation_runs(*h, l, errors);
   if (r.has("relaxation_rate"))
     l.relaxation_rate = r.number("relaxation_rate", std::nullopt, fraction, "excited grains relaxing per period");
   if (r.has("excitation_energy"))
@@ -777,25 +846,45 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
   return parse_scene(text.str(), path.string(), overrides);
 }
 
-std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene) {
+namespace {
+// The resolved scene's physics sections ([box], [drive], [pairs], [collapse], [[species]] by
+// role), each key passed to `add` with its dotted prefix.
+template <class Add>
+void for_each_physics_key(const Scene& scene, Add add) {
   const std::string text = to_toml(scene);
   const toml::table doc = toml::parse(std::string_view(text), std::string_view("resolved scene"));
-  std::vector<std::pair<std::string, double>> out;
-  auto add = [&out](const std::string& prefix, const toml::table& t) {
-    for (const auto& [key, node] : t) {
-      if (auto f = node.as_floating_point()) out.emplace_back(prefix + std::string(key.str()), f->get());
-      else if (auto i = node.as_integer()) out.emplace_back(prefix + std::string(key.str()), static_cast<double>(i->get()));
-    }
+  auto all = [&add](const std::string& prefix, const toml::table& t) {
+    for (const auto& [key, node] : t) add(prefix + std::string(key.str()), node);
   };
   for (const char* section : {"box", "drive", "pairs", "collapse"})
-    if (const toml::table* t = doc[section].as_table()) add(std::string(section) + ".", *t);
+    if (const toml::table* t = doc[section].as_table()) all(std::string(section) + ".", *t);
   // Species by role (species.heavy.*, species.light.*), whatever their names; others by name.
   if (const toml::array* species = doc["species"].as_array())
     for (std::size_t k = 0; k < species->size() && k < scene.species.size(); ++k)
       if (const toml::table* t = (*species)[k].as_table()) {
         const Species& s = scene.species[k];
-        add("species." + (s.role == SpeciesRole::heavy ? std::string("heavy") : s.role == SpeciesRole::light ? std::string("light") : s.name) + ".", *t);
+        all("species." + (s.role == SpeciesRole::heavy ? std::string("heavy") : s.role == SpeciesRole::light ? std::string("light") : s.name) + ".", *t);
       }
+}
+}  // namespace
+
+std::vector<std::pair<std::string, double>> physics_numbers(const Scene& scene) {
+  std::vector<std::pair<std::string, double>> out;
+  for_each_physics_key(scene, [&out](const std::string& key, const toml::node& node) {
+    if (auto f = node.as_floating_point()) out.emplace_back(key, f->get());
+    else if (auto i = node.as_integer()) out.emplace_back(key, static_cast<double>(i->get()));
+  });
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> physics_settings(const Scene& scene) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for_each_physics_key(scene, [&out](const std::string& key, const toml::node& node) {
+    // Names are labels, not physics; the role is what the species key already says.
+    if (key.size() >= 5 && (key.ends_with(".name") || key.ends_with(".role")) && key.rfind("species.", 0) == 0) return;
+    if (auto str = node.as_string()) out.emplace_back(key, str->get());
+    else if (auto b = node.as_boolean()) out.emplace_back(key, b->get() ? "true" : "false");
+  });
   return out;
 }
 
