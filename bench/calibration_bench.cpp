@@ -49,7 +49,7 @@ BENCHMARK(BM_ObjectiveEvaluation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
 void BM_PredictBursts(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(0)));
   const Scene scene = s2();
-  for (auto _ : state) benchmark::DoNotOptimize(predict_bursts(scene).value[0]);
+  for (auto _ : state) benchmark::DoNotOptimize(predict_bursts(scene).value.mean_period());
 }
 BENCHMARK(BM_PredictBursts)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -26,27 +26,27 @@ TEST(BurstStatistics, RectangularBurstsGiveTheirPeriodSizePeakAndJump) {
   const BurstSamples s = burst_samples(e, d);
   ASSERT_EQ(s.bursts(), 5);
   const StatisticVector v = summarize(s);
-  EXPECT_DOUBLE_EQ(v[0], 200.0);                  // mean period
-  EXPECT_NEAR(v[1], 0.0, 1e-12);                  // cv: periodic
-  EXPECT_NEAR(v[2], 10 * (0.05 - 1e-3), 1e-12);   // size: integral above the baseline
-  EXPECT_NEAR(v[3], 0.0, 1e-12);                  // all the same size
-  EXPECT_DOUBLE_EQ(v[4], 0.05);                   // peak
-  EXPECT_NEAR(v[5], 0.25, 1e-12);                 // delta jump
+  EXPECT_DOUBLE_EQ(v.mean_period(), 200.0);                  // mean period
+  EXPECT_NEAR(v.cv(), 0.0, 1e-12);                  // cv: periodic
+  EXPECT_NEAR(v.mean_size(), 10 * (0.05 - 1e-3), 1e-12);   // size: integral above the baseline
+  EXPECT_NEAR(v.size_cv(), 0.0, 1e-12);                  // all the same size
+  EXPECT_DOUBLE_EQ(v.mean_peak(), 0.05);                   // peak
+  EXPECT_NEAR(v.delta_jump(), 0.25, 1e-12);                 // delta jump
 }
 
 TEST(BurstStatistics, IntervalSpreadIsTheSampleCoefficientOfVariation) {
   std::vector<double> e, d;
   series({100, 200, 400, 500, 700}, 5, 0.05, 0.1, 1000, e, d);  // intervals 100, 200, 100, 200
   const StatisticVector v = summarize(burst_samples(e, d));
-  EXPECT_DOUBLE_EQ(v[0], 150.0);
-  EXPECT_NEAR(v[1], std::sqrt(4 * 2500.0 / 3) / 150.0, 1e-12);
+  EXPECT_DOUBLE_EQ(v.mean_period(), 150.0);
+  EXPECT_NEAR(v.cv(), std::sqrt(4 * 2500.0 / 3) / 150.0, 1e-12);
 }
 
 TEST(BurstStatistics, WithoutBurstsThePeriodIsARateEstimateAndTheRestUndefined) {
   std::vector<double> e, d;
   series({}, 5, 0.05, 0.1, 1000, e, d);
   const StatisticVector v = summarize(burst_samples(e, d));
-  EXPECT_DOUBLE_EQ(v[0], 2000.0);  // 1000 / (0 + 1/2): longer than the run
+  EXPECT_DOUBLE_EQ(v.mean_period(), 2000.0);  // 1000 / (0 + 1/2): longer than the run
   for (int k = 1; k < statistic_count; ++k) EXPECT_TRUE(std::isnan(v[k])) << statistic_names[k];
 }
 
@@ -60,8 +60,8 @@ TEST(BurstStatistics, BootstrapErrorOfTheMeanPeriodIsTheStandardError) {
   ASSERT_EQ(s.intervals.size(), 40u);
   const StatisticVector se = bootstrap_errors(s, 2000);
   const double expected = 100.0 / std::sqrt(40.0);  // population sd / sqrt(n), as the bootstrap estimates
-  EXPECT_NEAR(se[0], expected, 0.1 * expected);
-  EXPECT_EQ(bootstrap_errors(s, 2000)[0], se[0]);  // fixed seed: reproducible
+  EXPECT_NEAR(se.mean_period(), expected, 0.1 * expected);
+  EXPECT_EQ(bootstrap_errors(s, 2000)[0], se.mean_period());  // fixed seed: reproducible
 }
 
 TEST(BurstStatistics, PoolingAppendsBurstsButNotIntervalsAcrossSeries) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/calibration/validation.hpp"
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/edmd/simulation.hpp"
@@ -98,4 +99,64 @@ TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
   EXPECT_NE(message([&] { calibration::load_calibration_target(quiet.run.dir, std::nullopt, 0, options); })
                 .find("calibration needs at least 3 in every run"),
             std::string::npos);
+}
+
+// The validation workflow on two real run directories (lattice runs of the bundled scene and of
+// a lower lid): one row per run, errors where both tiers burst, RMS over the held-out rows, and
+// the validated scene carrying the errors, the domain and one record per run.
+TEST(Validation, EachRunIsPredictedOnItsOwnSceneAndTheScenePicksUpTheRecords) {
+  const LatticeRun a = lattice_run("validation_a");
+  LatticeRun b{{fresh_dir("validation_b")},
+               load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.height=1.74"}), {}};
+  lattice::ChainReaction model(lattice::lattice_parameters(b.scene).parameters);
+  model.run(10000, &b.rows);
+  write_resolved_scene(b.run.dir, b.scene);
+  runs::write_observables(b.run, b.rows);
+
+  Scene calibrated = a.scene;
+  calibrated.lattice->calibration = "fitted against " + a.run.dir.string();  // names run a: training
+  calibration::ValidationOptions options;
+  options.skip = 500;
+  options.periods = 20000;
+  options.replicates = 2;
+  long reported = 0;
+  const calibration::ValidationReport report =
+      calibration::validate(calibrated, {a.run.dir.string(), b.run.dir.string()}, options, [&](long done, long total) {
+        EXPECT_EQ(total, 2);
+        reported = done;
+      });
+  EXPECT_EQ(reported, 2);
+  ASSERT_EQ(report.rows.size(), 2u);
+  EXPECT_TRUE(report.rows[0].training);
+  EXPECT_FALSE(report.rows[1].training);
+  EXPECT_EQ(report.rows[1].scene.box.height, 1.74);
+  for (const auto& row : report.rows) {
+    ASSERT_TRUE(row.simulator_bursts && row.model.occur) << row.run;
+    EXPECT_EQ(row.model.periods, 2 * 20000);
+    EXPECT_DOUBLE_EQ(row.period_error,
+                     (row.model.value.mean_period() - row.simulator_value.mean_period()) / row.simulator_value.mean_period());
+    EXPECT_LT(std::abs(row.period_error), 0.2) << row.run;  // the "simulator" is the same model here
+    EXPECT_TRUE(std::isnan(row.speedup));                   // no summary.json: no simulator wall time
+  }
+  EXPECT_EQ(report.occurrence_agrees, 2);
+  EXPECT_EQ(report.held_out_compared, 1);  // the training row is not averaged
+  EXPECT_DOUBLE_EQ(report.rms_period_error, std::abs(report.rows[1].period_error));
+
+  const Scene v = calibration::validated_scene(calibrated, report);
+  EXPECT_EQ(v.lattice->expected_period_error, report.rms_period_error);
+  ASSERT_EQ(v.lattice->validation_runs.size(), 2u);
+  EXPECT_TRUE(v.lattice->validation_runs[0].changed.empty());
+  ASSERT_EQ(v.lattice->validation_runs[1].changed.size(), 1u);
+  EXPECT_EQ(v.lattice->validation_runs[1].changed[0].key, "box.height");
+  bool height_range = false;
+  for (const auto& r : v.lattice->domain) height_range = height_range || (r.key == "box.height" && r.min == 1.74 && r.max == 1.78);
+  EXPECT_TRUE(height_range);
+  EXPECT_EQ(parse_scene(to_toml(v), "again.toml"), v);
+
+  calibration::ValidationReport none = report;
+  none.held_out_compared = 0;
+  EXPECT_THROW(calibration::validated_scene(calibrated, none), InputError);
+  Scene uncalibrated = calibrated;
+  uncalibrated.lattice.reset();
+  EXPECT_THROW(calibration::validate(uncalibrated, {a.run.dir.string()}), InputError);
 }

@@ -133,7 +133,7 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       if (!a->against.empty()) {
         const calibration::RunBursts r = calibration::load_run_bursts(a->against, a->skip, so);
         const calibration::StatisticVector v = calibration::summarize(r.samples);
-        if (r.samples.bursts() >= 3) ref_period = v[0], ref_cv = v[1];
+        if (r.samples.bursts() >= 3) ref_period = v.mean_period(), ref_cv = v.cv();
         Rung s{"burst regularity", "event-driven simulator (" + a->against + ")", "mean period [T]"};
         s.answer = ref_period;
         s.wall = r.wall_seconds;
@@ -150,8 +150,8 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
         Rung l{"burst regularity", "lattice model, " + std::to_string(periods) + " T", "mean period [T]"};
         const calibration::BurstPrediction p = calibration::predict_bursts(lattice_scene, {periods, 1});
         l.wall = p.wall_seconds;
-        l.answer = p.bursts >= 3 ? p.value[0] : std::nan("");
-        l.note = "CV " + (std::isfinite(p.value[1]) ? number_text(p.value[1]) : std::string("-")) + ", " + std::to_string(p.bursts) +
+        l.answer = p.bursts >= 3 ? p.value.mean_period() : std::nan("");
+        l.note = "CV " + (std::isfinite(p.value.cv()) ? number_text(p.value.cv()) : std::string("-")) + ", " + std::to_string(p.bursts) +
                  " bursts; " + (ls.calibration.empty() ? "parameters not calibrated" : "calibrated [lattice]");
         if (std::isfinite(ref_period) && std::isfinite(l.answer)) l.error = (l.answer - ref_period) / ref_period;
         rungs.push_back(l);

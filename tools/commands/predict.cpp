@@ -171,15 +171,15 @@ void register_predict(CLI::App& app, CommandRunner& run) {
              {"replicates", a->replicates},
              {"site_updates", pr.site_updates}};
         if (pr.occur) {
-          b["mean_period"] = v[0];
-          b["cv"] = number_or_null(v[1]);
+          b["mean_period"] = v.mean_period();
+          b["cv"] = number_or_null(v.cv());
           b["statistical_error"] = {{"mean_period", number_or_null(pr.period_error)}, {"cv", number_or_null(pr.cv_error)},
                                     {"note", "standard error over the replicates"}};
           b["psd_peak_period"] = pr.peak.found ? nlohmann::json(pr.peak.period) : nlohmann::json(nullptr);
           b["psd_peak_q"] = pr.peak.found ? nlohmann::json(pr.peak.q) : nlohmann::json(nullptr);
-          b["regularity"] = !std::isfinite(v[1]) ? "unknown" : v[1] < 0.3 ? "almost periodic" : v[1] < 0.7 ? "irregular" : "random (Poisson-like)";
-          b["mean_peak_E_Hh"] = number_or_null(v[4]);
-          b["delta_jump"] = number_or_null(v[5]);
+          b["regularity"] = !std::isfinite(v.cv()) ? "unknown" : v.cv() < 0.3 ? "almost periodic" : v.cv() < 0.7 ? "irregular" : "random (Poisson-like)";
+          b["mean_peak_E_Hh"] = number_or_null(v.mean_peak());
+          b["delta_jump"] = number_or_null(v.delta_jump());
         } else {
           b["mean_period_lower_bound"] = static_cast<double>(pr.periods) / (static_cast<double>(pr.bursts) + 1.0);
           b["note"] = "fewer than 3 bursts per run of " + std::to_string(a->periods) + " periods (" + std::to_string(pr.bursts) +

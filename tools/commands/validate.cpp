@@ -8,8 +8,7 @@
 
 #include "../cli_common.hpp"
 #include "../progress.hpp"
-#include "shallowbox/calibration/run_targets.hpp"
-#include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/calibration/validation.hpp"
 #include "shallowbox/core/output.hpp"
 
 namespace shallowbox::cli {
@@ -56,11 +55,15 @@ void register_validate(CLI::App& app, CommandRunner& run) {
     run = [a] {
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       if (!a->write_scene.empty()) check_output_file(a->write_scene, ".toml", a->force);
-      std::vector<Scene> run_scenes;
-      std::vector<LatticeSettings::ValidationResult> records;
       const Scene calibrated = load_scene(a->calibrated);
       if (!calibrated.lattice) throw BadInput(a->calibrated + ": no [lattice] section: not a calibrated scene");
-      const calibration::BurstStatisticsOptions so = calibration::burst_statistics_options(calibrated);
+      calibration::ValidationOptions vo;
+      vo.skip = a->skip;
+      vo.periods = a->periods;
+      vo.replicates = a->replicates;
+      Progress progress("validate");
+      const calibration::ValidationReport report = calibration::validate(calibrated, a->against, vo, std::ref(progress));
+      // Written: the CSV table, the validated scene (when asked), the JSON record.
       nlohmann::json rows = nlohmann::json::array();
       std::ostringstream csv;
       csv << "# shallowbox validate " << a->calibrated << ": lattice tier vs simulator; times in T, wall times in s, "
@@ -68,67 +71,40 @@ void register_validate(CLI::App& app, CommandRunner& run) {
              "run,role,sim_periods,sim_bursts,sim_mean_period,sim_mean_period_se,sim_cv,sim_cv_se,model_periods,model_bursts,"
              "model_mean_period,model_mean_period_se,model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds,"
              "model_wall_seconds,speedup\n";
-      double sum_p = 0, sum_c = 0;
-      int n_both = 0, agree = 0;
-      Progress progress("validate");
-      for (std::size_t k = 0; k < a->against.size(); ++k) {
-        const std::string& dir = a->against[k];
-        const calibration::RunBursts r = calibration::load_run_bursts(dir, a->skip, so);
-        run_scenes.push_back(r.scene);
-        const calibration::StatisticVector sv = calibration::summarize(r.samples);
-        const calibration::StatisticVector se = calibration::bootstrap_errors(r.samples);
-        calibration::PredictionOptions po;
-        po.replicates = a->replicates;
-        po.periods = a->periods > 0 ? a->periods : std::max(100000L, r.samples.periods);
-        calibration::BurstPrediction p;
-        try {
-          p = calibration::predict_bursts(calibration::with_calibration(r.scene, calibrated), po);
-        } catch (const InputError& e) {
-          throw BadInput(dir + ": " + e.what());  // which run's scene it was
-        }
-        const bool sim_bursts = r.samples.bursts() >= 3;
-        const bool training = calibrated.lattice->calibration.find(dir) != std::string::npos;
-        const double ep = sim_bursts && p.occur ? (p.value[0] - sv[0]) / sv[0] : std::nan("");
-        const double ec = sim_bursts && p.occur && std::isfinite(p.value[1]) ? (p.value[1] - sv[1]) / sv[1] : std::nan("");
-        agree += sim_bursts == p.occur;
-        records.push_back(calibration::validation_result(dir, training, r.scene, calibrated, sim_bursts, p.occur, ep, ec));
-        if (!training && std::isfinite(ep) && std::isfinite(ec)) sum_p += ep * ep, sum_c += ec * ec, ++n_both;
-        // Time to answer: the simulator's run against the lattice's (which simulates at least as many periods).
-        const double speedup = p.wall_seconds > 0 && r.wall_seconds > 0 ? r.wall_seconds / p.wall_seconds : std::nan("");
-        csv << dir << "," << (training ? "training" : "held-out") << "," << r.samples.periods << "," << r.samples.bursts() << ","
-            << (sim_bursts ? cell(sv[0]) : "") << "," << (sim_bursts ? cell(se[0]) : "") << "," << cell(sv[1]) << "," << cell(se[1])
-            << "," << p.periods << "," << p.bursts << "," << (p.occur ? cell(p.value[0]) : "") << "," << cell(p.period_error) << ","
-            << cell(p.value[1]) << "," << cell(p.cv_error) << "," << cell(ep) << "," << cell(ec) << "," << cell(r.wall_seconds) << ","
-            << cell(p.wall_seconds) << "," << cell(speedup) << "\n";
-        rows.push_back({{"run", dir},
-                        {"role", training ? "training" : "held-out"},
-                        {"simulator", {{"periods", r.samples.periods}, {"bursts", r.samples.bursts()},
-                                       {"mean_period", sim_bursts ? number_or_null(sv[0]) : nlohmann::json(nullptr)},
-                                       {"mean_period_se", sim_bursts ? number_or_null(se[0]) : nlohmann::json(nullptr)},
-                                       {"cv", number_or_null(sv[1])}, {"cv_se", number_or_null(se[1])},
-                                       {"wall_seconds", r.wall_seconds}}},
+      for (const calibration::ValidationRow& r : report.rows) {
+        const calibration::StatisticVector &sv = r.simulator_value, &se = r.simulator_error;
+        const calibration::BurstPrediction& p = r.model;
+        const bool sim_bursts = r.simulator_bursts;
+        const char* role = r.training ? "training" : "held-out";
+        csv << r.run << "," << role << "," << r.simulator.periods << "," << r.simulator.bursts() << ","
+            << (sim_bursts ? cell(sv.mean_period()) : "") << "," << (sim_bursts ? cell(se.mean_period()) : "") << "," << cell(sv.cv())
+            << "," << cell(se.cv()) << "," << p.periods << "," << p.bursts << "," << (p.occur ? cell(p.value.mean_period()) : "")
+            << "," << cell(p.period_error) << "," << cell(p.value.cv()) << "," << cell(p.cv_error) << "," << cell(r.period_error)
+            << "," << cell(r.cv_error) << "," << cell(r.simulator_wall_seconds) << "," << cell(p.wall_seconds) << ","
+            << cell(r.speedup) << "\n";
+        rows.push_back({{"run", r.run},
+                        {"role", role},
+                        {"simulator", {{"periods", r.simulator.periods}, {"bursts", r.simulator.bursts()},
+                                       {"mean_period", sim_bursts ? number_or_null(sv.mean_period()) : nlohmann::json(nullptr)},
+                                       {"mean_period_se", sim_bursts ? number_or_null(se.mean_period()) : nlohmann::json(nullptr)},
+                                       {"cv", number_or_null(sv.cv())}, {"cv_se", number_or_null(se.cv())},
+                                       {"wall_seconds", r.simulator_wall_seconds}}},
                         {"lattice", {{"periods", p.periods}, {"bursts", p.bursts}, {"occur", p.occur},
-                                     {"mean_period", p.occur ? number_or_null(p.value[0]) : nlohmann::json(nullptr)},
-                                     {"mean_period_se", number_or_null(p.period_error)}, {"cv", number_or_null(p.value[1])},
+                                     {"mean_period", p.occur ? number_or_null(p.value.mean_period()) : nlohmann::json(nullptr)},
+                                     {"mean_period_se", number_or_null(p.period_error)}, {"cv", number_or_null(p.value.cv())},
                                      {"cv_se", number_or_null(p.cv_error)}, {"wall_seconds", p.wall_seconds}}},
-                        {"period_error", number_or_null(ep)},
-                        {"cv_error", number_or_null(ec)},
-                        {"speedup", number_or_null(speedup)}});
-        progress(static_cast<long>(k + 1), static_cast<long>(a->against.size()));
+                        {"period_error", number_or_null(r.period_error)},
+                        {"cv_error", number_or_null(r.cv_error)},
+                        {"speedup", number_or_null(r.speedup)}});
       }
-      const double rms_p = n_both > 0 ? std::sqrt(sum_p / n_both) : std::nan("");
-      const double rms_c = n_both > 0 ? std::sqrt(sum_c / n_both) : std::nan("");
+      const double rms_p = report.rms_period_error, rms_c = report.rms_cv_error;
+      const int n_both = report.held_out_compared, agree = report.occurrence_agrees;
       if (!a->out.empty()) write_file_atomically(a->out, csv.str());
       if (!a->write_scene.empty()) {
         if (n_both == 0) throw BadInput("--write-scene: no held-out run where both tiers burst: no error to record");
-        Scene validated = calibrated;
-        validated.lattice->expected_period_error = rms_p;
-        validated.lattice->expected_cv_error = rms_c;
-        validated.lattice->domain = calibration::validated_domain(run_scenes);
-        validated.lattice->domain_settings = calibration::validated_settings(run_scenes);
-        validated.lattice->validation_runs = records;
         write_file_atomically(a->write_scene, "# shallowbox validate " + a->calibrated + ": the calibrated scene with its held-out errors\n"
-                                              "# and the domain they were measured on\n" + to_toml(validated));
+                                              "# and the domain they were measured on\n" +
+                                                  to_toml(calibration::validated_scene(calibrated, report)));
       }
       const nlohmann::json out = {{"calibrated_scene", a->calibrated},
                                   {"runs", rows},

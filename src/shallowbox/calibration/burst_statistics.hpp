@@ -13,6 +13,7 @@
 // Standard errors by a bootstrap over the pooled bursts (fixed seed, reproducible).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -26,7 +27,19 @@ inline constexpr std::array<std::string_view, statistic_count> statistic_names =
     "mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump"};
 inline constexpr std::array<std::string_view, statistic_count> statistic_units = {
     "T", "1", "m_L (sigma omega)^2 T", "1", "m_L (sigma omega)^2", "1"};
-using StatisticVector = std::array<double, statistic_count>;  // NaN: undefined (too few bursts)
+// The six statistics by name, and by index k (statistic_names' order) for the loops of the
+// calibration's objective over them.  NaN: undefined (too few bursts).
+struct StatisticVector {
+  std::array<double, statistic_count> values{};
+  double& operator[](std::size_t k) { return values[k]; }
+  double operator[](std::size_t k) const { return values[k]; }
+  double mean_period() const { return values[0]; }  // T
+  double cv() const { return values[1]; }
+  double mean_size() const { return values[2]; }  // m_L (sigma omega)^2 T
+  double size_cv() const { return values[3]; }
+  double mean_peak() const { return values[4]; }  // m_L (sigma omega)^2
+  double delta_jump() const { return values[5]; }
+};
 
 // The per-burst samples of one or more series (pooled); intervals only within a series.
 struct BurstSamples {

@@ -77,7 +77,7 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
     pooled.append(s);
     if (s.intervals.size() >= 2) {
       const StatisticVector v = summarize(s);
-      periods.push_back(v[0]), cvs.push_back(v[1]);
+      periods.push_back(v.mean_period()), cvs.push_back(v.cv());
     }
   }
   out.value = summarize(pooled);

@@ -1,0 +1,76 @@
+#include "shallowbox/calibration/validation.hpp"
+
+#include <algorithm>
+
+#include "shallowbox/calibration/run_targets.hpp"
+#include "shallowbox/core/errors.hpp"
+
+namespace shallowbox::calibration {
+
+ValidationReport validate(const Scene& calibrated, const std::vector<std::string>& runs, const ValidationOptions& options,
+                          const std::function<void(long, long)>& progress) {
+  if (!calibrated.lattice) throw InputError("the calibrated scene has no [lattice] section: not a calibrated scene");
+  const BurstStatisticsOptions so = burst_statistics_options(calibrated);
+  ValidationReport report;
+  double sum_p = 0, sum_c = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunBursts r = load_run_bursts(runs[k], options.skip, so);
+    ValidationRow row;
+    row.run = runs[k];
+    row.training = calibrated.lattice->calibration.find(runs[k]) != std::string::npos;
+    row.scene = r.scene;
+    row.simulator = r.samples;
+    row.simulator_value = summarize(r.samples);
+    row.simulator_error = bootstrap_errors(r.samples);
+    row.simulator_bursts = r.samples.bursts() >= 3;
+    row.simulator_wall_seconds = r.wall_seconds;
+    PredictionOptions po;
+    po.replicates = options.replicates;
+    po.periods = options.periods > 0 ? options.periods : std::max(100000L, r.samples.periods);
+    try {
+      row.model = predict_bursts(with_calibration(r.scene, calibrated), po);
+    } catch (const InputError& e) {
+      throw InputError(runs[k] + ": " + e.what());  // which run's scene it was
+    }
+    const StatisticVector& sim = row.simulator_value;
+    const StatisticVector& model = row.model.value;
+    if (row.simulator_bursts && row.model.occur) {
+      row.period_error = (model.mean_period() - sim.mean_period()) / sim.mean_period();
+      if (std::isfinite(model.cv())) row.cv_error = (model.cv() - sim.cv()) / sim.cv();
+    }
+    report.occurrence_agrees += row.simulator_bursts == row.model.occur;
+    if (!row.training && std::isfinite(row.period_error) && std::isfinite(row.cv_error))
+      sum_p += row.period_error * row.period_error, sum_c += row.cv_error * row.cv_error, ++report.held_out_compared;
+    // Time to answer: the simulator's run against the lattice's (which simulates at least as many periods).
+    if (row.model.wall_seconds > 0 && row.simulator_wall_seconds > 0)
+      row.speedup = row.simulator_wall_seconds / row.model.wall_seconds;
+    report.rows.push_back(std::move(row));
+    if (progress) progress(static_cast<long>(k + 1), static_cast<long>(runs.size()));
+  }
+  if (report.held_out_compared > 0) {
+    report.rms_period_error = std::sqrt(sum_p / report.held_out_compared);
+    report.rms_cv_error = std::sqrt(sum_c / report.held_out_compared);
+  }
+  return report;
+}
+
+Scene validated_scene(const Scene& calibrated, const ValidationReport& report) {
+  if (!calibrated.lattice) throw InputError("the calibrated scene has no [lattice] section: not a calibrated scene");
+  if (report.held_out_compared == 0) throw InputError("no held-out run where both tiers burst: no error to record");
+  Scene validated = calibrated;
+  LatticeSettings& l = *validated.lattice;
+  l.expected_period_error = report.rms_period_error;
+  l.expected_cv_error = report.rms_cv_error;
+  std::vector<Scene> scenes;
+  l.validation_runs.clear();
+  for (const ValidationRow& row : report.rows) {
+    scenes.push_back(row.scene);
+    l.validation_runs.push_back(validation_result(row.run, row.training, row.scene, calibrated, row.simulator_bursts,
+                                                  row.model.occur, row.period_error, row.cv_error));
+  }
+  l.domain = validated_domain(scenes);
+  l.domain_settings = validated_settings(scenes);
+  return validated;
+}
+
+}  // namespace shallowbox::calibration
