@@ -23,12 +23,6 @@ void SceneArguments::add_to(CLI::App& command) {
 
 Scene SceneArguments::load() const { return load_scene(path, overrides); }
 
-std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", x);
-  return buf;
-}
-
 int species_or_throw(const Scene& scene, const std::string& name) {
   if (!scene.box.has_plates())
     throw BadInput("box.kind = \"periodic_3d\": the maps tier needs the plates of a shallow box");

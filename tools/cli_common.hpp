@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/output.hpp"
 #include "shallowbox/core/scene.hpp"
 #include "shallowbox/maps/scan.hpp"
 
@@ -51,8 +52,7 @@ const CLI::Validator& positive_real();
 const CLI::Validator& finite_real();
 CLI::Validator real_range(double lo, double hi);
 
-// A number for CSV and messages: 12 significant digits, no trailing zeros.
-std::string number_text(double x);
+// Numbers for CSV and messages: shallowbox::number_text (core/output.hpp).
 // A number for JSON output: null when it is not finite (NaN marks "undefined" throughout).
 nlohmann::json number_or_null(double x);
 

@@ -3,7 +3,7 @@
 #include "shallowbox/analysis/events.hpp"
 #include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/core/errors.hpp"
-#include "shallowbox/core/toml_format.hpp"
+#include "shallowbox/core/output.hpp"
 #include "shallowbox/runs/run_directory.hpp"
 #include "shallowbox/runs/run_files.hpp"
 
@@ -44,8 +44,8 @@ CalibrationTarget load_calibration_target(const std::filesystem::path& run_dir, 
   t.samples = std::move(r.samples);
   if (t.samples.bursts() < 3)
     throw InputError(run_dir.string() + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
-                     " periods (threshold " + detail::shortest_number(options.bursts.threshold) + " x baseline " +
-                     detail::shortest_number(t.detection_baseline) +
+                     " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " +
+                     number_text(t.detection_baseline) +
                      "); calibration needs at least 3 in every run: run it longer or lower --threshold");
   finish_target(t);
   return t;

@@ -12,6 +12,12 @@
 
 namespace shallowbox {
 
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   namespace fs = std::filesystem;
   const fs::path tmp = path.string() + ".tmp" + std::to_string(::getpid());

@@ -13,6 +13,11 @@ namespace shallowbox {
 // Throws std::runtime_error naming the path on any failure (and leaves no temporary).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+// A number for messages, tables and CSV: 12 significant digits, no trailing zeros (%.12g).
+// The one formatter of every output but scene files, which use detail::shortest_number (the
+// shortest text that reads back to the same double).
+std::string number_text(double x);
+
 // The resolved scene beside a command's results: DIR/scene.toml.
 std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene);
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "shallowbox/core/errors.hpp"
-#include "shallowbox/core/toml_format.hpp"
+#include "shallowbox/core/output.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
 #include "shallowbox/runs/run_directory.hpp"
 #include "shallowbox/runs/run_files.hpp"
@@ -13,7 +13,6 @@ namespace shallowbox::runs {
 namespace fs = std::filesystem;
 
 namespace {
-std::string number_text(double x) { return detail::shortest_number(x); }
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 }  // namespace
 
