@@ -74,6 +74,7 @@ bool run_plot_script(const std::string& name, const std::vector<std::string>& ar
 // Each command registers itself with a callback that returns the exit status.
 using CommandRunner = std::function<int()>;
 void register_check(CLI::App& app, CommandRunner& run);
+void register_keys(CLI::App& app, CommandRunner& run);
 void register_fixed_point(CLI::App& app, CommandRunner& run);
 void register_continue(CLI::App& app, CommandRunner& run);
 void register_scan(CLI::App& app, CommandRunner& run);

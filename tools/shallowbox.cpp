@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   CommandRunner run;
   register_check(app, run);
+  register_keys(app, run);
   register_fixed_point(app, run);
   register_continue(app, run);
   register_scan(app, run);

@@ -271,3 +271,17 @@ TEST(PredictionDomain, SettingsAreRecordedMatchedAndOutsideWhenNoRunHadThem) {
   // Written and read back.
   EXPECT_EQ(parse_scene(to_toml(sine), "again.toml"), sine);
 }
+
+// The fittable keys and the single-grain model's parameters are scene keys: real numbers the
+// loader reads (core's scene_keys), not a list of their own.
+TEST(LatticeCalibration, FittableKeysAndMapParametersAreRealSceneKeys) {
+  const auto keys = shallowbox::scene_keys();
+  auto type_of = [&](const std::string& key) {
+    for (const auto& k : keys)
+      if (k.key == key) return k.type;
+    return std::string("(no such key)");
+  };
+  for (const auto& k : fittable_keys()) EXPECT_EQ(type_of("lattice." + k), "real") << k;
+  for (const auto& f : default_free_parameters()) EXPECT_EQ(type_of("lattice." + f.key), "real") << f.key;
+}
+

@@ -204,3 +204,18 @@ TEST(Continuation, TwoParameterFlipCurveKeepsAMultiplierAtMinusOne) {
     EXPECT_LT(std::min(std::abs(mu[0] + 1.0), std::abs(mu[1] + 1.0)), 1e-6) << "alpha " << p.param2;
   }
 }
+
+// The single-grain model's parameters are scene keys (core's scene_keys, what the loader
+// reads), named with the species' own name: not a list of keys of their own.
+TEST(ModelParameter, EveryParameterIsARealSceneKey) {
+  const Scene s = load_scene(models + "/S2_A0.062.toml");
+  const auto keys = scene_keys();
+  const int heavy = s.heavy_species();
+  const std::string own = "species." + s.species[static_cast<std::size_t>(heavy)].name + ".";
+  for (std::string key : model_parameter_keys(s, heavy)) {
+    if (key.rfind(own, 0) == 0) key.replace(0, own.size(), "species.NAME.");
+    bool real = false;
+    for (const auto& k : keys) real = real || (k.key == key && k.type == "real");
+    EXPECT_TRUE(real) << key;
+  }
+}

@@ -253,7 +253,7 @@ shallowbox_cli_test(calibrate_names_a_bad_free_parameter 2 NO_STDOUT ARGS calibr
   --skip 0 --free speed=0:1 --out ${sim}/cal_bad2 STDERR "lattice.speed: not a fittable lattice parameter; fittable: edge_trigger")
 set_tests_properties(cli.calibrate_names_a_bad_free_parameter PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_cli_test(calibrate_names_bounds_outside_the_range 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice_long
-  --skip 0 --free propagation=0.5:2 --out ${sim}/cal_bad3 STDERR "lattice.propagation bounds 0.5:2: outside the key's range 0 <= propagation <= 1")
+  --skip 0 --free propagation=0.5:2 --out ${sim}/cal_bad3 STDERR "lattice.propagation bounds 0.5:2: outside the key's range: lattice.propagation = 2.0: expected 0 <= lattice.propagation <= 1 \\(front passing probability")
 set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
   --against ${m} --out ${sim}/cal_bad4 STDERR "models: no observables.h5 and scene.toml")
@@ -522,3 +522,12 @@ set_tests_properties(cli.simulate_says_when_a_period_does_not_end PROPERTIES LAB
 shallowbox_cli_test(simulate_refuses_a_drive_whose_periods_would_take_hours 2 NO_STDOUT
   ARGS simulate ${m}/S2_A0.062.toml --set drive.amplitude=1e3 --periods 3 --out ${sim}/too_violent
   STDERR "drive.amplitude = 1000, drive.frequency = 11: the plates' peak acceleration is 98079 g > 10000 g: .*add --force")
+
+# docs/scenes.md's key reference is generated from the loader (shallowbox keys --markdown): the
+# two cannot drift apart.
+add_test(NAME cli.docs_scenes_key_reference_is_the_loaders
+         COMMAND ${CMAKE_COMMAND} -DSB=$<TARGET_FILE:shallowbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/scenes.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_keys_check.cmake)
+set_tests_properties(cli.docs_scenes_key_reference_is_the_loaders PROPERTIES LABELS fast)
+shallowbox_cli_test(keys_lists_every_key 0 ARGS keys
+  STDOUT "box.height  \\(real, default required\\): 1 < box.height < 2.*species.NAME.mass  \\(real, default required\\).*lattice.expansion  \\(real, default 0.5\\): 0 <= lattice.expansion <= 1")

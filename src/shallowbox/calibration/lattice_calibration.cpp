@@ -15,27 +15,6 @@ namespace shallowbox::calibration {
 
 namespace {
 
-struct KeyRange {
-  double min, max;
-  bool min_open;
-};
-
-// Each fittable key, its allowed range (as the scene schema checks it) and its field.
-struct FittableKey {
-  const char* key;
-  KeyRange range;
-};
-constexpr FittableKey fittable[] = {
-    {"edge_trigger", {0, 1, false}},       {"impurity_trigger", {0, 1, false}},
-    {"propagation", {0, 1, false}},        {"compaction_threshold", {0, 1, false}},
-    {"compaction_width", {0, 1e9, true}},  {"impurity_damping", {0, 1, false}},
-    {"expansion", {0, 1, false}},          {"recompression_rate", {0, 1, false}},
-    {"impurity_fraction", {0, 1, false}},  {"hole_fraction", {0, 1, false}},
-    {"relaxation_rate", {0, 1, false}},    {"excitation_share", {0, 1, true}},
-    {"trigger_gating", {0, 1, false}},     {"gathering_rate", {0, 1, false}},
-    {"gathering_share", {0, 100, false}},  {"light_trigger", {0, 1e6, false}},
-};
-
 // The keys that are optional in LatticeSettings (unset: derived).
 std::optional<double>* optional_field(LatticeSettings& l, const std::string& key) {
   if (key == "relaxation_rate") return &l.relaxation_rate;
@@ -44,11 +23,11 @@ std::optional<double>* optional_field(LatticeSettings& l, const std::string& key
   return nullptr;
 }
 
-const FittableKey& find_key(const std::string& key) {
-  for (const auto& f : fittable)
-    if (key == f.key) return f;
+void find_key(const std::string& key) {
+  const auto& keys = fittable_keys();
+  if (std::find(keys.begin(), keys.end(), key) != keys.end()) return;
   std::string names;
-  for (const auto& f : fittable) names += (names.empty() ? "" : ", ") + std::string(f.key);
+  for (const auto& f : keys) names += (names.empty() ? "" : ", ") + f;
   throw InputError("lattice." + key + ": not a fittable lattice parameter; fittable: " + names);
 }
 
@@ -76,6 +55,15 @@ std::string text(double x) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& fittable_keys() {
+  static const std::vector<std::string> keys = {
+      "edge_trigger",     "impurity_trigger", "propagation",        "compaction_threshold", "compaction_width",
+      "impurity_damping", "expansion",        "recompression_rate", "impurity_fraction",    "hole_fraction",
+      "relaxation_rate",  "excitation_share", "trigger_gating",     "gathering_rate",       "gathering_share",
+      "light_trigger"};
+  return keys;
+}
 
 std::vector<FreeParameter> default_free_parameters() {
   return {{"edge_trigger", 1e-6, 1e-2, true},
@@ -110,14 +98,24 @@ LatticeObjective::LatticeObjective(std::vector<CalibrationTarget> targets, std::
   if (options_.replicates < 1) throw InputError("calibration: replicates must be >= 1");
   for (std::size_t i = 0; i < free_.size(); ++i) {
     const FreeParameter& f = free_[i];
-    const KeyRange r = find_key(f.key).range;
+    find_key(f.key);
     for (std::size_t j = 0; j < i; ++j)
       if (free_[j].key == f.key) throw InputError("lattice." + f.key + ": given twice as a free parameter");
     const std::string where = "lattice." + f.key + " bounds " + text(f.lower) + ":" + text(f.upper);
     if (!(f.lower < f.upper)) throw InputError(where + ": expected lower < upper");
-    if ((r.min_open ? f.lower <= r.min : f.lower < r.min) || f.upper > r.max)
-      throw InputError(where + ": outside the key's range " + text(r.min) + (r.min_open ? " < " : " <= ") +
-                                  f.key + " <= " + text(r.max));
+    // Each bound set on the first target's scene and loaded: what the loader refuses, with its words.
+    for (const double bound : {f.lower, f.upper}) {
+      Scene s = targets_.front().scene;
+      if (!s.lattice) s.lattice = LatticeSettings{};
+      set_lattice_value(*s.lattice, f.key, bound);
+      try {
+        parse_scene(to_toml(s), "bounds");
+      } catch (const SceneError& e) {
+        std::string why = e.messages().front();
+        if (const auto at = why.find(": "); at != std::string::npos && why.rfind("bounds:", 0) == 0) why.erase(0, at + 2);
+        throw InputError(where + ": outside the key's range: " + why);
+      }
+    }
     if (f.log_scale && f.lower <= 0) throw InputError(where + ": a logarithmic search needs lower > 0");
   }
   for (std::size_t t = 0; t < targets_.size(); ++t) {

@@ -30,6 +30,9 @@ struct FreeParameter {
   bool log_scale = false;
 };
 
+// Every [lattice] key calibrate can fit (without "lattice."): real keys of the scene's
+// (core's scene_keys, whose loader checks the bounds a fit is given).
+const std::vector<std::string>& fittable_keys();
 // The keys calibrate fits unless told otherwise, with their bounds.
 std::vector<FreeParameter> default_free_parameters();
 // Read / write a fittable key of LatticeSettings; InputError naming the allowed

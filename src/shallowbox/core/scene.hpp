@@ -240,6 +240,17 @@ struct Scene {
   bool operator==(const Scene&) const = default;
 };
 
+// Every key a scene file may hold, as the loader reads it: scene_schema.cpp is the one place a
+// key, its type, its default, its bound and its meaning are written, and this list is taken
+// from it (docs/scenes.md's key reference is generated from it; a test fails when they differ).
+// key: dotted, species.NAME.KEY for any species, pairs.override.KEY for any override;
+// expected: the bound and meaning, in the words of the key's error message; default_value:
+// "required", "unset" (derived or not used when absent), or the value.
+struct SceneKeyInfo {
+  std::string key, type, expected, default_value;
+};
+std::vector<SceneKeyInfo> scene_keys();
+
 // Bad input: every problem found, one message per line, each "where: key = value:
 // expected ..." with where = file:line (or "file: --set k=v" for an override).
 class SceneError : public InputError {

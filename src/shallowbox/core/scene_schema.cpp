@@ -8,6 +8,7 @@
 #include <functional>
 #include <set>
 #include <sstream>
+#include <utility>
 #include <toml++/toml.h>
 
 #include "shallowbox/core/scene.hpp"
@@ -99,6 +100,26 @@ class Errors {
     add(where(table) + ": " + key + " is missing: expected " + expected);
   }
   void add(std::string message) { messages_.push_back(std::move(message)); }
+  // With a recorder set (scene_keys), every key the readers ask for is described to it.
+  void record(std::string key, const char* type, std::string expected, std::string default_value) {
+    if (!keys_) return;
+    if (next_default_) default_value = *std::exchange(next_default_, std::nullopt);
+    if (next_expected_) expected = *std::exchange(next_expected_, std::nullopt);
+    for (std::string* text : {&key, &expected})
+      for (const char* list : {"[0]", "[1]"})  // one row for every element of an array of tables
+        for (std::size_t at; (at = text->find(list)) != std::string::npos;) text->erase(at, 3);
+    for (const auto& k : *keys_)
+      if (k.key == key) return;
+    keys_->push_back({std::move(key), type, std::move(expected), std::move(default_value)});
+  }
+  void record_into(std::vector<SceneKeyInfo>* keys) { keys_ = keys; }
+  bool recording() const { return keys_ != nullptr; }
+  // For the next key recorded: its default, or what it expects, in words (where they depend on
+  // other keys, which the reference scenes of scene_keys() would otherwise show as numbers).
+  void describe_next(std::optional<std::string> default_value, std::optional<std::string> expected = std::nullopt) {
+    if (!keys_) return;
+    next_default_ = std::move(default_value), next_expected_ = std::move(expected);
+  }
   bool empty() const { return messages_.empty(); }
   std::vector<std::string> take() { return std::move(messages_); }
   const std::string& source() const { return source_; }
@@ -106,6 +127,8 @@ class Errors {
  private:
   std::string source_;
   std::vector<std::string> messages_;
+  std::vector<SceneKeyInfo>* keys_ = nullptr;
+  std::optional<std::string> next_default_, next_expected_;
 };
 
 // Reads the keys of one TOML table; remembers which it read, so `finish` can report the
@@ -115,7 +138,7 @@ class TableReader {
   TableReader(const toml::table& table, std::string prefix, Errors& errors)
       : table_(table), prefix_(std::move(prefix)), errors_(errors) {}
 
-  std::string key_path(std::string_view key) const { return prefix_ + "." + std::string(key); }
+  std::string key_path(std::string_view key) const { return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key); }
   const toml::node* find(std::string_view key) {
     known_.emplace(key);
     return table_.get(key);
@@ -128,6 +151,7 @@ class TableReader {
     const std::string path = key_path(key);
     const std::string expected =
         bound.describe(path) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
+    if (errors_.recording()) errors_.record(path, "real", expected, fallback ? number_text(*fallback) : unset_ ? "unset" : "required");
     const toml::node* node = find(key);
     if (!node) {
       if (!fallback) errors_.missing(table_.source(), path, expected);
@@ -153,6 +177,7 @@ class TableReader {
     const std::string path = key_path(key);
     const std::string expected = "an integer " + std::to_string(min_value) + " <= " + path + " <= " +
                                  std::to_string(max_value) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
+    if (errors_.recording()) errors_.record(path, "integer", expected, fallback ? std::to_string(*fallback) : unset_ ? "unset" : "required");
     const toml::node* node = find(key);
     if (!node) {
       if (!fallback) errors_.missing(table_.source(), path, expected);
@@ -171,6 +196,7 @@ class TableReader {
   }
 
   bool boolean(std::string_view key, bool fallback) {
+    errors_.record(key_path(key), "boolean", "true or false", fallback ? "true" : "false");
     const toml::node* node = find(key);
     if (!node) return fallback;
     auto b = node->as_boolean();
@@ -182,6 +208,7 @@ class TableReader {
   }
 
   std::optional<std::string> string(std::string_view key, std::string_view meaning) {
+    errors_.record(key_path(key), "string", std::string(meaning), "unset");
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
     auto s = node->as_string();
@@ -197,6 +224,7 @@ class TableReader {
     std::string list;
     for (auto c : choices) list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
     const std::string path = key_path(key);
+    errors_.record(path, "choice", "one of " + list, fallback < 0 ? "required" : "\"" + std::string(choices[fallback]) + "\"");
     const toml::node* node = find(key);
     if (!node) {
       if (fallback < 0) errors_.missing(table_.source(), path, "one of " + list);
@@ -209,6 +237,25 @@ class TableReader {
     }
     errors_.bad_value(*node, path, "one of " + list);
     return std::max(fallback, 0);
+  }
+
+  // A key that is derived when absent: nullopt then, else read and checked as number() does.
+  std::optional<double> optional_number(std::string_view key, const Bound& bound, std::string_view meaning) {
+    unset_ = true;
+    std::optional<double> out;
+    if (has(key)) out = number(key, std::nullopt, bound, meaning);
+    else number_description(key, bound, meaning);
+    unset_ = false;
+    return out;
+  }
+  std::optional<long> optional_integer(std::string_view key, long min_value, std::string_view meaning, long max_value) {
+    unset_ = true;
+    std::optional<long> out;
+    if (has(key)) out = integer(key, std::nullopt, min_value, meaning, max_value);
+    else known_.emplace(key), errors_.record(key_path(key), "integer", "an integer " + std::to_string(min_value) + " <= " +
+                                                 key_path(key) + " <= " + std::to_string(max_value) + " (" + std::string(meaning) + ")", "unset");
+    unset_ = false;
+    return out;
   }
 
   // Report every key of the table that no reader asked for.
@@ -234,10 +281,17 @@ class TableReader {
   Errors& errors() { return errors_; }
 
  private:
+  // Records an absent optional key as number() would describe it.
+  void number_description(std::string_view key, const Bound& bound, std::string_view meaning) {
+    known_.emplace(key);
+    const std::string path = key_path(key);
+    errors_.record(path, "real", bound.describe(path) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")"), "unset");
+  }
   const toml::table& table_;
   std::string prefix_;
   Errors& errors_;
   std::set<std::string> known_;
+  bool unset_ = false;  // the key being read is derived when absent
 };
 
 // The table `key` of `root` (reporting a wrong type), or nullptr when absent.
@@ -262,7 +316,9 @@ BoxSettings read_box(const toml::table& t, Errors& errors) {
     // The validation box: periodic in x, y, z, no plates; cell lists need 3 sigma per side.
     constexpr const char* side = "side of the fully periodic box in sigma, at least 3 for the cell lists";
     box.length_x = r.number("length_x", std::nullopt, at_least(3.0), side);
+    errors.describe_next("= box.length_x");
     box.length_y = r.number("length_y", box.length_x, at_least(3.0), side);
+    errors.describe_next("= box.length_x");
     box.length_z = r.number("length_z", box.length_x, at_least(3.0), side);
     box.boundaries = HorizontalBoundary::periodic;
     r.finish();
@@ -270,6 +326,7 @@ BoxSettings read_box(const toml::table& t, Errors& errors) {
   }
   box.height = r.number("height", std::nullopt, open_interval(1.0, 2.0), shallow_box_meaning);
   box.length_x = r.number("length_x", std::nullopt, greater_than(1.0), "L_x/sigma");
+  errors.describe_next("= box.length_x");
   box.length_y = r.number("length_y", box.length_x, greater_than(1.0), "L_y/sigma");
   box.boundaries = static_cast<HorizontalBoundary>(r.choice("boundaries", {"periodic", "walls"}, 1));
   box.bottom = static_cast<BottomShape>(r.choice("bottom", {"flat", "bowl"}, 0));
@@ -279,6 +336,9 @@ BoxSettings read_box(const toml::table& t, Errors& errors) {
   const double max_drop = (h > 0.0 ? h : 0.0) / (2.0 * box.height);
   // Its range depends on the gap only where it is used (docs/scenes.md): with a flat bottom any
   // positive value is kept, unused.
+  errors.describe_next(std::nullopt, "0 < box.bowl_drop <= (L_z - sigma) / (2 L_z) with a bowl bottom, > 0 with a flat one "
+                                     "(fraction of L_z by which a bowl bottom narrows the gap at the middle of a side wall; "
+                                     "the corners must keep a gap > 0)");
   box.bowl_drop = r.number("bowl_drop", 0.01,
                            box.bottom == BottomShape::bowl ? left_open(0.0, max_drop) : greater_than(0.0),
                            "fraction of L_z by which a bowl bottom narrows the gap at the middle "
@@ -312,14 +372,18 @@ ContactCoefficients read_coefficients(TableReader& r, const std::optional<Contac
   auto fb = [&](double ContactCoefficients::*field, std::optional<double> dflt) {
     return base ? std::optional<double>((*base).*field) : dflt;
   };
+  if (base) r.errors().describe_next("the mixing rule's");
   c.normal_restitution = r.number("restitution", fb(&ContactCoefficients::normal_restitution, std::nullopt),
                                   left_open(0.0, 1.0), "normal restitution alpha");
+  if (base) r.errors().describe_next("the mixing rule's");
   c.static_friction = r.number("static_friction", fb(&ContactCoefficients::static_friction, 0.0),
                                at_least(0.0), "mu_s");
+  r.errors().describe_next(base ? "the mixing rule's" : "= static_friction");
   c.dynamic_friction = r.number("dynamic_friction", base ? base->dynamic_friction : c.static_friction,
                                 at_least(0.0), "mu_d <= mu_s");
   // beta0 matters only with friction; then it must be stated, since no value is neutral.
   const bool rough = c.static_friction > 0.0 || c.dynamic_friction > 0.0;
+  r.errors().describe_next(base ? "the mixing rule's" : "required with friction, else -1");
   c.tangential_restitution =
       r.number("tangential_restitution",
                fb(&ContactCoefficients::tangential_restitution,
@@ -391,6 +455,7 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
     if (auto n = t.get_as<std::string>("name"); n && !n->get().empty()) label = "species." + n->get();
     TableReader r(t, label, errors);
     Species s;
+    errors.record(label + ".name", "string", "a non-empty string without '.', '=', quotes or blanks, unique", "required");
     const toml::node* name_node = r.find("name");
     if (!name_node) errors.missing(t.source(), label + ".name", "a species name, e.g. \"heavy\"");
     else if (auto n = name_node->as_string(); !n || n->get().empty() ||
@@ -408,6 +473,7 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
     s.count = r.integer("count", std::nullopt, 0, "number of grains", 2147483647L);
     s.coefficients = read_coefficients(r, std::nullopt);
     if (r.has("role")) {
+      errors.describe_next("by mass: the heaviest species is heavy, the lightest light");
       s.role = static_cast<SpeciesRole>(r.choice("role", {"none", "heavy", "light"}, 0));
       explicit_roles.push_back(static_cast<int>(k));
     }
@@ -431,6 +497,7 @@ void read_pairs(const toml::table& t, const std::vector<Species>& species, Scene
         const toml::table& o = *(*arr)[k].as_table();
         TableReader orr(o, "pairs.override[" + std::to_string(k) + "]", errors);
         PairOverride p;
+        errors.record(orr.key_path("species"), "array", "two species names, e.g. [\"light\", \"heavy\"]", "required");
         const toml::node* names = orr.find("species");
         const toml::array* pair = names ? names->as_array() : nullptr;
         std::optional<ContactCoefficients> base;
@@ -511,6 +578,8 @@ void read_validation_runs(const toml::node& node, LatticeSettings& l, Errors& er
     LatticeSettings::ValidationResult h;
     if (auto run = r.string("run", "the validation run directory")) h.run = *run;
     else errors.missing(t.source(), r.key_path("run"), "a string (the validation run directory)");
+    errors.record(r.key_path("changed") + ".\"KEY\"", "table", "[value, calibrated value], two finite numbers", "unset");
+    errors.record(r.key_path("changed_settings") + ".\"KEY\"", "table", "[value, calibrated value], two strings", "unset");
     if (const toml::node* c = r.find("changed")) {
       const toml::table* changed = c->as_table();
       if (!changed) errors.bad_value(*c, r.key_path("changed"), "a table of dotted scene keys, each = [value, calibrated value]");
@@ -543,9 +612,8 @@ void read_validation_runs(const toml::node& node, LatticeSettings& l, Errors& er
     h.training = r.boolean("training", false);
     h.simulator_bursts = r.boolean("simulator_bursts", false);
     h.model_bursts = r.boolean("model_bursts", false);
-    if (r.has("period_error"))
-      h.period_error = r.number("period_error", std::nullopt, greater_than(-1.0), "relative error of the mean period");
-    if (r.has("cv_error")) h.cv_error = r.number("cv_error", std::nullopt, at_least(-1.0), "relative error of the CV");
+    h.period_error = r.optional_number("period_error", greater_than(-1.0), "relative error of the mean period");
+    h.cv_error = r.optional_number("cv_error", at_least(-1.0), "relative error of the CV");
     r.finish();
     l.validation_runs.push_back(std::move(h));
   }
@@ -556,7 +624,7 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   LatticeSettings l;
   l.seed = read_seed(r, l.seed);
   l.periods = r.integer("periods", l.periods, 1, "drive periods T to run");
-  if (r.has("sites")) l.sites = r.integer("sites", std::nullopt, 7, "lattice sites of the cluster", 100000000L);
+  if (auto sites = r.optional_integer("sites", 7, "lattice sites of the cluster", 100000000L)) l.sites = *sites;
   const Bound fraction = closed_interval(0.0, 1.0);
   l.impurity_fraction = r.number("impurity_fraction", l.impurity_fraction, fraction, "share of sites holding light grains");
   l.hole_fraction = r.number("hole_fraction", l.hole_fraction, fraction, "share of empty sites");
@@ -571,17 +639,19 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
   l.expansion = r.number("expansion", l.expansion, fraction, "compaction lost by a site when its grain is excited");
   l.recompression_rate = r.number("recompression_rate", l.recompression_rate, fraction, "per period");
   l.trigger_gating = r.number("trigger_gating", l.trigger_gating, fraction, "how far triggers are gated by compaction");
-  if (r.has("gathering_rate"))
-    l.gathering_rate = r.number("gathering_rate", std::nullopt, fraction, "the bowl's inward drift K per period, dr/dt = -K r");
+  l.gathering_rate = r.optional_number("gathering_rate", fraction, "the bowl's inward drift K per period, dr/dt = -K r");
   l.gathering_share = r.number("gathering_share", l.gathering_share, closed_interval(0.0, 100.0),
                                "the cluster's bowl drift over a lone grain's (maps tier)");
-  if (r.has("light_trigger"))
-    l.light_trigger = r.number("light_trigger", std::nullopt, closed_interval(0.0, 1e6),
-                               "edge trigger per period per light-grain density, sigma^2");
+  l.light_trigger = r.optional_number("light_trigger", closed_interval(0.0, 1e6),
+                                      "edge trigger per period per light-grain density, sigma^2");
   if (r.has("light_trigger") && r.has("edge_trigger"))
     errors.add(errors.where(t.source()) +
                ": lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger "
                "(times the light-grain density); give one");
+  errors.record("lattice.domain.\"KEY\"", "table",
+                "[min, max] of a dotted physics number, or [\"value\", ...] of a setting, over the validation's scenes "
+                "(written by shallowbox validate --write-scene)",
+                "unset");
   if (const toml::node* d = r.find("domain")) {
     if (!d->is_table()) {
       errors.bad_value(*d, "lattice.domain", "a table of dotted scene keys, each = [min, max]");
@@ -616,23 +686,18 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
     }
   }
   if (const toml::node* h = r.find("validation")) read_validation_runs(*h, l, errors);
-  if (r.has("relaxation_rate"))
-    l.relaxation_rate = r.number("relaxation_rate", std::nullopt, fraction, "excited grains relaxing per period");
-  if (r.has("excitation_energy"))
-    l.excitation_energy = r.number("excitation_energy", std::nullopt, greater_than(0.0),
-                                   "horizontal energy of an excited grain, m_L (sigma omega)^2");
-  if (r.has("quiescent_energy"))
-    l.quiescent_energy = r.number("quiescent_energy", std::nullopt, at_least(0.0), "E_Hh of a locked cluster");
+  l.relaxation_rate = r.optional_number("relaxation_rate", fraction, "excited grains relaxing per period");
+  l.excitation_energy = r.optional_number("excitation_energy", greater_than(0.0),
+                                          "horizontal energy of an excited grain, m_L (sigma omega)^2");
+  l.quiescent_energy = r.optional_number("quiescent_energy", at_least(0.0), "E_Hh of a locked cluster");
   l.excitation_share = r.number("excitation_share", l.excitation_share, Bound{0.0, 1.0, true, false},
                                 "share of the fixed point's vertical energy an excited grain carries horizontally");
   l.quiescent_share = r.number("quiescent_share", l.quiescent_share, at_least(0.0),
                                "E_Hh of a locked cluster per excitation energy");
   if (auto c = r.string("calibration", "where the calibrated values come from")) l.calibration = *c;
-  if (r.has("expected_period_error"))
-    l.expected_period_error =
-        r.number("expected_period_error", std::nullopt, at_least(0.0), "relative error of the predicted mean burst period");
-  if (r.has("expected_cv_error"))
-    l.expected_cv_error = r.number("expected_cv_error", std::nullopt, at_least(0.0), "relative error of the predicted CV");
+  l.expected_period_error =
+      r.optional_number("expected_period_error", at_least(0.0), "relative error of the predicted mean burst period");
+  l.expected_cv_error = r.optional_number("expected_cv_error", at_least(0.0), "relative error of the predicted CV");
   if (l.impurity_fraction + l.hole_fraction >= 1.0)
     errors.add(errors.where(t.source()) + ": lattice.impurity_fraction + lattice.hole_fraction = " +
                detail::toml_float(l.impurity_fraction + l.hole_fraction) + ": expected < 1 (some heavy grains)");
@@ -659,8 +724,14 @@ AnalysisSettings read_analysis(const toml::table& t, Errors& errors) {
   const bool median = a.burst_reference == BurstReference::median;
   if (!median) a.burst_threshold = 0.01, a.burst_hysteresis = 0.002;
   const char* of = median ? "E_Hh over its median" : "E_Hh over the heavy fixed point's vertical energy";
+  errors.describe_next("5 (median), 0.01 (fixed_point)",
+                       "E_Hh over the reference that starts a burst: > 1 with burst_reference = \"median\", "
+                       "in (0, 1] with \"fixed_point\"");
   a.burst_threshold = r.number("burst_threshold", a.burst_threshold, median ? greater_than(1.0) : left_open(0.0, 1.0),
                                std::string(of) + " that starts a burst");
+  errors.describe_next("2 (median), 0.002 (fixed_point)",
+                       "E_Hh over the reference that ends a burst, <= burst_threshold: > 0 with burst_reference = "
+                       "\"median\", in (0, 1] with \"fixed_point\"");
   a.burst_hysteresis = r.number("burst_hysteresis", a.burst_hysteresis, median ? greater_than(0.0) : left_open(0.0, 1.0),
                                 std::string(of) + " that ends a burst; <= burst_threshold");
   if (a.burst_hysteresis > a.burst_threshold)
@@ -834,6 +905,101 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
   }
   if (!errors.empty()) throw SceneError(errors.take());
   return scene;
+}
+
+std::vector<SceneKeyInfo> scene_keys() {
+  // Two scenes that between them use every key (the shallow box with every section and every
+  // optional key, the fully periodic box), read with the recorder on.  What they violate
+  // (edge_trigger next to light_trigger, ...) does not matter here: only the reading is used.
+  static constexpr const char* shallow = R"(description = "d"
+[box]
+kind = "shallow"
+height = 1.78
+length_x = 33.0
+length_y = 33.0
+boundaries = "walls"
+bottom = "bowl"
+bowl_drop = 0.04
+[drive]
+waveform = "biparabolic"
+amplitude = 0.06
+frequency = 11.0
+gravity = true
+[[species]]
+name = "NAME"
+mass = 1.0
+count = 1
+role = "light"
+restitution = 0.9
+tangential_restitution = 0.0
+static_friction = 0.1
+dynamic_friction = 0.05
+[[species]]
+name = "NAME"
+mass = 2.0
+count = 1
+restitution = 0.9
+tangential_restitution = 0.0
+static_friction = 0.1
+[pairs]
+mixing = "arithmetic"
+[[pairs.override]]
+species = ["NAME", "NAME"]
+restitution = 0.9
+tangential_restitution = 0.0
+static_friction = 0.1
+dynamic_friction = 0.05
+[collapse]
+[maps]
+[lattice]
+sites = 10
+gathering_rate = 0.0
+light_trigger = 0.0
+edge_trigger = 0.0
+relaxation_rate = 0.5
+excitation_energy = 0.1
+quiescent_energy = 0.0
+calibration = "c"
+expected_period_error = 0.1
+expected_cv_error = 0.1
+[[lattice.validation]]
+run = "r"
+changed = {}
+period_error = 0.0
+cv_error = 0.0
+[simulation]
+[analysis]
+)";
+  static constexpr const char* periodic = R"([box]
+kind = "periodic_3d"
+length_x = 10.0
+[[species]]
+name = "NAME"
+mass = 1.0
+count = 1
+restitution = 1.0
+)";
+  std::vector<SceneKeyInfo> keys;
+  for (const char* text : {shallow, periodic}) {
+    Errors errors{"scene_keys"};
+    errors.record_into(&keys);
+    const toml::table doc = toml::parse(std::string_view(text), std::string_view("scene_keys"));
+    TableReader root(doc, "", errors);
+    if (auto d = root.string("description", "what the scene is")) (void)d;
+    if (auto t = section(root, "box")) (void)read_box(*t, errors);
+    if (auto t = section(root, "drive")) (void)read_drive(*t, errors);
+    Scene scene;
+    if (const toml::node* sp = root.find("species")) scene.species = read_species(*sp, errors);
+    if (auto t = section(root, "pairs")) read_pairs(*t, scene.species, scene, errors);
+    if (auto t = section(root, "collapse")) (void)read_collapse(*t, errors);
+    if (auto t = section(root, "maps")) (void)read_maps(*t, errors);
+    if (auto t = section(root, "lattice")) (void)read_lattice(*t, errors);
+    if (auto t = section(root, "simulation")) (void)read_simulation(*t, errors);
+    if (auto t = section(root, "analysis")) (void)read_analysis(*t, errors);
+  }
+  // The periodic box's lengths are required there and described as such; the shallow box's
+  // rows come first and stay.  Rows in the order the loader reads them.
+  return keys;
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
