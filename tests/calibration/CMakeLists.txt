@@ -7,3 +7,5 @@ shallowbox_test(calibration_run_targets_test SOURCES run_targets_test.cpp
                 LIBS shallowbox::calibration shallowbox::runs shallowbox::lattice shallowbox::edmd)
 target_compile_definitions(calibration_run_targets_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
                            SHALLOWBOX_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+shallowbox_test(calibration_scene_answer_test SOURCES scene_answer_test.cpp LIBS shallowbox::calibration shallowbox::maps)
+target_compile_definitions(calibration_scene_answer_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -7,10 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_common.hpp"
-#include "maps_common.hpp"
 #include "shallowbox/analysis/spectrum.hpp"
-#include "shallowbox/calibration/prediction.hpp"
-#include "shallowbox/maps/single_grain.hpp"
+#include "shallowbox/calibration/scene_answer.hpp"
 
 namespace shallowbox::cli {
 
@@ -25,8 +23,6 @@ std::string signed_percent(const std::optional<double>& e) {
   std::snprintf(b, sizeof b, "%+.2g%%", 100 * *e);
   return b;
 }
-
-double largest_modulus(const std::array<std::complex<double>, 2>& z) { return std::max(std::abs(z[0]), std::abs(z[1])); }
 
 // x rounded to its error: the error's leading digit sets the last one kept, with 2 to 3
 // significant digits (480 for 478 +- 23 %, 0.10 for 0.0971 +- 40 %).
@@ -80,51 +76,39 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       Scene scene = a->scene.load();
       if (!a->calibration.empty()) scene = calibration::with_calibration(scene, load_scene(a->calibration));
       if (!scene.box.has_plates()) throw BadInput(a->scene.path + ": a periodic_3d gas has no plates, fixed points or bursts");
+      const calibration::SceneAnswer answer = calibration::answer_scene(scene, {a->periods, a->replicates});
+      const auto& outside = answer.outside;
+      const auto& nearby = answer.nearby;
+      const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
+      // The record: every answer with its tier, units and errors.
       nlohmann::json out = {{"scene", a->scene.path},
                             {"calibration_file", a->calibration.empty() ? nlohmann::json(nullptr) : nlohmann::json(a->calibration)},
                             {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}, {"phase", "rad, drive phase"}}}};
-
-      // (1) Fixed points, maps tier.
       nlohmann::json fps = nlohmann::json::array();
-      bool heavy_locks = false;
-      for (std::size_t s = 0; s < scene.species.size(); ++s) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const maps::SingleGrainModel model = maps::single_grain_model(scene, static_cast<int>(s), scene.drive.gravity);
-        const auto orbits = maps::find_periodic_orbits(model, 1, maps::orbit_options(scene), {"bt"});
-        const maps::PeriodicOrbit* chosen = nullptr;
-        for (const auto& o : orbits)
-          if (!chosen || (o.stable() && !chosen->stable())) chosen = &o;
-        nlohmann::json f = {{"species", scene.species[s].name},
+      for (const calibration::FixedPointAnswer& fp : answer.fixed_points) {
+        nlohmann::json f = {{"species", fp.species},
                             {"tier", std::string("impact map") + (scene.drive.gravity ? " with gravity" : " without gravity")},
-                            {"expected_error", "Newton residual <= " + number_text(maps::orbit_options(scene).tolerance) +
+                            {"expected_error", "Newton residual <= " + number_text(answer.newton_tolerance) +
                                                    "; the simulator's lone grain agrees to 1e-14 (shallowbox ladder)"}};
-        if (!chosen) {
+        if (!fp.found) {
           f["found"] = false;
           f["note"] = "no period-1 bottom-lid orbit at these parameters";
         } else {
           f["found"] = true;
-          f["stable"] = chosen->stable();
-          f["vertical_energy"] = chosen->vertical_energy;
-          f["bottom_impact_phase"] = chosen->bottom_impact_phase();
-          f["bottom_impact_velocity"] = chosen->impacts[0].velocity;
-          f["classification"] = maps::to_string(chosen->vertical.type);
-          f["transverse_classification"] = maps::to_string(chosen->transverse.type);
-          f["largest_multiplier"] = largest_modulus(chosen->vertical.multipliers);
-          f["largest_transverse_multiplier"] = largest_modulus(chosen->transverse.multipliers);
-          f["orbits_found"] = orbits.size();
-          if (static_cast<int>(s) == scene.heavy_species() && chosen->stable()) heavy_locks = true;
+          f["stable"] = fp.stable;
+          f["vertical_energy"] = fp.vertical_energy;
+          f["bottom_impact_phase"] = fp.bottom_impact_phase;
+          f["bottom_impact_velocity"] = fp.bottom_impact_velocity;
+          f["classification"] = fp.classification;
+          f["transverse_classification"] = fp.transverse_classification;
+          f["largest_multiplier"] = fp.largest_multiplier;
+          f["largest_transverse_multiplier"] = fp.largest_transverse_multiplier;
+          f["orbits_found"] = fp.orbits_found;
         }
-        f["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        f["wall_seconds"] = fp.wall_seconds;
         fps.push_back(f);
       }
       out["fixed_points"] = fps;
-
-      // (2) Bursts, lattice tier.
-      nlohmann::json b;
-      const LatticeSettings ls = scene.lattice.value_or(LatticeSettings{});
-      const bool calibrated = !ls.calibration.empty();
-      // Where the held-out errors were measured, and whether this scene lies there.
-      const std::vector<calibration::DomainDeparture> outside = calibration::outside_domain(scene);
       nlohmann::json domain = {{"recorded", !ls.domain.empty()}, {"inside", !ls.domain.empty() && outside.empty()}};
       nlohmann::json departures = nlohmann::json::array();
       for (const auto& d : outside)
@@ -133,8 +117,6 @@ void register_predict(CLI::App& app, CommandRunner& run) {
                                                 : nlohmann::json{{"key", d.key}, {"value", d.value}, {"validated", {d.min, d.max}}});
       domain["outside"] = departures;
       out["domain"] = domain;
-      // What the validation found nearest this scene, key by key.
-      const std::vector<calibration::NearbyValidation> nearby = calibration::nearest_validation(scene);
       nlohmann::json near = nlohmann::json::array();
       for (const auto& n : nearby) {
         nlohmann::json list = nlohmann::json::array();
@@ -152,15 +134,14 @@ void register_predict(CLI::App& app, CommandRunner& run) {
                         {"nearest_runs", list}});
       }
       out["nearest_validation"] = near;
-      const bool errors_apply = !ls.domain.empty() && outside.empty();
-      if (scene.heavy_species() < 0) {
-        b = {{"occur", nullptr}, {"tier", "none"}, {"note", "the scene has no heavy species: no cluster to burst"}};
-      } else if (!heavy_locks && !ls.excitation_energy) {
-        b = {{"occur", false},
-             {"tier", "impact map"},
-             {"note", "the heavy grains have no stable vertical fixed point to lock into: no locked cluster, no bursts"}};
+      const bool calibrated = answer.calibrated, errors_apply = answer.errors_apply;
+      nlohmann::json b;
+      if (answer.burst_tier == calibration::BurstTier::none) {
+        b = {{"occur", nullptr}, {"tier", "none"}, {"note", answer.no_burst_note}};
+      } else if (answer.burst_tier == calibration::BurstTier::impact_map) {
+        b = {{"occur", false}, {"tier", "impact map"}, {"note", answer.no_burst_note}};
       } else {
-        const calibration::BurstPrediction pr = calibration::predict_bursts(scene, {a->periods, a->replicates});
+        const calibration::BurstPrediction& pr = answer.bursts;
         const calibration::StatisticVector& v = pr.value;
         b = {{"occur", pr.occur},
              {"tier", std::string("lattice chain reaction, ") +
@@ -213,7 +194,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         b["wall_seconds"] = pr.wall_seconds;
       }
       out["bursts"] = b;
-      out["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      out["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();  // with loading
       if (a->json) {
         std::cout << out.dump(2) << "\n";
         return exit_ok;
