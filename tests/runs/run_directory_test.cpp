@@ -1,9 +1,11 @@
 #include "shallowbox/runs/run_directory.hpp"
+#include "shallowbox/runs/run_analysis.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
@@ -92,4 +94,36 @@ TEST(RunDirectory, AMissingOrDamagedSummaryReadsAsEmpty) {
   EXPECT_TRUE(runs::read_summary(run).empty());
   std::ofstream(run.summary()) << "{\"periods\": 12, \"wall_seconds\": 1.5}\n";
   EXPECT_EQ(runs::read_summary(run).value("periods", 0L), 12);
+}
+
+// A run directory analysed as `analyze` reports it: the statistics of its series with the
+// scene's levels, the burst sizes' power law once there are 20 bursts, the snapshots'
+// segregation; what is not a run, or has no bursts to analyse, is refused by name.
+TEST(RunReport, ARunDirectoryIsAnalysedWithItsScenesLevels) {
+  Scene scene = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  lattice::ChainReaction model(lattice::lattice_parameters(scene).parameters);
+  std::vector<lattice::LatticeObservables> rows;
+  model.run(30000, &rows);
+  const runs::RunDirectory run{fresh_dir("report_run")};
+  write_resolved_scene(run.dir, scene);
+  runs::write_observables(run, rows);
+  const runs::RunReport r = runs::analyze_run(run, 1000);
+  EXPECT_EQ(r.statistics.periods, 29000);
+  EXPECT_EQ(r.setup.reference, BurstReference::fixed_point);  // the bundled scene's [analysis]
+  EXPECT_GE(r.statistics.detection.bursts.size(), 20u);
+  ASSERT_TRUE(r.size_power_law.has_value());
+  EXPECT_TRUE(r.segregation.empty());  // no snapshots
+  const nlohmann::json j = runs::run_report_json(r);
+  EXPECT_EQ(j["bursts"].get<long>(), static_cast<long>(r.statistics.detection.bursts.size()));
+  EXPECT_EQ(j["skipped_periods"].get<long>(), 1000);
+  EXPECT_TRUE(j.contains("burst_size_power_law") && j.contains("segregation"));
+  EXPECT_NE(runs::spectrum_csv(r.statistics).find("frequency,power,power_delta\n"), std::string::npos);
+
+  const runs::RunDirectory empty{fresh_dir("report_empty")};
+  try {
+    runs::analyze_run(empty, 0);
+    ADD_FAILURE() << "an empty directory was analysed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no observables.h5"), std::string::npos) << e.what();
+  }
 }

@@ -63,50 +63,16 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
   cmd->callback([&run, a] {
     run = [a] {
       const fs::path dir(a->dir);
-      const runs::RunDirectory files{dir};
-      if (!fs::exists(files.observables())) throw BadInput(a->dir + ": no observables.h5 (not a simulate run directory?)");
-      const Scene scene = load_scene(files.scene());
-      if (!scene.box.has_plates()) throw BadInput(a->dir + ": a periodic_3d gas run has no bursts to analyse");
       runs::BurstLevels levels;
       if (a->threshold > 0) levels.threshold = a->threshold;
       if (a->hysteresis > 0) levels.hysteresis = a->hysteresis;
       if (a->min_gap >= 0) levels.min_gap = a->min_gap;
-      const runs::RunAnalysis setup = runs::run_analysis(scene, levels, a->surrogates);
-      const analysis::RunSeries series = runs::read_series(files, a->skip);
-      const analysis::RunStatistics st = analysis::run_statistics(series, setup.options);
-      nlohmann::json out = runs::run_statistics_json(st, setup, a->skip);
+      const runs::RunReport report = runs::analyze_run(runs::RunDirectory{dir}, a->skip, levels, a->surrogates);
+      const analysis::RunStatistics& st = report.statistics;
+      nlohmann::json out = runs::run_report_json(report);
       out["run"] = a->dir;
       const long n = st.periods;
-      std::ostringstream csv;
-      csv << "# Welch PSD of E_Hh and of delta: frequency in 1/T, power in (m_L (sigma omega)^2)^2 T and sigma^2 T\n"
-             "frequency,power,power_delta\n";
-      for (std::size_t k = 0; k < st.psd_E_Hh.power.size(); ++k)
-        csv << st.psd_E_Hh.frequency[k] << ',' << st.psd_E_Hh.power[k] << ',' << st.psd_delta.power[k] << '\n';
-      write_file_atomically(dir / "spectrum.csv", csv.str());
-
-      std::vector<double> sizes;
-      for (const auto& b : st.detection.bursts) sizes.push_back(b.size);
-      if (sizes.size() >= 20) {
-        const analysis::PowerLawFit f = analysis::fit_power_law(sizes, 0, 100, 1, 10);
-        out["burst_size_power_law"] = {{"fitted", f.fitted}, {"alpha", f.alpha}, {"alpha_error", f.alpha_error},
-                                       {"s_min", f.s_min}, {"tail", f.tail}, {"ks", f.ks}, {"p_value", f.p_value}};
-      } else {
-        out["burst_size_power_law"] = {{"fitted", false}, {"reason", "fewer than 20 bursts"}};
-      }
-
-      nlohmann::json seg = nlohmann::json::array();
-      if (fs::exists(files.snapshots()))
-        for (const auto& entry : std::vector<fs::directory_entry>(fs::directory_iterator(files.snapshots()), {})) {
-          if (entry.path().extension() != ".h5") continue;
-          const runs::Snapshot s = runs::read_snapshot(entry.path());
-          std::vector<std::uint8_t> is_heavy;
-          for (int k : s.species) is_heavy.push_back(s.species_roles[k] == "heavy");
-          seg.push_back({{"period", s.period},
-                         {"index", analysis::segregation_index(s.position, is_heavy, s.box(0), s.box(1), s.periodic_xy)}});
-        }
-      std::sort(seg.begin(), seg.end(), [](const auto& x, const auto& y) { return x["period"] < y["period"]; });
-      out["segregation"] = seg;
-      out["segregation_note"] = "(f - f0)/(1 - f0), f the fraction of like neighbours closer than 1.3 sigma: 0 mixed, 1 segregated";
+      write_file_atomically(dir / "spectrum.csv", runs::spectrum_csv(st));
 
       out["plots"] = nullptr;
       if (!a->no_plots) {

@@ -1,6 +1,8 @@
 #include "shallowbox/runs/run_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
@@ -113,6 +115,54 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
   return out;
+}
+
+RunReport analyze_run(const RunDirectory& run, long skip, const BurstLevels& levels, int surrogates) {
+  if (!fs::exists(run.observables())) throw InputError(run.dir.string() + ": no observables.h5 (not a simulate run directory?)");
+  const Scene scene = load_scene(run.scene());
+  if (!scene.box.has_plates()) throw InputError(run.dir.string() + ": a periodic_3d gas run has no bursts to analyse");
+  RunReport r;
+  r.setup = run_analysis(scene, levels, surrogates);
+  r.skip = skip;
+  r.statistics = analysis::run_statistics(read_series(run, skip), r.setup.options);
+  std::vector<double> sizes;
+  for (const auto& b : r.statistics.detection.bursts) sizes.push_back(b.size);
+  if (sizes.size() >= 20) r.size_power_law = analysis::fit_power_law(sizes, 0, 100, 1, 10);
+  if (fs::exists(run.snapshots()))
+    for (const auto& entry : std::vector<fs::directory_entry>(fs::directory_iterator(run.snapshots()), {})) {
+      if (entry.path().extension() != ".h5") continue;
+      const Snapshot s = read_snapshot(entry.path());
+      std::vector<std::uint8_t> is_heavy;
+      for (int k : s.species) is_heavy.push_back(s.species_roles[k] == "heavy");
+      r.segregation.push_back({s.period, analysis::segregation_index(s.position, is_heavy, s.box(0), s.box(1), s.periodic_xy)});
+    }
+  std::sort(r.segregation.begin(), r.segregation.end(), [](const auto& x, const auto& y) { return x.period < y.period; });
+  return r;
+}
+
+nlohmann::json run_report_json(const RunReport& r) {
+  nlohmann::json out = run_statistics_json(r.statistics, r.setup, r.skip);
+  if (r.size_power_law) {
+    const analysis::PowerLawFit& f = *r.size_power_law;
+    out["burst_size_power_law"] = {{"fitted", f.fitted}, {"alpha", f.alpha}, {"alpha_error", f.alpha_error},
+                                   {"s_min", f.s_min}, {"tail", f.tail}, {"ks", f.ks}, {"p_value", f.p_value}};
+  } else {
+    out["burst_size_power_law"] = {{"fitted", false}, {"reason", "fewer than 20 bursts"}};
+  }
+  nlohmann::json seg = nlohmann::json::array();
+  for (const auto& p : r.segregation) seg.push_back({{"period", p.period}, {"index", p.index}});
+  out["segregation"] = seg;
+  out["segregation_note"] = "(f - f0)/(1 - f0), f the fraction of like neighbours closer than 1.3 sigma: 0 mixed, 1 segregated";
+  return out;
+}
+
+std::string spectrum_csv(const analysis::RunStatistics& st) {
+  std::ostringstream csv;
+  csv << "# Welch PSD of E_Hh and of delta: frequency in 1/T, power in (m_L (sigma omega)^2)^2 T and sigma^2 T\n"
+         "frequency,power,power_delta\n";
+  for (std::size_t k = 0; k < st.psd_E_Hh.power.size(); ++k)
+    csv << st.psd_E_Hh.frequency[k] << ',' << st.psd_E_Hh.power[k] << ',' << st.psd_delta.power[k] << '\n';
+  return csv.str();
 }
 
 }  // namespace shallowbox::runs

@@ -3,12 +3,15 @@
 // band of the scene's [analysis] section (with a command's overrides), the heavy grains' fixed
 // point from the maps tier, and the JSON record with units.  The series it analyses come from
 // run_directory.hpp.
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
 #include "shallowbox/analysis/run_statistics.hpp"
+#include "shallowbox/analysis/statistics.hpp"
+#include "shallowbox/runs/run_directory.hpp"
 #include "shallowbox/core/scene.hpp"
 
 namespace shallowbox::runs {
@@ -32,5 +35,27 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels = {}, int
 
 // The JSON record of a run's statistics; times absolute (skip added back), units stated.
 nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAnalysis& a, long skip);
+
+// A run directory analysed as `analyze` reports it: its statistics after `skip` periods with
+// the scene's [analysis] levels (and `levels`' overrides), the power law of its burst sizes
+// (fitted when it has at least 20 bursts), and the segregation index of every snapshot.
+struct SegregationPoint {
+  std::int64_t period = 0;
+  double index = 0;  // (f - f0)/(1 - f0): 0 mixed, 1 segregated
+};
+struct RunReport {
+  RunAnalysis setup;
+  long skip = 0;
+  analysis::RunStatistics statistics;
+  std::optional<analysis::PowerLawFit> size_power_law;
+  std::vector<SegregationPoint> segregation;  // by period
+};
+// InputError for a directory without observables.h5 and scene.toml, a gas run (no bursts), a
+// skip that leaves fewer than 16 periods, or levels out of range.
+RunReport analyze_run(const RunDirectory& run, long skip, const BurstLevels& levels = {}, int surrogates = 200);
+// run_statistics_json with the power law and the segregation.
+nlohmann::json run_report_json(const RunReport& report);
+// The Welch PSDs of E_Hh and delta as CSV (frequency in 1/T; powers with units in the header).
+std::string spectrum_csv(const analysis::RunStatistics& s);
 
 }  // namespace shallowbox::runs
