@@ -285,3 +285,31 @@ TEST(LatticeCalibration, FittableKeysAndMapParametersAreRealSceneKeys) {
   for (const auto& f : default_free_parameters()) EXPECT_EQ(type_of("lattice." + f.key), "real") << f.key;
 }
 
+
+// The calibrated scene carries the fit: the free keys at the fitted values, the targets'
+// quiet level as quiescent_share, the provenance, the detection matched, no expected errors.
+TEST(LatticeCalibration, TheCalibratedSceneCarriesTheFitAndItsDetection) {
+  CalibrationTarget target = synthetic_target(3e-4, 4e-3, 20000);
+  ObjectiveOptions oo;
+  oo.replicates = 1;
+  oo.statistics.bursts.threshold = 4.0;
+  oo.statistics.bursts.hysteresis = 1.5;
+  oo.statistics.bursts.min_gap = 7;
+  const LatticeObjective objective({target}, {{"edge_trigger", 1e-5, 1e-2, true}}, oo);
+  CalibrationResult result;
+  result.parameters = {{"edge_trigger", 2.5e-4, 1e-5, 1e-2, 1e-5, 0, 0}};
+  Scene scene = small_cluster();
+  scene.lattice->expected_period_error = 0.1;
+  scene.lattice->quiescent_energy.reset();  // the share then comes from the targets
+  const Scene c = calibrated_scene(scene, objective, result, "fitted here");
+  EXPECT_EQ(c.lattice->edge_trigger, 2.5e-4);
+  EXPECT_EQ(c.lattice->calibration, "fitted here");
+  EXPECT_FALSE(c.lattice->expected_period_error.has_value());
+  ASSERT_TRUE(c.analysis.has_value());
+  EXPECT_EQ(c.analysis->burst_threshold, 4.0);
+  EXPECT_EQ(c.analysis->burst_hysteresis, 1.5);
+  EXPECT_EQ(c.analysis->burst_min_gap, 7);
+  const double excitation = lattice::lattice_parameters(objective.scene_with(0, {2.5e-4})).parameters.excitation_energy;
+  EXPECT_DOUBLE_EQ(c.lattice->quiescent_share, target.baseline / excitation);
+  EXPECT_EQ(parse_scene(to_toml(c), "again.toml"), c);
+}

@@ -195,35 +195,17 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
           });
       if (ranks.root()) progress(total, total);
 
-      // The calibrated scene: fitted values and the runs' quiet level relative to the excitation.
-      Scene calibrated = scene;
-      std::vector<double> values;
-      for (const auto& p : result.parameters) values.push_back(p.value);
-      for (std::size_t i = 0; i < free.size(); ++i) set_lattice_value(*calibrated.lattice, free[i].key, values[i]);
-      std::vector<double> shares;
-      for (std::size_t t = 0; t < targets.size(); ++t) {
-        const double excitation = lattice::lattice_parameters(objective->scene_with(t, values)).parameters.excitation_energy;
-        shares.push_back(targets[t].baseline / excitation);
-      }
-      std::sort(shares.begin(), shares.end());
-      if (!calibrated.lattice->quiescent_energy) calibrated.lattice->quiescent_share = shares[shares.size() / 2];
+      // The calibrated scene (fitted values, quiet level, provenance, the detection matched).
       std::string runs;
       for (const auto& r : a->against) runs += (runs.empty() ? "" : ", ") + r;
       const std::time_t now = std::time(nullptr);
       char date[16];
       std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
-      calibrated.lattice->calibration = "shallowbox calibrate (" + a->method + ", chi2 " + number_text(result.best.chi2) +
-                                        " for " + std::to_string(result.degrees_of_freedom) + " dof) against " + runs + ", " + date;
-      // The detection the statistics were matched with, so predictions use the same.
-      AnalysisSettings detection = as;
-      detection.burst_threshold = oo.statistics.bursts.threshold;
-      detection.burst_hysteresis = oo.statistics.bursts.hysteresis;
-      detection.burst_min_gap = oo.statistics.bursts.min_gap;
-      calibrated.analysis = detection;
-      calibrated.lattice->expected_period_error.reset();  // set only by held-out validation
-      calibrated.lattice->expected_cv_error.reset();
+      const Scene calibrated =
+          calibrated_scene(scene, *objective, result,
+                           "shallowbox calibrate (" + a->method + ", chi2 " + number_text(result.best.chi2) + " for " +
+                               std::to_string(result.degrees_of_freedom) + " dof) against " + runs + ", " + date);
       const std::string text = to_toml(calibrated);
-      parse_scene(text, (dir / "scene.toml").string());  // what is written must load
 
       nlohmann::json params = nlohmann::json::array();
       for (std::size_t i = 0; i < free.size(); ++i) {

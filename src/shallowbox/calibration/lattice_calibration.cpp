@@ -427,4 +427,33 @@ CalibrationResult calibrate(const LatticeObjective& objective, const Calibration
   return result;
 }
 
+Scene calibrated_scene(const Scene& scene, const LatticeObjective& objective, const CalibrationResult& result,
+                       const std::string& provenance) {
+  Scene calibrated = scene;
+  if (!calibrated.lattice) calibrated.lattice = LatticeSettings{};
+  const auto& free = objective.free();
+  std::vector<double> values;
+  for (const auto& p : result.parameters) values.push_back(p.value);
+  for (std::size_t i = 0; i < free.size(); ++i) set_lattice_value(*calibrated.lattice, free[i].key, values[i]);
+  std::vector<double> shares;
+  for (std::size_t t = 0; t < objective.targets().size(); ++t) {
+    const double excitation = lattice::lattice_parameters(objective.scene_with(t, values)).parameters.excitation_energy;
+    shares.push_back(objective.targets()[t].baseline / excitation);
+  }
+  std::sort(shares.begin(), shares.end());
+  if (!calibrated.lattice->quiescent_energy && !shares.empty()) calibrated.lattice->quiescent_share = shares[shares.size() / 2];
+  calibrated.lattice->calibration = provenance;
+  // The detection the statistics were matched with, so predictions use the same.
+  AnalysisSettings detection = scene.analysis.value_or(AnalysisSettings{});
+  const analysis::BurstOptions& b = objective.options().statistics.bursts;
+  detection.burst_threshold = b.threshold;
+  detection.burst_hysteresis = b.hysteresis;
+  detection.burst_min_gap = b.min_gap;
+  calibrated.analysis = detection;
+  calibrated.lattice->expected_period_error.reset();  // set only by held-out validation
+  calibrated.lattice->expected_cv_error.reset();
+  parse_scene(to_toml(calibrated), "the calibrated scene");  // what is written must load
+  return calibrated;
+}
+
 }  // namespace shallowbox::calibration

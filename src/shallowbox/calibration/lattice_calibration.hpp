@@ -143,4 +143,13 @@ using CalibrationProgress = std::function<void(int, double)>;
 CalibrationResult calibrate(const LatticeObjective& objective, const CalibrationOptions& options,
                             const CalibrationProgress& progress = {});
 
+// The calibrated scene, as `shallowbox calibrate` writes it: `scene` with the free keys at
+// their fitted values; quiescent_share the median over the targets of their quiet E_Hh over
+// the excitation energy (unless quiescent_energy is set); `calibration` = `provenance`;
+// [analysis] with the detection levels the statistics were matched with (so predictions
+// measure bursts as the fit did); the expected errors unset (only a held-out validation sets
+// them).  Throws SceneError if the result would not load.
+Scene calibrated_scene(const Scene& scene, const LatticeObjective& objective, const CalibrationResult& result,
+                       const std::string& provenance);
+
 }  // namespace shallowbox::calibration
