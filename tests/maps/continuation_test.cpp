@@ -219,3 +219,33 @@ TEST(ModelParameter, EveryParameterIsARealSceneKey) {
     EXPECT_TRUE(real) << key;
   }
 }
+
+// The bifurcation diagram is the branches of every orbit found, and the curves of their folds
+// and flips: the same as the single calls it is made of.
+TEST(Continuation, TheDiagramIsTheBranchesOfEveryOrbitAndTheCurvesOfTheirFolds) {
+  const S2Heavy s = s2("sine", false);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const ModelParameter alpha("species.heavy.restitution", s.scene, s.heavy);
+  DiagramRequest request;
+  request.sequences = {"bt"};
+  request.to = 0.004;
+  request.param2 = &alpha;
+  request.p2_from = 0.8;
+  request.p2_to = 0.99;
+  const Diagram d = bifurcation_diagram(s.model, A, request);
+  const auto orbits = find_periodic_orbits(s.model, 1, {}, {"bt"});
+  // An orbit that lies on a branch already followed (the same orbit found twice, or the other
+  // side of a fold) does not start a second one.
+  ASSERT_GE(d.branches.size(), 1u);
+  ASSERT_LE(d.branches.size(), orbits.size());
+  const Branch single = continue_orbit(s.model, A, orbits[0], 0.004);
+  ASSERT_EQ(d.branches[0].points.size(), single.points.size());
+  EXPECT_EQ(d.branches[0].points.back().param, single.points.back().param);
+  std::size_t folds_and_flips = 0;
+  for (const auto& b : d.branches)
+    for (const auto& p : b.special_points)
+      folds_and_flips += p.type == SpecialPointType::fold || p.type == SpecialPointType::flip;
+  EXPECT_EQ(d.curves.size(), folds_and_flips);
+  ASSERT_FALSE(d.curves.empty());
+  EXPECT_GT(d.curves[0].points.size(), 10u);
+}

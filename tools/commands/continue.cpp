@@ -21,14 +21,6 @@ nlohmann::json multipliers_json(const maps::Stability& s) {
   return out;
 }
 
-bool on_branch(const maps::Branch& b, double p, const maps::PeriodicOrbit& o) {
-  for (const auto& pt : b.points)
-    if (std::abs(pt.param - p) < 1e-9 && std::abs(maps::wrap_phase(pt.orbit.impacts[0].time - o.impacts[0].time)) < 1e-6 &&
-        std::abs(pt.orbit.impacts[0].velocity - o.impacts[0].velocity) < 1e-6)
-      return true;
-  return false;
-}
-
 }  // namespace
 
 void register_continue(CLI::App& app, CommandRunner& run) {
@@ -92,32 +84,15 @@ void register_continue(CLI::App& app, CommandRunner& run) {
 
       maps::ContinuationOptions copt;
       copt.orbit = maps::orbit_options(scene);
-      const auto starts = maps::find_periodic_orbits(model, a->period, copt.orbit, a->sequences);
-      std::vector<maps::Branch> branches;
-      for (const auto& o : starts) {
-        bool known = false;
-        for (const auto& b : branches) known = known || on_branch(b, a->from, o);
-        if (!known) branches.push_back(maps::continue_orbit(model, *param, o, a->to, copt));
-      }
-      if (a->switch_branches) {
-        const std::size_t primary = branches.size();
-        for (std::size_t k = 0; k < primary; ++k)
-          for (const auto& s : std::vector<maps::SpecialPoint>(branches[k].special_points)) {
-            std::optional<maps::Branch> b;
-            if (s.type == maps::SpecialPointType::flip) b = maps::switch_at_flip(model, *param, s, a->to, copt);
-            if (s.type == maps::SpecialPointType::branch_point) b = maps::switch_at_branch_point(model, *param, s, a->to, copt);
-            if (b) branches.push_back(std::move(*b));
-          }
-      }
-      std::vector<maps::Curve> curves;
-      if (param2)
-        for (const auto& b : branches)
-          for (const auto& s : b.special_points)
-            if (s.type == maps::SpecialPointType::fold || s.type == maps::SpecialPointType::flip) {
-              maps::SingleGrainModel m = model;
-              param->set(m, s.param);
-              curves.push_back(maps::continue_special_point(m, *param, *param2, s, a->curve_from, a->curve_to, copt));
-            }
+      maps::DiagramRequest request;
+      request.period = a->period;
+      request.sequences = a->sequences;
+      request.to = a->to;
+      request.switch_branches = a->switch_branches;
+      if (param2) request.param2 = &*param2, request.p2_from = a->curve_from, request.p2_to = a->curve_to;
+      const maps::Diagram diagram = maps::bifurcation_diagram(model, *param, request, copt);
+      const std::vector<maps::Branch>& branches = diagram.branches;
+      const std::vector<maps::Curve>& curves = diagram.curves;
 
       if (!a->out.empty()) {
         std::ostringstream csv;

@@ -502,4 +502,44 @@ Curve continue_special_point(const SingleGrainModel& model, const ModelParameter
   return curve;
 }
 
+namespace {
+bool on_branch(const Branch& b, double p, const PeriodicOrbit& o) {
+  for (const auto& pt : b.points)
+    if (std::abs(pt.param - p) < 1e-9 && std::abs(wrap_phase(pt.orbit.impacts[0].time - o.impacts[0].time)) < 1e-6 &&
+        std::abs(pt.orbit.impacts[0].velocity - o.impacts[0].velocity) < 1e-6)
+      return true;
+  return false;
+}
+}  // namespace
+
+Diagram bifurcation_diagram(const SingleGrainModel& model, const ModelParameter& param, const DiagramRequest& request,
+                            const ContinuationOptions& options) {
+  Diagram d;
+  const double from = param.get(model);
+  for (const auto& o : find_periodic_orbits(model, request.period, options.orbit, request.sequences)) {
+    bool known = false;
+    for (const auto& b : d.branches) known = known || on_branch(b, from, o);
+    if (!known) d.branches.push_back(continue_orbit(model, param, o, request.to, options));
+  }
+  if (request.switch_branches) {
+    const std::size_t primary = d.branches.size();
+    for (std::size_t k = 0; k < primary; ++k)
+      for (const auto& s : std::vector<SpecialPoint>(d.branches[k].special_points)) {
+        std::optional<Branch> b;
+        if (s.type == SpecialPointType::flip) b = switch_at_flip(model, param, s, request.to, options);
+        if (s.type == SpecialPointType::branch_point) b = switch_at_branch_point(model, param, s, request.to, options);
+        if (b) d.branches.push_back(std::move(*b));
+      }
+  }
+  if (request.param2)
+    for (const auto& b : d.branches)
+      for (const auto& s : b.special_points)
+        if (s.type == SpecialPointType::fold || s.type == SpecialPointType::flip) {
+          SingleGrainModel m = model;
+          param.set(m, s.param);
+          d.curves.push_back(continue_special_point(m, param, *request.param2, s, request.p2_from, request.p2_to, options));
+        }
+  return d;
+}
+
 }  // namespace shallowbox::maps

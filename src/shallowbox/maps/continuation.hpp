@@ -106,6 +106,27 @@ Curve continue_special_point(const SingleGrainModel& model, const ModelParameter
                              const SpecialPoint& point, double p2_from, double p2_to,
                              const ContinuationOptions& options = {});
 
+// A bifurcation diagram, as `shallowbox continue` computes it: every orbit of `period` (of the
+// given impact sequences, all if empty) found at the model's current parameter value, each
+// continued towards `to` (an orbit already on a branch found is not started again); with
+// `switch_branches` also the period-doubled branch born at each flip and the second branch at
+// each branch point of those; with `param2`, every fold and flip continued in (param, param2)
+// over [p2_from, p2_to].
+struct DiagramRequest {
+  int period = 1;
+  std::vector<std::string> sequences;
+  double to = 0.0;
+  bool switch_branches = false;
+  const ModelParameter* param2 = nullptr;
+  double p2_from = 0.0, p2_to = 0.0;
+};
+struct Diagram {
+  std::vector<Branch> branches;
+  std::vector<Curve> curves;
+};
+Diagram bifurcation_diagram(const SingleGrainModel& model, const ModelParameter& param, const DiagramRequest& request,
+                            const ContinuationOptions& options = {});
+
 // The generic engine: follows F(y) = 0, F: R^(n+1) -> R^n, from y0 along the tangent whose
 // last component has the sign of `direction`; `accept(y)` may stop it (returns false);
 // `jacobian` may be empty (central differences).
