@@ -1,4 +1,5 @@
 #include "shallowbox/calibration/scene_answer.hpp"
+#include "shallowbox/calibration/ladder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -53,4 +54,32 @@ TEST(SceneAnswer, NoLockedClusterNoBurstsAndOutsideTheDomainNoErrorBars) {
   ASSERT_EQ(low.nearby.size(), 1u);
   EXPECT_EQ(low.nearby[0].key, "box.height");
   EXPECT_THROW(answer_scene(load_scene(models + "/validation/hard_sphere_gas.toml")), InputError);
+}
+
+// The ladder: every tier answers the fixed-point question, the reference has error 0 and the
+// event-driven simulator's lone grain agrees with it closely; without a run the lattice rungs
+// have no error; a species without a stable fixed point is refused.
+TEST(Ladder, EveryTierAnswersAndIsComparedWithTheReference) {
+  const Scene s = load_scene(models + "/S2_A0.062.toml");
+  const LadderReport r = speed_accuracy_ladder(s, s.heavy_species());
+  ASSERT_GE(r.rungs.size(), 10u);
+  int references = 0;
+  for (const auto& rung : r.rungs) {
+    if (rung.tier.find("(reference)") != std::string::npos) {
+      ++references;
+      EXPECT_EQ(rung.error, 0.0);
+      EXPECT_DOUBLE_EQ(rung.answer, *maps::heavy_fixed_point_energy(s));
+    }
+    if (rung.tier == "event-driven simulator, one grain") {
+      EXPECT_LT(std::abs(rung.error), 1e-6);
+    }
+    if (rung.question == "burst regularity") {
+      EXPECT_TRUE(std::isnan(rung.error)) << rung.tier;
+    }
+    EXPECT_GE(rung.wall, 0.0);
+  }
+  EXPECT_EQ(references, 1);
+  EXPECT_NE(r.reference_note.find("no --against run"), std::string::npos);
+  EXPECT_THROW(speed_accuracy_ladder(load_scene(models + "/S2_A0.062.toml", {"drive.amplitude=0.8"}), s.heavy_species()),
+               InputError);
 }
