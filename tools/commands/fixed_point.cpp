@@ -108,19 +108,10 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
                        "fixed-point: period %d: %.3g impact sequences (up to %d impacts) x %d starting points = %.3g Newton "
                        "solves; progress and ETA follow (on a terminal; in a log every minute)\n",
                        a->period, sequences, 2 * a->period, options.phase_samples * options.velocity_samples, solves);
-        const auto start = std::chrono::steady_clock::now();
-        const bool tty = ::isatty(2) != 0;
-        double last_report = 0;
-        auto progress = [&](double done, double total) {
-          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          if (done >= total || s - last_report < (tty ? 0.5 : 60.0) || s < 2.0) return;
-          last_report = s;
-          const double eta = s * (total - done) / done;  // work counted in impacts: later sequences are longer
-          std::fprintf(stderr, "%sfixed-point: %.1f%% of the search after %s, about %s to go%s", tty ? "\r" : "",
-                       100 * done / total, Progress::duration(s).c_str(), Progress::duration(eta).c_str(), tty ? "   " : "\n");
-        };
-        orbits = maps::find_periodic_orbits(model, a->period, options, a->sequences, progress);
-        if (tty && last_report > 0) std::fprintf(stderr, "\n");
+        // Work counted in impacts (later sequences are longer); said after 2 s, in a log every minute.
+        Progress progress("fixed-point: search (impacts tried)", 60.0, 0.0, false, 2.0);
+        orbits = maps::find_periodic_orbits(model, a->period, options, a->sequences,
+                                            [&](double done, double total) { progress(done, total); });
       } else {
         double phase = 0.0, v = 0.0;
         char tail = 0;

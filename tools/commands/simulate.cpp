@@ -91,7 +91,8 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
   const SimulationSettings& settings = *scene.simulation;
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t events0 = sim.events(), periods0 = sim.periods();
-  const bool tty = !quiet && ::isatty(2) != 0;
+  Progress progress("simulate, periods", 0, static_cast<double>(periods0), quiet);
+  const bool tty = progress.terminal();
   const runs::RunDirectory files{dir};
   const fs::path snapshots = files.snapshots();
   if (!resuming) runs::write_snapshot_files(snapshots, runs::snapshot_stem(0), runs::snapshot(scene, sim));
@@ -133,15 +134,13 @@ int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool res
                      Progress::duration(s).c_str(), static_cast<double>(sim.events() - events0) / 10.0, target,
                      Progress::duration(eta).c_str());
     }
-    if (tty && (sim.periods() % 10 == 0 || sim.periods() == target)) {
+    if (tty) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = static_cast<double>(sim.events() - events0) / std::max(s, 1e-9);
-      const double per_period = s / static_cast<double>(sim.periods() - periods0);
-      std::fprintf(stderr, "\rsimulate: period %lld/%ld, %.3g events/s, ETA %s   ", static_cast<long long>(sim.periods()),
-                   target, rate, Progress::duration(per_period * static_cast<double>(target - sim.periods())).c_str());
+      char rate[48];
+      std::snprintf(rate, sizeof rate, "%.3g events/s", static_cast<double>(sim.events() - events0) / std::max(s, 1e-9));
+      progress(static_cast<double>(sim.periods()), static_cast<double>(target), rate);
     }
   }
-  if (tty) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::int64_t overlaps = sim.overlaps();
   nlohmann::json summary = {{"periods", sim.periods()},
