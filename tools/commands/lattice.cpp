@@ -22,32 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 
 
-// Regularity of a run: bursts in E_Hh with the scene's analysis settings, their interval
-// statistics, the PSD peak.
-struct Regularity {
-  long bursts = 0;
-  analysis::IntervalStatistics intervals;
-  analysis::SpectralPeak peak;
-};
-Regularity regularity(const Scene& scene, const std::vector<lattice::LatticeObservables>& rows, int surrogates) {
-  const AnalysisSettings s = scene.analysis.value_or(AnalysisSettings{});
-  std::vector<double> e;
-  for (const auto& r : rows) e.push_back(r.E_Hh);
-  // The scene's [analysis] levels and reference (its median, or the heavy fixed point).
-  const analysis::BurstOptions bo = calibration::for_scene(calibration::burst_statistics_options(scene), scene).bursts;
-  const auto d = analysis::detect_bursts(e, bo);
-  std::vector<double> t;
-  for (const auto& b : d.bursts) t.push_back(static_cast<double>(b.peak));
-  Regularity g;
-  g.bursts = static_cast<long>(d.bursts.size());
-  g.intervals = analysis::interval_statistics(t);
-  analysis::WelchOptions w;
-  w.segment = std::min<long>(s.welch_segment, std::max<long>(8, static_cast<long>(e.size()) / 4));
-  analysis::PeakOptions po;
-  po.surrogates = surrogates;
-  g.peak = analysis::find_peak(analysis::welch_psd(e, 1.0, w), e, 1.0, w, po);
-  return g;
-}
 }  // namespace
 
 void register_lattice(CLI::App& app, CommandRunner& run) {
@@ -94,7 +68,9 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       runs::write_observables(runs::RunDirectory{dir}, rows);
-      const Regularity g = regularity(scene, rows, 100);
+      std::vector<double> e;
+      for (const auto& r : rows) e.push_back(r.E_Hh);
+      const calibration::Regularity g = calibration::regularity(e, scene, 100);
       const auto& p = d.parameters;
       const nlohmann::json summary = {
           {"model", "lattice chain reaction"},
@@ -182,7 +158,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
       // Under mpirun each rank runs its block of cells; rank 0 gathers and writes.
       const MpiRanks& ranks = mpi_ranks();
       const auto [begin, end] = ranks.block(cells);
-      std::vector<Regularity> result(static_cast<std::size_t>(cells));
+      std::vector<calibration::Regularity> result(static_cast<std::size_t>(cells));
       Progress progress(ranks.size() > 1 ? "lattice-scan (rank 0's block)" : "lattice-scan");
       long done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
@@ -190,7 +166,9 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         lattice::ChainReaction model(params[c]);
         std::vector<lattice::LatticeObservables> rows;
         model.run(scenes[c].lattice->periods, &rows);
-        result[c] = regularity(scenes[c], rows, 0);
+        std::vector<double> e;
+        for (const auto& r : rows) e.push_back(r.E_Hh);
+        result[c] = calibration::regularity(e, scenes[c], 0);
 #pragma omp critical
         if (ranks.root()) progress(++done, end - begin);
       }
@@ -201,7 +179,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
       std::ostringstream block;
       for (long c = begin; c < end; ++c) {
         const int i = static_cast<int>(c / n2), j = static_cast<int>(c % n2);
-        const Regularity& g = result[c];
+        const calibration::Regularity& g = result[c];
         const bool stats = g.intervals.events >= 3;
         block << number_text(axes[0].value(i)) << "," << (axes.size() > 1 ? number_text(axes[1].value(j)) + "," : "")
             << g.bursts << "," << (stats ? number_text(g.intervals.mean) : "") << ","

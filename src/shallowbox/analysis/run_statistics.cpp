@@ -56,8 +56,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.intervals = interval_statistics(r.peak_times);
   r.burst_rate = static_cast<double>(bursts.size()) / static_cast<double>(n);
 
-  WelchOptions w = o.welch;
-  w.segment = std::min<long>(w.segment, std::max<long>(8, n / 4));
+  const WelchOptions w = welch_options_for(o.welch, n);
   r.psd_E_Hh = welch_psd(x.E_Hh, 1.0, w);
   r.psd_delta = welch_psd(x.delta, 1.0, w);
   r.peak_E_Hh = find_peak(r.psd_E_Hh, x.E_Hh, 1.0, w, o.peak);

@@ -13,6 +13,11 @@
 
 namespace shallowbox::analysis {
 
+WelchOptions welch_options_for(WelchOptions asked, long length) {
+  asked.segment = std::min<long>(asked.segment, std::max<long>(8, length / 4));
+  return asked;
+}
+
 namespace {
 
 // One-sided periodogram of each segment, averaged (GSL mixed-radix, any length).

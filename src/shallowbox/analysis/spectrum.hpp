@@ -22,6 +22,11 @@ struct WelchOptions {
   Window window = Window::hann;
 };
 
+// The segment for a series of `length` samples: the asked one, but no longer than a quarter of
+// the series (so at least ~7 half-overlapping segments average) and at least 8 samples.  The
+// one rule every tier's spectrum uses.
+WelchOptions welch_options_for(WelchOptions asked, long length);
+
 struct Spectrum {
   std::vector<double> frequency;  // k / (segment * dt), k = 0 .. segment/2
   std::vector<double> power;

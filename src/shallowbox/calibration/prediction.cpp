@@ -43,6 +43,24 @@ BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& sc
   return options;
 }
 
+Regularity regularity(const std::vector<double>& e, const Scene& scene, int surrogates) {
+  const AnalysisSettings s = scene.analysis.value_or(AnalysisSettings{});
+  const analysis::BurstOptions bo = for_scene(burst_statistics_options(scene), scene).bursts;
+  const auto d = analysis::detect_bursts(e, bo);
+  std::vector<double> t;
+  for (const auto& b : d.bursts) t.push_back(static_cast<double>(b.peak));
+  Regularity g;
+  g.bursts = static_cast<long>(d.bursts.size());
+  g.intervals = analysis::interval_statistics(t);
+  analysis::WelchOptions asked;
+  asked.segment = s.welch_segment;
+  const analysis::WelchOptions w = analysis::welch_options_for(asked, static_cast<long>(e.size()));
+  analysis::PeakOptions po;
+  po.surrogates = surrogates;
+  g.peak = analysis::find_peak(analysis::welch_psd(e, 1.0, w), e, 1.0, w, po);
+  return g;
+}
+
 BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const lattice::DerivedParameters d = lattice::lattice_parameters(scene);
@@ -53,8 +71,9 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   std::vector<BurstSamples> samples(static_cast<std::size_t>(R));
   std::vector<analysis::Spectrum> spectra(static_cast<std::size_t>(R));
   std::vector<double> first;
-  analysis::WelchOptions w;
-  w.segment = std::min<long>(as.welch_segment, std::max<long>(8, options.periods / 4));
+  analysis::WelchOptions asked;
+  asked.segment = as.welch_segment;
+  const analysis::WelchOptions w = analysis::welch_options_for(asked, options.periods);
   long long updates = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : updates)
   for (int r = 0; r < R; ++r) {

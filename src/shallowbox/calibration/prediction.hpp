@@ -6,6 +6,7 @@
 // answer is the pooled statistics with the replicates' standard errors and the mean PSD.
 
 #include "shallowbox/analysis/spectrum.hpp"
+#include "shallowbox/analysis/statistics.hpp"
 #include "shallowbox/calibration/burst_statistics.hpp"
 #include "shallowbox/core/scene.hpp"
 
@@ -34,6 +35,17 @@ BurstStatisticsOptions burst_statistics_options(const Scene& scene);
 // the heavy species' stable fixed point's vertical energy in `scene` (each run its own: the
 // fixed point moves with amplitude and gap); otherwise unchanged.  InputError if there is none.
 BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& scene);
+
+// The regularity of one series of E_Hh (one row per period, any tier): its bursts measured as
+// the scene's [analysis] says (for_scene), their interval statistics, and the PSD peak (Welch,
+// analysis::welch_options_for the scene's welch_segment; significance against `surrogates`
+// AR(1) surrogates).
+struct Regularity {
+  long bursts = 0;
+  analysis::IntervalStatistics intervals;
+  analysis::SpectralPeak peak;
+};
+Regularity regularity(const std::vector<double>& E_Hh, const Scene& scene, int surrogates = 100);
 
 // Throws InputError when the lattice parameters cannot be derived.
 BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& options = {});
