@@ -11,31 +11,18 @@
 #include "shallowbox/edmd/simulation.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
 #include "shallowbox/runs/run_directory.hpp"
+#include "../runs/run_fixtures.hpp"
 
 using namespace shallowbox;
 namespace fs = std::filesystem;
 
+using test_runs::fresh_dir;
+using test_runs::LatticeRun;
+
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(SHALLOWBOX_TEST_OUTPUT_DIR) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-// A lattice run of the bundled S2 written as a run directory (the same files as a simulator
-// run's for E_Hh and delta): ~20 bursts in 10^4 T.
-struct LatticeRun {
-  runs::RunDirectory run;
-  Scene scene;
-  std::vector<lattice::LatticeObservables> rows;
-};
+// A lattice run of the bundled S2 as a run directory: ~20 bursts in 10^4 T.
 LatticeRun lattice_run(const std::string& name) {
-  LatticeRun r{{fresh_dir(name)}, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml"), {}};
-  lattice::ChainReaction model(lattice::lattice_parameters(r.scene).parameters);
-  model.run(10000, &r.rows);
-  write_resolved_scene(r.run.dir, r.scene);
-  runs::write_observables(r.run, r.rows);
-  return r;
+  return test_runs::lattice_run(name, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml"), 10000);
 }
 }  // namespace
 
@@ -93,9 +80,7 @@ TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
   EXPECT_NE(message([&] { calibration::load_run_bursts(r.run.dir, 9990, options); }).find("has only 10000 periods"),
             std::string::npos);
   // The first 300 periods hold at most the start's burst.
-  const LatticeRun quiet{{fresh_dir("quiet_target")}, r.scene, {r.rows.begin(), r.rows.begin() + 300}};
-  write_resolved_scene(quiet.run.dir, quiet.scene);
-  runs::write_observables(quiet.run, quiet.rows);
+  const LatticeRun quiet = test_runs::write_lattice_run("quiet_target", r.scene, {r.rows.begin(), r.rows.begin() + 300});
   EXPECT_NE(message([&] { calibration::load_calibration_target(quiet.run.dir, std::nullopt, 0, options); })
                 .find("calibration needs at least 3 in every run"),
             std::string::npos);
@@ -106,12 +91,8 @@ TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
 // the validated scene carrying the errors, the domain and one record per run.
 TEST(Validation, EachRunIsPredictedOnItsOwnSceneAndTheScenePicksUpTheRecords) {
   const LatticeRun a = lattice_run("validation_a");
-  LatticeRun b{{fresh_dir("validation_b")},
-               load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.height=1.74"}), {}};
-  lattice::ChainReaction model(lattice::lattice_parameters(b.scene).parameters);
-  model.run(10000, &b.rows);
-  write_resolved_scene(b.run.dir, b.scene);
-  runs::write_observables(b.run, b.rows);
+  const LatticeRun b =
+      test_runs::lattice_run("validation_b", load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.height=1.74"}), 10000);
 
   Scene calibrated = a.scene;
   calibrated.lattice->calibration = "fitted against " + a.run.dir.string();  // names run a: training

@@ -10,17 +10,14 @@
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
+#include "run_fixtures.hpp"
 
 using namespace shallowbox;
 namespace fs = std::filesystem;
 
+using test_runs::fresh_dir;
+
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(SHALLOWBOX_TEST_OUTPUT_DIR) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 Scene small_s2() {
   return load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.count=30", "species.light.count=50"});
 }
@@ -60,13 +57,9 @@ TEST(RunDirectory, EveryObservableColumnStatesItsUnitsAndMeaning) {
 TEST(RunDirectory, ALatticeRunIsReadByTheSameReaderWithoutTheLightGrainColumns) {
   Scene scene = small_s2();
   scene.lattice = LatticeSettings{};
-  lattice::ChainReaction model(lattice::lattice_parameters(scene).parameters);
-  std::vector<lattice::LatticeObservables> rows;
-  model.run(100, &rows);
-  const runs::RunDirectory run{fresh_dir("lattice_run")};
-  write_resolved_scene(run.dir, scene);
-  runs::write_observables(run, rows);
-  const analysis::RunSeries s = runs::read_series(run, 0);
+  const test_runs::LatticeRun l = test_runs::lattice_run("lattice_run", scene, 100);
+  const auto& rows = l.rows;
+  const analysis::RunSeries s = runs::read_series(l.run, 0);
   ASSERT_EQ(s.E_Hh.size(), 100u);
   for (std::size_t t = 0; t < rows.size(); ++t) EXPECT_EQ(s.E_Hh[t], rows[t].E_Hh);
   EXPECT_TRUE(s.E_Lh.empty());
@@ -100,14 +93,8 @@ TEST(RunDirectory, AMissingOrDamagedSummaryReadsAsEmpty) {
 // scene's levels, the burst sizes' power law once there are 20 bursts, the snapshots'
 // segregation; what is not a run, or has no bursts to analyse, is refused by name.
 TEST(RunReport, ARunDirectoryIsAnalysedWithItsScenesLevels) {
-  Scene scene = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
-  lattice::ChainReaction model(lattice::lattice_parameters(scene).parameters);
-  std::vector<lattice::LatticeObservables> rows;
-  model.run(30000, &rows);
-  const runs::RunDirectory run{fresh_dir("report_run")};
-  write_resolved_scene(run.dir, scene);
-  runs::write_observables(run, rows);
-  const runs::RunReport r = runs::analyze_run(run, 1000);
+  const test_runs::LatticeRun l = test_runs::lattice_run("report_run", load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml"), 30000);
+  const runs::RunReport r = runs::analyze_run(l.run, 1000);
   EXPECT_EQ(r.statistics.periods, 29000);
   EXPECT_EQ(r.setup.reference, BurstReference::fixed_point);  // the bundled scene's [analysis]
   EXPECT_GE(r.statistics.detection.bursts.size(), 20u);

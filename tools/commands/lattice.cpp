@@ -21,6 +21,14 @@ namespace shallowbox::cli {
 namespace {
 namespace fs = std::filesystem;
 
+// A run's E_Hh series, the one regularity reads.
+std::vector<double> heavy_horizontal_energy(const std::vector<lattice::LatticeObservables>& rows) {
+  std::vector<double> e;
+  e.reserve(rows.size());
+  for (const auto& r : rows) e.push_back(r.E_Hh);
+  return e;
+}
+
 
 }  // namespace
 
@@ -68,9 +76,7 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       runs::write_observables(runs::RunDirectory{dir}, rows);
-      std::vector<double> e;
-      for (const auto& r : rows) e.push_back(r.E_Hh);
-      const calibration::Regularity g = calibration::regularity(e, scene, 100);
+      const calibration::Regularity g = calibration::regularity(heavy_horizontal_energy(rows), scene, 100);
       const auto& p = d.parameters;
       const nlohmann::json summary = {
           {"model", "lattice chain reaction"},
@@ -166,9 +172,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         lattice::ChainReaction model(params[c]);
         std::vector<lattice::LatticeObservables> rows;
         model.run(scenes[c].lattice->periods, &rows);
-        std::vector<double> e;
-        for (const auto& r : rows) e.push_back(r.E_Hh);
-        result[c] = calibration::regularity(e, scenes[c], 0);
+        result[c] = calibration::regularity(heavy_horizontal_energy(rows), scenes[c], 0);
 #pragma omp critical
         if (ranks.root()) progress(++done, end - begin);
       }

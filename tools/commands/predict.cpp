@@ -55,6 +55,9 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       "expected_period_error / expected_cv_error keys, docs/VALIDATION.md). Those error bars are\n"
       "printed only inside the calibration's validated domain ([lattice.domain], written by\n"
       "'shallowbox validate --write-scene'); outside it the keys that lie outside come first.\n"
+      "For each physics key SCENE changes from the calibrated scene, the validation runs nearest\n"
+      "it on that key ([[lattice.validation]]) and their errors are listed at the end; when they\n"
+      "show the model missing by more than 25 % on the period, that is said first too.\n"
       "--json prints JSON.");
   struct Args {
     SceneArguments scene;
@@ -109,7 +112,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         fps.push_back(f);
       }
       out["fixed_points"] = fps;
-      nlohmann::json domain = {{"recorded", !ls.domain.empty()}, {"inside", !ls.domain.empty() && outside.empty()}};
+      nlohmann::json domain = {{"recorded", answer.domain_recorded}, {"inside", answer.errors_apply}};
       nlohmann::json departures = nlohmann::json::array();
       for (const auto& d : outside)
         departures.push_back(!d.setting.empty() ? nlohmann::json{{"key", d.key}, {"value", d.setting}, {"validated", nullptr}}

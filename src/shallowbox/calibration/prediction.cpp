@@ -253,8 +253,8 @@ std::vector<NearbyValidation> nearest_validation(const Scene& scene) {
     out.push_back(std::move(n));
   }
   // Settings this scene changed: the runs that had the same value.
+  const auto settings = physics_settings(scene);
   for (const auto& [key, ref] : reference_settings(runs)) {
-    const auto settings = physics_settings(scene);
     auto it = std::find_if(settings.begin(), settings.end(), [&](const auto& p) { return p.first == key; });
     if (it == settings.end() || it->second == ref) continue;
     NearbyValidation n;

@@ -196,7 +196,7 @@ class TableReader {
   }
 
   bool boolean(std::string_view key, bool fallback) {
-    errors_.record(key_path(key), "boolean", "true or false", fallback ? "true" : "false");
+    if (errors_.recording()) errors_.record(key_path(key), "boolean", "true or false", fallback ? "true" : "false");
     const toml::node* node = find(key);
     if (!node) return fallback;
     auto b = node->as_boolean();
@@ -208,7 +208,7 @@ class TableReader {
   }
 
   std::optional<std::string> string(std::string_view key, std::string_view meaning) {
-    errors_.record(key_path(key), "string", std::string(meaning), "unset");
+    if (errors_.recording()) errors_.record(key_path(key), "string", std::string(meaning), "unset");
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
     auto s = node->as_string();
@@ -224,7 +224,8 @@ class TableReader {
     std::string list;
     for (auto c : choices) list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
     const std::string path = key_path(key);
-    errors_.record(path, "choice", "one of " + list, fallback < 0 ? "required" : "\"" + std::string(choices[fallback]) + "\"");
+    if (errors_.recording())
+      errors_.record(path, "choice", "one of " + list, fallback < 0 ? "required" : "\"" + std::string(choices[fallback]) + "\"");
     const toml::node* node = find(key);
     if (!node) {
       if (fallback < 0) errors_.missing(table_.source(), path, "one of " + list);
@@ -560,6 +561,36 @@ std::uint64_t read_seed(TableReader& r, std::uint64_t fallback) {
   return static_cast<std::uint64_t>(r.integer("seed", static_cast<long>(fallback), 0, "random seed"));
 }
 
+// A TOML number (float or integer) as a double, nullopt for anything else or a non-finite float.
+std::optional<double> finite_number(const toml::node& n) {
+  if (auto f = n.as_floating_point()) return std::isfinite(f->get()) ? std::optional<double>(f->get()) : std::nullopt;
+  if (auto i = n.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+std::optional<std::string> string_value(const toml::node& n) { return n.value<std::string>(); }
+
+// A table of quoted dotted keys, each = [value, calibrated value] of what `convert` reads
+// (nullopt: not that kind of value); `add(key, value, reference)` for each good entry.
+template <class Convert, class Add>
+void read_pair_table(TableReader& r, std::string_view name, const char* kind, Convert convert, Add add) {
+  const std::string expected = std::string("[value, calibrated value], ") + kind;
+  r.errors().record(r.key_path(name) + ".\"KEY\"", "table", expected, "unset");
+  const toml::node* node = r.find(name);
+  if (!node) return;
+  const toml::table* table = node->as_table();
+  if (!table) {
+    r.errors().bad_value(*node, r.key_path(name), "a table of dotted scene keys, each = [value, calibrated value]");
+    return;
+  }
+  for (const auto& [key, v] : *table) {
+    const toml::array* pair = v.as_array();
+    decltype(convert(v)) value, reference;
+    if (pair && pair->size() == 2) value = convert((*pair)[0]), reference = convert((*pair)[1]);
+    if (!value || !reference) r.errors().bad_value(v, r.key_path(name) + ".\"" + std::string(key.str()) + "\"", expected);
+    else add(std::string(key.str()), *value, *reference);
+  }
+}
+
 // [[lattice.validation]]: what `shallowbox validate --write-scene` measured on each run.
 void read_validation_runs(const toml::node& node, LatticeSettings& l, Errors& errors) {
   const toml::array* arr = node.as_array();
@@ -567,48 +598,18 @@ void read_validation_runs(const toml::node& node, LatticeSettings& l, Errors& er
     errors.bad_value(node, "lattice.validation", "[[lattice.validation]] tables (written by shallowbox validate --write-scene)");
     return;
   }
-  auto num = [](const toml::node& n) -> std::optional<double> {
-    if (auto f = n.as_floating_point()) return std::isfinite(f->get()) ? std::optional<double>(f->get()) : std::nullopt;
-    if (auto i = n.as_integer()) return static_cast<double>(i->get());
-    return std::nullopt;
-  };
   for (std::size_t k = 0; k < arr->size(); ++k) {
     const toml::table& t = *(*arr)[k].as_table();
     TableReader r(t, "lattice.validation[" + std::to_string(k) + "]", errors);
     LatticeSettings::ValidationResult h;
     if (auto run = r.string("run", "the validation run directory")) h.run = *run;
     else errors.missing(t.source(), r.key_path("run"), "a string (the validation run directory)");
-    errors.record(r.key_path("changed") + ".\"KEY\"", "table", "[value, calibrated value], two finite numbers", "unset");
-    errors.record(r.key_path("changed_settings") + ".\"KEY\"", "table", "[value, calibrated value], two strings", "unset");
-    if (const toml::node* c = r.find("changed")) {
-      const toml::table* changed = c->as_table();
-      if (!changed) errors.bad_value(*c, r.key_path("changed"), "a table of dotted scene keys, each = [value, calibrated value]");
-      else
-        for (const auto& [key, v] : *changed) {
-          const toml::array* pair = v.as_array();
-          std::optional<double> value, reference;
-          if (pair && pair->size() == 2) value = num((*pair)[0]), reference = num((*pair)[1]);
-          if (!value || !reference)
-            errors.bad_value(v, r.key_path("changed") + ".\"" + std::string(key.str()) + "\"",
-                             "[value, calibrated value], two finite numbers");
-          else
-            h.changed.push_back({std::string(key.str()), *value, *reference});
-        }
-    }
-    if (const toml::node* c = r.find("changed_settings")) {
-      const toml::table* changed = c->as_table();
-      if (!changed) errors.bad_value(*c, r.key_path("changed_settings"), "a table of dotted scene keys, each = [value, calibrated value]");
-      else
-        for (const auto& [key, v] : *changed) {
-          const toml::array* pair = v.as_array();
-          if (!pair || pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string())
-            errors.bad_value(v, r.key_path("changed_settings") + ".\"" + std::string(key.str()) + "\"",
-                             "[value, calibrated value], two strings");
-          else
-            h.changed_settings.push_back(
-                {std::string(key.str()), *(*pair)[0].value<std::string>(), *(*pair)[1].value<std::string>()});
-        }
-    }
+    read_pair_table(r, "changed", "two finite numbers", finite_number, [&h](std::string key, double value, double reference) {
+      h.changed.push_back({std::move(key), value, reference});
+    });
+    read_pair_table(r, "changed_settings", "two strings", string_value, [&h](std::string key, std::string value, std::string reference) {
+      h.changed_settings.push_back({std::move(key), std::move(value), std::move(reference)});
+    });
     h.training = r.boolean("training", false);
     h.simulator_bursts = r.boolean("simulator_bursts", false);
     h.model_bursts = r.boolean("model_bursts", false);
@@ -671,12 +672,7 @@ LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
         }
         std::optional<double> lo, hi;
         if (a && a->size() == 2) {
-          auto num = [](const toml::node& n) -> std::optional<double> {
-            if (auto f = n.as_floating_point()) return f->get();
-            if (auto i = n.as_integer()) return static_cast<double>(i->get());
-            return std::nullopt;
-          };
-          lo = num((*a)[0]), hi = num((*a)[1]);
+          lo = finite_number((*a)[0]), hi = finite_number((*a)[1]);
         }
         if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || *lo > *hi)
           errors.bad_value(node, path, "[min, max], two finite numbers with min <= max (the validated range of that key)");

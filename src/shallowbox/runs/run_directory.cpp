@@ -85,18 +85,30 @@ analysis::RunSeries series(const std::vector<edmd::PeriodObservables>& rows, lon
 }
 
 
+namespace {
+// One column of `rows`' field: reals, or counts (std::int64_t fields, units "count").
+template <class Row>
+Column column(const std::vector<Row>& rows, const char* name, const char* units, const char* meaning, double Row::*field) {
+  Column col{name, units, meaning, {}, {}};
+  for (const Row& r : rows) col.real.push_back(r.*field);
+  return col;
+}
+template <class Row>
+Column column(const std::vector<Row>& rows, const char* name, const char* meaning, std::int64_t Row::*field) {
+  Column col{name, "count", meaning, {}, {}};
+  for (const Row& r : rows) col.count.push_back(r.*field);
+  return col;
+}
+}  // namespace
+
 std::vector<Column> observables_columns(const std::vector<edmd::PeriodObservables>& rows) {
   using R = edmd::PeriodObservables;
   std::vector<Column> c;
   auto real = [&](const char* name, const char* units, const char* meaning, double R::*field) {
-    Column col{name, units, meaning, {}, {}};
-    for (const R& r : rows) col.real.push_back(r.*field);
-    c.push_back(std::move(col));
+    c.push_back(column(rows, name, units, meaning, field));
   };
   auto count = [&](const char* name, const char* meaning, std::int64_t R::*field) {
-    Column col{name, "count", meaning, {}, {}};
-    for (const R& r : rows) col.count.push_back(r.*field);
-    c.push_back(std::move(col));
+    c.push_back(column(rows, name, meaning, field));
   };
   constexpr const char* energy = "m_L (sigma omega)^2";
   real("E_Hh", energy, "horizontal kinetic energy per heavy grain, exact period average", &R::E_Hh);
@@ -123,11 +135,10 @@ std::vector<Column> observables_columns(const std::vector<edmd::PeriodObservable
 }
 
 std::vector<Column> observables_columns(const std::vector<edmd::GasObservables>& rows) {
-  Column t{"temperature", "kT0", "kT = 2 E_kin / (3 N) at the end of the time unit", {}, {}};
-  Column c{"pair_collisions", "count", "sphere-sphere collisions in the time unit", {}, {}};
-  Column e{"events", "count", "events (collisions, cell crossings, re-predictions) in the time unit", {}, {}};
-  for (const auto& r : rows) t.real.push_back(r.temperature), c.count.push_back(r.collisions), e.count.push_back(r.events);
-  return {t, c, e};
+  using R = edmd::GasObservables;
+  return {column(rows, "temperature", "kT0", "kT = 2 E_kin / (3 N) at the end of the time unit", &R::temperature),
+          column(rows, "pair_collisions", "sphere-sphere collisions in the time unit", &R::collisions),
+          column(rows, "events", "events (collisions, cell crossings, re-predictions) in the time unit", &R::events)};
 }
 
 Snapshot snapshot(const Scene& scene, edmd::Simulation& sim) {
@@ -169,9 +180,7 @@ std::vector<Column> observables_columns(const std::vector<lattice::LatticeObserv
   using R = lattice::LatticeObservables;
   std::vector<Column> c;
   auto real = [&](const char* name, const char* units, const char* meaning, double R::*field) {
-    Column col{name, units, meaning, {}, {}};
-    for (const R& r : rows) col.real.push_back(r.*field);
-    c.push_back(std::move(col));
+    c.push_back(column(rows, name, units, meaning, field));
   };
   constexpr const char* energy = "m_L (sigma omega)^2";
   real("E_Hh", energy, "lattice model: excited fraction x excitation energy + quiescent energy, per heavy grain", &R::E_Hh);
@@ -180,9 +189,7 @@ std::vector<Column> observables_columns(const std::vector<lattice::LatticeObserv
   real("sigma_Hz", "sigma", "lattice model proxy: excited fraction x (L_z - sigma) / 2", &R::sigma_Hz);
   real("excited_fraction", "1", "heavy grains excited at the end of the period", &R::excited_fraction);
   real("mean_compaction", "1", "mean compaction of the heavy sites", &R::mean_compaction);
-  Column fresh{"newly_excited", "count", "heavy grains excited in the period", {}, {}};
-  for (const R& r : rows) fresh.count.push_back(r.newly_excited);
-  c.push_back(std::move(fresh));
+  c.push_back(column(rows, "newly_excited", "heavy grains excited in the period", &R::newly_excited));
   return c;
 }
 
