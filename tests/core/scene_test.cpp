@@ -157,6 +157,23 @@ burst_min_gap = 250
   EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
 }
 
+// A key added to the table (maps.max_points and the continuation steps) is read with its bound,
+// its cross-key rule is checked, and the resolved scene writes it back.
+TEST(Scene, ContinuationKeysAreReadCheckedAndWrittenBack) {
+  const Scene s = parse_scene(minimal + "[maps]\nmax_points = 200\ninitial_step = 0.002\n", "maps.toml");
+  ASSERT_TRUE(s.maps);
+  EXPECT_EQ(s.maps->max_points, 200);
+  EXPECT_EQ(s.maps->initial_step, 0.002);
+  EXPECT_EQ(s.maps->max_step, MapsSettings{}.max_step);
+  const std::string resolved = to_toml(s);
+  EXPECT_NE(resolved.find("max_points = 200"), std::string::npos) << resolved;
+  EXPECT_EQ(parse_scene(resolved, "again.toml"), s);
+  EXPECT_REJECTED_WITH(minimal + "[maps]\nmax_points = 1\n", "maps.max_points = 1: expected an integer 2 <= maps.max_points");
+  EXPECT_REJECTED_WITH(minimal + "[maps]\nmin_step = 0.01\n", "expected min_step <= initial_step <= max_step");
+  EXPECT_REJECTED_WITH(minimal + "[maps]\nmax_step = 1e-4\n", "maps.max_step = 1e-04: expected min_step <= initial_step <= max_step");
+  EXPECT_REJECTED_WITH(minimal + "[maps]\ninitial_step = 0\n", "expected 0 < maps.initial_step <= 1");
+}
+
 TEST(Scene, CalibrationKeysAreValidated) {
   auto message = [](const std::string& line) {
     try {

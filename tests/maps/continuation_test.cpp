@@ -249,3 +249,35 @@ TEST(Continuation, TheDiagramIsTheBranchesOfEveryOrbitAndTheCurvesOfTheirFolds) 
   ASSERT_FALSE(d.curves.empty());
   EXPECT_GT(d.curves[0].points.size(), 10u);
 }
+
+// The scene's [maps] section steers continuation (maps.max_points, the three steps): read by the
+// loader's key table, passed on by continuation_options, and a branch stops where it says.
+TEST(Continuation, TheScenesMapsSectionSetsTheStepsAndTheLength) {
+  const S2Heavy plain = s2("biparabolic", true);
+  const ContinuationOptions defaults = continuation_options(plain.scene);  // no [maps]: its defaults
+  EXPECT_EQ(defaults.max_points, ContinuationOptions{}.max_points);
+  EXPECT_EQ(defaults.initial_step, ContinuationOptions{}.initial_step);
+  EXPECT_EQ(defaults.max_step, ContinuationOptions{}.max_step);
+
+  const Scene scene = load_scene(models + "/S2_A0.062.toml",
+                                 {"maps.max_points=12", "maps.initial_step=2e-3", "maps.min_step=1e-8", "maps.max_step=4e-3"});
+  const ContinuationOptions o = continuation_options(scene);
+  EXPECT_EQ(o.max_points, 12);
+  EXPECT_EQ(o.initial_step, 2e-3);
+  EXPECT_EQ(o.min_step, 1e-8);
+  EXPECT_EQ(o.max_step, 4e-3);
+  EXPECT_EQ(o.orbit.tolerance, orbit_options(scene).tolerance);
+
+  const int heavy = scene.heavy_species();
+  const SingleGrainModel model = single_grain_model(scene, heavy, true);
+  const ModelParameter height("box.height", scene, heavy);
+  const auto orbits = find_periodic_orbits(model, 1, o.orbit, {"bt"});
+  ASSERT_FALSE(orbits.empty());
+  const Branch limited = continue_orbit(model, height, orbits[0], 1.3, o);
+  EXPECT_EQ(limited.points.size(), 12u);
+  EXPECT_EQ(limited.stop_reason, "max_points reached");
+  // The largest step bounds how far 12 points get: less far than with the default steps.
+  const Branch free = continue_orbit(model, height, orbits[0], 1.3, defaults);
+  ASSERT_GT(free.points.size(), 12u);
+  EXPECT_LT(std::abs(limited.points.back().param - 1.78), std::abs(free.points[11].param - 1.78));
+}

@@ -32,7 +32,9 @@ void register_continue(CLI::App& app, CommandRunner& run) {
       "(biparabolic switch) and stick/slip changes. --out FILE.csv: one row per branch point\n"
       "(units in the header), special points flagged; FILE.scene.toml beside it; with\n"
       "--curve-param, fold and flip curves in two parameters go to FILE.curves.csv.\n"
-      "--json prints {\"special_points\": [...], \"branches\": [...]} on standard output.");
+      "--json prints {\"special_points\": [...], \"branches\": [...]} on standard output.\n"
+      "Steering (scene keys, e.g. --set maps.max_points=200): maps.max_points per branch,\n"
+      "maps.initial_step, maps.min_step, maps.max_step (arclength in the scaled (t0, v0, KEY)).");
   struct Args {
     SceneArguments scene;
     std::string species, param, curve_param;
@@ -82,8 +84,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
       if (a->param == "drive.frequency" && model.gravity == 0.0)
         throw BadInput("--param drive.frequency: the frequency matters only with gravity (drop --no-gravity)");
 
-      maps::ContinuationOptions copt;
-      copt.orbit = maps::orbit_options(scene);
+      const maps::ContinuationOptions copt = maps::continuation_options(scene);
       maps::DiagramRequest request;
       request.period = a->period;
       request.sequences = a->sequences;

@@ -1,5 +1,6 @@
 #include "shallowbox/core/scene.hpp"
 
+#include "shallowbox/core/scene_table.hpp"
 #include "shallowbox/core/toml_format.hpp"
 
 #include <algorithm>
@@ -86,8 +87,14 @@ long max_grains_that_fit(const BoxSettings& box) {
 
 namespace {
 
+using detail::Note;
 using detail::toml_string;
 std::string num(double x) { return detail::toml_float(x); }
+// "[" + name + "]" built by appending (g++ 12 -O3 flags "[" + string with a false -Wrestrict).
+std::string bracketed(std::string_view open, std::string_view name, std::string_view close) {
+  std::string out(open);
+  return out.append(name).append(close);
+}
 
 class Writer {
  public:
@@ -104,17 +111,123 @@ class Writer {
     if (!note.empty()) line.append(std::max<std::size_t>(1, 34 - std::min<std::size_t>(line.size(), 33)), ' ') += "# " + std::string(note);
     os_ << line << "\n";
   }
-  void coefficients(const ContactCoefficients& c) {
-    key("restitution", num(c.normal_restitution), "alpha, normal restitution");
-    key("tangential_restitution", num(c.tangential_restitution), "beta0 in [-1, 1]");
-    key("static_friction", num(c.static_friction), "mu_s");
-    key("dynamic_friction", num(c.dynamic_friction), "mu_d <= mu_s");
-  }
   std::string str() const { return os_.str(); }
 
  private:
   std::ostringstream os_;
 };
+
+// The key table's writer (scene_table.hpp's visitor V without V::reading): each row written
+// with its note, or the note's comment in its place; `section` names the arrays' headers.
+class KeyWriter {
+ public:
+  static constexpr bool reading = false;
+  KeyWriter(Writer& w, std::string section) : w_(w), section_(std::move(section)) {}
+
+  void number(std::string_view key, double& x, std::optional<double>, const detail::Bound&, std::string_view,
+              const Note& note = {}) {
+    put(key, num(x), note, true);
+  }
+  template <class I>
+  void integer(std::string_view key, I& x, std::optional<long>, long, std::string_view, long = 0, const Note& note = {}) {
+    put(key, std::to_string(x), note, true);
+  }
+  void boolean(std::string_view key, bool& x, bool, const Note& note = {}) { put(key, x ? "true" : "false", note, true); }
+  template <class E>
+  void choice(std::string_view key, E& x, detail::Choices choices, int, const Note& note = {}) {
+    put(key, toml_string(choices.begin()[static_cast<int>(x)]), note, true);
+  }
+  template <class E>
+  void role(std::string_view key, E& x, detail::Choices choices, std::string_view, const Note& note = {}) {
+    choice(key, x, choices, 0, note);
+  }
+  void optional_number(std::string_view key, std::optional<double>& x, const detail::Bound&, std::string_view,
+                       const Note& note = {}) {
+    put(key, x ? num(*x) : std::string(), note, x.has_value());
+  }
+  void optional_integer(std::string_view key, std::optional<long>& x, long, std::string_view, long, const Note& note = {}) {
+    put(key, x ? std::to_string(*x) : std::string(), note, x.has_value());
+  }
+  void string(std::string_view key, std::string& x, std::string_view, bool required = false) {
+    if (required || !x.empty()) w_.key(key, toml_string(x));
+  }
+  void label(std::string_view key, std::string& x) { w_.key(key, toml_string(x)); }
+  bool label_pair(std::string_view key, std::string& first, std::string& second) {
+    // (appended piecewise: g++ 12 -O3 flags "[" + string with a false -Wrestrict)
+    std::string names = toml_string(first);
+    names.insert(0, 1, '[').append(", ").append(toml_string(second)).append("]");
+    w_.key(key, names);
+    return true;
+  }
+  ContactCoefficients mixed_coefficients(const PairOverride&, bool) const { return {}; }
+  void pair_table(std::string_view key, std::vector<LatticeSettings::ValidationResult::Change>& changes, std::string_view note) {
+    std::string text;  // appended piece by piece (g++ 12 -Wrestrict, as above)
+    for (const auto& c : changes)
+      text.append(text.empty() ? "{ " : ", ").append(toml_string(c.key)).append(" = [").append(num(c.value))
+          .append(", ").append(num(c.reference)).append("]");
+    w_.key(key, text.append(text.empty() ? "{}" : " }"), note);
+  }
+  void pair_table(std::string_view key, std::vector<LatticeSettings::ValidationResult::SettingChange>& changes,
+                  std::string_view note) {
+    if (changes.empty()) return;
+    std::string text;
+    for (const auto& c : changes)
+      text.append(text.empty() ? "{ " : ", ").append(toml_string(c.key)).append(" = [").append(toml_string(c.value))
+          .append(", ").append(toml_string(c.reference)).append("]");
+    w_.key(key, text.append(" }"), note);
+  }
+  void domain(std::string_view key, std::vector<LatticeSettings::DomainRange>& ranges,
+              std::vector<LatticeSettings::DomainValues>& settings) {
+    if (ranges.empty() && settings.empty()) return;
+    w_.header(bracketed("[", section_ + "." + std::string(key), "]"));
+    for (const auto& range : ranges) {
+      std::string bounds = num(range.min);  // appended, not "[" + ...: g++ 12 -Wrestrict misfires on that
+      bounds.insert(0, 1, '[');
+      bounds.append(", ").append(num(range.max)).append("]");
+      w_.key(toml_string(range.key), bounds);
+    }
+    for (const auto& setting : settings) {
+      std::string values;
+      for (const auto& v : setting.values) values.append(values.empty() ? "[" : ", ").append(toml_string(v));
+      w_.key(toml_string(setting.key), values.append("]"));
+    }
+  }
+  template <class T, class Keys>
+  void tables(std::string_view key, std::vector<T>& elements, Keys keys, std::string_view) {
+    const std::string path = section_ + "." + std::string(key);
+    for (T& t : elements) {
+      w_.header(bracketed("[[", path, "]]"));
+      KeyWriter element(w_, path);
+      keys(element, t);
+    }
+  }
+  double peek_number(std::string_view, const double& x, double) const { return x; }
+  bool peek_boolean(std::string_view, const bool& x, bool) const { return x; }
+  void describe_next(std::optional<std::string>, std::optional<std::string> = std::nullopt) {}
+  template <class F>
+  void rule(F&&) {}
+  template <class F>
+  void comment(F&& text) {
+    w_.comment(text());
+  }
+
+ private:
+  void put(std::string_view key, const std::string& value, const Note& note, bool has_value) {
+    if (note.written && has_value) w_.key(key, value, note.text);
+    else if (!note.otherwise.empty()) w_.comment(note.otherwise);
+  }
+  Writer& w_;
+  std::string section_;
+};
+
+// One section: its header, then its keys (on a copy: the table's functions also read).
+template <class Settings, class Keys>
+void write_section(Writer& w, std::string_view name, const Settings& settings, Keys keys) {
+  w.header(bracketed("[", name, "]"));
+  KeyWriter v(w, std::string(name));
+  Settings copy = settings;
+  keys(v, copy);
+}
 
 }  // namespace
 
@@ -125,176 +238,29 @@ std::string to_toml(const Scene& s) {
     w.comment("times in 1/omega (T = 2 pi), velocities in sigma*omega. Replay any run from this file.");
   else
     w.comment("times in sigma sqrt(m_L/kT) (a run's \"period\" is one such unit), velocities in sqrt(kT/m_L).");
-  if (!s.description.empty()) w.key("description", toml_string(s.description));
-
-  const BoxSettings& b = s.box;
-  w.header("[box]");
-  if (!b.has_plates()) {
-    w.key("kind", toml_string("periodic_3d"), "\"shallow\" | \"periodic_3d\"");
-    w.key("length_x", num(b.length_x), "L_x/sigma");
-    w.key("length_y", num(b.length_y), "L_y/sigma");
-    w.key("length_z", num(b.length_z), "L_z/sigma");
-    w.comment("derived: no plates, no gravity, periodic in x, y and z; at most " +
-              std::to_string(max_grains_that_fit(b)) + " grains fit the simple-cubic start");
-  } else {
-    w.key("height", num(b.height), "L_z/sigma, in (1, 2)");
-    w.key("length_x", num(b.length_x), "L_x/sigma");
-    w.key("length_y", num(b.length_y), "L_y/sigma");
-    w.key("boundaries", toml_string(b.boundaries == HorizontalBoundary::periodic ? "periodic" : "walls"),
-          "\"periodic\" | \"walls\"");
-    w.key("bottom", toml_string(b.bottom == BottomShape::flat ? "flat" : "bowl"), "\"flat\" | \"bowl\"");
-    w.key("bowl_drop", num(b.bowl_drop), "used when bottom = \"bowl\": gap at a side wall smaller by this * L_z");
-    if (b.bottom == BottomShape::bowl)
-      w.comment("derived: bottom contact surface Z(t) + 1/2 + c r^2 with c = " + num(b.bowl().curvature) + " /sigma");
-    w.comment("derived: gap h = L_z - sigma = " + num(b.gap()) + "; at most " +
-              std::to_string(max_grains_that_fit(b)) + " grains fit");
+  Scene scene = s;  // the table's functions take what they read or write by reference
+  {
+    KeyWriter v(w, "");
+    detail::top_keys(v, scene);
   }
-
-  const DriveSettings& d = s.drive;
-  if (b.has_plates()) {
-    w.header("[drive]");
-    w.key("waveform", toml_string(to_string(d.waveform)), "\"sine\" | \"biparabolic\"");
-    w.key("amplitude", num(d.amplitude), "A/sigma");
-    w.key("frequency", num(d.frequency), "omega sqrt(sigma/g)");
-    w.key("gravity", d.gravity ? "true" : "false");
-    if (d.gravity)
-      w.comment("derived: g = " + num(d.gravity_acceleration()) + " sigma omega^2; peak acceleration " +
-                num(d.peak_acceleration_over_g()) + " g");
-  }
-
-  for (const Species& sp : s.species) {
+  write_section(w, "box", s.box, [](KeyWriter& v, BoxSettings& b) { detail::box_keys(v, b); });
+  if (s.box.has_plates()) write_section(w, "drive", s.drive, [](KeyWriter& v, DriveSettings& d) { detail::drive_keys(v, d); });
+  for (Species& sp : scene.species) {
     w.header("[[species]]");
-    w.key("name", toml_string(sp.name));
-    w.key("mass", num(sp.mass), "m/m_L");
-    w.key("count", std::to_string(sp.count));
-    w.key("role", toml_string(sp.role == SpeciesRole::heavy ? "heavy" : sp.role == SpeciesRole::light ? "light" : "none"),
-          "\"heavy\" | \"light\" | \"none\": what the observables and reduced models take it for");
-    w.coefficients(sp.coefficients);
+    KeyWriter v(w, "species");
+    detail::species_keys(v, sp);
   }
-
-  w.header("[pairs]");
-  w.key("mixing", toml_string(s.mixing == MixingRule::arithmetic ? "arithmetic" : "geometric"),
-        "unlike pairs without an override");
-  w.comment("derived: pair coefficients (alpha, beta0, mu_s, mu_d)");
-  for (std::size_t i = 0; i < s.species.size(); ++i)
-    for (std::size_t j = i; j < s.species.size(); ++j) {
-      const ContactCoefficients c = s.pair_coefficients(static_cast<int>(i), static_cast<int>(j));
-      w.comment("  " + s.species[i].name + "-" + s.species[j].name + ": " + num(c.normal_restitution) + ", " +
-                num(c.tangential_restitution) + ", " + num(c.static_friction) + ", " + num(c.dynamic_friction));
-    }
-  for (const PairOverride& o : s.pair_overrides) {
-    w.header("[[pairs.override]]");
-    // (appended piecewise: g++ 12 -O3 flags "[" + string with a false -Wrestrict)
-    std::string names = toml_string(o.first);
-    names.insert(0, 1, '[').append(", ").append(toml_string(o.second)).append("]");
-    w.key("species", names);
-    w.coefficients(o.coefficients);
+  {
+    w.header("[pairs]");
+    KeyWriter v(w, "pairs");
+    detail::pairs_keys(v, scene);
   }
-
-  const CollapseSettings& c = s.collapse;
-  w.header("[collapse]");
-  const char* model = c.model == CollapseModel::none ? "none" : c.model == CollapseModel::tc ? "tc" : "restitution_cutoff";
-  w.key("model", toml_string(model), "\"none\" | \"tc\" | \"restitution_cutoff\"");
-  w.key("tc_time", num(c.tc_time), "used when model = \"tc\", 1/omega");
-  w.key("cutoff_velocity", num(c.cutoff_velocity), "used when model = \"restitution_cutoff\", sigma*omega");
-  w.key("plate_floor_velocity", num(c.plate_floor_velocity), "sigma*omega: slowest rebound off a plate, any model");
-  w.comment("derived: " + std::to_string(s.grain_count()) + " grains, packing fraction " +
-            num(s.packing_fraction()));
-
-  if (s.maps) {
-    w.header("[maps]");
-    w.key("tolerance", num(s.maps->tolerance));
-    w.key("max_iterations", std::to_string(s.maps->max_iterations));
-    w.key("phase_samples", std::to_string(s.maps->phase_samples));
-  }
-  if (s.lattice) {
-    w.header("[lattice]");
-    w.key("seed", std::to_string(s.lattice->seed));
-    w.key("periods", std::to_string(s.lattice->periods), "T");
-    const LatticeSettings& l = *s.lattice;
-    if (l.sites) w.key("sites", std::to_string(*l.sites));
-    else w.comment("sites: derived, the count of species \"heavy\"");
-    w.key("impurity_fraction", num(l.impurity_fraction));
-    w.key("hole_fraction", num(l.hole_fraction));
-    if (!l.light_trigger) w.key("edge_trigger", num(l.edge_trigger), "per period");
-    else w.comment("edge_trigger: derived, light_trigger x the light-grain density");
-    w.key("impurity_trigger", num(l.impurity_trigger), "per period and impurity neighbour");
-    w.key("propagation", num(l.propagation));
-    w.key("compaction_threshold", num(l.compaction_threshold));
-    w.key("compaction_width", num(l.compaction_width));
-    w.key("impurity_damping", num(l.impurity_damping));
-    w.key("expansion", num(l.expansion));
-    w.key("recompression_rate", num(l.recompression_rate), "per period");
-    w.key("trigger_gating", num(l.trigger_gating), "0: triggers ignore compaction, 1: gated like fronts");
-    if (l.gathering_rate) w.key("gathering_rate", num(*l.gathering_rate), "per period");
-    else w.comment("gathering_rate: derived, gathering_share x the heavy fixed point's bowl drift (maps tier; 0 if flat)");
-    w.key("gathering_share", num(l.gathering_share));
-    if (l.light_trigger) w.key("light_trigger", num(*l.light_trigger), "sigma^2 per period: edge_trigger / light density");
-    if (l.relaxation_rate) w.key("relaxation_rate", num(*l.relaxation_rate), "per period");
-    else w.comment("relaxation_rate: derived, 1 - |transverse multiplier| of the heavy fixed point");
-    if (l.excitation_energy) w.key("excitation_energy", num(*l.excitation_energy), "m_L (sigma omega)^2");
-    else w.comment("excitation_energy: derived, excitation_share x the heavy fixed point's energy (maps tier)");
-    w.key("excitation_share", num(l.excitation_share));
-    if (l.quiescent_energy) w.key("quiescent_energy", num(*l.quiescent_energy), "m_L (sigma omega)^2");
-    else w.comment("quiescent_energy: derived, quiescent_share x excitation_energy");
-    w.key("quiescent_share", num(l.quiescent_share));
-    if (!l.calibration.empty()) w.key("calibration", toml_string(l.calibration));
-    if (l.expected_period_error) w.key("expected_period_error", num(*l.expected_period_error), "relative");
-    if (l.expected_cv_error) w.key("expected_cv_error", num(*l.expected_cv_error), "relative");
-    if (!l.domain.empty() || !l.domain_settings.empty()) {
-      w.header("[lattice.domain]");
-      for (const auto& range : l.domain) {
-        std::string bounds = num(range.min);  // appended, not "[" + ...: g++ 12 -Wrestrict misfires on that
-        bounds.insert(0, 1, '[');
-        bounds.append(", ").append(num(range.max)).append("]");
-        w.key(toml_string(range.key), bounds);
-      }
-      for (const auto& setting : l.domain_settings) {
-        std::string values;
-        for (const auto& v : setting.values) values.append(values.empty() ? "[" : ", ").append(toml_string(v));
-        w.key(toml_string(setting.key), values.append("]"));
-      }
-    }
-    for (const auto& h : l.validation_runs) {
-      w.header("[[lattice.validation]]");
-      w.key("run", toml_string(h.run));
-      w.key("training", h.training ? "true" : "false");
-      std::string changed;  // appended piece by piece (g++ 12 -Wrestrict, as above)
-      for (const auto& change : h.changed)
-        changed.append(changed.empty() ? "{ " : ", ").append(toml_string(change.key)).append(" = [").append(num(change.value))
-            .append(", ").append(num(change.reference)).append("]");
-      changed.append(changed.empty() ? "{}" : " }");
-      w.key("changed", changed, "[value here, calibrated scene's value]");
-      if (!h.changed_settings.empty()) {
-        std::string settings;
-        for (const auto& change : h.changed_settings)
-          settings.append(settings.empty() ? "{ " : ", ").append(toml_string(change.key)).append(" = [")
-              .append(toml_string(change.value)).append(", ").append(toml_string(change.reference)).append("]");
-        w.key("changed_settings", settings.append(" }"));
-      }
-      w.key("simulator_bursts", h.simulator_bursts ? "true" : "false");
-      w.key("model_bursts", h.model_bursts ? "true" : "false");
-      if (h.period_error) w.key("period_error", num(*h.period_error), "(model - simulator) / simulator");
-      if (h.cv_error) w.key("cv_error", num(*h.cv_error), "(model - simulator) / simulator");
-    }
-  }
-  if (s.simulation) {
-    w.header("[simulation]");
-    w.key("seed", std::to_string(s.simulation->seed));
-    w.key("periods", std::to_string(s.simulation->periods), "T");
-    w.key("snapshot_every", std::to_string(s.simulation->snapshot_every), "T");
-    w.key("checkpoint_every", std::to_string(s.simulation->checkpoint_every), "T");
-  }
-  if (s.analysis) {
-    w.header("[analysis]");
-    const bool median = s.analysis->burst_reference == BurstReference::median;
-    w.key("burst_reference", median ? "\"median\"" : "\"fixed_point\"", "what the burst levels multiply");
-    w.key("burst_threshold", num(s.analysis->burst_threshold), median ? "x median E_Hh" : "x heavy fixed-point E_v");
-    w.key("burst_hysteresis", num(s.analysis->burst_hysteresis), median ? "x median E_Hh" : "x heavy fixed-point E_v");
-    w.key("welch_segment", std::to_string(s.analysis->welch_segment), "T");
-    w.key("burst_min_gap", std::to_string(s.analysis->burst_min_gap), "T");
-    w.key("psd_min_period", num(s.analysis->psd_min_period), "T");
-  }
+  write_section(w, "collapse", s.collapse, [&s](KeyWriter& v, CollapseSettings& c) { detail::collapse_keys(v, c, s); });
+  if (s.maps) write_section(w, "maps", *s.maps, [](KeyWriter& v, MapsSettings& m) { detail::maps_keys(v, m); });
+  if (s.lattice) write_section(w, "lattice", *s.lattice, [](KeyWriter& v, LatticeSettings& l) { detail::lattice_keys(v, l); });
+  if (s.simulation)
+    write_section(w, "simulation", *s.simulation, [](KeyWriter& v, SimulationSettings& x) { detail::simulation_keys(v, x); });
+  if (s.analysis) write_section(w, "analysis", *s.analysis, [](KeyWriter& v, AnalysisSettings& a) { detail::analysis_keys(v, a); });
   return w.str();
 }
 

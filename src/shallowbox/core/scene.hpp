@@ -108,6 +108,10 @@ struct MapsSettings {
   double tolerance = 1e-12;  // Newton tolerance on |P(x) - x|
   int max_iterations = 50;
   int phase_samples = 64;  // starting phases scanned for fixed points
+  // Continuation (shallowbox continue): most points per branch, and the predictor's first,
+  // smallest and largest step in the scaled arclength of (t0, v0, parameter).
+  int max_points = 5000;
+  double initial_step = 1e-3, min_step = 1e-9, max_step = 2e-2;
   bool operator==(const MapsSettings&) const = default;
 };
 // The lattice chain-reaction model (docs/lattice.md).  Unset optionals are derived from the
@@ -240,9 +244,9 @@ struct Scene {
   bool operator==(const Scene&) const = default;
 };
 
-// Every key a scene file may hold, as the loader reads it: scene_schema.cpp is the one place a
-// key, its type, its default, its bound and its meaning are written, and this list is taken
-// from it (docs/scenes.md's key reference is generated from it; a test fails when they differ).
+// Every key a scene file may hold, as the loader reads it: the key table (scene_table.hpp) is the
+// one place a key, its type, its default, its bound and its meaning are written (the loader
+// reads and to_toml writes through it), and this list is taken from it (docs/scenes.md's key reference is generated from it; a test fails when they differ).
 // key: dotted, species.NAME.KEY for any species, pairs.override.KEY for any override;
 // expected: the bound and meaning, in the words of the key's error message; default_value:
 // "required", "unset" (derived or not used when absent), or the value.

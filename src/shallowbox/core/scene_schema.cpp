@@ -1,5 +1,5 @@
-// Reading and validating scene files (TOML, via toml++).  Every accepted key is read here,
-// once; everything that is not read is an unknown key.  Errors are collected, not thrown
+// Reading and validating scene files (TOML, via toml++).  Every accepted key is read through
+// the key table (scene_table.hpp) by KeyReader; everything that is not read is an unknown key.  Errors are collected, not thrown
 // one by one, so a user sees every problem of a file at once.
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "shallowbox/core/scene.hpp"
+#include "shallowbox/core/scene_table.hpp"
 #include "shallowbox/core/toml_format.hpp"
 
 namespace shallowbox {
@@ -26,33 +27,15 @@ SceneError::SceneError(std::vector<std::string> messages)
 
 namespace {
 
-// An allowed interval, with the words used in messages.
-struct Bound {
-  double lo = -HUGE_VAL, hi = HUGE_VAL;
-  bool lo_open = true, hi_open = true;
-  bool contains(double x) const {
-    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
-  }
-  std::string describe(const std::string& key) const;
-};
+using detail::at_least;
+using detail::Bound;
+using detail::closed_interval;
+using detail::greater_than;
+using detail::left_open;
+using detail::Note;
+using detail::open_interval;
 
 std::string number_text(double x) { return detail::shortest_number(x); }
-
-std::string Bound::describe(const std::string& key) const {
-  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi)
-    return number_text(lo) + (lo_open ? " < " : " <= ") + key + (hi_open ? " < " : " <= ") +
-           number_text(hi);
-  if (has_lo) return key + (lo_open ? " > " : " >= ") + number_text(lo);
-  if (has_hi) return key + (hi_open ? " < " : " <= ") + number_text(hi);
-  return "a finite " + key;
-}
-
-Bound greater_than(double lo) { return {lo, HUGE_VAL, true, true}; }
-Bound at_least(double lo) { return {lo, HUGE_VAL, false, true}; }
-Bound open_interval(double lo, double hi) { return {lo, hi, true, true}; }
-Bound closed_interval(double lo, double hi) { return {lo, hi, false, false}; }
-Bound left_open(double lo, double hi) { return {lo, hi, true, false}; }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -306,101 +289,240 @@ const toml::table* section(TableReader& root, std::string_view key) {
   return node->as_table();
 }
 
-constexpr const char* shallow_box_meaning =
-    "L_z/sigma: a shallow box holds one layer of grains, sigma < L_z < 2 sigma";
+// A TOML number (float or integer) as a double, nullopt for anything else or a non-finite float.
+std::optional<double> finite_number(const toml::node& n) {
+  if (auto f = n.as_floating_point()) return std::isfinite(f->get()) ? std::optional<double>(f->get()) : std::nullopt;
+  if (auto i = n.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+std::optional<std::string> string_value(const toml::node& n) { return n.value<std::string>(); }
+
+// A table of quoted dotted keys, each = [value, calibrated value] of what `convert` reads
+// (nullopt: not that kind of value); `add(key, value, reference)` for each good entry.
+template <class Convert, class Add>
+void read_pair_table(TableReader& r, std::string_view name, const char* kind, Convert convert, Add add) {
+  const std::string expected = std::string("[value, calibrated value], ") + kind;
+  r.errors().record(r.key_path(name) + ".\"KEY\"", "table", expected, "unset");
+  const toml::node* node = r.find(name);
+  if (!node) return;
+  const toml::table* table = node->as_table();
+  if (!table) {
+    r.errors().bad_value(*node, r.key_path(name), "a table of dotted scene keys, each = [value, calibrated value]");
+    return;
+  }
+  for (const auto& [key, v] : *table) {
+    const toml::array* pair = v.as_array();
+    decltype(convert(v)) value, reference;
+    if (pair && pair->size() == 2) value = convert((*pair)[0]), reference = convert((*pair)[1]);
+    if (!value || !reference) r.errors().bad_value(v, r.key_path(name) + ".\"" + std::string(key.str()) + "\"", expected);
+    else add(std::string(key.str()), *value, *reference);
+  }
+}
+
+// The key table's reader (scene_table.hpp's visitor V with V::reading): each row read and
+// checked by the section's TableReader, recorded when scene_keys() asks.
+class KeyReader {
+ public:
+  static constexpr bool reading = true;
+  // `names`: the species names seen so far (label); `scene`: the scene read so far (an
+  // override's mixing-rule coefficients).
+  explicit KeyReader(TableReader& r, std::set<std::string>* names = nullptr, const Scene* scene = nullptr)
+      : r_(r), names_(names), scene_(scene) {}
+
+  void number(std::string_view key, double& x, std::optional<double> fallback, const Bound& bound,
+              std::string_view meaning, const Note& = {}) {
+    x = r_.number(key, fallback, bound, meaning);
+  }
+  template <class I>
+  void integer(std::string_view key, I& x, std::optional<long> fallback, long min_value, std::string_view meaning,
+               long max_value = detail::integer_max, const Note& = {}) {
+    x = static_cast<I>(r_.integer(key, fallback, min_value, meaning, max_value));
+  }
+  void boolean(std::string_view key, bool& x, bool fallback, const Note& = {}) { x = r_.boolean(key, fallback); }
+  template <class E>
+  void choice(std::string_view key, E& x, detail::Choices choices, int fallback, const Note& = {}) {
+    x = static_cast<E>(r_.choice(key, std::vector<std::string_view>(choices), fallback));
+  }
+  void optional_number(std::string_view key, std::optional<double>& x, const Bound& bound, std::string_view meaning,
+                       const Note& = {}) {
+    x = r_.optional_number(key, bound, meaning);
+  }
+  void optional_integer(std::string_view key, std::optional<long>& x, long min_value, std::string_view meaning,
+                        long max_value, const Note& = {}) {
+    x = r_.optional_integer(key, min_value, meaning, max_value);
+  }
+  void string(std::string_view key, std::string& x, std::string_view meaning, bool required = false) {
+    if (auto s = r_.string(key, meaning)) x = *s;
+    else if (required && !r_.has(key))
+      r_.errors().missing(r_.table().source(), r_.key_path(key), "a string (" + std::string(meaning) + ")");
+  }
+  // Read only when stated (the default rule of assign_roles decides otherwise).
+  template <class E>
+  void role(std::string_view key, E& x, detail::Choices choices, std::string_view by_default, const Note& = {}) {
+    if (!r_.has(key)) return;
+    r_.errors().describe_next(std::string(by_default));
+    x = static_cast<E>(r_.choice(key, std::vector<std::string_view>(choices), 0));
+  }
+  // A species' name: non-empty, without characters that dotted keys and --set use, unique.
+  void label(std::string_view key, std::string& x) {
+    Errors& errors = r_.errors();
+    const std::string path = r_.key_path(key);
+    errors.record(path, "string", "a non-empty string without '.', '=', quotes or blanks, unique", "required");
+    const toml::node* node = r_.find(key);
+    if (!node) return errors.missing(r_.table().source(), path, "a species name, e.g. \"heavy\"");
+    auto n = node->as_string();
+    if (!n || n->get().empty() || n->get().find_first_of(". \t\"=") != std::string::npos)
+      return errors.bad_value(*node, path, "a non-empty string without '.', '=', quotes or blanks");
+    x = n->get();
+    if (names_ && !names_->insert(x).second) errors.bad_value(*node, path, "a name no other species has");
+  }
+  // An override's two species names; false unless both were read.
+  bool label_pair(std::string_view key, std::string& first, std::string& second) {
+    constexpr const char* expected = "two species names, e.g. [\"light\", \"heavy\"]";
+    r_.errors().record(r_.key_path(key), "array", expected, "required");
+    const toml::node* names = r_.find(key);
+    const toml::array* pair = names ? names->as_array() : nullptr;
+    if (!names) r_.errors().missing(r_.table().source(), r_.key_path(key), expected);
+    else if (!pair || pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string())
+      r_.errors().bad_value(*names, r_.key_path(key), expected);
+    else {
+      first = *(*pair)[0].value<std::string>(), second = *(*pair)[1].value<std::string>();
+      return true;
+    }
+    return false;
+  }
+  // What the mixing rule gives the pair an override names (the override's fallbacks).
+  ContactCoefficients mixed_coefficients(const PairOverride& p, bool named) {
+    if (!named || !scene_) return {};
+    const int i = scene_->species_index(p.first), j = scene_->species_index(p.second);
+    if (i < 0 || j < 0) {
+      std::string known;
+      for (const auto& s : scene_->species) known += (known.empty() ? "" : ", ") + s.name;
+      r_.errors().bad_value(*r_.table().get("species"), r_.key_path("species"), "names of declared species (" + known + ")");
+      return {};
+    }
+    Scene mixed_only = *scene_;
+    mixed_only.pair_overrides.clear();
+    return mixed_only.pair_coefficients(i, j);
+  }
+  void pair_table(std::string_view key, std::vector<LatticeSettings::ValidationResult::Change>& out, std::string_view) {
+    read_pair_table(r_, key, "two finite numbers", finite_number, [&out](std::string k, double value, double reference) {
+      out.push_back({std::move(k), value, reference});
+    });
+  }
+  void pair_table(std::string_view key, std::vector<LatticeSettings::ValidationResult::SettingChange>& out, std::string_view) {
+    read_pair_table(r_, key, "two strings", string_value, [&out](std::string k, std::string value, std::string reference) {
+      out.push_back({std::move(k), std::move(value), std::move(reference)});
+    });
+  }
+  void domain(std::string_view key, std::vector<LatticeSettings::DomainRange>& ranges,
+              std::vector<LatticeSettings::DomainValues>& settings);
+  // An array of tables, each element's keys read by keys(element reader, element).
+  template <class T, class Keys>
+  void tables(std::string_view key, std::vector<T>& out, Keys keys, std::string_view meaning) {
+    const toml::node* node = r_.find(key);
+    if (!node) return;
+    const toml::array* arr = node->as_array();
+    if (!arr || !arr->is_array_of_tables()) return r_.errors().bad_value(*node, r_.key_path(key), std::string(meaning));
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      TableReader er(*(*arr)[k].as_table(), r_.key_path(key) + "[" + std::to_string(k) + "]", r_.errors());
+      KeyReader element(er, names_, scene_);
+      T t;
+      keys(element, t);
+      er.finish();
+      out.push_back(std::move(t));
+    }
+  }
+  double peek_number(std::string_view key, const double&, double fallback) const {
+    const toml::node* n = r_.table().get(key);
+    return n ? finite_number(*n).value_or(fallback) : fallback;
+  }
+  bool peek_boolean(std::string_view key, const bool&, bool fallback) const {
+    const toml::node* n = r_.table().get(key);
+    return n && n->is_boolean() ? *n->value<bool>() : fallback;
+  }
+  void describe_next(std::optional<std::string> default_value, std::optional<std::string> expected = std::nullopt) {
+    r_.errors().describe_next(std::move(default_value), std::move(expected));
+  }
+  template <class F>
+  void rule(F&& check) {
+    check(r_);
+  }
+  template <class F>
+  void comment(F&&) {}
+
+ private:
+  TableReader& r_;
+  std::set<std::string>* names_;
+  const Scene* scene_;
+};
+
+void KeyReader::domain(std::string_view key, std::vector<LatticeSettings::DomainRange>& ranges,
+                       std::vector<LatticeSettings::DomainValues>& settings) {
+  Errors& errors = r_.errors();
+  const std::string path = r_.key_path(key);
+  errors.record(path + ".\"KEY\"", "table",
+                "[min, max] of a dotted physics number, or [\"value\", ...] of a setting, over the validation's scenes "
+                "(written by shallowbox validate --write-scene)",
+                "unset");
+  const toml::node* d = r_.find(key);
+  if (!d) return;
+  if (!d->is_table()) return errors.bad_value(*d, path, "a table of dotted scene keys, each = [min, max]");
+  for (const auto& [k, node] : *d->as_table()) {
+    const std::string at = path + ".\"" + std::string(k.str()) + "\"";
+    const toml::array* a = node.as_array();
+    if (a && !a->empty() && (*a)[0].is_string()) {  // a setting's validated values
+      LatticeSettings::DomainValues v{std::string(k.str()), {}};
+      for (const auto& e : *a)
+        if (e.is_string()) v.values.push_back(*e.value<std::string>());
+      if (v.values.size() != a->size())
+        errors.bad_value(node, at, "[min, max] (a number) or [\"value\", ...] (a setting), not a mixed list");
+      else
+        settings.push_back(std::move(v));
+      continue;
+    }
+    std::optional<double> lo, hi;
+    if (a && a->size() == 2) lo = finite_number((*a)[0]), hi = finite_number((*a)[1]);
+    if (!lo || !hi || *lo > *hi)
+      errors.bad_value(node, at, "[min, max], two finite numbers with min <= max (the validated range of that key)");
+    else
+      ranges.push_back({std::string(k.str()), *lo, *hi});
+  }
+}
+
+// One section read through its keys' function; `finish` reports the keys no row asked for.
+template <class Settings, class Keys>
+Settings read_section(const toml::table& t, std::string_view name, Errors& errors, Keys keys) {
+  TableReader r(t, std::string(name), errors);
+  KeyReader v(r);
+  Settings s;
+  keys(v, s);
+  r.finish();
+  return s;
+}
 
 BoxSettings read_box(const toml::table& t, Errors& errors) {
-  TableReader r(t, "box", errors);
-  BoxSettings box;
-  box.kind = static_cast<BoxKind>(r.choice("kind", {"shallow", "periodic_3d"}, 0));
-  if (box.kind == BoxKind::periodic_3d) {
-    // The validation box: periodic in x, y, z, no plates; cell lists need 3 sigma per side.
-    constexpr const char* side = "side of the fully periodic box in sigma, at least 3 for the cell lists";
-    box.length_x = r.number("length_x", std::nullopt, at_least(3.0), side);
-    errors.describe_next("= box.length_x");
-    box.length_y = r.number("length_y", box.length_x, at_least(3.0), side);
-    errors.describe_next("= box.length_x");
-    box.length_z = r.number("length_z", box.length_x, at_least(3.0), side);
-    box.boundaries = HorizontalBoundary::periodic;
-    r.finish();
-    return box;
-  }
-  box.height = r.number("height", std::nullopt, open_interval(1.0, 2.0), shallow_box_meaning);
-  box.length_x = r.number("length_x", std::nullopt, greater_than(1.0), "L_x/sigma");
-  errors.describe_next("= box.length_x");
-  box.length_y = r.number("length_y", box.length_x, greater_than(1.0), "L_y/sigma");
-  box.boundaries = static_cast<HorizontalBoundary>(r.choice("boundaries", {"periodic", "walls"}, 1));
-  box.bottom = static_cast<BottomShape>(r.choice("bottom", {"flat", "bowl"}, 0));
-  // bowl_drop is read whatever the bottom, so that --set box.bottom=flat|bowl toggles it.
-  const double h = box.gap();
-  // The corners, at sqrt(2) times the wall distance, get twice the drop: keep their gap > 0.
-  const double max_drop = (h > 0.0 ? h : 0.0) / (2.0 * box.height);
-  // Its range depends on the gap only where it is used (docs/scenes.md): with a flat bottom any
-  // positive value is kept, unused.
-  errors.describe_next(std::nullopt, "0 < box.bowl_drop <= (L_z - sigma) / (2 L_z) with a bowl bottom, > 0 with a flat one "
-                                     "(fraction of L_z by which a bowl bottom narrows the gap at the middle of a side wall; "
-                                     "the corners must keep a gap > 0)");
-  box.bowl_drop = r.number("bowl_drop", 0.01,
-                           box.bottom == BottomShape::bowl ? left_open(0.0, max_drop) : greater_than(0.0),
-                           "fraction of L_z by which a bowl bottom narrows the gap at the middle "
-                           "of a side wall; the corners must keep a gap > 0");
-  if (box.bottom == BottomShape::bowl && box.boundaries == HorizontalBoundary::periodic) {
-    const toml::node* b = t.get("bottom");
-    errors.bad_value(*b, "box.bottom",
-                     "\"flat\" with box.boundaries = \"periodic\" (a bowl bottom needs side walls)");
-  }
-  r.finish();
-  return box;
+  return read_section<BoxSettings>(t, "box", errors, [](KeyReader& v, BoxSettings& b) { detail::box_keys(v, b); });
 }
-
 DriveSettings read_drive(const toml::table& t, Errors& errors) {
-  TableReader r(t, "drive", errors);
-  DriveSettings d;
-  d.waveform = static_cast<WaveformKind>(r.choice("waveform", {"sine", "biparabolic"}, -1));
-  d.amplitude = r.number("amplitude", std::nullopt, greater_than(0.0), "A/sigma");
-  d.gravity = r.boolean("gravity", true);
-  d.frequency = r.number("frequency", d.gravity ? std::nullopt : std::optional<double>(0.0),
-                         d.gravity ? left_open(0.0, 1e6) : at_least(0.0),
-                         "omega sqrt(sigma/g); required when drive.gravity = true (at most 10^6: g = 1/frequency^2 "
-                         "must stay a number)");
-  r.finish();
-  return d;
+  return read_section<DriveSettings>(t, "drive", errors, [](KeyReader& v, DriveSettings& d) { detail::drive_keys(v, d); });
 }
-
-// alpha, beta0, mu_s, mu_d from a table; `base` gives the fallbacks (nullopt: required).
-ContactCoefficients read_coefficients(TableReader& r, const std::optional<ContactCoefficients>& base) {
-  ContactCoefficients c;
-  auto fb = [&](double ContactCoefficients::*field, std::optional<double> dflt) {
-    return base ? std::optional<double>((*base).*field) : dflt;
-  };
-  if (base) r.errors().describe_next("the mixing rule's");
-  c.normal_restitution = r.number("restitution", fb(&ContactCoefficients::normal_restitution, std::nullopt),
-                                  left_open(0.0, 1.0), "normal restitution alpha");
-  if (base) r.errors().describe_next("the mixing rule's");
-  c.static_friction = r.number("static_friction", fb(&ContactCoefficients::static_friction, 0.0),
-                               at_least(0.0), "mu_s");
-  r.errors().describe_next(base ? "the mixing rule's" : "= static_friction");
-  c.dynamic_friction = r.number("dynamic_friction", base ? base->dynamic_friction : c.static_friction,
-                                at_least(0.0), "mu_d <= mu_s");
-  // beta0 matters only with friction; then it must be stated, since no value is neutral.
-  const bool rough = c.static_friction > 0.0 || c.dynamic_friction > 0.0;
-  r.errors().describe_next(base ? "the mixing rule's" : "required with friction, else -1");
-  c.tangential_restitution =
-      r.number("tangential_restitution",
-               fb(&ContactCoefficients::tangential_restitution,
-                  rough ? std::nullopt : std::optional<double>(-1.0)),
-               closed_interval(-1.0, 1.0),
-               "tangential restitution beta0; required when friction is > 0");
-  if (c.dynamic_friction > c.static_friction) {
-    const toml::node* node = r.table().get("dynamic_friction");
-    const std::string key = r.key_path("dynamic_friction");
-    const std::string expected = key + " <= static_friction (= " + number_text(c.static_friction) + ")";
-    if (node) r.errors().bad_value(*node, key, expected);
-    else r.errors().add(r.errors().where(r.table().source()) + ": " + r.key_path("static_friction") +
-                        " = " + number_text(c.static_friction) + ": expected >= dynamic_friction (= " +
-                        number_text(c.dynamic_friction) + ")");
-  }
-  return c;
+CollapseSettings read_collapse(const toml::table& t, const Scene& scene, Errors& errors) {
+  return read_section<CollapseSettings>(t, "collapse", errors,
+                                        [&scene](KeyReader& v, CollapseSettings& c) { detail::collapse_keys(v, c, scene); });
+}
+MapsSettings read_maps(const toml::table& t, Errors& errors) {
+  return read_section<MapsSettings>(t, "maps", errors, [](KeyReader& v, MapsSettings& m) { detail::maps_keys(v, m); });
+}
+LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
+  return read_section<LatticeSettings>(t, "lattice", errors, [](KeyReader& v, LatticeSettings& l) { detail::lattice_keys(v, l); });
+}
+SimulationSettings read_simulation(const toml::table& t, Errors& errors) {
+  return read_section<SimulationSettings>(t, "simulation", errors,
+                                          [](KeyReader& v, SimulationSettings& s) { detail::simulation_keys(v, s); });
+}
+AnalysisSettings read_analysis(const toml::table& t, Errors& errors) {
+  return read_section<AnalysisSettings>(t, "analysis", errors, [](KeyReader& v, AnalysisSettings& a) { detail::analysis_keys(v, a); });
 }
 
 // Species roles: explicit ones (each role at most once), or, when no species states one, the
@@ -441,6 +563,7 @@ void assign_roles(std::vector<Species>& species, const std::vector<int>& explici
     s.role = s.name == "heavy" ? SpeciesRole::heavy : s.name == "light" ? SpeciesRole::light : SpeciesRole::none;
 }
 
+// [[species]]: each table labelled by its name (species.NAME.KEY in messages), then the roles.
 std::vector<Species> read_species(const toml::node& node, Errors& errors) {
   std::vector<Species> out;
   std::vector<int> explicit_roles;
@@ -455,29 +578,10 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
     std::string label = "species[" + std::to_string(k) + "]";
     if (auto n = t.get_as<std::string>("name"); n && !n->get().empty()) label = "species." + n->get();
     TableReader r(t, label, errors);
+    KeyReader v(r, &names);
     Species s;
-    errors.record(label + ".name", "string", "a non-empty string without '.', '=', quotes or blanks, unique", "required");
-    const toml::node* name_node = r.find("name");
-    if (!name_node) errors.missing(t.source(), label + ".name", "a species name, e.g. \"heavy\"");
-    else if (auto n = name_node->as_string(); !n || n->get().empty() ||
-                                              n->get().find_first_of(". \t\"=") != std::string::npos)
-      errors.bad_value(*name_node, label + ".name",
-                       "a non-empty string without '.', '=', quotes or blanks");
-    else {
-      s.name = n->get();
-      if (!names.insert(s.name).second)
-        errors.bad_value(*name_node, label + ".name", "a name no other species has");
-    }
-    s.mass = r.number("mass", std::nullopt, closed_interval(1e-9, 1e9), "m/m_L; 10^-9 .. 10^9 keeps energies and impulses finite");
-    // At most 2^31 - 1 (the engines index grains with 32-bit integers); the sum over species
-    // then fits a long, and the fit check below refuses what the box cannot hold.
-    s.count = r.integer("count", std::nullopt, 0, "number of grains", 2147483647L);
-    s.coefficients = read_coefficients(r, std::nullopt);
-    if (r.has("role")) {
-      errors.describe_next("by mass: the heaviest species is heavy, the lightest light");
-      s.role = static_cast<SpeciesRole>(r.choice("role", {"none", "heavy", "light"}, 0));
-      explicit_roles.push_back(static_cast<int>(k));
-    }
+    detail::species_keys(v, s);
+    if (r.has("role")) explicit_roles.push_back(static_cast<int>(k));
     r.finish();
     out.push_back(std::move(s));
   }
@@ -485,260 +589,11 @@ std::vector<Species> read_species(const toml::node& node, Errors& errors) {
   return out;
 }
 
-void read_pairs(const toml::table& t, const std::vector<Species>& species, Scene& scene,
-                Errors& errors) {
+void read_pairs(const toml::table& t, Scene& scene, Errors& errors) {
   TableReader r(t, "pairs", errors);
-  scene.mixing = static_cast<MixingRule>(r.choice("mixing", {"arithmetic", "geometric"}, 0));
-  if (const toml::node* node = r.find("override")) {
-    const toml::array* arr = node->as_array();
-    if (!arr || !arr->is_array_of_tables()) {
-      errors.bad_value(*node, "pairs.override", "[[pairs.override]] tables");
-    } else {
-      for (std::size_t k = 0; k < arr->size(); ++k) {
-        const toml::table& o = *(*arr)[k].as_table();
-        TableReader orr(o, "pairs.override[" + std::to_string(k) + "]", errors);
-        PairOverride p;
-        errors.record(orr.key_path("species"), "array", "two species names, e.g. [\"light\", \"heavy\"]", "required");
-        const toml::node* names = orr.find("species");
-        const toml::array* pair = names ? names->as_array() : nullptr;
-        std::optional<ContactCoefficients> base;
-        if (!names) {
-          errors.missing(o.source(), orr.key_path("species"), "two species names, e.g. [\"light\", \"heavy\"]");
-        } else if (!pair || pair->size() != 2 || !(*pair)[0].is_string() || !(*pair)[1].is_string()) {
-          errors.bad_value(*names, orr.key_path("species"), "two species names, e.g. [\"light\", \"heavy\"]");
-        } else {
-          p.first = *(*pair)[0].value<std::string>();
-          p.second = *(*pair)[1].value<std::string>();
-          const int i = scene.species_index(p.first), j = scene.species_index(p.second);
-          if (i < 0 || j < 0) {
-            std::string known;
-            for (const auto& s : species) known += (known.empty() ? "" : ", ") + s.name;
-            errors.bad_value(*names, orr.key_path("species"), "names of declared species (" + known + ")");
-          } else {
-            Scene mixed_only = scene;
-            mixed_only.pair_overrides.clear();
-            base = mixed_only.pair_coefficients(i, j);
-          }
-        }
-        p.coefficients = read_coefficients(orr, base ? base : std::optional<ContactCoefficients>(ContactCoefficients{}));
-        orr.finish();
-        scene.pair_overrides.push_back(std::move(p));
-      }
-    }
-  }
+  KeyReader v(r, nullptr, &scene);
+  detail::pairs_keys(v, scene);
   r.finish();
-}
-
-CollapseSettings read_collapse(const toml::table& t, Errors& errors) {
-  TableReader r(t, "collapse", errors);
-  CollapseSettings c;
-  c.model = static_cast<CollapseModel>(r.choice("model", {"none", "tc", "restitution_cutoff"}, 0));
-  // Both parameters are read whatever the model, so --set collapse.model=... toggles it.
-  c.tc_time = r.number("tc_time", 1e-5, greater_than(0.0),
-                       "t_c in 1/omega: with model = \"tc\", a collision is elastic if either grain "
-                       "collided less than t_c ago");
-  c.plate_floor_velocity = r.number("plate_floor_velocity", c.plate_floor_velocity, open_interval(0.0, 0.01),
-                                    "sigma*omega: the slowest a plate sends a grain back, normal to it (grains at "
-                                    "rest on a pressing plate bounce at this speed instead of colliding endlessly)");
-  c.cutoff_velocity = r.number("cutoff_velocity", 1e-5, greater_than(0.0),
-                               "sigma*omega: with model = \"restitution_cutoff\", collisions slower "
-                               "than this (normal) are elastic");
-  r.finish();
-  return c;
-}
-
-MapsSettings read_maps(const toml::table& t, Errors& errors) {
-  TableReader r(t, "maps", errors);
-  MapsSettings m;
-  m.tolerance = r.number("tolerance", m.tolerance, open_interval(0.0, 1.0), "Newton tolerance on |P(x) - x|");
-  m.max_iterations = static_cast<int>(r.integer("max_iterations", m.max_iterations, 1, "Newton iterations", 100000000L));
-  m.phase_samples = static_cast<int>(r.integer("phase_samples", m.phase_samples, 1, "starting phases scanned", 100000000L));
-  r.finish();
-  return m;
-}
-
-std::uint64_t read_seed(TableReader& r, std::uint64_t fallback) {
-  return static_cast<std::uint64_t>(r.integer("seed", static_cast<long>(fallback), 0, "random seed"));
-}
-
-// A TOML number (float or integer) as a double, nullopt for anything else or a non-finite float.
-std::optional<double> finite_number(const toml::node& n) {
-  if (auto f = n.as_floating_point()) return std::isfinite(f->get()) ? std::optional<double>(f->get()) : std::nullopt;
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
-  return std::nullopt;
-}
-std::optional<std::string> string_value(const toml::node& n) { return n.value<std::string>(); }
-
-// A table of quoted dotted keys, each = [value, calibrated value] of what `convert` reads
-// (nullopt: not that kind of value); `add(key, value, reference)` for each good entry.
-template <class Convert, class Add>
-void read_pair_table(TableReader& r, std::string_view name, const char* kind, Convert convert, Add add) {
-  const std::string expected = std::string("[value, calibrated value], ") + kind;
-  r.errors().record(r.key_path(name) + ".\"KEY\"", "table", expected, "unset");
-  const toml::node* node = r.find(name);
-  if (!node) return;
-  const toml::table* table = node->as_table();
-  if (!table) {
-    r.errors().bad_value(*node, r.key_path(name), "a table of dotted scene keys, each = [value, calibrated value]");
-    return;
-  }
-  for (const auto& [key, v] : *table) {
-    const toml::array* pair = v.as_array();
-    decltype(convert(v)) value, reference;
-    if (pair && pair->size() == 2) value = convert((*pair)[0]), reference = convert((*pair)[1]);
-    if (!value || !reference) r.errors().bad_value(v, r.key_path(name) + ".\"" + std::string(key.str()) + "\"", expected);
-    else add(std::string(key.str()), *value, *reference);
-  }
-}
-
-// [[lattice.validation]]: what `shallowbox validate --write-scene` measured on each run.
-void read_validation_runs(const toml::node& node, LatticeSettings& l, Errors& errors) {
-  const toml::array* arr = node.as_array();
-  if (!arr || !arr->is_array_of_tables()) {
-    errors.bad_value(node, "lattice.validation", "[[lattice.validation]] tables (written by shallowbox validate --write-scene)");
-    return;
-  }
-  for (std::size_t k = 0; k < arr->size(); ++k) {
-    const toml::table& t = *(*arr)[k].as_table();
-    TableReader r(t, "lattice.validation[" + std::to_string(k) + "]", errors);
-    LatticeSettings::ValidationResult h;
-    if (auto run = r.string("run", "the validation run directory")) h.run = *run;
-    else errors.missing(t.source(), r.key_path("run"), "a string (the validation run directory)");
-    read_pair_table(r, "changed", "two finite numbers", finite_number, [&h](std::string key, double value, double reference) {
-      h.changed.push_back({std::move(key), value, reference});
-    });
-    read_pair_table(r, "changed_settings", "two strings", string_value, [&h](std::string key, std::string value, std::string reference) {
-      h.changed_settings.push_back({std::move(key), std::move(value), std::move(reference)});
-    });
-    h.training = r.boolean("training", false);
-    h.simulator_bursts = r.boolean("simulator_bursts", false);
-    h.model_bursts = r.boolean("model_bursts", false);
-    h.period_error = r.optional_number("period_error", greater_than(-1.0), "relative error of the mean period");
-    h.cv_error = r.optional_number("cv_error", at_least(-1.0), "relative error of the CV");
-    r.finish();
-    l.validation_runs.push_back(std::move(h));
-  }
-}
-
-LatticeSettings read_lattice(const toml::table& t, Errors& errors) {
-  TableReader r(t, "lattice", errors);
-  LatticeSettings l;
-  l.seed = read_seed(r, l.seed);
-  l.periods = r.integer("periods", l.periods, 1, "drive periods T to run");
-  if (auto sites = r.optional_integer("sites", 7, "lattice sites of the cluster", 100000000L)) l.sites = *sites;
-  const Bound fraction = closed_interval(0.0, 1.0);
-  l.impurity_fraction = r.number("impurity_fraction", l.impurity_fraction, fraction, "share of sites holding light grains");
-  l.hole_fraction = r.number("hole_fraction", l.hole_fraction, fraction, "share of empty sites");
-  l.edge_trigger = r.number("edge_trigger", l.edge_trigger, fraction, "excitation probability per period of an edge grain");
-  l.impurity_trigger = r.number("impurity_trigger", l.impurity_trigger, fraction,
-                                "excitation probability per period and impurity neighbour");
-  l.propagation = r.number("propagation", l.propagation, fraction, "front passing probability at full compaction");
-  l.compaction_threshold = r.number("compaction_threshold", l.compaction_threshold, fraction,
-                                    "compaction at which passing is half as likely");
-  l.compaction_width = r.number("compaction_width", l.compaction_width, greater_than(0.0), "width of that step");
-  l.impurity_damping = r.number("impurity_damping", l.impurity_damping, fraction, "passing lost per impurity neighbour");
-  l.expansion = r.number("expansion", l.expansion, fraction, "compaction lost by a site when its grain is excited");
-  l.recompression_rate = r.number("recompression_rate", l.recompression_rate, fraction, "per period");
-  l.trigger_gating = r.number("trigger_gating", l.trigger_gating, fraction, "how far triggers are gated by compaction");
-  l.gathering_rate = r.optional_number("gathering_rate", fraction, "the bowl's inward drift K per period, dr/dt = -K r");
-  l.gathering_share = r.number("gathering_share", l.gathering_share, closed_interval(0.0, 100.0),
-                               "the cluster's bowl drift over a lone grain's (maps tier)");
-  l.light_trigger = r.optional_number("light_trigger", closed_interval(0.0, 1e6),
-                                      "edge trigger per period per light-grain density, sigma^2");
-  if (r.has("light_trigger") && r.has("edge_trigger"))
-    errors.add(errors.where(t.source()) +
-               ": lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger "
-               "(times the light-grain density); give one");
-  errors.record("lattice.domain.\"KEY\"", "table",
-                "[min, max] of a dotted physics number, or [\"value\", ...] of a setting, over the validation's scenes "
-                "(written by shallowbox validate --write-scene)",
-                "unset");
-  if (const toml::node* d = r.find("domain")) {
-    if (!d->is_table()) {
-      errors.bad_value(*d, "lattice.domain", "a table of dotted scene keys, each = [min, max]");
-    } else {
-      for (const auto& [key, node] : *d->as_table()) {
-        const std::string path = "lattice.domain.\"" + std::string(key.str()) + "\"";
-        const toml::array* a = node.as_array();
-        if (a && !a->empty() && (*a)[0].is_string()) {  // a setting's validated values
-          LatticeSettings::DomainValues v{std::string(key.str()), {}};
-          for (const auto& e : *a)
-            if (e.is_string()) v.values.push_back(*e.value<std::string>());
-          if (v.values.size() != a->size())
-            errors.bad_value(node, path, "[min, max] (a number) or [\"value\", ...] (a setting), not a mixed list");
-          else
-            l.domain_settings.push_back(std::move(v));
-          continue;
-        }
-        std::optional<double> lo, hi;
-        if (a && a->size() == 2) {
-          lo = finite_number((*a)[0]), hi = finite_number((*a)[1]);
-        }
-        if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || *lo > *hi)
-          errors.bad_value(node, path, "[min, max], two finite numbers with min <= max (the validated range of that key)");
-        else
-          l.domain.push_back({std::string(key.str()), *lo, *hi});
-      }
-    }
-  }
-  if (const toml::node* h = r.find("validation")) read_validation_runs(*h, l, errors);
-  l.relaxation_rate = r.optional_number("relaxation_rate", fraction, "excited grains relaxing per period");
-  l.excitation_energy = r.optional_number("excitation_energy", greater_than(0.0),
-                                          "horizontal energy of an excited grain, m_L (sigma omega)^2");
-  l.quiescent_energy = r.optional_number("quiescent_energy", at_least(0.0), "E_Hh of a locked cluster");
-  l.excitation_share = r.number("excitation_share", l.excitation_share, Bound{0.0, 1.0, true, false},
-                                "share of the fixed point's vertical energy an excited grain carries horizontally");
-  l.quiescent_share = r.number("quiescent_share", l.quiescent_share, at_least(0.0),
-                               "E_Hh of a locked cluster per excitation energy");
-  if (auto c = r.string("calibration", "where the calibrated values come from")) l.calibration = *c;
-  l.expected_period_error =
-      r.optional_number("expected_period_error", at_least(0.0), "relative error of the predicted mean burst period");
-  l.expected_cv_error = r.optional_number("expected_cv_error", at_least(0.0), "relative error of the predicted CV");
-  if (l.impurity_fraction + l.hole_fraction >= 1.0)
-    errors.add(errors.where(t.source()) + ": lattice.impurity_fraction + lattice.hole_fraction = " +
-               detail::toml_float(l.impurity_fraction + l.hole_fraction) + ": expected < 1 (some heavy grains)");
-  r.finish();
-  return l;
-}
-
-SimulationSettings read_simulation(const toml::table& t, Errors& errors) {
-  TableReader r(t, "simulation", errors);
-  SimulationSettings s;
-  s.seed = read_seed(r, s.seed);
-  s.periods = r.integer("periods", s.periods, 1, "drive periods T to run");
-  s.snapshot_every = r.integer("snapshot_every", s.snapshot_every, 1, "periods between snapshots");
-  s.checkpoint_every = r.integer("checkpoint_every", s.checkpoint_every, 1, "periods between checkpoints");
-  r.finish();
-  return s;
-}
-
-AnalysisSettings read_analysis(const toml::table& t, Errors& errors) {
-  TableReader r(t, "analysis", errors);
-  AnalysisSettings a;
-  a.burst_reference = static_cast<BurstReference>(
-      r.choice("burst_reference", {"median", "fixed_point"}, static_cast<int>(a.burst_reference)));
-  const bool median = a.burst_reference == BurstReference::median;
-  if (!median) a.burst_threshold = 0.01, a.burst_hysteresis = 0.002;
-  const char* of = median ? "E_Hh over its median" : "E_Hh over the heavy fixed point's vertical energy";
-  errors.describe_next("5 (median), 0.01 (fixed_point)",
-                       "E_Hh over the reference that starts a burst: > 1 with burst_reference = \"median\", "
-                       "in (0, 1] with \"fixed_point\"");
-  a.burst_threshold = r.number("burst_threshold", a.burst_threshold, median ? greater_than(1.0) : left_open(0.0, 1.0),
-                               std::string(of) + " that starts a burst");
-  errors.describe_next("2 (median), 0.002 (fixed_point)",
-                       "E_Hh over the reference that ends a burst, <= burst_threshold: > 0 with burst_reference = "
-                       "\"median\", in (0, 1] with \"fixed_point\"");
-  a.burst_hysteresis = r.number("burst_hysteresis", a.burst_hysteresis, median ? greater_than(0.0) : left_open(0.0, 1.0),
-                                std::string(of) + " that ends a burst; <= burst_threshold");
-  if (a.burst_hysteresis > a.burst_threshold)
-    if (const toml::node* n = t.get("burst_hysteresis"))
-      errors.bad_value(*n, "analysis.burst_hysteresis", "<= analysis.burst_threshold");
-  a.welch_segment = r.integer("welch_segment", a.welch_segment, 8, "periods per Welch segment");
-  a.burst_min_gap = r.integer("burst_min_gap", a.burst_min_gap, 0, "periods: closer bursts are merged");
-  a.psd_min_period = r.number("psd_min_period", a.psd_min_period, at_least(2.0),
-                              "T: the shortest period at which a spectral peak is sought");
-  r.finish();
-  return a;
 }
 
 // Apply one "key=value" override onto the parsed document.  The assignment is parsed as a
@@ -829,7 +684,10 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
   Scene scene;
   TableReader root(doc, "", errors);
   auto top = [&](std::string_view key) -> const toml::table* { return section(root, key); };
-  if (auto d = root.string("description", "what the scene is")) scene.description = *d;
+  {
+    KeyReader v(root);
+    detail::top_keys(v, scene);
+  }
   const toml::source_region whole = doc.source();
   if (auto t = top("box")) scene.box = read_box(*t, errors);
   else errors.missing(whole, "[box]", "a [box] section with height, length_x, ...");
@@ -845,8 +703,8 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
   }
   if (const toml::node* s = root.find("species")) scene.species = read_species(*s, errors);
   else errors.missing(whole, "[[species]]", "one or more [[species]] tables");
-  if (auto t = top("pairs")) read_pairs(*t, scene.species, scene, errors);
-  if (auto t = top("collapse")) scene.collapse = read_collapse(*t, errors);
+  if (auto t = top("pairs")) read_pairs(*t, scene, errors);
+  if (auto t = top("collapse")) scene.collapse = read_collapse(*t, scene, errors);
   if (auto t = top("maps")) scene.maps = read_maps(*t, errors);
   if (auto t = top("lattice")) scene.lattice = read_lattice(*t, errors);
   if (auto t = top("simulation")) scene.simulation = read_simulation(*t, errors);
@@ -981,13 +839,14 @@ restitution = 1.0
     errors.record_into(&keys);
     const toml::table doc = toml::parse(std::string_view(text), std::string_view("scene_keys"));
     TableReader root(doc, "", errors);
-    if (auto d = root.string("description", "what the scene is")) (void)d;
+    Scene scene;
+    KeyReader top(root);
+    detail::top_keys(top, scene);
     if (auto t = section(root, "box")) (void)read_box(*t, errors);
     if (auto t = section(root, "drive")) (void)read_drive(*t, errors);
-    Scene scene;
     if (const toml::node* sp = root.find("species")) scene.species = read_species(*sp, errors);
-    if (auto t = section(root, "pairs")) read_pairs(*t, scene.species, scene, errors);
-    if (auto t = section(root, "collapse")) (void)read_collapse(*t, errors);
+    if (auto t = section(root, "pairs")) read_pairs(*t, scene, errors);
+    if (auto t = section(root, "collapse")) (void)read_collapse(*t, scene, errors);
     if (auto t = section(root, "maps")) (void)read_maps(*t, errors);
     if (auto t = section(root, "lattice")) (void)read_lattice(*t, errors);
     if (auto t = section(root, "simulation")) (void)read_simulation(*t, errors);

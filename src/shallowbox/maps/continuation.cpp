@@ -542,4 +542,15 @@ Diagram bifurcation_diagram(const SingleGrainModel& model, const ModelParameter&
   return d;
 }
 
+ContinuationOptions continuation_options(const Scene& scene) {
+  const MapsSettings m = scene.maps.value_or(MapsSettings{});
+  ContinuationOptions o;
+  o.initial_step = m.initial_step;
+  o.min_step = m.min_step;
+  o.max_step = m.max_step;
+  o.max_points = m.max_points;
+  o.orbit = orbit_options(scene);
+  return o;
+}
+
 }  // namespace shallowbox::maps

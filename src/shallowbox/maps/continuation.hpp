@@ -38,11 +38,12 @@
 
 namespace shallowbox::maps {
 
+// Steps in the scaled arclength of (t0, v0, p); the defaults are the scene's ([maps]).
 struct ContinuationOptions {
-  double initial_step = 1e-3;  // in the scaled arclength of (t0, v0, p)
-  double min_step = 1e-9;
-  double max_step = 2e-2;
-  int max_points = 5000;
+  double initial_step = MapsSettings{}.initial_step;
+  double min_step = MapsSettings{}.min_step;
+  double max_step = MapsSettings{}.max_step;
+  int max_points = MapsSettings{}.max_points;
   double tolerance = 1e-11;    // corrector, on |F|
   int max_corrector_iterations = 10;
   double location_tolerance = 1e-11;  // special points: on the arclength step
@@ -74,6 +75,10 @@ struct Branch {
   std::vector<SpecialPoint> special_points;
   std::string stop_reason;  // why the branch ended
 };
+
+// Steps, most points and the orbits' Newton settings from the scene's [maps] section (its
+// defaults when absent): the one place a Scene becomes ContinuationOptions.
+ContinuationOptions continuation_options(const Scene& scene);
 
 // Continue `start` (a converged orbit at the model's current parameter value p0) towards
 // `to`, until the parameter leaves [p0, to] at either end (a branch may turn at a fold and

@@ -21,15 +21,17 @@
 #include <string_view>
 #include <vector>
 
+#include "shallowbox/core/scene.hpp"
 #include "shallowbox/maps/impact_map.hpp"
 #include "shallowbox/maps/stability.hpp"
 
 namespace shallowbox::maps {
 
+// The defaults are the scene's ([maps]: orbit_options below).
 struct OrbitOptions {
-  double tolerance = 1e-12;  // on |residual| (time and velocity components)
-  int max_iterations = 50;
-  int phase_samples = 64;    // starting phases of the scan
+  double tolerance = MapsSettings{}.tolerance;  // on |residual| (time and velocity components)
+  int max_iterations = MapsSettings{}.max_iterations;
+  int phase_samples = MapsSettings{}.phase_samples;  // starting phases of the scan
   int velocity_samples = 6;  // starting relative velocities per phase, 0.01 .. 2 sigma omega
   FlightOptions flight;
 };
