@@ -1,4 +1,5 @@
 #include "shallowbox/calibration/lattice_calibration.hpp"
+#include "shallowbox/calibration/calibration_report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -109,6 +110,28 @@ TEST(LatticeCalibration, BootstrapIntervalBracketsTheEstimate) {
   EXPECT_LT(p.bootstrap_low, p.bootstrap_high);
   EXPECT_LT(p.bootstrap_low, 1.5 * p.value);
   EXPECT_GT(p.bootstrap_high, p.value / 1.5);
+
+  // The report calibrate writes carries the same fit: the parameter, its range, the target's
+  // statistics with the model's, unmatched ones flagged, undefined ones null.
+  const nlohmann::json j = calibration_report_json(objective, r, {"scene.toml", "bobyqa", 250});
+  ASSERT_EQ(j["parameters"].size(), 1u);
+  EXPECT_EQ(j["parameters"][0]["key"], "lattice.recompression_rate");
+  EXPECT_EQ(j["parameters"][0]["value"].get<double>(), p.value);
+  EXPECT_EQ(j["parameters"][0]["bootstrap_16_84"][1].get<double>(), p.bootstrap_high);
+  EXPECT_TRUE(j["parameters"][0]["log_scale"].get<bool>());
+  EXPECT_EQ(j["chi2"].get<double>(), r.best.chi2);
+  EXPECT_EQ(j["bootstrap_refits"], 6);
+  EXPECT_EQ(j["options"]["skip"], 250);
+  ASSERT_EQ(j["targets"].size(), 1u);
+  const nlohmann::json& period = j["targets"][0]["statistics"]["mean_period"];
+  EXPECT_EQ(period["run"].get<double>(), target.value[0]);
+  EXPECT_EQ(period["model"].get<double>(), r.best.model[0][0]);
+  EXPECT_TRUE(period["matched"].get<bool>());
+  EXPECT_FALSE(j["targets"][0]["statistics"]["cv"]["matched"].get<bool>());
+  EXPECT_EQ(j["targets"][0]["bursts"], target.samples.bursts());
+  for (const auto& [name, s] : j["targets"][0]["statistics"].items())
+    for (const char* field : {"run", "error", "model"})
+      EXPECT_TRUE(s[field].is_null() || std::isfinite(s[field].get<double>())) << name << "." << field;
 }
 
 TEST(LatticeCalibration, BadParametersAndBoundsAreNamed) {

@@ -13,6 +13,7 @@
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
+#include "shallowbox/calibration/calibration_report.hpp"
 #include "shallowbox/calibration/lattice_calibration.hpp"
 #include "shallowbox/calibration/prediction.hpp"
 #include "shallowbox/calibration/run_targets.hpp"
@@ -207,64 +208,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
                                std::to_string(result.degrees_of_freedom) + " dof) against " + runs + ", " + date);
       const std::string text = to_toml(calibrated);
 
-      nlohmann::json params = nlohmann::json::array();
-      for (std::size_t i = 0; i < free.size(); ++i) {
-        const ParameterEstimate& p = result.parameters[i];
-        nlohmann::json j = {{"key", "lattice." + p.key}, {"value", p.value},        {"lower", p.lower},
-                            {"upper", p.upper},          {"log_scale", free[i].log_scale},
-                            {"standard_error", std::isfinite(p.standard_error) ? nlohmann::json(p.standard_error) : nlohmann::json("unbounded")}};
-        if (result.bootstrap_done > 0) j["bootstrap_16_84"] = {p.bootstrap_low, p.bootstrap_high};
-        params.push_back(j);
-      }
-      nlohmann::json corr = nlohmann::json::array();
-      for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
-        nlohmann::json row = nlohmann::json::array();
-        for (Eigen::Index j = 0; j < result.correlation.cols(); ++j) row.push_back(result.correlation(i, j));
-        corr.push_back(row);
-      }
-      nlohmann::json tj = nlohmann::json::array();
-      for (std::size_t t = 0; t < targets.size(); ++t) {
-        nlohmann::json stats = nlohmann::json::object();
-        for (int k = 0; k < statistic_count; ++k) {
-          auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-          stats[std::string(statistic_names[k])] = {{"run", num(targets[t].value[k])},
-                                                    {"error", num(targets[t].error[k])},
-                                                    {"model", num(result.best.model[t][k])},
-                                                    {"matched", oo.use[k]},
-                                                    {"units", std::string(statistic_units[k])}};
-        }
-        tj.push_back({{"run", targets[t].name},
-                      {"periods_analysed", targets[t].samples.periods},
-                      {"bursts", targets[t].samples.bursts()},
-                      {"model_bursts", result.best.model_bursts[t]},
-                      {"baseline_E_Hh", targets[t].baseline},
-                      {"statistics", stats}});
-      }
-      const nlohmann::json report = {
-          {"scene", a->scene.path},
-          {"method", a->method},
-          {"status", result.status},
-          {"message", result.message},
-          {"evaluations", result.evaluations},
-          {"wall_seconds", result.wall_seconds},
-          {"chi2_start", result.chi2_start},
-          {"chi2", result.best.chi2},
-          {"degrees_of_freedom", result.degrees_of_freedom},
-          {"parameters", params},
-          {"correlation", corr},
-          {"bootstrap_refits", result.bootstrap_done},
-          {"targets", tj},
-          {"options",
-           {{"replicates", oo.replicates},
-            {"periods", oo.periods},
-            {"seed", oo.seed},
-            {"skip", a->skip},
-            {"threshold", oo.statistics.bursts.threshold},
-            {"hysteresis", oo.statistics.bursts.hysteresis},
-            {"min_gap", oo.statistics.bursts.min_gap},
-            {"jump_window", oo.statistics.jump_window},
-            {"error_floor", oo.relative_floor}}},
-          {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
+      const nlohmann::json report = calibration_report_json(*objective, result, {a->scene.path, a->method, a->skip});
       if (!ranks.root()) return exit_ok;  // every rank has the same result; rank 0 writes it
       fs::create_directories(dir);
       write_file_atomically(dir / "calibration.json", report.dump(2) + "\n");
