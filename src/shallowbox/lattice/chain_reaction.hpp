@@ -31,23 +31,29 @@
 #include <string>
 #include <vector>
 
+#include "shallowbox/core/scene.hpp"
+
 namespace shallowbox::lattice {
 
+// The scene's [lattice] keys have their defaults in core (LatticeSettings: one set, taken here);
+// what a scene derives (sites, relaxation, gathering, the energies, the gap) defaults to the
+// bundled S2 scene's values, for a model run without a scene.
 struct ChainReactionParameters {
   long sites = 170;
-  double impurity_fraction = 0.02, hole_fraction = 0.0;
-  double edge_trigger = 1e-4, impurity_trigger = 1e-4;           // per period
-  double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05;
-  double impurity_damping = 0.5;
+  double impurity_fraction = LatticeSettings{}.impurity_fraction, hole_fraction = LatticeSettings{}.hole_fraction;
+  double edge_trigger = LatticeSettings{}.edge_trigger, impurity_trigger = LatticeSettings{}.impurity_trigger;  // per period
+  double propagation = LatticeSettings{}.propagation, compaction_threshold = LatticeSettings{}.compaction_threshold;
+  double compaction_width = LatticeSettings{}.compaction_width, impurity_damping = LatticeSettings{}.impurity_damping;
   // 0: triggers act whatever the compaction; 1: a trigger is gated like a front (a loose
   // grain has room and is not kicked off its fixed point).  Probability x (1 - g + g s(c)).
-  double trigger_gating = 0.0;
-  double expansion = 0.5, recompression_rate = 5e-3, relaxation_rate = 0.06;  // per period
+  double trigger_gating = LatticeSettings{}.trigger_gating;
+  double expansion = LatticeSettings{}.expansion, recompression_rate = LatticeSettings{}.recompression_rate;  // per period
+  double relaxation_rate = 0.06;  // per period
   double gathering_rate = 0.0;  // per period: the bowl's inward drift K, dr/dt = -K r
   double excitation_energy = 0.32;  // horizontal energy of an excited grain, m_L (sigma omega)^2
   double quiescent_energy = 1e-5;   // E_Hh of a locked cluster (sets the burst baseline)
   double gap = 0.78;                // L_z - sigma, for the sigma_Hz proxy
-  std::uint64_t seed = 1;
+  std::uint64_t seed = LatticeSettings{}.seed;
 };
 
 struct LatticeObservables {
