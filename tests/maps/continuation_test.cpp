@@ -220,6 +220,24 @@ TEST(ModelParameter, EveryParameterIsARealSceneKey) {
   }
 }
 
+// Continuation's range ends are the loader's bounds of the key (its key table), with mu_d <= mu_s.
+TEST(ModelParameter, TheRangeIsTheLoadersBound) {
+  const Scene s = load_scene(models + "/S2_A0.062.toml");
+  const int heavy = s.heavy_species();
+  const auto range = [&](const char* key) { return ModelParameter(key, s, heavy).range(); };
+  EXPECT_EQ(range("box.height"), std::make_pair(1.0, 2.0));
+  EXPECT_EQ(range("species.heavy.restitution"), std::make_pair(0.0, 1.0));
+  EXPECT_EQ(range("species.heavy.tangential_restitution"), std::make_pair(-1.0, 1.0));
+  EXPECT_EQ(range("species.heavy.mass"), std::make_pair(1e-9, 1e9));
+  const ContactCoefficients& c = s.species[static_cast<std::size_t>(heavy)].coefficients;
+  EXPECT_EQ(range("species.heavy.dynamic_friction"), std::make_pair(0.0, c.static_friction));
+  EXPECT_EQ(range("species.heavy.static_friction").first, c.dynamic_friction);
+  // Inside the range the loader accepts; outside it refuses with its own message.
+  const ModelParameter height("box.height", s, heavy);
+  EXPECT_TRUE(height.allowed(1.5));
+  EXPECT_NE(height.why_not(2.0).find("expected 1 < box.height < 2"), std::string::npos);
+}
+
 // The bifurcation diagram is the branches of every orbit found, and the curves of their folds
 // and flips: the same as the single calls it is made of.
 TEST(Continuation, TheDiagramIsTheBranchesOfEveryOrbitAndTheCurvesOfTheirFolds) {

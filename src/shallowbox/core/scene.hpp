@@ -13,6 +13,7 @@
 //   on;  at least one species, names unique;  mass > 0;  count >= 0;  0 < alpha <= 1;
 //   -1 <= beta0 <= 1;  0 <= mu_d <= mu_s;  all grains fit in the box.
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -250,8 +251,12 @@ struct Scene {
 // key: dotted, species.NAME.KEY for any species, pairs.override.KEY for any override;
 // expected: the bound and meaning, in the words of the key's error message; default_value:
 // "required", "unset" (derived or not used when absent), or the value.
+// lower, upper: a real key's bound (open or closed; +-inf where there is none), as the loader
+// checks it on its reference scene (for a key whose range depends on other keys, `expected`
+// says how; the numbers are then that scene's).
 struct SceneKeyInfo {
   std::string key, type, expected, default_value;
+  double lower = -HUGE_VAL, upper = HUGE_VAL;
 };
 std::vector<SceneKeyInfo> scene_keys();
 

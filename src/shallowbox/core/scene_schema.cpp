@@ -84,7 +84,8 @@ class Errors {
   }
   void add(std::string message) { messages_.push_back(std::move(message)); }
   // With a recorder set (scene_keys), every key the readers ask for is described to it.
-  void record(std::string key, const char* type, std::string expected, std::string default_value) {
+  void record(std::string key, const char* type, std::string expected, std::string default_value,
+              const Bound& bound = {}) {
     if (!keys_) return;
     if (next_default_) default_value = *std::exchange(next_default_, std::nullopt);
     if (next_expected_) expected = *std::exchange(next_expected_, std::nullopt);
@@ -93,7 +94,7 @@ class Errors {
         for (std::size_t at; (at = text->find(list)) != std::string::npos;) text->erase(at, 3);
     for (const auto& k : *keys_)
       if (k.key == key) return;
-    keys_->push_back({std::move(key), type, std::move(expected), std::move(default_value)});
+    keys_->push_back({std::move(key), type, std::move(expected), std::move(default_value), bound.lo, bound.hi});
   }
   void record_into(std::vector<SceneKeyInfo>* keys) { keys_ = keys; }
   bool recording() const { return keys_ != nullptr; }
@@ -134,7 +135,8 @@ class TableReader {
     const std::string path = key_path(key);
     const std::string expected =
         bound.describe(path) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
-    if (errors_.recording()) errors_.record(path, "real", expected, fallback ? number_text(*fallback) : unset_ ? "unset" : "required");
+    if (errors_.recording())
+      errors_.record(path, "real", expected, fallback ? number_text(*fallback) : unset_ ? "unset" : "required", bound);
     const toml::node* node = find(key);
     if (!node) {
       if (!fallback) errors_.missing(table_.source(), path, expected);
@@ -269,7 +271,7 @@ class TableReader {
   void number_description(std::string_view key, const Bound& bound, std::string_view meaning) {
     known_.emplace(key);
     const std::string path = key_path(key);
-    errors_.record(path, "real", bound.describe(path) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")"), "unset");
+    errors_.record(path, "real", bound.describe(path) + (meaning.empty() ? "" : " (" + std::string(meaning) + ")"), "unset", bound);
   }
   const toml::table& table_;
   std::string prefix_;

@@ -43,6 +43,11 @@ ModelParameter::ModelParameter(std::string_view key, const Scene& scene, int spe
   }
   const ContactCoefficients& c = scene.species[species].coefficients;
   other_friction_ = kind_ == Kind::dynamic_friction ? c.static_friction : c.dynamic_friction;
+  // The bound is the loader's (its key table), under the key's generic name.
+  std::string generic(key);
+  if (generic.rfind(s, 0) == 0) generic.replace(0, s.size(), "species.NAME.");
+  for (const SceneKeyInfo& k : scene_keys())
+    if (k.key == generic) lower_ = k.lower, upper_ = k.upper;
 }
 
 std::string ModelParameter::why_not(double v) const {
@@ -82,22 +87,11 @@ void ModelParameter::set(SingleGrainModel& m, double v) const {
   }
 }
 
-
-
-}  // namespace shallowbox::maps
-
-namespace shallowbox::maps {
-
 std::pair<double, double> ModelParameter::range() const {
-  switch (kind_) {
-    case Kind::amplitude: case Kind::frequency: case Kind::mass: return {0.0, HUGE_VAL};
-    case Kind::static_friction: return {other_friction_, HUGE_VAL};  // mu_s >= mu_d
-    case Kind::dynamic_friction: return {0.0, other_friction_};      // mu_d <= mu_s
-    case Kind::height: return {1.0, 2.0};
-    case Kind::restitution: return {0.0, 1.0};
-    case Kind::tangential_restitution: return {-1.0, 1.0};
-  }
-  return {-HUGE_VAL, HUGE_VAL};
+  // The cross-key rule mu_d <= mu_s, with the other friction held at the scene's value.
+  if (kind_ == Kind::static_friction) return {std::max(lower_, other_friction_), upper_};
+  if (kind_ == Kind::dynamic_friction) return {lower_, std::min(upper_, other_friction_)};
+  return {lower_, upper_};
 }
 
 }  // namespace shallowbox::maps

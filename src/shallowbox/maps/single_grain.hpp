@@ -54,8 +54,9 @@ class ModelParameter {
   // box, ...) hold too.
   std::string why_not(double value) const;
   bool allowed(double value) const { return why_not(value).empty(); }
-  // The closure of the allowed range along this key alone (for continuation's end points;
-  // the cross-key rules with the scene's other values included, e.g. mu_d <= the scene's mu_s).
+  // The closure of the allowed range along this key alone (for continuation's end points): the
+  // loader's bound of the key (scene_keys), with the cross-key rule mu_d <= mu_s at the scene's
+  // other friction.
   std::pair<double, double> range() const;
   const std::string& key() const { return key_; }
 
@@ -66,6 +67,7 @@ class ModelParameter {
   std::string key_;
   std::string scene_text_, source_;  // the resolved scene, for why_not
   double other_friction_ = 0.0;      // the species' mu_s (for mu_d) or mu_d (for mu_s)
+  double lower_ = -HUGE_VAL, upper_ = HUGE_VAL;  // the loader's bound of the key
 };
 
 std::vector<std::string> model_parameter_keys(const Scene& scene, int species);
