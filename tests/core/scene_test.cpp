@@ -174,6 +174,20 @@ TEST(Scene, ContinuationKeysAreReadCheckedAndWrittenBack) {
   EXPECT_REJECTED_WITH(minimal + "[maps]\ninitial_step = 0\n", "expected 0 < maps.initial_step <= 1");
 }
 
+// A [lattice] number by its key, through the key table: plain and optional keys, read and set.
+TEST(Scene, LatticeNumbersAreFoundByTheirKey) {
+  LatticeSettings l;
+  EXPECT_EQ(lattice_number(l, "recompression_rate"), LatticeSettings{}.recompression_rate);
+  EXPECT_TRUE(std::isnan(lattice_number(l, "light_trigger")));  // optional, unset
+  set_lattice_number(l, "light_trigger", 2e-3);
+  set_lattice_number(l, "expansion", 0.4);
+  EXPECT_EQ(l.light_trigger, 2e-3);
+  EXPECT_EQ(l.expansion, 0.4);
+  EXPECT_EQ(lattice_number(l, "light_trigger"), 2e-3);
+  EXPECT_THROW(lattice_number(l, "periods"), InputError);  // an integer key
+  EXPECT_THROW(set_lattice_number(l, "no_such_key", 1.0), InputError);
+}
+
 TEST(Scene, CalibrationKeysAreValidated) {
   auto message = [](const std::string& line) {
     try {

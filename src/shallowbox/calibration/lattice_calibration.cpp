@@ -16,36 +16,12 @@ namespace shallowbox::calibration {
 namespace {
 
 // The keys that are optional in LatticeSettings (unset: derived).
-std::optional<double>* optional_field(LatticeSettings& l, const std::string& key) {
-  if (key == "relaxation_rate") return &l.relaxation_rate;
-  if (key == "gathering_rate") return &l.gathering_rate;
-  if (key == "light_trigger") return &l.light_trigger;
-  return nullptr;
-}
-
 void find_key(const std::string& key) {
   const auto& keys = fittable_keys();
   if (std::find(keys.begin(), keys.end(), key) != keys.end()) return;
   std::string names;
   for (const auto& f : keys) names += (names.empty() ? "" : ", ") + f;
   throw InputError("lattice." + key + ": not a fittable lattice parameter; fittable: " + names);
-}
-
-double* field(LatticeSettings& l, const std::string& key) {
-  if (key == "edge_trigger") return &l.edge_trigger;
-  if (key == "impurity_trigger") return &l.impurity_trigger;
-  if (key == "propagation") return &l.propagation;
-  if (key == "compaction_threshold") return &l.compaction_threshold;
-  if (key == "compaction_width") return &l.compaction_width;
-  if (key == "impurity_damping") return &l.impurity_damping;
-  if (key == "expansion") return &l.expansion;
-  if (key == "recompression_rate") return &l.recompression_rate;
-  if (key == "impurity_fraction") return &l.impurity_fraction;
-  if (key == "hole_fraction") return &l.hole_fraction;
-  if (key == "excitation_share") return &l.excitation_share;
-  if (key == "trigger_gating") return &l.trigger_gating;
-  if (key == "gathering_share") return &l.gathering_share;
-  return nullptr;
 }
 
 std::string text(double x) {
@@ -73,16 +49,15 @@ std::vector<FreeParameter> default_free_parameters() {
           {"excitation_share", 0.005, 1.0, true}};
 }
 
+// Through core's key table: the fittable keys are a choice among its [lattice] rows.
 double lattice_value(const LatticeSettings& l, const std::string& key) {
   find_key(key);
-  if (auto* o = optional_field(const_cast<LatticeSettings&>(l), key)) return o->value_or(std::nan(""));
-  return *field(const_cast<LatticeSettings&>(l), key);
+  return lattice_number(l, key);
 }
 
 void set_lattice_value(LatticeSettings& l, const std::string& key, double value) {
   find_key(key);
-  if (auto* o = optional_field(l, key)) *o = value;
-  else *field(l, key) = value;
+  set_lattice_number(l, key, value);
 }
 
 void finish_target(CalibrationTarget& t) {

@@ -220,6 +220,57 @@ class KeyWriter {
   std::string section_;
 };
 
+// The field one real key names (the key table's row of that name): what lattice_number finds.
+class KeyFinder {
+ public:
+  static constexpr bool reading = false;
+  explicit KeyFinder(std::string_view key) : key_(key) {}
+  double* plain = nullptr;
+  std::optional<double>* optional = nullptr;
+
+  void number(std::string_view key, double& x, std::optional<double>, const detail::Bound&, std::string_view, const Note& = {}) {
+    if (key == key_) plain = &x;
+  }
+  void optional_number(std::string_view key, std::optional<double>& x, const detail::Bound&, std::string_view, const Note& = {}) {
+    if (key == key_) optional = &x;
+  }
+  template <class I>
+  void integer(std::string_view, I&, std::optional<long>, long, std::string_view, long = 0, const Note& = {}) {}
+  void boolean(std::string_view, bool&, bool, const Note& = {}) {}
+  template <class E>
+  void choice(std::string_view, E&, detail::Choices, int, const Note& = {}) {}
+  template <class E>
+  void role(std::string_view, E&, detail::Choices, std::string_view, const Note& = {}) {}
+  void optional_integer(std::string_view, std::optional<long>&, long, std::string_view, long, const Note& = {}) {}
+  void string(std::string_view, std::string&, std::string_view, bool = false) {}
+  void label(std::string_view, std::string&) {}
+  bool label_pair(std::string_view, std::string&, std::string&) { return true; }
+  ContactCoefficients mixed_coefficients(const PairOverride&, bool) const { return {}; }
+  template <class Changes>
+  void pair_table(std::string_view, Changes&, std::string_view) {}
+  void domain(std::string_view, std::vector<LatticeSettings::DomainRange>&, std::vector<LatticeSettings::DomainValues>&) {}
+  template <class T, class Keys>
+  void tables(std::string_view, std::vector<T>&, Keys, std::string_view) {}
+  double peek_number(std::string_view, const double& x, double) const { return x; }
+  bool peek_boolean(std::string_view, const bool& x, bool) const { return x; }
+  void describe_next(std::optional<std::string>, std::optional<std::string> = std::nullopt) {}
+  template <class F>
+  void rule(F&&) {}
+  template <class F>
+  void comment(F&&) {}
+
+ private:
+  std::string_view key_;
+};
+
+KeyFinder find_lattice_number(LatticeSettings& l, std::string_view key) {
+  KeyFinder f(key);
+  detail::lattice_keys(f, l);
+  if (!f.plain && !f.optional)
+    throw InputError("lattice." + std::string(key) + ": not a real-valued key of [lattice] (shallowbox keys lists them)");
+  return f;
+}
+
 // One section: its header, then its keys (on a copy: the table's functions also read).
 template <class Settings, class Keys>
 void write_section(Writer& w, std::string_view name, const Settings& settings, Keys keys) {
@@ -230,6 +281,18 @@ void write_section(Writer& w, std::string_view name, const Settings& settings, K
 }
 
 }  // namespace
+
+double lattice_number(const LatticeSettings& l, std::string_view key) {
+  LatticeSettings copy = l;  // the table's functions take what they visit by reference
+  const KeyFinder f = find_lattice_number(copy, key);
+  return f.plain ? *f.plain : f.optional->value_or(std::nan(""));
+}
+
+void set_lattice_number(LatticeSettings& l, std::string_view key, double value) {
+  const KeyFinder f = find_lattice_number(l, key);
+  if (f.plain) *f.plain = value;
+  else *f.optional = value;
+}
 
 std::string to_toml(const Scene& s) {
   Writer w;

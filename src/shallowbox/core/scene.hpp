@@ -282,6 +282,12 @@ Scene parse_scene(std::string_view toml_text, std::string_view source_name,
 // comments.  parse_scene(to_toml(s)) == s.
 std::string to_toml(const Scene& scene);
 
+// A real-valued key of [lattice] (`key` without the "lattice." prefix; a row of the key table):
+// its value in `l` (NaN for an optional key left unset), and setting it.  Unchecked: load the
+// scene to check it.  InputError for a name the table has not as a real [lattice] key.
+double lattice_number(const LatticeSettings& l, std::string_view key);
+void set_lattice_number(LatticeSettings& l, std::string_view key, double value);
+
 // Every number of the scene's physics ([box], [drive], [[species]] as species.ROLE.KEY, i.e.
 // species.heavy.* and species.light.* by role whatever their names, other species by name,
 // [pairs], [collapse]; not the tiers' settings) by dotted key, defaults filled in, in the
