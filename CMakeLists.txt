@@ -40,6 +40,8 @@ add_compile_options(-fno-math-errno)
 # should not depend on the machine.
 add_compile_options(-ffp-contract=off)
 
+option(SHALLOWBOX_PYTHON "Build the Python module (pybind11)" ON)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -47,6 +49,17 @@ find_package(GSL REQUIRED)
 
 enable_testing()
 add_subdirectory(src/shallowbox)
+# The Python module (docs/python.md); not in the sanitizer build (an instrumented module needs
+# an instrumented interpreter).  Its libraries are then compiled as position-independent code.
+# Debian's Python (/usr/bin/python3, the notebooks' too), whatever python3 comes first on PATH.
+if(EXISTS /usr/bin/python3 AND NOT SHALLOWBOX_PYTHON_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+elseif(SHALLOWBOX_PYTHON_EXECUTABLE)
+  set(Python3_EXECUTABLE ${SHALLOWBOX_PYTHON_EXECUTABLE})
+endif()
+if(SHALLOWBOX_PYTHON AND NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  add_subdirectory(src/python)
+endif()
 add_subdirectory(tools)
 add_subdirectory(tests)
 option(SHALLOWBOX_BENCHMARKS "Build the benchmarks (bench/)" ON)

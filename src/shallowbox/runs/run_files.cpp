@@ -187,6 +187,33 @@ std::vector<double> read_column(const fs::path& path, const std::string& name, V
   return v;
 }
 
+std::vector<Column> read_table(const fs::path& path) {
+  ReadHdf5 in(path);
+  std::vector<std::string> names;
+  H5Literate(
+      in.file, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  std::vector<Column> columns;
+  for (const std::string& name : names) {
+    hsize_t cols = 1;
+    std::vector<double> v = read_doubles(in.file, path, name, &cols, Values::any_number);
+    if (cols != 1) continue;  // not a per-period column
+    const hid_t d = H5Dopen2(in.file, name.c_str(), H5P_DEFAULT);
+    const hid_t type = H5Dget_type(d);
+    Column c{name, read_string_attribute(d, "units"), read_string_attribute(d, "meaning"), {}, {}};
+    if (H5Tget_class(type) == H5T_INTEGER) c.count.assign(v.begin(), v.end());
+    else c.real = std::move(v);
+    H5Tclose(type);
+    H5Dclose(d);
+    columns.push_back(std::move(c));
+  }
+  return columns;
+}
+
 bool has_column(const fs::path& path, const std::string& name) {
   ReadHdf5 in(path);
   return H5Lexists(in.file, name.c_str(), H5P_DEFAULT) > 0;

@@ -29,6 +29,9 @@ enum class Values { finite, any_number };
 std::vector<double> read_column(const std::filesystem::path& path, const std::string& name,
                                 Values values = Values::finite);
 bool has_column(const std::filesystem::path& path, const std::string& name);
+// Every column of a table (1-D datasets, in name order) with its units and meaning; integer
+// datasets in `count`, the others in `real` (NaN kept: it means "undefined" where it appears).
+std::vector<Column> read_table(const std::filesystem::path& path);
 
 // The grains at one instant.
 struct Snapshot {

@@ -1,0 +1,201 @@
+"""The Python module against the command line: the same scene gives the same numbers.
+
+Run by ctest (python.module): SHALLOWBOX_CLI is the shallowbox executable of the same build,
+SHALLOWBOX_MODELS the bundled scenes, PYTHONPATH the build's python/ directory.
+"""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import shallowbox as sb
+
+CLI = os.environ["SHALLOWBOX_CLI"]
+MODELS = os.environ["SHALLOWBOX_MODELS"]
+S2 = os.path.join(MODELS, "S2_A0.062.toml")
+
+
+def cli(*args, check=True):
+    r = subprocess.run([CLI, *args], capture_output=True, text=True)
+    if check:
+        assert r.returncode == 0, r.stderr
+    return r
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+# ---- scenes ----------------------------------------------------------------------------------
+def test_a_scene_resolves_as_check_prints_it():
+    for name in ("S1.toml", "S2_A0.062.toml", "validation/hard_sphere_gas.toml"):
+        path = os.path.join(MODELS, name)
+        assert sb.Scene.load(path).to_toml() == cli("check", path).stdout
+
+
+def test_overrides_are_validated_with_the_loaders_message():
+    with pytest.raises(sb.SceneError) as e:
+        sb.Scene.load(S2, set={"species.heavy.dynamic_friction": 0.5})
+    r = cli("check", S2, "--set", "species.heavy.dynamic_friction=0.5", check=False)
+    assert r.returncode == 2
+    assert str(e.value) == r.stderr.strip().removeprefix("shallowbox: ")
+    assert e.value.messages == [str(e.value)]
+    # The loader's error is the module's InputError, a ValueError.
+    assert isinstance(e.value, sb.InputError) and isinstance(e.value, ValueError)
+
+
+def test_with_sets_keys_on_a_copy_checked_like_set():
+    s = sb.Scene.load(S2)
+    t = s.with_({"drive.amplitude": 0.058}, box__height=1.76)
+    assert t.numbers()["drive.amplitude"] == 0.058 and t.numbers()["box.height"] == 1.76
+    assert s.numbers()["drive.amplitude"] == 0.062  # the original is unchanged
+    assert t == sb.Scene.load(S2, set={"drive.amplitude": 0.058, "box.height": 1.76})
+    assert s.with_({"box.bottom": "flat"}).settings()["box.bottom"] == "flat"
+    with pytest.raises(sb.SceneError, match="expected 1 < box.height < 2"):
+        s.with_(box__height=2.5)
+    with pytest.raises(TypeError):
+        s.with_({"box.height": [1.5]})
+
+
+def test_species_are_reported_with_their_roles():
+    roles = {sp["name"]: sp["role"] for sp in sb.Scene.load(S2).species}
+    assert roles == {"light": "light", "heavy": "heavy"}
+
+
+# ---- maps ------------------------------------------------------------------------------------
+def test_fixed_points_are_the_commands():
+    want = json.loads(cli("fixed-point", S2, "--species", "heavy", "--json").stdout)["fixed_points"]
+    got = sb.fixed_points(sb.Scene.load(S2), species="heavy")
+    assert len(got) == len(want) >= 1
+    for o, w in zip(got, want):
+        assert o.sequence == w["sequence"] and o.period == w["period"]
+        for field in ("bottom_impact_phase", "bottom_impact_velocity", "vertical_energy"):
+            assert getattr(o, field) == w[field], field
+        assert np.array_equal(o.multipliers, [complex(*z) for z in w["multipliers"]])
+        assert np.array_equal(o.transverse_multipliers, [complex(*z) for z in w["transverse_multipliers"]])
+        assert o.multipliers.dtype == np.complex128
+        assert o.stable == w["stable"] and o.classification == w["classification"]
+        assert o.stick_radius == w["stick_radius"]
+        assert [i["plate"] for i in o.impacts] == [i["plate"] for i in w["impacts"]]
+
+
+def test_a_branch_is_the_commands(tmp_path):
+    out = tmp_path / "branch.csv"
+    cli("continue", S2, "--species", "heavy", "--param", "box.height", "--from", "1.78", "--to", "1.6", "--out", str(out))
+    rows = read_csv(out)
+    branches = sb.continue_branch(sb.Scene.load(S2), "box.height", 1.78, 1.6, species="heavy")
+    assert sum(len(b["param"]) for b in branches) == len(rows)
+    k = 0
+    for i, b in enumerate(branches):
+        for j in range(len(b["param"])):
+            r = rows[k]
+            k += 1
+            assert int(r["branch"]) == i and r["sequence"] == b["sequence"]
+            # The CSV has 12 significant digits.
+            assert math.isclose(float(r["box.height"]), b["param"][j], rel_tol=1e-11)
+            assert math.isclose(float(r["vertical_energy[m_L*(sigma*omega)^2]"]), b["vertical_energy"][j], rel_tol=1e-11)
+            assert bool(int(r["stable"])) == b["stable"][j]
+    assert branches[0]["stop_reason"]
+
+
+def test_a_branch_is_steered_by_the_scenes_maps_section():
+    s = sb.Scene.load(S2, set={"maps.max_points": 7})
+    branches = sb.continue_branch(s, "box.height", 1.78, 1.2)
+    assert all(len(b["param"]) == 7 and b["stop_reason"] == "max_points reached" for b in branches)
+
+
+def test_a_scan_is_the_commands(tmp_path):
+    out = tmp_path / "scan.csv"
+    cli("scan", S2, "--species", "heavy", "--param", "drive.amplitude=0.03:0.09:7", "--param",
+        "species.heavy.restitution=0.8:0.95:4", "--out", str(out))
+    rows = read_csv(out)
+    g = sb.scan(sb.Scene.load(S2), "drive.amplitude", 0.03, 0.09, 7, axis2=("species.heavy.restitution", 0.8, 0.95, 4))
+    assert g["vertical_energy"].shape == (7, 4)
+    for n, r in enumerate(rows):
+        i, j = divmod(n, 4)
+        assert r["status"] == g["status"][i, j] and int(r["period[T]"]) == g["period"][i, j]
+        assert r["sequence"] == g["sequence"][i, j]
+        assert math.isclose(float(r["vertical_energy[m_L*(sigma*omega)^2]"]), g["vertical_energy"][i, j], rel_tol=1e-11)
+    with pytest.raises(sb.InputError, match="dynamic_friction"):  # what check refuses, a scan refuses
+        sb.scan(sb.Scene.load(S2), "species.heavy.dynamic_friction", 0.2, 0.5, 2)
+
+
+def test_a_scan_releases_the_gil():
+    s = sb.Scene.load(S2)
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    start = time.perf_counter()
+    sb.scan(s, "drive.amplitude", 0.01, 0.2, 400, transient=400)
+    elapsed = time.perf_counter() - start
+    done.set()
+    t.join()
+    during = [x for x in ticks if start <= x <= start + elapsed]
+    assert elapsed > 0.05
+    # A thread holding the GIL would have let the other run at most once or twice.
+    assert len(during) > 10, (elapsed, len(during))
+
+
+# ---- lattice and analysis --------------------------------------------------------------------
+def test_the_lattice_and_its_regularity_are_the_commands(tmp_path):
+    out = tmp_path / "lattice"
+    cli("lattice", S2, "--periods", "20000", "--out", str(out))
+    run = sb.open_run(out)
+    s = sb.Scene.load(S2)
+    mine = sb.run_lattice(s, periods=20000)
+    assert set(mine.keys()) == set(run.keys())
+    for k in mine.keys():
+        assert np.array_equal(mine[k], run[k]), k
+        assert mine.units[k] == run.units[k]
+    assert mine.units["E_Hh"] == "m_L (sigma omega)^2"
+    g = sb.regularity(mine["E_Hh"], s, 100)
+    assert g["bursts"] == run.summary["bursts"] >= 3
+    assert g["mean_period"] == run.summary["mean_period"] and g["cv"] == run.summary["cv"]
+    assert run.scene == s.with_({"lattice.periods": 20000})
+
+
+def test_bursts_and_intervals_on_any_array():
+    x = np.full(1000, 1.0)
+    for start in (100, 400, 700):
+        x[start:start + 20] = 10.0
+    b = sb.bursts(x, threshold=5, hysteresis=2)
+    assert b["baseline"] == 1.0
+    assert list(b["start"]) == [100, 400, 700] and list(b["end"]) == [120, 420, 720]
+    s = sb.interval_statistics(b["peak"].astype(float))
+    assert s["events"] == 3 and s["mean"] == 300.0 and s["cv"] == 0.0
+    with pytest.raises(sb.InputError, match="finite"):
+        sb.bursts([1.0, float("nan"), 1.0])
+    with pytest.raises(sb.InputError, match="1-D"):
+        sb.bursts(np.ones((3, 3)))
+
+
+def test_welch_finds_a_sine():
+    n = np.arange(8192)
+    f, p = sb.welch(np.sin(2 * np.pi * n / 64.0), segment=1024)
+    assert f[np.argmax(p)] == pytest.approx(1 / 64.0, abs=f[1])
+
+
+def test_a_run_directory_that_is_not_one_is_named(tmp_path):
+    with pytest.raises(sb.InputError, match="no such run directory"):
+        sb.open_run(tmp_path / "none")
+    with pytest.raises(sb.InputError, match="no observables.h5"):
+        sb.open_run(tmp_path)
+
+
+def test_the_version_is_the_commands():
+    assert sb.__version__ == cli("--version").stdout.split()[-1]
