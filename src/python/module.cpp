@@ -31,6 +31,9 @@
 #include "shallowbox/core/toml_format.hpp"
 #include "shallowbox/runs/run_directory.hpp"
 #include "shallowbox/runs/run_files.hpp"
+#include "shallowbox/runs/simulation_run.hpp"
+#include <chrono>
+#include <optional>
 
 namespace py = pybind11;
 using namespace shallowbox;
@@ -421,6 +424,53 @@ PYBIND11_MODULE(_shallowbox, m) {
   m.def(
       "_read_table", [](const std::string& path) { return columns_tuple(runs::read_table(path)); }, py::arg("path"),
       "Every column of an observables.h5 table: (columns, units, meanings).");
+
+  // ---- the simulator: a run directory, as `shallowbox simulate` writes it -----------------------
+  m.def(
+      "_simulate",
+      [](const PyScene& s, const std::string& out, std::optional<long> periods, bool resume, bool force,
+         py::object progress, double progress_every) {
+        Scene scene = resume ? load_scene(std::filesystem::path(out) / "scene.toml") : s.scene;
+        if (!resume && !force) runs::check_feasible(scene);
+        if (!scene.simulation) scene.simulation = SimulationSettings{};
+        if (periods) scene.simulation->periods = *periods;
+        if (scene.simulation->periods < 1) throw InputError("periods: expected >= 1");
+        // Ctrl-C and errors of the progress callback stop the run cleanly at the end of a period
+        // (a checkpoint there), then reach Python.  Python is asked at most every 50 ms.
+        std::optional<py::error_already_set> raised;
+        auto last_check = std::chrono::steady_clock::now(), last_report = last_check;
+        runs::SimulationHooks hooks;
+        hooks.stop = [&] {
+          if (raised) return true;
+          const auto now = std::chrono::steady_clock::now();
+          if (now - last_check < std::chrono::milliseconds(50)) return false;
+          last_check = now;
+          py::gil_scoped_acquire gil;
+          if (PyErr_CheckSignals() != 0) raised.emplace();
+          return raised.has_value();
+        };
+        hooks.period_done = [&](long done, long total, double rate) {
+          if (progress.is_none() || raised) return;
+          const auto now = std::chrono::steady_clock::now();
+          if (done < total && std::chrono::duration<double>(now - last_report).count() < progress_every) return;
+          last_report = now;
+          py::gil_scoped_acquire gil;
+          try {
+            progress(done, total, rate);
+          } catch (py::error_already_set& e) {
+            raised.emplace(std::move(e));
+          }
+        };
+        runs::SimulationOutcome outcome;
+        {
+          py::gil_scoped_release release;
+          outcome = runs::simulate(scene, out, resume, hooks);
+        }
+        if (raised) throw std::move(*raised);
+        return py::module_::import("json").attr("loads")(outcome.summary.dump());
+      },
+      py::arg("scene"), py::arg("out"), py::arg("periods") = py::none(), py::arg("resume") = false,
+      py::arg("force") = false, py::arg("progress") = py::none(), py::arg("progress_every") = 1.0);
 
   // ---- analysis on any series -------------------------------------------------------------------
   m.def(

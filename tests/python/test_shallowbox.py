@@ -199,3 +199,43 @@ def test_a_run_directory_that_is_not_one_is_named(tmp_path):
 
 def test_the_version_is_the_commands():
     assert sb.__version__ == cli("--version").stdout.split()[-1]
+
+
+# ---- the simulator ---------------------------------------------------------------------------
+def test_a_simulation_is_the_commands_and_ctrl_c_stops_it_cleanly(tmp_path):
+    import signal
+
+    cli("simulate", S2, "--periods", "300", "--set", "simulation.checkpoint_every=100", "--out", str(tmp_path / "cli"))
+    want = sb.open_run(tmp_path / "cli")
+    s = sb.Scene.load(S2, set={"simulation.checkpoint_every": 100})
+    seen = []
+    run = sb.simulate(s, tmp_path / "py", periods=300, progress=lambda *a: seen.append(a), progress_every=0.0)
+    assert len(run) == 300 and seen[-1][:2] == (300, 300)
+    for k in want.keys():
+        assert np.array_equal(run[k], want[k]), k
+    assert open(tmp_path / "py" / "checkpoint.bin", "rb").read() == open(tmp_path / "cli" / "checkpoint.bin", "rb").read()
+
+    # An exception in the progress callback stops the run at the end of the next period, with a
+    # checkpoint there; resume() continues it, bit for bit.
+    def stop_at_150(done, total, rate):
+        if done >= 150:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sb.simulate(s, tmp_path / "stopped", periods=300, progress=stop_at_150, progress_every=0.0)
+    stopped = sb.open_run(tmp_path / "stopped")
+    assert stopped.summary["interrupted_at_period"] == stopped.summary["periods"] == len(stopped) == 151
+    again = sb.resume(tmp_path / "stopped", periods=300)
+    for k in want.keys():
+        assert np.array_equal(again[k], want[k]), k
+
+    # Ctrl-C (SIGINT) stops it the same way, then raises KeyboardInterrupt.
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sb.simulate(s, tmp_path / "ctrl_c", periods=10**6)
+    timer.join()
+    summary = sb.open_run(tmp_path / "ctrl_c").summary
+    assert 0 < summary["interrupted_at_period"] == summary["periods"] < 10**6
+    with pytest.raises(sb.InputError, match="cannot lift a grain"):
+        sb.simulate(s.with_({"drive.amplitude": 0.001}), tmp_path / "slow", periods=10)

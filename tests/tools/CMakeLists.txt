@@ -454,6 +454,12 @@ add_test(NAME cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/write_failure_test.sh $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/write_failure)
 set_tests_properties(cli.simulate_write_failure_ends_cleanly_and_resumes_bitwise PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 
+# Ctrl-C stops a run cleanly (exit 130, a checkpoint at that period) and --resume continues it
+# bitwise.
+add_test(NAME cli.simulate_ctrl_c_stops_cleanly_and_resumes_bitwise
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/interrupt)
+set_tests_properties(cli.simulate_ctrl_c_stops_cleanly_and_resumes_bitwise PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+
 # Readers validate what they read: damaged observables and snapshots are refused (exit 2),
 # naming file and dataset (Debian's python3-h5py writes the damaged files).
 add_test(NAME cli.damaged_hdf5_files_are_refused

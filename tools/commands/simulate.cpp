@@ -1,5 +1,6 @@
 // shallowbox simulate SCENE --periods N --out DIR   |   shallowbox simulate --resume DIR --periods N
 #include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -22,16 +23,13 @@
 #include "shallowbox/edmd/simulation.hpp"
 #include "shallowbox/runs/directory_lock.hpp"
 #include "shallowbox/runs/run_directory.hpp"
+#include "shallowbox/runs/simulation_run.hpp"
 
 namespace shallowbox::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-const char* collapse_name(CollapseModel m) {
-  return m == CollapseModel::none ? "none" : m == CollapseModel::tc ? "tc" : "restitution_cutoff";
-}
 
 // A period that does not end is said so: every 30 s of one period (SHALLOWBOX_SLOW_PERIOD_SECONDS
 // to change it), a line on standard error with how long it has run and what the scene makes of it.  The watching thread reads only
@@ -73,196 +71,77 @@ class SlowPeriodWatch {
   std::jthread thread_;  // last: joined (stop requested) before the members it uses go
 };
 
-std::string slow_period_hint(const Scene& scene) {
-  if (!scene.box.has_plates()) return "the gas's collision rate grows with its packing fraction";
-  const double gamma = scene.drive.peak_acceleration_over_g();
-  if (scene.drive.gravity && gamma > 100.0)
-    return "the plates' peak acceleration is " + number_text(std::round(gamma)) +
-           " g: the grains' speeds, and the collisions per period, grow with the plates' speed (~A omega = " +
-           number_text(scene.drive.amplitude) + " sigma omega); the paper's scenes run at 3-5 g with ~2000 events per period";
-  return "the collisions per period grow with the grains' speeds and the packing (the bundled S2 has ~2000 per period); "
-         "the run goes on, Ctrl-C and --resume keep what is checkpointed";
-}
-
-// The run loop, the same for both box kinds: periods, checkpoints, snapshots, progress,
-// summary.  On an engine inconsistency it saves the state it stopped in and says where.
-template <class Sim>
-int run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool resuming, bool quiet) {
-  const SimulationSettings& settings = *scene.simulation;
-  const auto start = std::chrono::steady_clock::now();
-  const std::int64_t events0 = sim.events(), periods0 = sim.periods();
-  Progress progress("simulate, periods", 0, static_cast<double>(periods0), quiet);
-  const bool tty = progress.terminal();
-  const runs::RunDirectory files{dir};
-  const fs::path snapshots = files.snapshots();
-  if (!resuming) runs::write_snapshot_files(snapshots, runs::snapshot_stem(0), runs::snapshot(scene, sim));
-  SlowPeriodWatch watch(slow_period_hint(scene));
-  watch.finished(static_cast<long>(sim.periods()));
-  if (scene.box.has_plates() && scene.drive.gravity && scene.drive.peak_acceleration_over_g() > 100.0 && !quiet)
-    std::fprintf(stderr, "simulate: warning: %s\n", slow_period_hint(scene).c_str());
-  while (sim.periods() < target) {
-    try {
-      sim.run_period();
-      watch.finished(static_cast<long>(sim.periods()));
-    } catch (const std::runtime_error& e) {
-      runs::write_snapshot_files(dir, "failure_state", runs::snapshot(scene, sim));
-      const fs::path checkpoint = files.checkpoint();
-      throw std::runtime_error(std::string(e.what()) + " in period " + std::to_string(sim.periods() + 1) +
-                               "; the state it stopped in is saved as " + (dir / "failure_state.h5").string() +
-                               " and .xyz" +
-                               (fs::exists(checkpoint) ? "; the last checkpoint is still " + checkpoint.string()
-                                                       : "; no checkpoint was written yet"));
-    }
-    if (sim.periods() % settings.snapshot_every == 0)
-      runs::write_snapshot_files(snapshots, runs::snapshot_stem(sim.periods()), runs::snapshot(scene, sim));
-    if (sim.checkpoint_due() || sim.periods() == target) {
-      runs::write_observables(files, scene, sim.observables());
-      // Keep the one before: a checkpoint.bin found corrupt still leaves a good one to go back to.
-      // (A hard link, then the atomic write's rename: checkpoint.bin exists at every instant.)
-      if (fs::exists(files.checkpoint())) {
-        fs::remove(files.previous_checkpoint());
-        fs::create_hard_link(files.checkpoint(), files.previous_checkpoint());
-      }
-      sim.write_checkpoint(files.checkpoint());
-    }
-    // The cost measured over the first periods, said once in logs too when the run is long.
-    if (!quiet && !tty && sim.periods() - periods0 == 10 && target - sim.periods() > 0) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = s / 10.0 * static_cast<double>(target - sim.periods());
-      if (eta > 600.0)
-        std::fprintf(stderr, "simulate: the first 10 periods took %s (%.3g events per period): the %ld asked for take about %s more\n",
-                     Progress::duration(s).c_str(), static_cast<double>(sim.events() - events0) / 10.0, target,
-                     Progress::duration(eta).c_str());
-    }
-    if (tty) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      char rate[48];
-      std::snprintf(rate, sizeof rate, "%.3g events/s", static_cast<double>(sim.events() - events0) / std::max(s, 1e-9));
-      progress(static_cast<double>(sim.periods()), static_cast<double>(target), rate);
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::int64_t overlaps = sim.overlaps();
-  nlohmann::json summary = {{"periods", sim.periods()},
-                            {"grains", scene.grain_count()},
-                            {"events", sim.events()},
-                            {"events_this_invocation", sim.events() - events0},
-                            {"wall_seconds", wall},
-                            {"events_per_second", static_cast<double>(sim.events() - events0) / std::max(wall, 1e-9)},
-                            {"overlaps", overlaps}};
-  if constexpr (std::is_same_v<Sim, edmd::GasSimulation>) {
-    summary["time_unit"] = "sigma sqrt(m_L/kT0)";
-    summary["packing_fraction"] = scene.packing_fraction();
-    summary["pair_collisions"] = sim.collisions();
-    // Undefined (null) until two spheres have met.
-    summary["mean_free_time"] = sim.collisions() > 0 ? nlohmann::json(sim.mean_free_time()) : nlohmann::json(nullptr);
-    summary["mean_free_time_enskog"] = sim.enskog_mean_free_time();
-    summary["mean_free_time_note"] =
-        "N t / (2 collisions) over the whole run; Enskog with the Carnahan-Starling contact value, one species of unit mass";
-  } else {
-    std::int64_t collapse = 0;
-    for (const auto& r : sim.observables()) collapse += r.collapse_rule_uses;
-    summary["time_unit"] = "T = 2 pi / omega";
-    summary["collapse_rule_uses"] = collapse;
-    summary["collapse_model"] = collapse_name(scene.collapse.model);
-  }
-  write_file_atomically(files.summary(), summary.dump(2) + "\n");
-  if (!quiet)
-    std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", static_cast<long long>(sim.periods()),
-              static_cast<long long>(sim.events()), summary["events_per_second"].get<double>(),
-              static_cast<long long>(overlaps), dir.c_str());
-  return overlaps == 0 ? exit_ok : exit_failure;
-}
-
-// Builds the simulation (bad scenes become BadInput), checks --periods against a resumed
-// run, writes the resolved scene and runs.
-template <class Sim, class Make>
-int start(const Scene& scene, const fs::path& dir, long target, bool resuming, bool quiet, Make make) {
-  std::optional<Sim> sim;
-  try {
-    make(sim);
-  } catch (const edmd::CheckpointError& e) {
-    throw BadInput(std::string(e.what()) + (fs::exists(runs::RunDirectory{dir}.previous_checkpoint())
-                                                ? "; the checkpoint before it is kept as checkpoint.previous.bin"
-                                                : ""));
-  }
-  if (resuming && sim->periods() > target)
-    throw BadInput("--periods " + std::to_string(target) + ": the run already has " + std::to_string(sim->periods()));
-  if (resuming && sim->periods() == target) {  // nothing to do: leave the run's files as they are
-    if (!quiet) std::printf("%ld periods: %s already has them\n", target, dir.c_str());
-    return exit_ok;
-  }
-  fs::create_directories(dir);
-  write_resolved_scene(dir, scene);
-  return run(*sim, scene, dir, target, resuming, quiet);
+// Ctrl-C (SIGINT) while a run goes: the first stops it cleanly at the end of the period (a
+// checkpoint there; --resume continues), a second one ends the process at once.
+std::atomic<bool> interrupt_requested{false};
+extern "C" void on_interrupt(int) {
+  interrupt_requested.store(true);
+  std::signal(SIGINT, SIG_DFL);
 }
 
 }  // namespace
 
-void check_feasible(const Scene& scene) {
-  if (!scene.box.has_plates()) return;
-  const DriveSettings& d = scene.drive;
-  if (d.gravity && d.peak_acceleration_over_g() < 1.0)
-    throw BadInput("drive.amplitude = " + number_text(d.amplitude) + ", drive.frequency = " + number_text(d.frequency) +
-                   ": the plates' peak acceleration is " + number_text(d.peak_acceleration_over_g()) +
-                   " g < 1 g, so they cannot lift a grain off the bottom (grains rest and every period costs 10^5-10^6 "
-                   "plate contacts): raise the amplitude or the frequency, or add --force");
-  if (d.gravity && d.peak_acceleration_over_g() > max_peak_acceleration)
-    throw BadInput("drive.amplitude = " + number_text(d.amplitude) + ", drive.frequency = " + number_text(d.frequency) +
-                   ": the plates' peak acceleration is " + number_text(std::round(d.peak_acceleration_over_g())) + " g > " +
-                   number_text(max_peak_acceleration) +
-                   " g: the grains' speeds and the collisions per period grow with the plates' speed (9e5 events per period at 1e4 g, "
-                   "a period takes over 10 s at 3e4 g; the paper's scenes: 3-5 g, ~2000 events per period); add --force to run it anyway");
-  const double gap = scene.box.height - 1.0;
-  if (gap < min_plate_gap)
-    throw BadInput("box.height = " + number_text(scene.box.height) + ": the gap L_z - sigma = " + number_text(gap) +
-                   " sigma is below " + number_text(min_plate_gap) +
-                   " sigma (every grain touches both plates nearly always; the event rate diverges): add --force to run it anyway");
-}
-
 int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
-  // The directory is this run's alone while it runs (a second simulate into it is refused),
-  // and a fresh run starts in an empty one.
-  const runs::DirectoryLock lock(dir, "simulate");
-  if (!resuming && !runs::DirectoryLock::empty_but_the_lock(dir))
-    throw BadInput("--out " + dir.string() + ": exists and is not empty");
-  // Temporaries of an earlier process killed mid-write (FILE.tmpPID, every write's first step):
-  // with the lock held, none is being written, so they are stale.
-  if (resuming)
-    for (const fs::path& d : {dir, runs::RunDirectory{dir}.snapshots()}) {
-      std::error_code ec;
-      for (const auto& f : fs::directory_iterator(d, ec)) {
-        const std::string name = f.path().filename().string();
-        const auto at = name.rfind(".tmp");
-        if (at != std::string::npos && at + 4 < name.size() &&
-            name.find_first_not_of("0123456789", at + 4) == std::string::npos)
-          fs::remove(f.path(), ec);
-      }
-    }
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
-  const std::int64_t every = scene.simulation->checkpoint_every;
-  const std::uint64_t seed = scene.simulation->seed;
-  const fs::path checkpoint = runs::RunDirectory{dir}.checkpoint();
-  if (scene.box.has_plates()) {
-    edmd::SimulationOptions options;
-    options.checkpoint_every = every;
-    return start<edmd::Simulation>(scene, dir, target, resuming, quiet, [&](std::optional<edmd::Simulation>& sim) {
-      if (resuming) {
-        sim.emplace(scene, checkpoint, options);
-        if (sim->seed() != seed)
-          throw edmd::CheckpointError(checkpoint.string() + ": written by the run of seed " + std::to_string(sim->seed()) +
-                                      ", its scene.toml says seed " + std::to_string(seed));
-      } else {
-        sim.emplace(scene, seed, options);
-      }
-    });
+  const auto start = std::chrono::steady_clock::now();
+  long first = -1;  // the first period finished in this invocation, less one
+  std::optional<Progress> progress;  // from the first period of this invocation (a resumed run's ETA)
+  bool tty = false;
+  SlowPeriodWatch watch(runs::slow_period_hint(scene));
+  interrupt_requested.store(false);
+  const auto previous = std::signal(SIGINT, on_interrupt);
+  runs::SimulationHooks hooks;
+  hooks.note = [quiet](const std::string& line) {
+    if (!quiet) std::fprintf(stderr, "simulate: %s\n", line.c_str());
+  };
+  hooks.stop = [] { return interrupt_requested.load(); };
+  hooks.period_done = [&](long periods, long total, double events_per_second) {
+    watch.finished(periods);
+    if (first < 0) {
+      first = periods - 1;
+      progress.emplace("simulate, periods", 0, static_cast<double>(first), quiet);
+      tty = progress->terminal();
+    }
+    // The cost measured over the first periods, said once in logs too when the run is long.
+    if (!quiet && !tty && periods - first == 10 && total - periods > 0) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = s / 10.0 * static_cast<double>(total - periods);
+      if (eta > 600.0)
+        std::fprintf(stderr, "simulate: the first 10 periods took %s (%.3g events per period): the %ld asked for take about %s more\n",
+                     Progress::duration(s).c_str(), events_per_second * s / 10.0, total, Progress::duration(eta).c_str());
+    }
+    if (tty) {
+      char rate[48];
+      std::snprintf(rate, sizeof rate, "%.3g events/s", events_per_second);
+      (*progress)(static_cast<double>(periods), static_cast<double>(total), rate);
+    }
+  };
+  runs::SimulationOutcome outcome;
+  try {
+    outcome = runs::simulate(scene, dir, resuming, hooks);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    throw;
   }
-  return start<edmd::GasSimulation>(scene, dir, target, resuming, quiet, [&](std::optional<edmd::GasSimulation>& sim) {
-    if (resuming) sim.emplace(scene, checkpoint, every);
-    else sim.emplace(scene, seed, every);
-  });
+  std::signal(SIGINT, previous);
+  if (outcome.already_done) {
+    if (!quiet) std::printf("%ld periods: %s already has them\n", target, dir.c_str());
+    return exit_ok;
+  }
+  const nlohmann::json& summary = outcome.summary;
+  if (outcome.interrupted) {
+    std::fprintf(stderr, "simulate: interrupted after period %lld; checkpoint written: shallowbox simulate --resume %s continues\n",
+                 summary["periods"].get<long long>(), dir.c_str());
+    return 130;
+  }
+  if (!quiet)
+    std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", summary["periods"].get<long long>(),
+                summary["events"].get<long long>(), summary["events_per_second"].get<double>(), outcome.overlaps, dir.c_str());
+  return outcome.overlaps == 0 ? exit_ok : exit_failure;
 }
+
+void check_feasible(const Scene& scene) { runs::check_feasible(scene); }
 
 namespace {
 

@@ -37,7 +37,7 @@ from . import _shallowbox
 __all__ = [
     "InputError", "SceneError", "Scene", "PeriodicOrbit", "Table", "Run", "__version__",
     "fixed_points", "continue_branch", "scan", "run_lattice", "bursts", "interval_statistics",
-    "regularity", "welch", "open_run",
+    "regularity", "welch", "open_run", "simulate", "resume",
 ]
 
 
@@ -99,6 +99,26 @@ class Run(Table):
 
     def __repr__(self):
         return f"<shallowbox.Run {self.directory}: {len(self)} rows>"
+
+
+def simulate(scene, out, periods=None, progress=None, progress_every=1.0, force=False):
+    """Simulate `scene` into the run directory `out` (created; empty or absent), as
+    `shallowbox simulate SCENE --out OUT` does: the same files, bit for bit. `periods` instead of
+    [simulation] periods; progress(periods_done, periods_total, events_per_second) is called
+    about every `progress_every` seconds. Ctrl-C stops the run cleanly at the end of a period (a
+    checkpoint there; resume() continues it) and then raises KeyboardInterrupt. Scenes that
+    would not finish (plates that cannot lift a grain, gap < 0.01 sigma, > 10^4 g) raise
+    InputError unless `force`. The GIL is released while the run goes. Returns the Run."""
+    _shallowbox._simulate(scene, os.fspath(out), periods, False, force, progress, progress_every)
+    return open_run(out)
+
+
+def resume(out, periods=None, progress=None, progress_every=1.0):
+    """Continue the run in `out` from its checkpoint to `periods` in total (as `shallowbox
+    simulate --resume OUT --periods N`); otherwise as simulate(). Returns the Run."""
+    _shallowbox._simulate(Scene.load(os.path.join(os.fspath(out), "scene.toml")), os.fspath(out), periods, True,
+                          True, progress, progress_every)
+    return open_run(out)
 
 
 def open_run(directory):

@@ -1,6 +1,6 @@
 # The run directory's format (docs/simulator.md "Outputs"): HDF5 tables and snapshots, the
 # observables' schema with units, summaries, the directory lock, a run's analysis record.
-add_library(shallowbox_runs run_files.cpp run_directory.cpp run_analysis.cpp)
+add_library(shallowbox_runs run_files.cpp run_directory.cpp run_analysis.cpp simulation_run.cpp)
 add_library(shallowbox::runs ALIAS shallowbox_runs)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
