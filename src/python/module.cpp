@@ -13,6 +13,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -122,7 +123,9 @@ py::tuple columns_tuple(const std::vector<runs::Column>& columns) {
   return py::make_tuple(values, units, meanings);
 }
 
-py::dict branch_dict(const maps::Branch& b) {
+// `labels`: special points labelled so far in the diagram (each type numbered from 1 in the
+// order met: fold1, flip1, fold2, ...).
+py::dict branch_dict(const maps::Branch& b, std::map<std::string, int>& labels) {
   std::vector<double> param, phase, velocity, energy, t1, t2;
   std::vector<std::complex<double>> m1, m2;
   std::vector<std::uint8_t> stable;
@@ -141,6 +144,7 @@ py::dict branch_dict(const maps::Branch& b) {
     const auto& s = b.special_points[k];
     py::dict d;
     d["type"] = maps::to_string(s.type);
+    d["label"] = maps::to_string(s.type) + std::to_string(++labels[maps::to_string(s.type)]);
     d["param"] = s.param;
     d["bottom_impact_phase"] = s.orbit.bottom_impact_phase();
     d["vertical_energy"] = s.orbit.vertical_energy;
@@ -329,7 +333,8 @@ PYBIND11_MODULE(_shallowbox, m) {
           d = maps::bifurcation_diagram(model, p, request, options);
         }
         py::list out;
-        for (const auto& b : d.branches) out.append(branch_dict(b));
+        std::map<std::string, int> labels;
+        for (const auto& b : d.branches) out.append(branch_dict(b, labels));
         return out;
       },
       py::arg("scene"), py::arg("param"), py::arg("start"), py::arg("to"), py::arg("species") = "heavy",
@@ -514,12 +519,14 @@ PYBIND11_MODULE(_shallowbox, m) {
       py::arg("times"), "Statistics of the intervals between ascending event times: mean, CV, LV, Fano factor.");
   m.def(
       "regularity",
-      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& e_hh, const PyScene& s, int surrogates) {
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& e_hh, const std::optional<PyScene>& s,
+         int surrogates) {
         const std::vector<double> x = series(e_hh, "regularity");
+        const Scene scene = s ? s->scene : Scene{};  // no scene: [analysis]'s defaults (median reference)
         calibration::Regularity g;
         {
           py::gil_scoped_release release;
-          g = calibration::regularity(x, s.scene, surrogates);
+          g = calibration::regularity(x, scene, surrogates);
         }
         py::dict out;
         out["bursts"] = g.bursts;
@@ -531,9 +538,10 @@ PYBIND11_MODULE(_shallowbox, m) {
         out["psd_peak_p"] = g.peak.surrogate_p;
         return out;
       },
-      py::arg("E_Hh"), py::arg("scene"), py::arg("surrogates") = 100,
+      py::arg("E_Hh"), py::arg("scene") = py::none(), py::arg("surrogates") = 100,
       "The regularity of an E_Hh series (one row per period T) as the scene's [analysis] measures it (as `shallowbox "
-      "lattice` reports it): bursts, mean period [T] and CV of their intervals (None below 3 bursts), the PSD peak.");
+      "lattice` reports it; scene None: [analysis]'s defaults, bursts above 5x the series' median): bursts, mean "
+      "period [T] and CV of their intervals (None below 3 bursts), the PSD peak (period [T], Q, surrogate p).");
   m.def(
       "welch",
       [](const py::array_t<double, py::array::c_style | py::array::forcecast>& x, long segment, double sample_interval) {

@@ -106,6 +106,15 @@ def test_a_branch_is_the_commands(tmp_path):
     assert branches[0]["stop_reason"]
 
 
+def test_special_points_are_labelled_in_the_order_met():
+    branches = sb.continue_branch(sb.Scene.load(S2), "drive.amplitude", 0.062, 0.004, sequences=["bt"])
+    labels = [p["label"] for b in branches for p in b["special_points"]]
+    assert labels, "the amplitude branch meets special points"
+    for t in {p["type"] for b in branches for p in b["special_points"]}:
+        mine = [x for x in labels if x.startswith(t) and x[len(t):].isdigit()]
+        assert mine == [f"{t}{k}" for k in range(1, len(mine) + 1)]
+
+
 def test_a_branch_is_steered_by_the_scenes_maps_section():
     s = sb.Scene.load(S2, set={"maps.max_points": 7})
     branches = sb.continue_branch(s, "box.height", 1.78, 1.2)
@@ -167,6 +176,13 @@ def test_the_lattice_and_its_regularity_are_the_commands(tmp_path):
     assert g["bursts"] == run.summary["bursts"] >= 3
     assert g["mean_period"] == run.summary["mean_period"] and g["cv"] == run.summary["cv"]
     assert run.scene == s.with_({"lattice.periods": 20000})
+    # Without a scene, [analysis]'s defaults: bursts above 5x the series' median.
+    x = np.full(3000, 1.0)
+    for start in range(100, 3000, 300):
+        x[start:start + 20] = 10.0
+    plain = sb.regularity(x, surrogates=0)
+    assert plain["bursts"] == 10 and plain["mean_period"] == 300.0 and plain["cv"] == 0.0
+    assert sb.regularity(np.ones(3000), surrogates=0)["mean_period"] is None
 
 
 def test_bursts_and_intervals_on_any_array():
