@@ -255,3 +255,14 @@ def test_a_simulation_is_the_commands_and_ctrl_c_stops_it_cleanly(tmp_path):
     assert 0 < summary["interrupted_at_period"] == summary["periods"] < 10**6
     with pytest.raises(sb.InputError, match="cannot lift a grain"):
         sb.simulate(s.with_({"drive.amplitude": 0.001}), tmp_path / "slow", periods=10)
+
+
+def test_a_csv_of_the_toolkit_reads_by_column_name(tmp_path):
+    out = tmp_path / "scan.csv"
+    cli("scan", S2, "--species", "heavy", "--param", "drive.amplitude=0.03:0.09:3", "--out", str(out))
+    t = sb.read_csv(out)
+    assert list(t.keys())[:2] == ["drive.amplitude", "status"]
+    assert t.units["vertical_energy"] == "m_L*(sigma*omega)^2" and t.units["status"] == ""
+    g = sb.scan(sb.Scene.load(S2), "drive.amplitude", 0.03, 0.09, 3)
+    assert list(t["status"]) == list(g["status"][:, 0])
+    assert np.allclose(t["vertical_energy"], g["vertical_energy"][:, 0], rtol=1e-11, atol=0)

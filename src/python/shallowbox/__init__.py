@@ -37,7 +37,7 @@ from . import _shallowbox
 __all__ = [
     "InputError", "SceneError", "Scene", "PeriodicOrbit", "Table", "Run", "__version__",
     "fixed_points", "continue_branch", "scan", "run_lattice", "bursts", "interval_statistics",
-    "regularity", "welch", "open_run", "simulate", "resume",
+    "regularity", "welch", "open_run", "simulate", "resume", "read_csv",
 ]
 
 
@@ -67,6 +67,36 @@ class Table:
 
     def __repr__(self):
         return f"<shallowbox.Table {len(self)} rows: {', '.join(self.columns)}>"
+
+
+def read_csv(path):
+    """A CSV file the toolkit wrote (continue, scan, lattice-scan, spectrum, validate, ...) as a
+    Table by column name: "vertical_energy[m_L*(sigma*omega)^2]" is table["vertical_energy"]
+    with table.units["vertical_energy"] = "m_L*(sigma*omega)^2". Leading "#" lines are the
+    file's comment; numbers become float arrays (empty cells NaN), other columns str arrays."""
+    import csv
+
+    with open(os.fspath(path), newline="", encoding="utf-8") as f:
+        lines = [line for line in f if not line.startswith("#")]
+    reader = csv.reader(lines)
+    try:
+        header = next(reader)
+    except StopIteration:
+        raise InputError(f"{os.fspath(path)}: no header row") from None
+    rows = list(reader)
+    names, units = [], {}
+    for h in header:
+        name, unit = (h[:h.index("[")], h[h.index("[") + 1:-1]) if h.endswith("]") and "[" in h else (h, "")
+        names.append(name)
+        units[name] = unit
+    columns = {}
+    for k, name in enumerate(names):
+        cells = [r[k] if k < len(r) else "" for r in rows]
+        try:
+            columns[name] = np.array([float(c) if c != "" else np.nan for c in cells])
+        except ValueError:
+            columns[name] = np.array(cells)
+    return Table(columns, units, {n: "" for n in names})
 
 
 def run_lattice(scene, periods=None, seed=None):
