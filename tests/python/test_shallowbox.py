@@ -266,3 +266,22 @@ def test_a_csv_of_the_toolkit_reads_by_column_name(tmp_path):
     g = sb.scan(sb.Scene.load(S2), "drive.amplitude", 0.03, 0.09, 3)
     assert list(t["status"]) == list(g["status"][:, 0])
     assert np.allclose(t["vertical_energy"], g["vertical_energy"][:, 0], rtol=1e-11, atol=0)
+
+
+def test_bursts_intervals_and_spectrum_are_analyzes(tmp_path):
+    out = tmp_path / "lattice"
+    cli("lattice", S2, "--periods", "20000", "--out", str(out))
+    a = json.loads(cli("analyze", str(out), "--skip", "0", "--json").stdout)
+    run = sb.open_run(out)
+    # The bundled scene measures bursts against the heavy fixed point's vertical energy.
+    assert a["burst_reference"] == "fixed_point"
+    e_fp = [o.vertical_energy for o in sb.fixed_points(run.scene) if o.stable and o.sequence == "bt"][0]
+    assert e_fp == a["fixed_point_energy"]
+    b = sb.bursts(run["E_Hh"], threshold=a["burst_threshold"], hysteresis=a["burst_hysteresis"],
+                  min_gap=a["burst_min_gap"], baseline=e_fp)
+    assert [(x["start"], x["peak"], x["end"]) for x in a["burst_list"]] == list(zip(b["start"], b["peak"], b["end"]))
+    s = sb.interval_statistics(b["peak"].astype(float))
+    assert s["events"] == a["bursts"] and s["mean"] == a["mean_period"] and s["cv"] == a["cv"] and s["lv"] == a["lv"]
+    f, p = sb.welch(run["E_Hh"], segment=a["psd_segment"])
+    spectrum = sb.read_csv(out / "spectrum.csv")  # 6 significant digits
+    assert np.allclose(spectrum["frequency"], f, rtol=1e-5, atol=0) and np.allclose(spectrum["power"], p, rtol=1e-5, atol=0)
