@@ -199,6 +199,20 @@ set_tests_properties(cli.lattice_run PROPERTIES FIXTURES_REQUIRED sim_clean)
 shallowbox_cli_test(analyze_a_lattice_run 0 ARGS analyze ${sim}/lattice --json --no-plots --surrogates 10
   STDOUT "\"bursts\": [1-9][0-9]*,.*\"cv\": 0\\.[0-9]+,.*\"mean_period\": [0-9.]+,")
 set_tests_properties(cli.analyze_a_lattice_run PROPERTIES DEPENDS cli.lattice_run)
+# The console says what analysis.json says: with 10 surrogates no peak can reach p < 0.05, so
+# none is announced; numbers rounded to 4 digits; every file written is named.
+shallowbox_cli_test(analyze_console_names_no_peak_that_is_not_significant 0 ARGS analyze ${sim}/lattice --no-plots --surrogates 10
+  STDOUT "20000 periods \\(the first 0 left out\\), [1-9][0-9]* bursts
+  mean period [0-9.]+ T, CV 0\\.[0-9][0-9]?[0-9]?[0-9]?, .*no significant PSD peak of E_Hh \\(the highest, at [0-9.]+ T, has p 0\\.[0-9]+ against 10 AR\\(1\\) surrogates\\).*written: .*analysis.json, .*spectrum.csv")
+set_tests_properties(cli.analyze_console_names_no_peak_that_is_not_significant PROPERTIES DEPENDS "cli.lattice_run;cli.analyze_a_lattice_run")
+# A lattice-scan cell without recurring bursts has no intervals and no spectral peak (empty cells).
+shallowbox_cli_test(lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty 0
+  ARGS lattice-scan ${m}/lattice/cluster_only.toml --set lattice.impurity_trigger=0 --param lattice.edge_trigger=0:0.001:2
+       --periods 5000 --out ${sim}/no_bursts.csv
+  STDOUT "2 cells written")
+set_tests_properties(cli.lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_file_test(lattice_scan_cell_without_bursts_is_empty ${sim}/no_bursts.csv
+  cli.lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty "-DREGEX=\n0,0,,,,,\n0\\.001,[1-9][0-9]*,[0-9.]+,")
 shallowbox_cli_test(lattice_only_scene_runs 0 ARGS lattice ${m}/lattice/cluster_only.toml --periods 5000 --out ${sim}/cluster
   STDOUT "5000 periods")
 set_tests_properties(cli.lattice_only_scene_runs PROPERTIES FIXTURES_REQUIRED sim_clean)

@@ -85,12 +85,35 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
         std::cout << out.dump(2) << "\n";
         return exit_ok;
       }
-      auto show = [&](const char* key) { return out[key].is_null() ? std::string("-") : out[key].dump(); };
-      std::printf("%s: %ld periods, %s bursts\n", a->dir.c_str(), n, show("bursts").c_str());
+      // The console rounds to 4 significant digits (analysis.json has every digit); "-" where a
+      // value is undefined.
+      auto show = [&](const char* key) {
+        const nlohmann::json& v = out[key];
+        if (v.is_null()) return std::string("-");
+        if (v.is_number_float()) {
+          char b[32];
+          std::snprintf(b, sizeof b, "%.4g", v.get<double>());
+          return std::string(b);
+        }
+        return v.dump();
+      };
+      const long bursts = out["bursts"].get<long>();
+      std::printf("%s: %ld periods (the first %ld left out), %ld burst%s\n", a->dir.c_str(), n, a->skip, bursts,
+                  bursts == 1 ? "" : "s");
       std::printf("  mean period %s T, CV %s, Lv %s\n", show("mean_period").c_str(), show("cv").c_str(), show("lv").c_str());
-      std::printf("  PSD peak period %s T, Q %s, p %s (E_Hh); %s T, Q %s, p %s (delta)\n", show("psd_peak_period").c_str(),
-                  show("psd_peak_q").c_str(), show("psd_peak_p_value").c_str(), show("psd_delta_peak_period").c_str(),
-                  show("psd_delta_peak_q").c_str(), show("psd_delta_peak_p_value").c_str());
+      // A spectral peak is named as one only when it stands out of the AR(1) surrogates.
+      auto peak = [&](const std::string& key, const char* what) {
+        if (out[key + "_period"].is_null()) return std::printf("  %s: no spectral peak sought (%s)\n", what, out["psd_note"].dump().c_str()), void();
+        const bool significant = out[key + "_significant"].is_boolean() && out[key + "_significant"].get<bool>();
+        if (significant)
+          std::printf("  PSD peak of %s at %s T, Q %s, p %s against %d AR(1) surrogates\n", what, show((key + "_period").c_str()).c_str(),
+                      show((key + "_q").c_str()).c_str(), show((key + "_p_value").c_str()).c_str(), a->surrogates);
+        else
+          std::printf("  no significant PSD peak of %s (the highest, at %s T, has p %s against %d AR(1) surrogates)\n", what,
+                      show((key + "_period").c_str()).c_str(), show((key + "_p_value").c_str()).c_str(), a->surrogates);
+      };
+      peak("psd_peak", "E_Hh");
+      peak("psd_delta_peak", "delta");
       std::printf("  E_Hh-sigma_Hz cross-correlation maximum at lag %s T (r = %s)\n", show("xcorr_lag").c_str(),
                   show("xcorr_max").c_str());
       std::printf("  E_Hv between bursts %s, fixed point %s m_L (sigma omega)^2\n", show("E_Hv_between_bursts").c_str(),
@@ -98,7 +121,10 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       std::printf("  before bursts: E_Lh %s, E_Hh %s; re-compaction %s T after a burst, then %s T to the next\n",
                   show("E_Lh_before_bursts").c_str(), show("E_Hh_before_bursts").c_str(), show("recompaction_time").c_str(),
                   show("wait_after_recompaction").c_str());
-      std::printf("  written: %s\n", (dir / "analysis.json").c_str());
+      std::string written = (dir / "analysis.json").string() + ", " + (dir / "spectrum.csv").string();
+      if (out["plots"].is_array())
+        for (const auto& f : out["plots"]) written += ", " + (dir / f.get<std::string>()).string();
+      std::printf("  written: %s\n", written.c_str());
       return exit_ok;
     };
   });

@@ -177,7 +177,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         if (ranks.root()) progress(++done, end - begin);
       }
       std::ostringstream csv;
-      csv << "# lattice-scan of " << a->scene.path << "; times in periods T; empty: not enough bursts\n";
+      csv << "# lattice-scan of " << a->scene.path << "; times in periods T; empty: fewer than 3 bursts (no intervals, no spectral peak)\n";
       csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "")
           << "bursts,mean_period[T],cv,lv,psd_peak_period[T],psd_peak_q\n";
       std::ostringstream block;
@@ -188,7 +188,9 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         block << number_text(axes[0].value(i)) << "," << (axes.size() > 1 ? number_text(axes[1].value(j)) + "," : "")
             << g.bursts << "," << (stats ? number_text(g.intervals.mean) : "") << ","
             << (stats ? number_text(g.intervals.cv) : "") << "," << (g.intervals.events >= 4 ? number_text(g.intervals.lv) : "")
-            << "," << (g.peak.found ? number_text(g.peak.period) : "") << "," << (g.peak.found ? number_text(g.peak.q) : "")
+            // A spectral peak of a series without recurring bursts is noise: left empty like the intervals.
+            << "," << (stats && g.peak.found ? number_text(g.peak.period) : "") << ","
+            << (stats && g.peak.found ? number_text(g.peak.q) : "")
             << "\n";
       }
       csv << ranks.gather(block.str());

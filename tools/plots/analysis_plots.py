@@ -42,13 +42,18 @@ fig.savefig(f"{run}/timeseries.png", dpi=110)
 
 f, p, pd = np.loadtxt(f"{run}/spectrum.csv", delimiter=",", skiprows=2, unpack=True)
 fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
-for ax, power, key, what in [(axes[0], pd, "psd_delta_peak", r"$\delta/\sigma$"), (axes[1], p, "psd_peak", r"$E_{Hh}$")]:
+for ax, power, key, what, units in [(axes[0], pd, "psd_delta_peak", r"$\delta$", r"$\sigma^2$ T"),
+                                    (axes[1], p, "psd_peak", r"$E_{Hh}$", r"$(m_L(\sigma\omega)^2)^2$ T")]:
     ax.loglog(f[1:], power[1:], lw=1)
     if a.get(key + "_period"):
-        ax.axvline(1 / a[key + "_period"], color="r", ls=":",
-                   label=f"peak {a[key + '_period']:.0f} T, Q {a[key + '_q']:.2f}, p {a[key + '_p_value']:.3f}")
+        # A peak is drawn as one only when it stands out of the AR(1) surrogates (p < 0.05).
+        significant = a.get(key + "_significant", False)
+        ax.axvline(1 / a[key + "_period"], color="r" if significant else "0.6", ls=":",
+                   label=(f"peak {a[key + '_period']:.0f} T, Q {a[key + '_q']:.2f}, p {a[key + '_p_value']:.3f}"
+                          if significant else
+                          f"no significant peak (highest {a[key + '_period']:.0f} T, p {a[key + '_p_value']:.2f})"))
         ax.legend()
     ax.set_xlabel("frequency [1/T]")
-    ax.set_ylabel(f"PSD of {what}")
+    ax.set_ylabel(f"PSD of {what} [{units}]")
 fig.tight_layout()
 fig.savefig(f"{run}/spectrum.png", dpi=110)

@@ -165,7 +165,8 @@ std::vector<double> cross_correlation(const std::vector<double>& x, const std::v
   for (long lag = -max_lag; lag <= max_lag; ++lag) {
     double c = 0;
     for (long t = std::max(0L, -lag); t < n && t + lag < n; ++t) c += (x[t] - mx) * (y[t + lag] - my);
-    r.push_back(norm > 0 ? c / norm : 0.0);
+    // (clamped: rounding can put a perfect correlation a few ulps past 1)
+    r.push_back(norm > 0 ? std::clamp(c / norm, -1.0, 1.0) : 0.0);
   }
   return r;
 }
