@@ -123,9 +123,7 @@ py::tuple columns_tuple(const std::vector<runs::Column>& columns) {
   return py::make_tuple(values, units, meanings);
 }
 
-// `labels`: special points labelled so far in the diagram (each type numbered from 1 in the
-// order met: fold1, flip1, fold2, ...).
-py::dict branch_dict(const maps::Branch& b, std::map<std::string, int>& labels) {
+py::dict branch_dict(const maps::Branch& b) {
   std::vector<double> param, phase, velocity, energy, t1, t2;
   std::vector<std::complex<double>> m1, m2;
   std::vector<std::uint8_t> stable;
@@ -144,7 +142,7 @@ py::dict branch_dict(const maps::Branch& b, std::map<std::string, int>& labels) 
     const auto& s = b.special_points[k];
     py::dict d;
     d["type"] = maps::to_string(s.type);
-    d["label"] = maps::to_string(s.type) + std::to_string(++labels[maps::to_string(s.type)]);
+    d["label"] = s.label;  // fold1, flip1, ... over the diagram, in the order met
     d["param"] = s.param;
     d["bottom_impact_phase"] = s.orbit.bottom_impact_phase();
     d["vertical_energy"] = s.orbit.vertical_energy;
@@ -333,8 +331,7 @@ PYBIND11_MODULE(_shallowbox, m) {
           d = maps::bifurcation_diagram(model, p, request, options);
         }
         py::list out;
-        std::map<std::string, int> labels;
-        for (const auto& b : d.branches) out.append(branch_dict(b, labels));
+        for (const auto& b : d.branches) out.append(branch_dict(b));
         return out;
       },
       py::arg("scene"), py::arg("param"), py::arg("start"), py::arg("to"), py::arg("species") = "heavy",

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "shallowbox/maps/closed_form.hpp"
 
@@ -264,6 +265,10 @@ TEST(Continuation, TheDiagramIsTheBranchesOfEveryOrbitAndTheCurvesOfTheirFolds) 
     for (const auto& p : b.special_points)
       folds_and_flips += p.type == SpecialPointType::fold || p.type == SpecialPointType::flip;
   EXPECT_EQ(d.curves.size(), folds_and_flips);
+  // Every special point is labelled by its type and its number over the diagram, in the order met.
+  std::map<std::string, int> seen;
+  for (const auto& b : d.branches)
+    for (const auto& p : b.special_points) EXPECT_EQ(p.label, to_string(p.type) + std::to_string(++seen[to_string(p.type)]));
   ASSERT_FALSE(d.curves.empty());
   EXPECT_GT(d.curves[0].points.size(), 10u);
 }

@@ -201,6 +201,14 @@ shallowbox_cli_test(analyze_a_lattice_run 0 ARGS analyze ${sim}/lattice --json -
 set_tests_properties(cli.analyze_a_lattice_run PROPERTIES DEPENDS cli.lattice_run)
 # The console says what analysis.json says: with 10 surrogates no peak can reach p < 0.05, so
 # none is announced; numbers rounded to 4 digits; every file written is named.
+# continue: each branch's stable and unstable stretches and its labelled special points, in the
+# console and in --json (with every branch point and its stability).
+shallowbox_cli_test(continue_labels_special_points_and_stable_stretches 0
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude --from 0.062 --to 0.004
+  STDOUT "branch 1 \\(bt, period 1\\): [0-9]+ points.*\n  stable   drive.amplitude from 0.062 to 0.0060[0-9]+\n  unstable drive.amplitude from .*fold1 +fold +drive.amplitude = 0.0060")
+shallowbox_cli_test(continue_json_has_every_branch_point_with_its_stability 0
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude --from 0.062 --to 0.004 --json
+  STDOUT "\"branch_points\": \\[.*\"stable\": true.*\"stable_segments\": \\[.*\"special_points\": \\[.*\"label\": \"flip1\".*\"label\": \"fold1\"")
 shallowbox_cli_test(analyze_console_names_no_peak_that_is_not_significant 0 ARGS analyze ${sim}/lattice --no-plots --surrogates 10
   STDOUT "20000 periods \\(the first 0 left out\\), [1-9][0-9]* bursts
   mean period [0-9.]+ T, CV 0\\.[0-9][0-9]?[0-9]?[0-9]?, .*no significant PSD peak of E_Hh \\(the highest, at [0-9.]+ T, has p 0\\.[0-9]+ against 10 AR\\(1\\) surrogates\\).*written: .*analysis.json, .*spectrum.csv")

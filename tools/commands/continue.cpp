@@ -21,6 +21,21 @@ nlohmann::json multipliers_json(const maps::Stability& s) {
   return out;
 }
 
+// The runs of equal stability along a branch: [{"stable", "from", "to"}, ...] in the order
+// followed (a segment ends where the next begins, at the point where the stability changes).
+nlohmann::json stable_segments(const maps::Branch& b) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < b.points.size();) {
+    const bool stable = b.points[i].orbit.stable();
+    std::size_t j = i;
+    while (j + 1 < b.points.size() && b.points[j + 1].orbit.stable() == stable) ++j;
+    const double to = j + 1 < b.points.size() ? b.points[j + 1].param : b.points[j].param;
+    out.push_back({{"stable", stable}, {"from", b.points[i].param}, {"to", to}});
+    i = j + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 void register_continue(CLI::App& app, CommandRunner& run) {
@@ -100,7 +115,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         csv << "branch,sequence,period," << a->param
             << ",bottom_impact_phase[rad],bottom_impact_velocity[sigma*omega],vertical_energy[m_L*(sigma*omega)^2],"
                "multiplier1_re,multiplier1_im,multiplier2_re,multiplier2_im,transverse_modulus1,transverse_modulus2,"
-               "stable,classification,special\n";
+               "stable,classification,special,label\n";
         for (std::size_t k = 0; k < branches.size(); ++k)
           for (const auto& p : branches[k].points) {
             const auto& o = p.orbit;
@@ -110,7 +125,8 @@ void register_continue(CLI::App& app, CommandRunner& run) {
                 << number_text(m[0].real()) << "," << number_text(m[0].imag()) << "," << number_text(m[1].real()) << "," << number_text(m[1].imag()) << ","
                 << number_text(std::abs(o.transverse.multipliers[0])) << "," << number_text(std::abs(o.transverse.multipliers[1])) << ","
                 << (o.stable() ? 1 : 0) << "," << maps::to_string(o.vertical.type) << ","
-                << (p.special >= 0 ? maps::to_string(branches[k].special_points[p.special].type) : "") << "\n";
+                << (p.special >= 0 ? maps::to_string(branches[k].special_points[p.special].type) : "") << ","
+                << (p.special >= 0 ? branches[k].special_points[p.special].label : "") << "\n";
           }
         const std::filesystem::path out(a->out);
         write_file_atomically(out, csv.str());
@@ -134,6 +150,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         for (std::size_t k = 0; k < branches.size(); ++k) {
           for (const auto& s : branches[k].special_points)
             sp_list.push_back({{"type", maps::to_string(s.type)},
+                               {"label", s.label},
                                {"param", s.param},
                                {"branch", k},
                                {"sequence", branches[k].sequence},
@@ -141,8 +158,17 @@ void register_continue(CLI::App& app, CommandRunner& run) {
                                {"vertical_energy", s.orbit.vertical_energy},
                                {"multipliers", multipliers_json(s.orbit.vertical)},
                                {"transverse_multipliers", multipliers_json(s.orbit.transverse)}});
+          // Every point of the branch with its stability (the special points by label).
+          nlohmann::json pts = nlohmann::json::array();
+          for (const auto& p : branches[k].points)
+            pts.push_back({{"param", p.param},
+                           {"bottom_impact_phase", p.orbit.bottom_impact_phase()},
+                           {"vertical_energy", p.orbit.vertical_energy},
+                           {"stable", p.orbit.stable()},
+                           {"special", p.special >= 0 ? nlohmann::json(branches[k].special_points[p.special].label) : nlohmann::json(nullptr)}});
           br.push_back({{"sequence", branches[k].sequence}, {"period", branches[k].period},
-                        {"points", branches[k].points.size()}, {"stop_reason", branches[k].stop_reason}});
+                        {"points", branches[k].points.size()}, {"stop_reason", branches[k].stop_reason},
+                        {"stable_segments", stable_segments(branches[k])}, {"branch_points", pts}});
         }
         for (const auto& c : curves) {
           nlohmann::json pts = nlohmann::json::array();
@@ -155,9 +181,13 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         for (std::size_t k = 0; k < branches.size(); ++k) {
           std::printf("branch %zu (%s, period %d): %zu points; %s\n", k, branches[k].sequence.c_str(), branches[k].period,
                       branches[k].points.size(), branches[k].stop_reason.c_str());
+          // Where the branch is stable and where not, as ranges of the parameter along it.
+          for (const auto& seg : stable_segments(branches[k]))
+            std::printf("  %-8s %s from %s to %s\n", seg["stable"].get<bool>() ? "stable" : "unstable", a->param.c_str(),
+                        number_text(seg["from"].get<double>()).c_str(), number_text(seg["to"].get<double>()).c_str());
           for (const auto& s : branches[k].special_points)
-            std::printf("  %-16s %s = %.12g  E_v = %.6g\n", maps::to_string(s.type).c_str(), a->param.c_str(), s.param,
-                        s.orbit.vertical_energy);
+            std::printf("  %-18s %-16s %s = %.12g  E_v = %.6g\n", s.label.c_str(), maps::to_string(s.type).c_str(), a->param.c_str(),
+                        s.param, s.orbit.vertical_energy);
         }
         for (const auto& c : curves)
           std::printf("%s curve: %zu points; %s\n", maps::to_string(c.type).c_str(), c.points.size(), c.stop_reason.c_str());

@@ -1,5 +1,6 @@
 #include "shallowbox/maps/continuation.hpp"
 
+#include <map>
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -243,7 +244,7 @@ Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param
     branch.points.push_back({s.y(2), o, s.arclength, -1});
   };
   auto add_special = [&](SpecialPointType type, const CurveStep& s, const PeriodicOrbit& o) {
-    branch.special_points.push_back({type, s.y(2), o, s.tangent});
+    branch.special_points.push_back({type, s.y(2), o, s.tangent, {}});
     branch.points.push_back({s.y(2), o, s.arclength, static_cast<int>(branch.special_points.size()) - 1});
   };
   // The point at arclength fraction `frac` of the step prev -> next, corrected onto the branch.
@@ -531,6 +532,10 @@ Diagram bifurcation_diagram(const SingleGrainModel& model, const ModelParameter&
         if (b) d.branches.push_back(std::move(*b));
       }
   }
+  // Labels: each type numbered from 1 over the diagram's branches, in the order met.
+  std::map<std::string, int> count;
+  for (auto& b : d.branches)
+    for (auto& s : b.special_points) s.label = to_string(s.type) + std::to_string(++count[to_string(s.type)]);
   if (request.param2)
     for (const auto& b : d.branches)
       for (const auto& s : b.special_points)

@@ -66,6 +66,7 @@ struct SpecialPoint {
   double param = 0.0;
   PeriodicOrbit orbit;
   Eigen::Vector3d tangent = Eigen::Vector3d::Zero();
+  std::string label;  // in a Diagram: the type and its number in the order met (fold1, flip1, fold2, ...)
 };
 
 struct Branch {
