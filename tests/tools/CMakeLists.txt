@@ -482,6 +482,11 @@ add_test(NAME cli.simulate_ctrl_c_stops_cleanly_and_resumes_bitwise
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/interrupt)
 set_tests_properties(cli.simulate_ctrl_c_stops_cleanly_and_resumes_bitwise PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 
+# The documentation stands alone: every relative link and every repository path it names exists.
+add_test(NAME cli.docs_links_and_named_paths_exist
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_check.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.docs_links_and_named_paths_exist PROPERTIES LABELS fast)
+
 # Readers validate what they read: damaged observables and snapshots are refused (exit 2),
 # naming file and dataset (Debian's python3-h5py writes the damaged files).
 add_test(NAME cli.damaged_hdf5_files_are_refused
