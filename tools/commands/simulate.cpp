@@ -135,9 +135,15 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
                  summary["periods"].get<long long>(), dir.c_str());
     return 130;
   }
-  if (!quiet)
+  if (!quiet) {
     std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", summary["periods"].get<long long>(),
                 summary["events"].get<long long>(), summary["events_per_second"].get<double>(), outcome.overlaps, dir.c_str());
+    // The validation gas: its mean free time beside Enskog's (summary.json has both).
+    if (summary.contains("mean_free_time_enskog") && summary["mean_free_time"].is_number()) {
+      const double t = summary["mean_free_time"].get<double>(), e = summary["mean_free_time_enskog"].get<double>();
+      std::printf("mean free time %.4g sigma sqrt(m_L/kT0), Enskog %.4g: %+.2f %%\n", t, e, 100.0 * (t - e) / e);
+    }
+  }
   return outcome.overlaps == 0 ? exit_ok : exit_failure;
 }
 
