@@ -157,7 +157,7 @@ shallowbox_cli_test(picture_of_a_non_snapshot_exits_2 2 NO_STDOUT ARGS picture $
 shallowbox_cli_test(simulate_gas 0 ARGS simulate ${m}/validation/hard_sphere_gas.toml --periods 20
   --set simulation.checkpoint_every=10 --out ${sim}/gas
   STDOUT "20 periods, [0-9]+ events, .* 0 overlaps.*
-mean free time 0\.[0-9]+ sigma sqrt\(m_L/kT0\), Enskog 0\.[0-9]+: [+-][0-9.]+ %")
+mean free time 0\\.[0-9]+ sigma sqrt\\(m_L/kT0\\), Enskog 0\\.[0-9]+: [+-][0-9.]+ %")
 shallowbox_cli_test(simulate_gas_first_half 0 ARGS simulate ${m}/validation/hard_sphere_gas.toml --periods 10
   --set simulation.checkpoint_every=10 --out ${sim}/gas_resumed STDOUT "10 periods")
 shallowbox_cli_test(simulate_gas_resume 0 ARGS simulate --resume ${sim}/gas_resumed --periods 20 STDOUT "20 periods")
