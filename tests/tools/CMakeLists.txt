@@ -184,9 +184,10 @@ shallowbox_file_test(simulate_failure_state_is_a_readable_snapshot ${sim}/collap
   cli.simulate_collapse_saves_the_state_and_exits_1 "-DREGEX=^461\nLattice=" -DCOUNT_OF=light -DCOUNT=291)
 
 # analyze: the documented JSON fields from a simulate run; plots drawn with Debian's python.
+# (Its default --skip: a tenth of a run shorter than 10000 periods, here 4 of 40.)
 # (40 periods hold no period of 100 T or more, the shortest a peak is sought at: no peak.)
 shallowbox_cli_test(analyze_json_has_the_documented_fields 0 ARGS analyze ${sim}/straight --json --surrogates 20
-  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"xcorr_lag\": -?[0-9]+")
+  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"skipped_periods\": 4,.*\"xcorr_lag\": -?[0-9]+")
 set_tests_properties(cli.analyze_json_has_the_documented_fields PROPERTIES DEPENDS cli.simulate_s2)
 shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cli.analyze_json_has_the_documented_fields
   "-DREGEX=^# Welch PSD of E_Hh and of delta: frequency in 1/T.*\nfrequency,power,power_delta\n0,")
@@ -212,7 +213,7 @@ shallowbox_cli_test(continue_json_has_every_branch_point_with_its_stability 0
   ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude --from 0.062 --to 0.004 --json
   STDOUT "\"branch_points\": \\[.*\"stable\": true.*\"stable_segments\": \\[.*\"special_points\": \\[.*\"label\": \"flip1\".*\"label\": \"fold1\"")
 shallowbox_cli_test(analyze_console_names_no_peak_that_is_not_significant 0 ARGS analyze ${sim}/lattice --no-plots --surrogates 10
-  STDOUT "20000 periods \\(the first 0 left out\\), [1-9][0-9]* bursts
+  STDOUT "19000 periods analysed after the first 1000 \\(the start-up transient\\), [1-9][0-9]* bursts
   mean period [0-9.]+ T, CV 0\\.[0-9][0-9]?[0-9]?[0-9]?, .*no significant PSD peak of E_Hh \\(the highest, at [0-9.]+ T, has p 0\\.[0-9]+ against 10 AR\\(1\\) surrogates\\).*written: .*analysis.json, .*spectrum.csv")
 set_tests_properties(cli.analyze_console_names_no_peak_that_is_not_significant PROPERTIES DEPENDS "cli.lattice_run;cli.analyze_a_lattice_run")
 # A lattice-scan cell without recurring bursts has no intervals and no spectral peak (empty cells).

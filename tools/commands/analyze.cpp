@@ -45,7 +45,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
     bool json = false, no_plots = false;
     int surrogates = 200;
     double threshold = 0, hysteresis = 0;
-    long min_gap = -1, skip = 0;
+    long min_gap = -1, skip = -1;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate")->required();
@@ -55,7 +55,9 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       ->check(positive_real());
   cmd->add_option("--hysteresis", a->hysteresis, "Burst end level, x the reference (default: the scene's burst_hysteresis)")
       ->check(positive_real());
-  cmd->add_option("--skip", a->skip, "Leave out the first SKIP periods (the mixing transient); times stay absolute")
+  cmd->add_option("--skip", a->skip,
+                  "Leave out the first SKIP periods (the mixing transient; default 1000, or a tenth of a run shorter than\n"
+                  "10000 periods, as every command); times stay absolute")
       ->check(period_offset());
   cmd->add_option("--min-gap", a->min_gap, "Merge bursts closer than this many periods (default: the scene's burst_min_gap)")->check(period_offset());
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for the PSD peak's significance (default 200)")
@@ -98,8 +100,8 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
         return v.dump();
       };
       const long bursts = out["bursts"].get<long>();
-      std::printf("%s: %ld periods (the first %ld left out), %ld burst%s\n", a->dir.c_str(), n, a->skip, bursts,
-                  bursts == 1 ? "" : "s");
+      std::printf("%s: %ld periods analysed after the first %ld (the start-up transient), %ld burst%s\n", a->dir.c_str(), n,
+                  report.skip, bursts, bursts == 1 ? "" : "s");
       std::printf("  mean period %s T, CV %s, Lv %s\n", show("mean_period").c_str(), show("cv").c_str(), show("lv").c_str());
       // A spectral peak is named as one only when it stands out of the AR(1) surrogates.
       auto peak = [&](const std::string& key, const char* what) {

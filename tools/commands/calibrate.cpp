@@ -109,7 +109,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
     std::vector<std::string> against, free, statistics;
     std::string out, method = "bobyqa";
     int evaluations = 150, replicates = 4, bootstrap = 0, threads = 0;
-    long periods = 0, skip = 1000, min_gap = -1, jump_window = 50;
+    long periods = 0, skip = -1, min_gap = -1, jump_window = 50;
     double threshold = 0, hysteresis = 0, floor = 0.05;
     std::uint64_t seed = 1;
   };
@@ -132,7 +132,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--statistics", a->statistics,
                   "Statistics to match (default all): mean_period cv mean_size size_cv mean_peak delta_jump")
       ->check(CLI::IsMember({"mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump"}));
-  cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000)")->check(period_offset());
+  cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000, or a tenth of a run shorter than 10000 periods)")->check(period_offset());
   cmd->add_option("--threshold", a->threshold, "Burst start, x the scene's burst reference: the run's median E_Hh or the heavy fixed point's E_v (default: the scene's burst_threshold)")
       ->check(positive_real());
   cmd->add_option("--hysteresis", a->hysteresis, "Burst end, x median (default: the scene's burst_hysteresis)")

@@ -28,13 +28,13 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
     SceneArguments scene;
     std::string species = "heavy", out, against;
     bool json = false, force = false;
-    long skip = 1000;
+    long skip = -1;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_option("--species", a->species, "Species of the fixed-point question (default heavy)");
   cmd->add_option("--against", a->against, "A simulate run directory (regularity reference; its bursts are measured here)");
-  cmd->add_option("--skip", a->skip, "Periods of the --against run left out (default 1000)")->check(period_offset());
+  cmd->add_option("--skip", a->skip, "Periods of the --against run left out (default 1000, or a tenth of a run shorter than 10000 periods)")->check(period_offset());
   cmd->add_option("--out", a->out, "CSV file for the table");
   add_force_flag(*cmd, a->force);
   cmd->add_flag("--json", a->json, "Print JSON");

@@ -35,7 +35,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   struct Args {
     std::string calibrated, out, write_scene;
     std::vector<std::string> against;
-    long skip = 1000, periods = 0;
+    long skip = -1, periods = 0;
     int replicates = 8;
     bool json = false, force = false;
   };
@@ -46,7 +46,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--write-scene", a->write_scene,
                   "TOML file: the calibrated scene with the held-out errors and the validated domain");
   add_force_flag(*cmd, a->force);
-  cmd->add_option("--skip", a->skip, "Periods of each run left out (default 1000)")->check(period_offset());
+  cmd->add_option("--skip", a->skip, "Periods of each run left out (default 1000, or a tenth of a run shorter than 10000 periods)")->check(period_offset());
   cmd->add_option("--periods", a->periods, "Periods per lattice replicate (default: the run's analysed length, >= 10^5)")
       ->check(period_count());
   cmd->add_option("--replicates", a->replicates, "Lattice replicates (default 8)")->check(CLI::Range(1, 100000));

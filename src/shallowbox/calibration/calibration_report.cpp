@@ -37,6 +37,7 @@ nlohmann::json calibration_report_json(const LatticeObjective& objective, const 
                                                 {"units", std::string(statistic_units[k])}};
     tj.push_back({{"run", targets[t].name},
                   {"periods_analysed", targets[t].samples.periods},
+                  {"skipped_periods", targets[t].skip},
                   {"bursts", targets[t].samples.bursts()},
                   {"model_bursts", result.best.model_bursts[t]},
                   {"baseline_E_Hh", targets[t].baseline},
@@ -59,7 +60,7 @@ nlohmann::json calibration_report_json(const LatticeObjective& objective, const 
            {{"replicates", oo.replicates},
             {"periods", oo.periods},
             {"seed", oo.seed},
-            {"skip", run.skip},
+            {"skip", run.skip >= 0 ? json(run.skip) : json("default: 1000, or a tenth of a run shorter than 10000 periods")},
             {"threshold", oo.statistics.bursts.threshold},
             {"hysteresis", oo.statistics.bursts.hysteresis},
             {"min_gap", oo.statistics.bursts.min_gap},

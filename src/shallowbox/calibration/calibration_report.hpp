@@ -13,7 +13,7 @@ namespace shallowbox::calibration {
 struct CalibrationRun {
   std::string scene_path;  // the scene file calibrated
   std::string method;      // as given: "bobyqa", "neldermead", "crs2", "direct"
-  long skip = 0;           // periods of each run left out
+  long skip = 0;           // periods of each run left out as asked (< 0: runs::default_skip)
 };
 
 // Status, chi2 (start and best) and degrees of freedom; each free parameter with its value,

@@ -45,6 +45,7 @@ struct CalibrationTarget {
   std::string name;      // the run directory
   Scene scene;
   BurstSamples samples;  // after the transient
+  long skip = 0;         // periods of the run left out (the transient)
   double baseline = 0;   // median E_Hh of the run (the lattice's quiescent level is set to it)
   double detection_baseline = 0;  // what bursts of the run and of the model are measured against:
                                   // the median, or the heavy fixed point's E_v (for_scene)

@@ -17,6 +17,8 @@ RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const
   r.scene = load_scene(run.scene());
   if (!r.scene.box.has_plates()) throw InputError(run_dir.string() + ": a periodic_3d gas run has no bursts");
   std::vector<double> e = runs::read_column(run.observables(), "E_Hh"), d = runs::read_column(run.observables(), "delta");
+  if (skip < 0) skip = runs::default_skip(static_cast<long>(e.size()));
+  r.skip = skip;
   if (skip + 16 > static_cast<long>(e.size()))
     throw InputError("--skip " + std::to_string(skip) + ": " + run_dir.string() + " has only " + std::to_string(e.size()) +
                      " periods");
@@ -42,8 +44,10 @@ CalibrationTarget load_calibration_target(const std::filesystem::path& run_dir, 
   t.baseline = r.baseline;
   t.detection_baseline = r.detection_baseline;
   t.samples = std::move(r.samples);
+  t.skip = r.skip;
+  const long skipped = r.skip;
   if (t.samples.bursts() < 3)
-    throw InputError(run_dir.string() + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skip) +
+    throw InputError(run_dir.string() + ": " + std::to_string(t.samples.bursts()) + " bursts after " + std::to_string(skipped) +
                      " periods (threshold " + number_text(options.bursts.threshold) + " x baseline " +
                      number_text(t.detection_baseline) +
                      "); calibration needs at least 3 in every run: run it longer or lower --threshold");

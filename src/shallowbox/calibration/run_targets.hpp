@@ -17,10 +17,11 @@ struct RunBursts {
   double baseline = 0;          // median E_Hh, m_L (sigma omega)^2
   double detection_baseline = 0;  // what its bursts were measured against (median or fixed point)
   double wall_seconds = 0;      // from summary.json (0 if absent)
+  long skip = 0;                // periods left out (runs::default_skip when asked with skip < 0)
 };
 
 // InputError for a directory that is not a run (no observables.h5 and scene.toml), a gas run,
-// or one too short for `skip` (fewer than 16 periods left).
+// or one too short for `skip` (fewer than 16 periods left).  skip < 0: runs::default_skip.
 RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options);
 
 // A run as a calibration target: its scene with `lattice` as the [lattice] section (the

@@ -121,6 +121,7 @@ RunReport analyze_run(const RunDirectory& run, long skip, const BurstLevels& lev
   if (!fs::exists(run.observables())) throw InputError(run.dir.string() + ": no observables.h5 (not a simulate run directory?)");
   const Scene scene = load_scene(run.scene());
   if (!scene.box.has_plates()) throw InputError(run.dir.string() + ": a periodic_3d gas run has no bursts to analyse");
+  if (skip < 0) skip = default_skip(static_cast<long>(read_column(run.observables(), "E_Hh").size()));
   RunReport r;
   r.setup = run_analysis(scene, levels, surrogates);
   r.skip = skip;

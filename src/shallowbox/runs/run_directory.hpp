@@ -62,6 +62,10 @@ void write_snapshot_files(const std::filesystem::path& dir, const std::string& s
 // the cluster columns when the run has them: a lattice run has neither), or from a run's rows.
 // InputError if skip leaves < 16 periods, or a column is damaged or of another length.
 analysis::RunSeries read_series(const RunDirectory& run, long skip);
+// The start-up (mixing) transient a command leaves out of a run of `periods` unless told
+// otherwise (--skip): 1000 periods, or a tenth of a run shorter than 10 000.  Every command that
+// reads a run's bursts uses it (analyze, calibrate, validate, ladder).
+inline long default_skip(long periods) { return periods >= 10000 ? 1000 : periods / 10; }
 analysis::RunSeries series(const std::vector<edmd::PeriodObservables>& rows, long skip);
 
 // summary.json as written at the end of the last invocation; an empty object when there is
