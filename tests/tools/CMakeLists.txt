@@ -204,6 +204,17 @@ shallowbox_cli_test(analyze_a_lattice_run 0 ARGS analyze ${sim}/lattice --json -
 set_tests_properties(cli.analyze_a_lattice_run PROPERTIES DEPENDS cli.lattice_run)
 # The console says what analysis.json says: with 10 surrogates no peak can reach p < 0.05, so
 # none is announced; numbers rounded to 4 digits; every file written is named.
+# continue takes the sweeping commands' --param KEY=FROM:TO too, and refuses a range given twice
+# or not at all.
+shallowbox_cli_test(continue_takes_the_sweeps_param_syntax 0
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.062:0.004
+  STDOUT "fold1 +fold +drive.amplitude = 0.0060")
+shallowbox_cli_test(continue_refuses_a_range_given_twice 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.062:0.004 --to 0.1
+  STDERR "give the range once, as KEY=FROM:TO or with --from and --to")
+shallowbox_cli_test(continue_refuses_a_missing_range 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude
+  STDERR "give the range as --param KEY=FROM:TO, or --from and --to")
 # continue: each branch's stable and unstable stretches and its labelled special points, in the
 # console and in --json (with every branch point and its stability).
 shallowbox_cli_test(continue_labels_special_points_and_stable_stretches 0

@@ -65,10 +65,11 @@ void register_continue(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--species", a->species, "Species name in the scene (e.g. heavy)")->required();
   cmd->add_option("--param", a->param,
                   "Scene key to vary: drive.amplitude, drive.frequency, box.height, or\n"
-                  "species.NAME.{restitution, tangential_restitution, static_friction, dynamic_friction, mass}")
+                  "species.NAME.{restitution, tangential_restitution, static_friction, dynamic_friction, mass};\n"
+                  "KEY=FROM:TO as in scan and sweep (the same as --param KEY --from FROM --to TO)")
       ->required();
-  cmd->add_option("--from", a->from, "Start value (the orbits are found there)")->required()->check(finite_real());
-  cmd->add_option("--to", a->to, "End value")->required()->check(finite_real());
+  auto* from = cmd->add_option("--from", a->from, "Start value (the orbits are found there)")->check(finite_real());
+  auto* to = cmd->add_option("--to", a->to, "End value")->check(finite_real());
   cmd->add_flag("--no-gravity", a->no_gravity, "Drop gravity");
   cmd->add_option("--period", a->period, "Drive periods of the orbits (default 1)")->check(CLI::Range(1, 16));
   cmd->add_option("--sequence", a->sequences, "Only these impact sequences (e.g. bt)")->take_all();
@@ -80,8 +81,23 @@ void register_continue(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--out", a->out, "CSV file of the branches");
   add_force_flag(*cmd, a->force);
   cmd->add_flag("--json", a->json, "Print JSON on standard output");
-  cmd->callback([&run, a] {
-    run = [a] {
+  cmd->callback([&run, a, from, to] {
+    const bool from_given = from->count() > 0, to_given = to->count() > 0;
+    run = [a, from_given, to_given] {
+      // --param KEY=FROM:TO (the sweeping commands' syntax) or --param KEY --from FROM --to TO.
+      if (const auto eq = a->param.find('='); eq != std::string::npos) {
+        if (from_given || to_given)
+          throw BadInput("--param " + a->param + ": give the range once, as KEY=FROM:TO or with --from and --to");
+        const std::string range = a->param.substr(eq + 1);
+        double lo = 0, hi = 0;
+        char tail = 0;
+        if (std::sscanf(range.c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !std::isfinite(lo) || !std::isfinite(hi))
+          throw BadInput("--param " + a->param + ": expected KEY=FROM:TO, e.g. drive.amplitude=0.062:0.004");
+        a->param.resize(eq);
+        a->from = lo, a->to = hi;
+      } else if (!from_given || !to_given) {
+        throw BadInput("--param " + a->param + ": give the range as --param KEY=FROM:TO, or --from and --to");
+      }
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       std::vector<std::string> sets = a->scene.overrides;
       sets.push_back(a->param + "=" + number_text(a->from));
