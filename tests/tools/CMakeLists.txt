@@ -496,6 +496,15 @@ add_test(NAME cli.simulate_ctrl_c_stops_cleanly_and_resumes_bitwise
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:shallowbox> ${m}/S2_A0.062.toml ${sim}/interrupt)
 set_tests_properties(cli.simulate_ctrl_c_stops_cleanly_and_resumes_bitwise PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 
+# --json on every command that computes: one JSON object on standard output, nothing else.
+# (An output convention, not a memory-safety check: not in the sanitizer run, where its ladder
+# and calibration would take a minute.)
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  add_test(NAME cli.every_computing_command_prints_json
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_everywhere_test.py $<TARGET_FILE:shallowbox> ${m} ${sim}/json_everywhere)
+  set_tests_properties(cli.every_computing_command_prints_json PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+endif()
+
 # The documentation stands alone: every relative link and every repository path it names exists.
 add_test(NAME cli.docs_links_and_named_paths_exist
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_check.py ${PROJECT_SOURCE_DIR})

@@ -112,9 +112,11 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
     long periods = 0, skip = -1, min_gap = -1, jump_window = 50;
     double threshold = 0, hysteresis = 0, floor = 0.05;
     std::uint64_t seed = 1;
+    bool json = false;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
+  cmd->add_flag("--json", a->json, "Print calibration.json (with the files written) on standard output instead of the table");
   cmd->add_option("--against", a->against, "Simulator run directories to match (one or more)")->required()->expected(1, -1);
   cmd->add_option("--out", a->out, "Output directory (created; must be empty or absent)")->required();
   cmd->add_option("--free", a->free,
@@ -214,6 +216,12 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       write_file_atomically(dir / "calibration.json", report.dump(2) + "\n");
       write_file_atomically(dir / "scene.toml", text);
 
+      if (a->json) {
+        nlohmann::json shown = report;
+        shown["written"] = {(dir / "scene.toml").string(), (dir / "calibration.json").string()};
+        std::printf("%s\n", shown.dump(2).c_str());
+        return exit_ok;
+      }
       std::printf("%s; %s\n", result.message.c_str(), result.status.c_str());
       std::printf("  %-28s %12s %12s   %s\n", "parameter", "value", "std. error", "bounds");
       for (const auto& p : result.parameters) {

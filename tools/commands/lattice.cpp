@@ -1,5 +1,6 @@
 // shallowbox lattice SCENE --periods N --out DIR   and   shallowbox lattice-scan SCENE --param ... --out FILE
 #include <chrono>
+#include <iostream>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -47,11 +48,13 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
     SceneArguments scene;
     std::string out;
     long periods = 0;
+    bool json = false;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_option("--periods", a->periods, "Periods T to run (default [lattice] periods)")->check(period_count());
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)")->required();
+  cmd->add_flag("--json", a->json, "Print summary.json (with the run directory) on standard output instead of the line");
   cmd->callback([&run, a] {
     run = [a] {
       Scene scene = a->scene.load();
@@ -99,6 +102,12 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
             {"recompression_rate", p.recompression_rate}, {"compaction_threshold", p.compaction_threshold}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
       write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+      if (a->json) {
+        nlohmann::json shown = summary;
+        shown["run"] = dir.string();
+        std::cout << shown.dump(2) << "\n";
+        return exit_ok;
+      }
       std::printf("%ld periods, %lld bursts, mean period %s T, CV %s, %.3g site updates/s: %s\n", model.periods(),
                   static_cast<long long>(g.bursts), summary["mean_period"].dump().c_str(), summary["cv"].dump().c_str(),
                   summary["site_updates_per_second"].get<double>(), dir.c_str());
@@ -123,10 +132,11 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
     std::string out;
     long periods = 0;
     int threads = 0;
-    bool force = false;
+    bool force = false, json = false;
   };
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
+  cmd->add_flag("--json", a->json, "Print {\"cells\", \"out\", \"scene\"} as JSON on standard output instead of the line");
   cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice), a scene key")->required();
   cmd->add_option("--periods", a->periods, "Periods T per cell (default [lattice] periods)")->check(period_count());
   cmd->add_option("--out", a->out, "Output CSV file")->required();
@@ -198,7 +208,8 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
       write_file_atomically(a->out, csv.str());
       fs::path spath(a->out);
       write_file_atomically(spath.replace_extension(".scene.toml"), text);
-      std::printf("%ld cells written to %s\n", cells, a->out.c_str());
+      if (a->json) std::cout << nlohmann::json{{"cells", cells}, {"out", a->out}, {"scene", spath.string()}}.dump(2) << "\n";
+      else std::printf("%ld cells written to %s\n", cells, a->out.c_str());
       return exit_ok;
     };
   });

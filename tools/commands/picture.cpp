@@ -1,6 +1,8 @@
 // shallowbox picture SNAPSHOT.h5 --out FILE.svg: top view of a simulate snapshot.
 #include <cstdio>
 
+#include <iostream>
+#include <nlohmann/json.hpp>
 #include "../cli_common.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/runs/run_files.hpp"
@@ -18,13 +20,14 @@ void register_picture(CLI::App& app, CommandRunner& run) {
   struct Args {
     std::string snapshot, out;
     double scale = 12.0;
-    bool force = false;
+    bool force = false, json = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("snapshot", a->snapshot, "Snapshot file (HDF5)")->required();
   cmd->add_option("--out", a->out, "SVG file to write");
   add_force_flag(*cmd, a->force);
   cmd->add_option("--scale", a->scale, "Pixels per sigma (default 12)")->check(real_range(1.0, 200.0));
+  cmd->add_flag("--json", a->json, "Print {\"out\", \"period\", \"grains\"} as JSON on standard output instead of the line");
   cmd->callback([&run, a] {
     run = [a] {
       if (!a->out.empty()) check_output_file(a->out, ".svg", a->force);
@@ -38,7 +41,10 @@ void register_picture(CLI::App& app, CommandRunner& run) {
       }
       const fs::path out = a->out.empty() ? fs::path(a->snapshot).replace_extension(".svg") : fs::path(a->out);
       write_file_atomically(out, runs::top_view_svg(s, a->scale));
-      std::printf("%s: period %lld, %zu grains\n", out.c_str(), static_cast<long long>(s.period), s.position.size());
+      if (a->json)
+        std::cout << nlohmann::json{{"out", out.string()}, {"period", s.period}, {"grains", s.position.size()}}.dump(2) << "\n";
+      else
+        std::printf("%s: period %lld, %zu grains\n", out.c_str(), static_cast<long long>(s.period), s.position.size());
       return exit_ok;
     };
   });

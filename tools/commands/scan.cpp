@@ -4,6 +4,8 @@
 #include <omp.h>
 #include <sstream>
 
+#include <iostream>
+#include <nlohmann/json.hpp>
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
@@ -28,7 +30,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   struct Args {
     SceneArguments scene;
     std::string species, out, basins;
-    bool force = false;
+    bool force = false, json = false;
     std::vector<std::string> params;
     bool no_gravity = false;
     double initial_phase = 0.0, initial_velocity = 0.3;
@@ -38,6 +40,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_option("--species", a->species, "Species name in the scene (e.g. heavy)")->required();
+  cmd->add_flag("--json", a->json, "Print {\"cells\", \"periodic\", \"out\", \"scene\"} as JSON on standard output instead of the line");
   cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice); keys as for 'continue'");
   cmd->add_option("--basins", a->basins,
                   "Basins instead: NPHASE:VLO:VHI:NVEL launches, relative velocity VLO..VHI (sigma omega)");
@@ -127,7 +130,11 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       if (!resolved.maps) resolved.maps = MapsSettings{};
       std::filesystem::path spath = out;
       write_file_atomically(spath.replace_extension(".scene.toml"), to_toml(resolved));
-      std::printf("%zu cells (%ld periodic) written to %s\n", first.size(), periodic, a->out.c_str());
+      if (a->json)
+        std::cout << nlohmann::json{{"cells", first.size()}, {"periodic", periodic}, {"out", a->out}, {"scene", spath.string()}}.dump(2)
+                  << "\n";
+      else
+        std::printf("%zu cells (%ld periodic) written to %s\n", first.size(), periodic, a->out.c_str());
       return exit_ok;
     };
   });

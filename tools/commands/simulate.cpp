@@ -81,7 +81,7 @@ extern "C" void on_interrupt(int) {
 
 }  // namespace
 
-int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
+int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bool json) {
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
   const auto start = std::chrono::steady_clock::now();
@@ -135,7 +135,11 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet) {
                  summary["periods"].get<long long>(), dir.c_str());
     return 130;
   }
-  if (!quiet) {
+  if (json) {
+    nlohmann::json shown = summary;
+    shown["run"] = dir.string();
+    std::printf("%s\n", shown.dump(2).c_str());
+  } else if (!quiet) {
     std::printf("%lld periods, %lld events, %.3g events/s, %lld overlaps: %s\n", summary["periods"].get<long long>(),
                 summary["events"].get<long long>(), summary["events_per_second"].get<double>(), outcome.overlaps, dir.c_str());
     // The validation gas: its mean free time beside Enskog's (summary.json has both).
@@ -154,7 +158,7 @@ namespace {
 struct SimulateArguments {
   SceneArguments scene;
   std::string out, resume, seeds;
-  bool force = false;
+  bool force = false, json = false;
   long periods = 0;
 };
 
@@ -207,8 +211,11 @@ int run_ensemble(const SimulateArguments& a) {
                                    {"runs", runs},              {"ranks", ranks.size()}, {"events", events},
                                    {"overlaps", overlaps},      {"time_unit", "T = 2 pi / omega"}};
   write_file_atomically(dir / "ensemble.json", ensemble.dump(2) + "\n");
-  std::printf("ensemble of %zu runs (seeds %ld-%ld, %d ranks): %s\n", runs.size(), first, last, ranks.size(),
-              (dir / "ensemble.json").c_str());
+  if (a.json)
+    std::printf("%s\n", ensemble.dump(2).c_str());
+  else
+    std::printf("ensemble of %zu runs (seeds %ld-%ld, %d ranks): %s\n", runs.size(), first, last, ranks.size(),
+                (dir / "ensemble.json").c_str());
   return overlaps == 0 ? status : exit_failure;
 }
 
@@ -244,6 +251,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)");
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--seeds", a->seeds, "An ensemble FIRST:LAST of [simulation] seeds into DIR/seed_K (with --out)");
+  cmd->add_flag("--json", a->json, "Print summary.json (ensemble.json with --seeds) with the run directory on standard output instead of the line");
   cmd->add_flag("--force", a->force, "Run a scene refused as one that would not finish (peak acceleration < g, gap < 0.01 sigma)");
   cmd->callback([&run_command, a] {
     run_command = [a] {
@@ -263,7 +271,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       if (a->periods > 0) scene.simulation->periods = a->periods;
       if (!resuming && fs::exists(dir) && !runs::DirectoryLock::empty_but_the_lock(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
-      return simulate_one(scene, dir, resuming);
+      return simulate_one(scene, dir, resuming, false, a->json);
     };
   });
 }

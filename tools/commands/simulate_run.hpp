@@ -13,7 +13,8 @@ namespace shallowbox::cli {
 // on the terminal and no summary line (a caller running several at once reports its own).
 // Returns 0, 1 if the run ended with overlapping grains, 130 if Ctrl-C stopped it (cleanly, at
 // the end of a period, with a checkpoint there).  The run itself is runs::simulate.
-int simulate_one(Scene scene, const std::filesystem::path& dir, bool resuming, bool quiet = false);
+// json: the summary (with the run directory) as JSON on standard output instead of the line.
+int simulate_one(Scene scene, const std::filesystem::path& dir, bool resuming, bool quiet = false, bool json = false);
 
 // Runs that would not finish (runs::check_feasible): BadInput, exit 2 unless the command's --force.
 void check_feasible(const Scene& scene);

@@ -129,11 +129,11 @@ struct Args {
   SceneArguments scene;
   std::vector<std::string> params;
   std::string seeds, out;
-  long periods = 0, skip = 1000, checkpoint_every = 1000;
+  long periods = 0, skip = -1, checkpoint_every = 1000;
   int threads = 0, surrogates = 200;
   double threshold = 0, hysteresis = 0;
   long min_gap = -1;
-  bool no_plot = false, force = false;
+  bool no_plot = false, force = false, json = false;
 };
 
 int run_sweep(const Args& a) {
@@ -146,8 +146,11 @@ int run_sweep(const Args& a) {
   char tail = 0;
   if (std::sscanf(a.seeds.c_str(), "%ld:%ld%c", &first_seed, &last_seed, &tail) != 2 || first_seed < 0 || last_seed < first_seed)
     throw BadInput("--seeds " + a.seeds + ": expected FIRST:LAST with 0 <= FIRST <= LAST, e.g. 1:4");
-  if (a.skip + 16 > a.periods)
-    throw BadInput("--skip " + std::to_string(a.skip) + ": at least 16 of the --periods " + std::to_string(a.periods) +
+  const long skip = a.skip >= 0 ? a.skip : runs::default_skip(a.periods);  // as every command reading bursts
+  // With --json, standard output is the JSON: the progress lines go to standard error.
+  std::FILE* progress_out = a.json ? stderr : stdout;
+  if (skip + 16 > a.periods)
+    throw BadInput("--skip " + std::to_string(skip) + ": at least 16 of the --periods " + std::to_string(a.periods) +
                    " must remain for the analysis");
   const Scene base = a.scene.load();
   if (!base.box.has_plates()) throw BadInput(a.scene.path + ": sweep runs shallow-box scenes (this one is periodic_3d)");
@@ -221,9 +224,9 @@ int run_sweep(const Args& a) {
   std::exception_ptr failure;
   int status = exit_ok;
   const auto start = std::chrono::steady_clock::now();
-  std::printf("sweep: %ld cells x %ld seeds = %ld runs of %ld T%s into %s\n", cells, seeds, runs, a.periods,
+  std::fprintf(progress_out, "sweep: %ld cells x %ld seeds = %ld runs of %ld T%s into %s\n", cells, seeds, runs, a.periods,
               ranks.size() > 1 ? (", " + std::to_string(end - begin) + " on this rank").c_str() : "", dir.c_str());
-  std::fflush(stdout);
+  std::fflush(progress_out);
 #pragma omp parallel for schedule(dynamic, 1)
   for (long k = begin; k < end; ++k) {
     try {
@@ -246,8 +249,8 @@ int run_sweep(const Args& a) {
         }
       }
       const runs::RunAnalysis& setup = analysis_of[static_cast<std::size_t>(cell)];
-      const analysis::RunStatistics st = analysis::run_statistics(runs::read_series(run, a.skip), setup.options);
-      json r = runs::run_statistics_json(st, setup, a.skip);
+      const analysis::RunStatistics st = analysis::run_statistics(runs::read_series(run, skip), setup.options);
+      json r = runs::run_statistics_json(st, setup, skip);
       r["run"] = run_dir.string();
       write_file_atomically(run_dir / "analysis.json", r.dump(2) + "\n");
       r["cell"] = cell;
@@ -267,13 +270,13 @@ int run_sweep(const Args& a) {
       std::string where;
       for (std::size_t x = 0; x < axes.size(); ++x)
         where += (where.empty() ? "" : ", ") + axes[x].key + " = " + number_text(value_of[cell][x]);
-      std::printf("sweep: %ld/%ld %s seed %ld (%s): %s; %ld bursts, CV %s, PSD(delta) peak %s T p %s; ETA %s\n", now_done,
+      std::fprintf(progress_out, "sweep: %ld/%ld %s seed %ld (%s): %s; %ld bursts, CV %s, PSD(delta) peak %s T p %s; ETA %s\n", now_done,
                   end - begin, cell_name(cell).c_str(), seed, where.c_str(), ran ? "simulated" : "already done",
                   r.value("bursts", 0L), r["cv"].is_null() ? "-" : number_text(r["cv"].get<double>()).c_str(),
                   r["psd_delta_peak_period"].is_null() ? "-" : number_text(r["psd_delta_peak_period"].get<double>()).c_str(),
                   r["psd_delta_peak_p_value"].is_null() ? "-" : number_text(r["psd_delta_peak_p_value"].get<double>()).c_str(),
                   eta.c_str());
-      std::fflush(stdout);
+      std::fflush(progress_out);
     } catch (...) {
       std::lock_guard<std::mutex> guard(report);
       if (!failure) failure = std::current_exception();
@@ -351,7 +354,7 @@ int run_sweep(const Args& a) {
                {"axes", plan["axes"]},
                {"seeds", {first_seed, last_seed}},
                {"periods", a.periods},
-               {"skipped_periods", a.skip},
+               {"skipped_periods", skip},
                {"burst_reference", first.reference == BurstReference::median ? "median" : "fixed_point"},
                {"burst_threshold", first.options.bursts.threshold},
                {"burst_hysteresis", first.options.bursts.hysteresis},
@@ -368,7 +371,14 @@ int run_sweep(const Args& a) {
   if (!a.no_plot && run_plot_script("sweep_plots.py", {dir.string()})) written.push_back("sweep.png");
   std::string list;
   for (const auto& w : written) list += (list.empty() ? "" : ", ") + (dir / w).string();
-  std::printf("sweep: %ld runs analysed; written %s\n", runs, list.c_str());
+  if (a.json) {
+    nlohmann::json shown = meta;
+    shown["written"] = nlohmann::json::array();
+    for (const auto& w : written) shown["written"].push_back((dir / w).string());
+    std::printf("%s\n", shown.dump(2).c_str());
+  } else {
+    std::printf("sweep: %ld runs analysed; written %s\n", runs, list.c_str());
+  }
   return status;
 }
 
@@ -400,7 +410,8 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--seeds", a->seeds, "Seeds FIRST:LAST of every cell, e.g. 1:4")->required();
   cmd->add_option("--periods", a->periods, "Periods T per run")->required()->check(CLI::Range(17L, 1000000000L));
   cmd->add_option("--out", a->out, "Sweep directory (created; rerun the same command to resume)")->required();
-  cmd->add_option("--skip", a->skip, "Periods left out of each run's analysis (the mixing transient), default 1000")
+  cmd->add_option("--skip", a->skip, "Periods left out of each run's analysis (the mixing transient), default 1000 or a tenth of\n"
+                  "runs shorter than 10000 periods")
       ->check(CLI::Range(0L, 1000000000L));
   cmd->add_option("--checkpoint-every", a->checkpoint_every, "Periods between a run's checkpoints, default 1000")
       ->check(CLI::Range(1L, 1000000000L));
@@ -413,6 +424,7 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--surrogates", a->surrogates, "AR(1) surrogates for each PSD peak's significance (default 200)")
       ->check(CLI::Range(0, 100000));
   cmd->add_flag("--no-plot", a->no_plot, "Do not draw sweep.png");
+  cmd->add_flag("--json", a->json, "Print sweep.json (with the files written) on standard output; progress lines go to standard error");
   cmd->add_flag("--force", a->force, "Run cells refused as runs that would not finish (peak acceleration < g, gap < 0.01 sigma)");
   cmd->callback([&run, a] { run = [a] { return run_sweep(*a); }; });
 }
