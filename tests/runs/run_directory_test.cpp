@@ -104,7 +104,7 @@ TEST(RunReport, ARunDirectoryIsAnalysedWithItsScenesLevels) {
   EXPECT_EQ(j["bursts"].get<long>(), static_cast<long>(r.statistics.detection.bursts.size()));
   EXPECT_EQ(j["skipped_periods"].get<long>(), 1000);
   EXPECT_TRUE(j.contains("burst_size_power_law") && j.contains("segregation"));
-  EXPECT_NE(runs::spectrum_csv(r.statistics).find("frequency,power,power_delta\n"), std::string::npos);
+  EXPECT_NE(runs::spectrum_csv(r.statistics).find("frequency[1/T],power[(m_L*(sigma*omega)^2)^2*T],power_delta[sigma^2*T]\n"), std::string::npos);
 
   const runs::RunDirectory empty{fresh_dir("report_empty")};
   try {

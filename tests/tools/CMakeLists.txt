@@ -190,7 +190,7 @@ shallowbox_cli_test(analyze_json_has_the_documented_fields 0 ARGS analyze ${sim}
   STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"skipped_periods\": 4,.*\"xcorr_lag\": -?[0-9]+")
 set_tests_properties(cli.analyze_json_has_the_documented_fields PROPERTIES DEPENDS cli.simulate_s2)
 shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cli.analyze_json_has_the_documented_fields
-  "-DREGEX=^# Welch PSD of E_Hh and of delta: frequency in 1/T.*\nfrequency,power,power_delta\n0,")
+  "-DREGEX=^frequency\\[1/T\\],power\\[\\(m_L\\*\\(sigma\\*omega\\)\\^2\\)\\^2\\*T\\],power_delta\\[sigma\\^2\\*T\\]\n0,")
 shallowbox_cli_test(analyze_refuses_a_gas_run 2 NO_STDOUT ARGS analyze ${sim}/gas STDERR "periodic_3d gas run has no bursts")
 set_tests_properties(cli.analyze_refuses_a_gas_run PROPERTIES DEPENDS cli.simulate_gas)
 shallowbox_cli_test(analyze_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS analyze ${m} STDERR "no observables.h5")
@@ -258,7 +258,7 @@ shallowbox_cli_test(ladder_prints_every_tier 0 ARGS ladder ${m}/S2_A0.062.toml -
   STDOUT "closed form, no gravity.*impact map, no gravity.*impact map, gravity \\(reference\\).*soft contact, Odeint, K = 10000.*soft contact, CVODE, K = 1000000.*event-driven simulator, one grain .* 0.32201762.*lattice model, 1000000 T")
 set_tests_properties(cli.ladder_prints_every_tier PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.simulate_s2)
 shallowbox_file_test(ladder_writes_its_table ${sim}/ladder.csv cli.ladder_prints_every_tier
-  "-DREGEX=^# shallowbox ladder .*energies in m_L \\(sigma omega\\)\\^2.*\nquestion,tier,quantity,answer,wall_seconds,relative_error,note\n")
+  "-DREGEX=^question,tier,quantity,answer,wall_seconds\\[s\\],relative_error,note\n")
 shallowbox_cli_test(ladder_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS ladder ${m}/S2_A0.062.toml --against ${m}
   STDERR "no observables.h5 and scene.toml")
 

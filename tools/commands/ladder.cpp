@@ -47,9 +47,8 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
       const std::vector<calibration::LadderRung>& rungs = report.rungs;
       const std::string& ref_note = report.reference_note;
       std::ostringstream csv;
-      csv << "# shallowbox ladder " << a->scene.path << ": energies in m_L (sigma omega)^2, periods in T, wall in s; "
-          << "relative_error against the reference tier of each question (" << ref_note << ")\n";
-      csv << "question,tier,quantity,answer,wall_seconds,relative_error,note\n";
+      // One header row; what the answers' units and the errors' reference are goes to FILE.json.
+      csv << "question,tier,quantity,answer,wall_seconds[s],relative_error,note\n";
       nlohmann::json js = nlohmann::json::array();
       for (const auto& r : rungs) {
         csv << r.question << ",\"" << r.tier << "\"," << r.answer_name << "," << (std::isfinite(r.answer) ? number_text(r.answer) : "")
@@ -60,7 +59,14 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
                       {"relative_error", std::isfinite(r.error) ? nlohmann::json(r.error) : nlohmann::json(nullptr)},
                       {"note", r.note}});
       }
-      if (!a->out.empty()) write_file_atomically(a->out, csv.str());
+      const nlohmann::json meta = {{"scene", a->scene.path},
+                                   {"units", {{"E_v", "m_L (sigma omega)^2"}, {"mean period [T]", "T"},
+                                              {"wall_seconds", "s"}, {"relative_error", "1"}}},
+                                   {"reference", "relative_error against the reference tier of each question (" + ref_note + ")"}};
+      if (!a->out.empty()) {
+        write_file_atomically(a->out, csv.str());
+        write_file_atomically(std::filesystem::path(a->out).replace_extension(".json"), meta.dump(2) + "\n");
+      }
       if (a->json) {
         std::cout << nlohmann::json{{"scene", a->scene.path}, {"rungs", js}}.dump(2) << "\n";
         return exit_ok;

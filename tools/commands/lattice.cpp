@@ -187,7 +187,8 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         if (ranks.root()) progress(++done, end - begin);
       }
       std::ostringstream csv;
-      csv << "# lattice-scan of " << a->scene.path << "; times in periods T; empty: fewer than 3 bursts (no intervals, no spectral peak)\n";
+      // One header row with units; empty cells: fewer than 3 bursts (no intervals, no spectral
+      // peak). The scene is FILE.scene.toml beside it.
       csv << axes[0].key << "," << (axes.size() > 1 ? axes[1].key + "," : "")
           << "bursts,mean_period[T],cv,lv,psd_peak_period[T],psd_peak_q\n";
       std::ostringstream block;

@@ -40,7 +40,7 @@ ax[0].set_title(f"{run}: {a['bursts']} bursts (shaded)")
 fig.tight_layout()
 fig.savefig(f"{run}/timeseries.png", dpi=110)
 
-f, p, pd = np.loadtxt(f"{run}/spectrum.csv", delimiter=",", skiprows=2, unpack=True)
+f, p, pd = np.loadtxt(f"{run}/spectrum.csv", delimiter=",", skiprows=1, unpack=True)  # frequency, PSD(E_Hh), PSD(delta)
 fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
 for ax, power, key, what, units in [(axes[0], pd, "psd_delta_peak", r"$\delta$", r"$\sigma^2$ T"),
                                     (axes[1], p, "psd_peak", r"$E_{Hh}$", r"$(m_L(\sigma\omega)^2)^2$ T")]:

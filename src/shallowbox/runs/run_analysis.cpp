@@ -159,8 +159,7 @@ nlohmann::json run_report_json(const RunReport& r) {
 
 std::string spectrum_csv(const analysis::RunStatistics& st) {
   std::ostringstream csv;
-  csv << "# Welch PSD of E_Hh and of delta: frequency in 1/T, power in (m_L (sigma omega)^2)^2 T and sigma^2 T\n"
-         "frequency,power,power_delta\n";
+  csv << "frequency[1/T],power[(m_L*(sigma*omega)^2)^2*T],power_delta[sigma^2*T]\n";  // Welch PSD of E_Hh and of delta
   for (std::size_t k = 0; k < st.psd_E_Hh.power.size(); ++k)
     csv << st.psd_E_Hh.frequency[k] << ',' << st.psd_E_Hh.power[k] << ',' << st.psd_delta.power[k] << '\n';
   return csv.str();
