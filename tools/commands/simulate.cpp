@@ -81,7 +81,7 @@ extern "C" void on_interrupt(int) {
 
 }  // namespace
 
-int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bool json) {
+int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bool json, bool interruptible) {
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
   const auto start = std::chrono::steady_clock::now();
@@ -89,8 +89,10 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bo
   std::optional<Progress> progress;  // from the first period of this invocation (a resumed run's ETA)
   bool tty = false;
   SlowPeriodWatch watch(runs::slow_period_hint(scene));
+  // Only a single run stops cleanly on Ctrl-C: an ensemble or a sweep (several runs, in threads)
+  // keeps the default, which ends the process; rerunning it resumes every run.
   interrupt_requested.store(false);
-  const auto previous = std::signal(SIGINT, on_interrupt);
+  const auto previous = interruptible ? std::signal(SIGINT, on_interrupt) : SIG_DFL;
   runs::SimulationHooks hooks;
   hooks.note = [quiet](const std::string& line) {
     if (!quiet) std::fprintf(stderr, "simulate: %s\n", line.c_str());
@@ -121,10 +123,10 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bo
   try {
     outcome = runs::simulate(scene, dir, resuming, hooks);
   } catch (...) {
-    std::signal(SIGINT, previous);
+    if (interruptible) std::signal(SIGINT, previous);
     throw;
   }
-  std::signal(SIGINT, previous);
+  if (interruptible) std::signal(SIGINT, previous);
   if (outcome.already_done) {
     if (!quiet) std::printf("%ld periods: %s already has them\n", target, dir.c_str());
     return exit_ok;
@@ -271,7 +273,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       if (a->periods > 0) scene.simulation->periods = a->periods;
       if (!resuming && fs::exists(dir) && !runs::DirectoryLock::empty_but_the_lock(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
-      return simulate_one(scene, dir, resuming, false, a->json);
+      return simulate_one(scene, dir, resuming, false, a->json, true);
     };
   });
 }

@@ -11,10 +11,13 @@ namespace shallowbox::cli {
 
 // Fresh, or resumed from dir/checkpoint.bin to scene.simulation->periods.  quiet: no progress
 // on the terminal and no summary line (a caller running several at once reports its own).
-// Returns 0, 1 if the run ended with overlapping grains, 130 if Ctrl-C stopped it (cleanly, at
-// the end of a period, with a checkpoint there).  The run itself is runs::simulate.
+// Returns 0, 1 if the run ended with overlapping grains, 130 if Ctrl-C stopped an interruptible
+// run (cleanly, at the end of a period, with a checkpoint there).  The run itself is runs::simulate.
 // json: the summary (with the run directory) as JSON on standard output instead of the line.
-int simulate_one(Scene scene, const std::filesystem::path& dir, bool resuming, bool quiet = false, bool json = false);
+// interruptible: Ctrl-C stops the run cleanly (a single run; ensembles and sweeps, which run
+// several, keep the default: the process ends, and rerunning resumes).
+int simulate_one(Scene scene, const std::filesystem::path& dir, bool resuming, bool quiet = false, bool json = false,
+                 bool interruptible = false);
 
 // Runs that would not finish (runs::check_feasible): BadInput, exit 2 unless the command's --force.
 void check_feasible(const Scene& scene);
