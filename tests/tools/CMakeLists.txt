@@ -479,9 +479,10 @@ shallowbox_cli_test(continue_refuses_an_end_check_refuses 2 NO_STDOUT
   --out ${CMAKE_CURRENT_BINARY_DIR}/mu_branch.csv STDERR "--to:.*expected species.heavy.dynamic_friction <= static_friction \\(= 0\\)")
 
 # A run directory is one run: a second simulate started into a directory another one is
-# writing is refused (exit 2), the first finishes untouched.
+# writing is refused (exit 2), the first finishes untouched.  (1000 periods: long enough to be
+# running when the second starts, 0.3 s later, also in the release build.)
 add_test(NAME cli.simulate_second_process_into_the_same_directory_is_refused
-  COMMAND bash -c "rm -rf '${sim}/race'; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 3000 --out '${sim}/race' > /dev/null & first=$!; sleep 0.3; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.055.toml' --periods 3000 --out '${sim}/race' 2> '${sim}/race.err'; second=$?; wait $first; f=$?; grep -Eq 'another simulate is writing into this directory|exists and is not empty' '${sim}/race.err' && [ $second = 2 ] && [ $f = 0 ] && grep -q 'amplitude = 0.062' '${sim}/race/scene.toml'")
+  COMMAND bash -c "rm -rf '${sim}/race'; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.062.toml' --periods 1000 --out '${sim}/race' > /dev/null & first=$!; sleep 0.3; '$<TARGET_FILE:shallowbox>' simulate '${m}/S2_A0.055.toml' --periods 3000 --out '${sim}/race' 2> '${sim}/race.err'; second=$?; wait $first; f=$?; grep -Eq 'another simulate is writing into this directory|exists and is not empty' '${sim}/race.err' && [ $second = 2 ] && [ $f = 0 ] && grep -q 'amplitude = 0.062' '${sim}/race/scene.toml'")
 set_tests_properties(cli.simulate_second_process_into_the_same_directory_is_refused PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 
 # A write that fails mid-run (a file-size limit standing in for a full disk) ends cleanly and
