@@ -23,16 +23,7 @@ void SceneArguments::add_to(CLI::App& command) {
 
 Scene SceneArguments::load() const { return load_scene(path, overrides); }
 
-int species_or_throw(const Scene& scene, const std::string& name) {
-  if (!scene.box.has_plates())
-    throw BadInput("box.kind = \"periodic_3d\": the maps tier needs the plates of a shallow box");
-  if (const int i = scene.species_index(name); i >= 0) return i;
-  // A role stands for the species that has it, whatever its name.
-  if (const int i = name == "heavy" ? scene.heavy_species() : name == "light" ? scene.light_species() : -1; i >= 0) return i;
-  std::string names;
-  for (const auto& s : scene.species) names += (names.empty() ? "" : ", ") + s.name;
-  throw BadInput("--species " + name + ": expected a species of the scene (" + names + ") or a role (heavy, light)");
-}
+int species_or_throw(const Scene& scene, const std::string& name) { return maps::maps_species(scene, name, "--species"); }
 
 maps::ScanAxis parse_scan_axis(const std::string& text) {
   const auto eq = text.find('=');

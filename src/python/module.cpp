@@ -73,15 +73,7 @@ std::vector<std::string> overrides(const py::dict& set, const py::kwargs& kwargs
   return out;
 }
 
-// The species a maps function is asked for: a name of the scene, or a role (heavy, light).
-int species_index(const Scene& scene, const std::string& name) {
-  if (!scene.box.has_plates()) throw InputError("box.kind = \"periodic_3d\": the maps tier needs the plates of a shallow box");
-  if (const int i = scene.species_index(name); i >= 0) return i;
-  if (const int i = name == "heavy" ? scene.heavy_species() : name == "light" ? scene.light_species() : -1; i >= 0) return i;
-  std::string names;
-  for (const auto& s : scene.species) names += (names.empty() ? "" : ", ") + s.name;
-  throw InputError("species " + name + ": expected a species of the scene (" + names + ") or a role (heavy, light)");
-}
+int species_index(const Scene& scene, const std::string& name) { return maps::maps_species(scene, name); }
 
 template <class T>
 py::array_t<T> array(const std::vector<T>& v) {

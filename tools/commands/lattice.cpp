@@ -199,9 +199,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
         block << number_text(axes[0].value(i)) << "," << (axes.size() > 1 ? number_text(axes[1].value(j)) + "," : "")
             << g.bursts << "," << (stats ? number_text(g.intervals.mean) : "") << ","
             << (stats ? number_text(g.intervals.cv) : "") << "," << (g.intervals.events >= 4 ? number_text(g.intervals.lv) : "")
-            // A spectral peak of a series without recurring bursts is noise: left empty like the intervals.
-            << "," << (stats && g.peak.found ? number_text(g.peak.period) : "") << ","
-            << (stats && g.peak.found ? number_text(g.peak.q) : "")
+            << "," << (g.peak.found ? number_text(g.peak.period) : "") << "," << (g.peak.found ? number_text(g.peak.q) : "")
             << "\n";
       }
       csv << ranks.gather(block.str());

@@ -52,6 +52,11 @@ Regularity regularity(const std::vector<double>& e, const Scene& scene, int surr
   Regularity g;
   g.bursts = static_cast<long>(d.bursts.size());
   g.intervals = analysis::interval_statistics(t);
+  // A spectral peak of a series without recurring bursts is noise: not sought.
+  if (g.intervals.events < 3) {
+    g.peak.message = "fewer than 3 bursts: no spectral peak sought";
+    return g;
+  }
   analysis::WelchOptions asked;
   asked.segment = s.welch_segment;
   const analysis::WelchOptions w = analysis::welch_options_for(asked, static_cast<long>(e.size()));

@@ -39,7 +39,7 @@ BurstStatisticsOptions for_scene(BurstStatisticsOptions options, const Scene& sc
 // The regularity of one series of E_Hh (one row per period, any tier): its bursts measured as
 // the scene's [analysis] says (for_scene), their interval statistics, and the PSD peak (Welch,
 // analysis::welch_options_for the scene's welch_segment; significance against `surrogates`
-// AR(1) surrogates).
+// AR(1) surrogates; not sought below 3 bursts).
 struct Regularity {
   long bursts = 0;
   analysis::IntervalStatistics intervals;

@@ -117,11 +117,22 @@ class Writer {
   std::ostringstream os_;
 };
 
+// What the table's visitors that do not read share: no checks, no descriptions, a key's value
+// is the field's own.
+struct NotReading {
+  static constexpr bool reading = false;
+  ContactCoefficients mixed_coefficients(const PairOverride&, bool) const { return {}; }
+  double peek_number(std::string_view, const double& x, double) const { return x; }
+  bool peek_boolean(std::string_view, const bool& x, bool) const { return x; }
+  void describe_next(std::optional<std::string>, std::optional<std::string> = std::nullopt) {}
+  template <class F>
+  void rule(F&&) {}
+};
+
 // The key table's writer (scene_table.hpp's visitor V without V::reading): each row written
 // with its note, or the note's comment in its place; `section` names the arrays' headers.
-class KeyWriter {
+class KeyWriter : public NotReading {
  public:
-  static constexpr bool reading = false;
   KeyWriter(Writer& w, std::string section) : w_(w), section_(std::move(section)) {}
 
   void number(std::string_view key, double& x, std::optional<double>, const detail::Bound&, std::string_view,
@@ -159,7 +170,6 @@ class KeyWriter {
     w_.key(key, names);
     return true;
   }
-  ContactCoefficients mixed_coefficients(const PairOverride&, bool) const { return {}; }
   void pair_table(std::string_view key, std::vector<LatticeSettings::ValidationResult::Change>& changes, std::string_view note) {
     std::string text;  // appended piece by piece (g++ 12 -Wrestrict, as above)
     for (const auto& c : changes)
@@ -201,11 +211,6 @@ class KeyWriter {
       keys(element, t);
     }
   }
-  double peek_number(std::string_view, const double& x, double) const { return x; }
-  bool peek_boolean(std::string_view, const bool& x, bool) const { return x; }
-  void describe_next(std::optional<std::string>, std::optional<std::string> = std::nullopt) {}
-  template <class F>
-  void rule(F&&) {}
   template <class F>
   void comment(F&& text) {
     w_.comment(text());
@@ -221,9 +226,8 @@ class KeyWriter {
 };
 
 // The field one real key names (the key table's row of that name): what lattice_number finds.
-class KeyFinder {
+class KeyFinder : public NotReading {
  public:
-  static constexpr bool reading = false;
   explicit KeyFinder(std::string_view key) : key_(key) {}
   double* plain = nullptr;
   std::optional<double>* optional = nullptr;
@@ -245,17 +249,11 @@ class KeyFinder {
   void string(std::string_view, std::string&, std::string_view, bool = false) {}
   void label(std::string_view, std::string&) {}
   bool label_pair(std::string_view, std::string&, std::string&) { return true; }
-  ContactCoefficients mixed_coefficients(const PairOverride&, bool) const { return {}; }
   template <class Changes>
   void pair_table(std::string_view, Changes&, std::string_view) {}
   void domain(std::string_view, std::vector<LatticeSettings::DomainRange>&, std::vector<LatticeSettings::DomainValues>&) {}
   template <class T, class Keys>
   void tables(std::string_view, std::vector<T>&, Keys, std::string_view) {}
-  double peek_number(std::string_view, const double& x, double) const { return x; }
-  bool peek_boolean(std::string_view, const bool& x, bool) const { return x; }
-  void describe_next(std::optional<std::string>, std::optional<std::string> = std::nullopt) {}
-  template <class F>
-  void rule(F&&) {}
   template <class F>
   void comment(F&&) {}
 

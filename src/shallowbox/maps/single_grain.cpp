@@ -8,6 +8,15 @@
 
 namespace shallowbox::maps {
 
+int maps_species(const Scene& scene, const std::string& name, const std::string& what) {
+  if (!scene.box.has_plates()) throw InputError("box.kind = \"periodic_3d\": the maps tier needs the plates of a shallow box");
+  if (const int i = scene.species_index(name); i >= 0) return i;
+  if (const int i = name == "heavy" ? scene.heavy_species() : name == "light" ? scene.light_species() : -1; i >= 0) return i;
+  std::string names;
+  for (const auto& s : scene.species) names += (names.empty() ? "" : ", ") + s.name;
+  throw InputError(what + " " + name + ": expected a species of the scene (" + names + ") or a role (heavy, light)");
+}
+
 SingleGrainModel single_grain_model(const Scene& scene, int species, bool gravity) {
   SingleGrainModel m;
   m.waveform = scene.drive.waveform;

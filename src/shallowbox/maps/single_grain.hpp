@@ -35,6 +35,11 @@ struct SingleGrainModel {
 
 // The model for species `species` of a scene; `gravity` false drops gravity whatever the
 // scene says (the paper's zero-gravity approximation).
+// The species a maps computation is asked for: a name of the scene, or a role ("heavy",
+// "light") standing for the species that has it.  InputError naming `what` (e.g. "--species")
+// and the scene's species, or for a fully periodic box (no plates).
+int maps_species(const Scene& scene, const std::string& name, const std::string& what = "species");
+
 SingleGrainModel single_grain_model(const Scene& scene, int species, bool gravity);
 
 // A scene key the maps tier can vary (continuation, scans), with its current value.
