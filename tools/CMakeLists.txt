@@ -8,6 +8,7 @@ add_executable(shallowbox
   commands/scan.cpp
   commands/simulate.cpp
   commands/picture.cpp
+  commands/plot.cpp
   commands/analyze.cpp
   commands/lattice.cpp
   commands/ladder.cpp
@@ -26,7 +27,7 @@ target_link_libraries(shallowbox PRIVATE shallowbox::core shallowbox::maps shall
 target_compile_definitions(shallowbox PRIVATE SHALLOWBOX_VERSION="${PROJECT_VERSION}")
 # The plotting scripts the commands run (Debian's python3-matplotlib) travel with the
 # executable: copied beside it in the build tree, installed to share/shallowbox/plots.
-set(shallowbox_plot_scripts analysis_plots.py sweep_plots.py)
+set(shallowbox_plot_scripts shallowbox_plots.py)
 foreach(script IN LISTS shallowbox_plot_scripts)
   configure_file(plots/${script} ${CMAKE_CURRENT_BINARY_DIR}/plots/${script} COPYONLY)
   install(FILES plots/${script} DESTINATION share/shallowbox/plots)

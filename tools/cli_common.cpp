@@ -1,10 +1,12 @@
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include "cli_common.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 namespace shallowbox::cli {
@@ -53,9 +55,11 @@ std::filesystem::path plot_script(const std::string& name) {
   return {};
 }
 
-bool run_plot_script(const std::string& name, const std::vector<std::string>& args) {
-  const std::filesystem::path script = plot_script(name);
-  if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) return false;
+ScriptResult run_plot_script_output(const std::string& name, const std::vector<std::string>& args) {
+  namespace fs = std::filesystem;
+  ScriptResult r;
+  const fs::path script = plot_script(name);
+  if (script.empty() || !fs::exists("/usr/bin/python3")) return r;
   auto quoted = [](const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -63,7 +67,30 @@ bool run_plot_script(const std::string& name, const std::vector<std::string>& ar
   };
   std::string command = "/usr/bin/python3 " + quoted(script.string());
   for (const auto& a : args) command += " " + quoted(a);
-  return std::system((command + " > /dev/null 2>&1").c_str()) == 0;
+  // The script's two streams go to temporary files, read back and removed.
+  std::error_code ec;
+  const fs::path tmp = fs::temp_directory_path(ec) / ("shallowbox_plot_" + std::to_string(::getpid()));
+  const std::string out = tmp.string() + ".out", err = tmp.string() + ".err";
+  const int status = std::system((command + " > " + quoted(out) + " 2> " + quoted(err)).c_str());
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  auto slurp = [](const std::string& path) {
+    std::string text;
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+      char buffer[4096];
+      for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+      std::fclose(f);
+    }
+    return text;
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  fs::remove(out, ec);
+  fs::remove(err, ec);
+  return r;
+}
+
+bool run_plot_script(const std::string& name, const std::vector<std::string>& args) {
+  return run_plot_script_output(name, args).status == 0;
 }
 
 void check_output_file(const std::filesystem::path& path, const std::string& extension, bool force) {

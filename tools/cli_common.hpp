@@ -70,6 +70,12 @@ std::filesystem::path plot_script(const std::string& name);
 // Runs /usr/bin/python3 SCRIPT ARGS... quietly; true on success.  false (nothing drawn) when
 // there is no Debian python3 or no script.
 bool run_plot_script(const std::string& name, const std::vector<std::string>& args);
+// The same, keeping what the script printed: status -1 when there is no python3 or no script.
+struct ScriptResult {
+  int status = -1;
+  std::string out, err;
+};
+ScriptResult run_plot_script_output(const std::string& name, const std::vector<std::string>& args);
 
 // Each command registers itself with a callback that returns the exit status.
 using CommandRunner = std::function<int()>;
@@ -88,5 +94,6 @@ void register_calibrate(CLI::App& app, CommandRunner& run);
 void register_predict(CLI::App& app, CommandRunner& run);
 void register_validate(CLI::App& app, CommandRunner& run);
 void register_sweep(CLI::App& app, CommandRunner& run);
+void register_plot(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -21,7 +21,7 @@ done
 # Representative runs: NAME RUN_DIR (a window of 2000 T after the transient, the last snapshot).
 while read -r name dir; do
   [ -f "$dir/analysis.json" ] || continue
-  $py tools/plots/run_window.py "$dir" 20000 22000 "docs/figures/regime_window_$name.png"
+  "$sb" plot "$dir" --window 20000:22000 --out "docs/figures/regime_window_$name.png" > /dev/null
   last=$(ls "$dir"/snapshots/snapshot_*.h5 | tail -1)
   "$sb" picture "$last" --out "docs/figures/regime_top_$name.svg" > /dev/null
   echo "$name: docs/figures/regime_window_$name.png, regime_top_$name.svg"

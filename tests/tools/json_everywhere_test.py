@@ -34,6 +34,7 @@ commands = [
     ["ladder", s2, "--json"],
     ["calibrate", s2, "--against", W("lattice"), "--skip", "0", "--free", "expansion=0.2:0.8", "--evaluations", "4",
      "--replicates", "1", "--out", W("cal"), "--json"],
+    ["plot", W("scan.csv"), "--format", "svg", "--json"],
     ["validate", W("cal/scene.toml"), "--against", W("lattice"), "--skip", "0", "--replicates", "1", "--json"],
 ]
 

@@ -79,7 +79,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       out["plots"] = nullptr;
       if (!a->no_plots) {
         write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
-        if (run_plot_script("analysis_plots.py", {dir.string()})) out["plots"] = {"timeseries.png", "spectrum.png"};
+        if (run_plot_script("shallowbox_plots.py", {"run", dir.string(), "--format", "png"})) out["plots"] = {"timeseries.png", "spectrum.png"};
         else out["plots_note"] = "figures not drawn (needs /usr/bin/python3 with python3-matplotlib and python3-h5py)";
       }
       write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");

@@ -368,7 +368,7 @@ int run_sweep(const Args& a) {
                         "PSD(delta) peak). Each run's directory holds its observables.h5 and analysis.json."}};
   write_file_atomically(dir / "sweep.json", meta.dump(2) + "\n");
   std::vector<std::string> written = {"sweep.csv", "sweep.json"};
-  if (!a.no_plot && run_plot_script("sweep_plots.py", {dir.string()})) written.push_back("sweep.png");
+  if (!a.no_plot && run_plot_script("shallowbox_plots.py", {"sweep", dir.string(), "--format", "png"})) written.push_back("sweep.png");
   std::string list;
   for (const auto& w : written) list += (list.empty() ? "" : ", ") + (dir / w).string();
   if (a.json) {
