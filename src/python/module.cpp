@@ -305,7 +305,13 @@ PYBIND11_MODULE(_shallowbox, m) {
   m.def(
       "continue_branch",
       [](const PyScene& s, const std::string& param, double start, double to, const std::string& species, bool gravity,
-         int period, std::vector<std::string> sequences, bool switch_branches) {
+         int period, std::vector<std::string> sequences, bool switch_branches, const std::string& direction) {
+        static const std::map<std::string, maps::Direction> directions = {{"toward", maps::Direction::toward_to},
+                                                                           {"up", maps::Direction::up},
+                                                                           {"down", maps::Direction::down},
+                                                                           {"both", maps::Direction::both}};
+        if (!directions.count(direction))
+          throw InputError("direction = " + direction + ": expected one of toward, up, down, both");
         const Scene scene = parse_scene(to_toml(s.scene), s.source, {param + "=" + detail::shortest_number(start)});
         const int sp = species_index(scene, species);
         const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, gravity && scene.drive.gravity);
@@ -316,6 +322,7 @@ PYBIND11_MODULE(_shallowbox, m) {
         request.sequences = std::move(sequences);
         request.to = to;
         request.switch_branches = switch_branches;
+        request.direction = directions.at(direction);
         const maps::ContinuationOptions options = maps::continuation_options(scene);
         maps::Diagram d;
         {
@@ -328,8 +335,9 @@ PYBIND11_MODULE(_shallowbox, m) {
       },
       py::arg("scene"), py::arg("param"), py::arg("start"), py::arg("to"), py::arg("species") = "heavy",
       py::arg("gravity") = true, py::arg("period") = 1, py::arg("sequences") = std::vector<std::string>{},
-      py::arg("switch_branches") = false,
-      "Every orbit of the period at param = start continued to `to` (as `shallowbox continue`): one dict per branch "
+      py::arg("switch_branches") = false, py::arg("direction") = "toward",
+      "Every orbit of the period at param = start continued to `to` (as `shallowbox continue`; direction: the first "
+      "step toward `to`, up, down or both, each branch stopping where param leaves [start, to]): one dict per branch "
       "with numpy arrays per point (param, bottom_impact_phase [rad], bottom_impact_velocity [sigma omega], "
       "vertical_energy [m_L (sigma omega)^2], multipliers, transverse_moduli, stable, special) and its special "
       "points. Steps and length from the scene's [maps] (max_points, initial_step, min_step, max_step).");

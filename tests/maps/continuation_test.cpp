@@ -128,7 +128,7 @@ TEST(Continuation, FlipIsLocatedAndBranchSwitchingFindsThePeriodTwoOrbit) {
   ASSERT_NE(flip, nullptr) << b.stop_reason;
   const auto& m = flip->orbit.vertical.multipliers;
   EXPECT_LT(std::min(std::abs(m[0] + 1.0), std::abs(m[1] + 1.0)), 1e-6);
-  const auto doubled = switch_at_flip(s.model, A, *flip, 0.05);
+  const auto doubled = switch_at_flip(s.model, A, *flip, 0.0082, 0.05);
   ASSERT_TRUE(doubled.has_value());
   EXPECT_EQ(doubled->sequence, "bb");
   EXPECT_EQ(doubled->period, 2);
@@ -171,17 +171,20 @@ TEST(Continuation, SwitchingAtABranchPointFollowsAnotherBranch) {
   ASSERT_NE(bp, nullptr) << b.stop_reason;
   const auto& m = bp->orbit.vertical.multipliers;
   EXPECT_LT(std::min(std::abs(m[0] - 1.0), std::abs(m[1] - 1.0)), 1e-6);
-  const auto other = switch_at_branch_point(s.model, A, *bp, 0.4);
-  ASSERT_TRUE(other.has_value());
-  ASSERT_GT(other->points.size(), 2u);
-  // The second branch leaves the first: at the same amplitude its orbit differs.
-  const BranchPoint& q = other->points[other->points.size() / 2];
-  double closest = HUGE_VAL;
-  for (const auto& p : b.points)
-    if (std::abs(p.param - q.param) < 1e-3)
-      closest = std::min(closest, std::abs(p.orbit.impacts[0].velocity - q.orbit.impacts[0].velocity) +
-                                      std::abs(wrap_phase(p.orbit.impacts[0].time - q.orbit.impacts[0].time)));
-  EXPECT_GT(closest, 1e-4);
+  // Both ways from the branch point along the second branch, inside the window [A0, 0.4].
+  const auto others = switch_at_branch_point(s.model, A, *bp, A.get(s.model), 0.4);
+  ASSERT_FALSE(others.empty());
+  for (const Branch& other : others) {
+    ASSERT_GT(other.points.size(), 2u);
+    // The second branch leaves the first: at the same amplitude its orbit differs.
+    const BranchPoint& q = other.points[other.points.size() / 2];
+    double closest = HUGE_VAL;
+    for (const auto& p : b.points)
+      if (std::abs(p.param - q.param) < 1e-3)
+        closest = std::min(closest, std::abs(p.orbit.impacts[0].velocity - q.orbit.impacts[0].velocity) +
+                                        std::abs(wrap_phase(p.orbit.impacts[0].time - q.orbit.impacts[0].time)));
+    EXPECT_GT(closest, 1e-4);
+  }
 }
 
 TEST(Continuation, TwoParameterFlipCurveKeepsAMultiplierAtMinusOne) {
@@ -303,4 +306,82 @@ TEST(Continuation, TheScenesMapsSectionSetsTheStepsAndTheLength) {
   const Branch free = continue_orbit(model, height, orbits[0], 1.3, defaults);
   ASSERT_GT(free.points.size(), 12u);
   EXPECT_LT(std::abs(limited.points.back().param - 1.78), std::abs(free.points[11].param - 1.78));
+}
+
+// --switch-branches at every flip met: in the biparabolic S2 the heavy grain's bottom-lid orbit
+// loses stability at a flip near L_z = 1.398 and regains it at a second near 1.344.  The
+// period-doubled orbit born at the first exists below it (supercritical, with a steep start: it
+// is 0.1 rad away 3e-4 below the flip), and the second flip's doubled orbit is the same branch
+// seen from its other end: the diagram holds it once.
+TEST(Continuation, SwitchingFindsThePeriodDoubledBranchAtEveryFlipAndKeepsEachBranchOnce) {
+  const S2Heavy s = s2("biparabolic", true);
+  SingleGrainModel model = s.model;
+  const ModelParameter height("box.height", s.scene, s.heavy);
+  height.set(model, 1.5);
+  DiagramRequest r;
+  r.to = 1.3;
+  r.sequences = {"bt"};
+  r.switch_branches = true;
+  const Diagram d = bifurcation_diagram(model, height, r, continuation_options(s.scene));
+  std::vector<const SpecialPoint*> flips;
+  for (const auto& b : d.branches)
+    if (b.period == 1)
+      for (const auto& sp : b.special_points)
+        if (sp.type == SpecialPointType::flip) flips.push_back(&sp);
+  ASSERT_EQ(flips.size(), 2u);
+  // Of the period-2 branches (others are born further on, at branch points of this one), one
+  // starts at a flip.
+  const Branch* doubled = nullptr;
+  for (const auto& b : d.branches)
+    if (b.period == 2 && (std::abs(b.points.front().param - flips[0]->param) < 1e-3 ||
+                          std::abs(b.points.front().param - flips[1]->param) < 1e-3)) {
+      EXPECT_EQ(doubled, nullptr) << "a second period-2 branch from a flip: the bubble twice";
+      doubled = &b;
+    }
+  ASSERT_NE(doubled, nullptr);
+  // It starts at the first flip and is stable next to it (the flip is supercritical) ...
+  EXPECT_NEAR(doubled->points.front().param, flips[0]->param, 1e-3);
+  EXPECT_LT(doubled->points.front().param, flips[0]->param);
+  EXPECT_TRUE(doubled->points.front().orbit.stable());
+  // ... and spans the second flip's parameter value.
+  double lowest = HUGE_VAL;
+  for (const auto& p : doubled->points) lowest = std::min(lowest, p.param);
+  EXPECT_LT(lowest, flips[1]->param);
+  // The period-1 branches are the orbits found at the start, each once (switching adds none).
+  std::size_t period_one = 0;
+  for (const auto& b : d.branches) period_one += b.period == 1 ? 1 : 0;
+  EXPECT_EQ(period_one, find_periodic_orbits(model, 1, continuation_options(s.scene).orbit, {"bt"}).size());
+}
+
+// A restart from a fold: Newton at the fold's parameter is singular there, the bordered
+// corrector is not; continued both ways, the two halves of the branch leave the fold, one
+// stable and one not, on the same side of it.
+TEST(Continuation, ARestartAtAFoldContinuesBothHalves) {
+  const S2Heavy s = s2("sine", false);
+  const ModelParameter A("drive.amplitude", s.scene, s.heavy);
+  const auto orbits = find_periodic_orbits(s.model, 1, {}, {"bt"});
+  const Branch b = continue_orbit(s.model, A, orbits[0], 0.004);
+  const SpecialPoint* fold = first_of(b, SpecialPointType::fold);
+  ASSERT_NE(fold, nullptr);
+  SingleGrainModel at = s.model;
+  A.set(at, fold->param);
+  const ImpactPoint guess{fold->orbit.bottom_impact_phase(), fold->orbit.impacts[0].velocity, Plate::bottom};
+  const auto restart = special_point_at(at, A, "bt", 1, guess, SpecialPointType::fold);
+  ASSERT_TRUE(restart.has_value());
+  EXPECT_NEAR(restart->param, fold->param, 1e-12);
+  DiagramRequest r;
+  r.to = 0.03;
+  r.restart = restart;
+  r.direction = Direction::both;
+  const Diagram d = bifurcation_diagram(at, A, r);
+  ASSERT_EQ(d.branches.size(), 2u);
+  int stable_halves = 0;
+  for (const auto& half : d.branches) {
+    ASSERT_GT(half.points.size(), 3u);
+    EXPECT_GT(half.points.back().param, fold->param);  // both go up in A from the fold
+    EXPECT_NEAR(half.points.back().param, 0.03, 1e-12);
+    stable_halves += half.points[half.points.size() / 2].orbit.stable() ? 1 : 0;
+    EXPECT_TRUE(half.special_points.empty()) << "the fold itself is not met again";
+  }
+  EXPECT_EQ(stable_halves, 1);
 }

@@ -121,6 +121,18 @@ def test_a_branch_is_steered_by_the_scenes_maps_section():
     assert all(len(b["param"]) == 7 and b["stop_reason"] == "max_points reached" for b in branches)
 
 
+def test_a_branch_direction_is_the_commands(tmp_path):
+    out = tmp_path / "both.csv"
+    cli("continue", S2, "--species", "heavy", "--param", "box.height=1.78:1.6", "--direction", "both", "--out", str(out))
+    rows = read_csv(out)
+    branches = sb.continue_branch(sb.Scene.load(S2), "box.height", 1.78, 1.6, direction="both")
+    # Up from 1.78 leaves the window at once: only the downward branches are kept, as in the CLI.
+    assert branches and sum(len(b["param"]) for b in branches) == len(rows)
+    assert all(1.6 - 1e-12 <= float(r["box.height"]) <= 1.78 + 1e-12 for r in rows)
+    with pytest.raises(sb.InputError, match="direction = sideways: expected one of toward, up, down, both"):
+        sb.continue_branch(sb.Scene.load(S2), "box.height", 1.6, 1.78, direction="sideways")
+
+
 def test_a_scan_is_the_commands(tmp_path):
     out = tmp_path / "scan.csv"
     cli("scan", S2, "--species", "heavy", "--param", "drive.amplitude=0.03:0.09:7", "--param",

@@ -223,6 +223,50 @@ shallowbox_cli_test(continue_labels_special_points_and_stable_stretches 0
 shallowbox_cli_test(continue_json_has_every_branch_point_with_its_stability 0
   ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude --from 0.062 --to 0.004 --json
   STDOUT "\"branch_points\": \\[.*\"stable\": true.*\"stable_segments\": \\[.*\"special_points\": \\[.*\"label\": \"flip1\".*\"label\": \"fold1\"")
+# Restart from a labelled point of an earlier CSV (continue_json_reports_the_fold's sine fold):
+# both halves by default, or one with --direction; the scene must be the one it was computed in,
+# the label one of the file's, the window must hold the point.
+set(fold_csv ${CMAKE_CURRENT_BINARY_DIR}/branch.csv)
+set(fold_scene ${CMAKE_CURRENT_BINARY_DIR}/branch.scene.toml)
+shallowbox_cli_test(continue_restarts_from_a_labelled_fold_both_ways 0
+  ARGS continue ${fold_scene} --species heavy --no-gravity --from-point ${fold_csv}:fold1 --param drive.amplitude --to 0.03
+  STDOUT "restart from .*branch.csv:fold1 \\(bt, drive.amplitude = 0.00767732783[0-9]*\\), both ways\nbranch 0 \\(bt, period 1\\): [0-9]+ points; reached the end of the range\n  unstable drive.amplitude from 0.00767732783[0-9]* to 0.03\nbranch 1 \\(bt, period 1\\): [0-9]+ points; reached the end of the range\n.*  stable   drive.amplitude from 0.0076773[0-9]* to 0.03\n$")
+shallowbox_cli_test(continue_restart_direction_picks_one_half 0
+  ARGS continue ${fold_scene} --species heavy --no-gravity --from-point ${fold_csv}:fold1 --param drive.amplitude --to 0.03
+       --direction down --json
+  STDOUT "\"branches\": \\[\n    {\n.*\"stop_reason\": \"reached the end of the range\"\n    }\n  \\],.*\"direction\": \"down\",.*\"restart\": {\n.*\"label\": \"fold1\"")
+shallowbox_cli_test(continue_restart_in_another_parameter 0
+  ARGS continue ${fold_scene} --species heavy --no-gravity --from-point ${fold_csv}:fold1
+       --param species.heavy.restitution=0.9:0.99
+  STDOUT "restart from .*fold1.*\nbranch 0 \\(bt, period 1\\).*species.heavy.restitution from 0.94 to 0.99")
+shallowbox_cli_test(continue_restart_unknown_label_exits_2 2 NO_STDOUT
+  ARGS continue ${fold_scene} --species heavy --no-gravity --from-point ${fold_csv}:fold7 --param drive.amplitude --to 0.03
+  STDERR "--from-point .*branch.csv:fold7: no point labelled fold7 in .*branch.csv; its labels: fold1")
+shallowbox_cli_test(continue_restart_in_another_scene_exits_2 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --from-point ${fold_csv}:fold1 --param drive.amplitude --to 0.03
+  STDERR "is not an orbit of .*S2_A0.062.toml for species heavy; give the scene it was computed in, .*branch.scene.toml")
+shallowbox_cli_test(continue_restart_window_must_hold_the_point 2 NO_STDOUT
+  ARGS continue ${fold_scene} --species heavy --no-gravity --from-point ${fold_csv}:fold1 --param drive.amplitude=0.02:0.03
+  STDERR "the window \\[0.02, 0.03\\] does not hold the point fold1, at drive.amplitude = 0.00767")
+shallowbox_cli_test(continue_restart_needs_file_and_label 2 NO_STDOUT
+  ARGS continue ${fold_scene} --species heavy --from-point ${fold_csv} --param drive.amplitude --to 0.03
+  STDERR "expected FILE:LABEL, e.g. branch.csv:fold1")
+shallowbox_cli_test(continue_restart_from_a_file_that_is_not_continues 2 NO_STDOUT
+  ARGS continue ${fold_scene} --species heavy --from-point ${m}/S1.toml:fold1 --param drive.amplitude --to 0.03
+  STDERR "S1.toml is not a CSV of shallowbox continue")
+shallowbox_cli_test(continue_bad_direction_exits_2 2 NO_STDOUT
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0.062:0.004 --direction sideways
+  STDERR "--direction: sideways not in")
+set_tests_properties(cli.continue_restarts_from_a_labelled_fold_both_ways cli.continue_restart_direction_picks_one_half
+  cli.continue_restart_in_another_parameter cli.continue_restart_unknown_label_exits_2
+  cli.continue_restart_in_another_scene_exits_2 cli.continue_restart_window_must_hold_the_point
+  cli.continue_restart_needs_file_and_label cli.continue_restart_from_a_file_that_is_not_continues
+  PROPERTIES DEPENDS cli.continue_json_reports_the_fold)
+# --switch-branches at every flip: the biparabolic S2's period-doubling between L_z 1.398 and
+# 1.344 is one period-2 branch, stable next to the first flip, found once.
+shallowbox_cli_test(continue_switches_at_every_flip 0
+  ARGS continue ${m}/S2_A0.062.toml --species heavy --param box.height=1.5:1.3 --sequence bt --switch-branches
+  STDOUT "flip1 +flip +box.height = 1.398.*flip2 +flip +box.height = 1.3438.*branch [0-9] \\(btbt, period 2\\): [0-9]+ points.*\n  stable   box.height from 1.398[0-9]* to 1.397")
 shallowbox_cli_test(analyze_console_names_no_peak_that_is_not_significant 0 ARGS analyze ${sim}/lattice --no-plots --surrogates 10
   STDOUT "19000 periods analysed after the first 1000 \\(the start-up transient\\), [1-9][0-9]* bursts
   mean period [0-9.]+ T, CV 0\\.[0-9][0-9]?[0-9]?[0-9]?, .*no significant PSD peak of E_Hh \\(the highest, at [0-9.]+ T, has p 0\\.[0-9]+ against 10 AR\\(1\\) surrogates\\).*written: .*analysis.json, .*spectrum.csv")

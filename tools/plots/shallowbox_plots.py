@@ -179,11 +179,29 @@ def bifurcation(path, base, formats, labels, y_name):
         specials += [(number(r[param]), number(r[ycol]), r["special"], r.get("label", ""), colour)
                      for r in rs if r["special"]]
     kinds_seen = []
+    # Points that coincide or nearly (a fold that is also a border collision, the same flip on the period-n
+    # branch and its doubled one) get one annotation: "fold2, flip3".
+    span_x = max(1e-300, np.ptp([p[0] for p in specials])) if specials else 1.0
+    span_y = max(1e-300, np.ptp([p[1] for p in specials])) if specials else 1.0
+    groups = []
     for x, y, kind, name, colour in specials:
         ax.plot([x], [y], SPECIAL_MARKERS.get(kind, "*"), color=colour, mec="k", ms=7, zorder=5)
-        ax.annotate(name or kind, (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8)
         if kind not in kinds_seen:
             kinds_seen.append(kind)
+        for g in groups:
+            if abs(g[0] - x) < 0.015 * span_x and abs(g[1] - y) < 0.015 * span_y:
+                g[2].append(name or kind)
+                break
+        else:
+            groups.append((x, y, [name or kind]))
+    # Neighbouring groups' labels are stacked, not drawn over each other.
+    placed = []
+    for x, y, names in sorted(groups, key=lambda g: (g[1], g[0])):
+        near = [dy for (px, py, dy) in placed if abs(px - x) < 0.08 * span_x and abs(py - y) < 0.08 * span_y]
+        dy = max(near) + 11 if near else 5
+        placed.append((x, y, dy))
+        ax.annotate(", ".join(names), (x, y), textcoords="offset points", xytext=(5, dy), fontsize=8,
+                    arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.5"} if dy > 5 else None)
     ax.set_xlabel(label(param, labels))
     ax.set_ylabel(label(ycol, labels))
     handles, names = ax.get_legend_handles_labels()
@@ -192,7 +210,8 @@ def bifurcation(path, base, formats, labels, y_name):
     for kind in kinds_seen:
         handles.append(Line2D([], [], ls="", marker=SPECIAL_MARKERS.get(kind, "*"), color="0.6", mec="k"))
         names.append(kind.replace("_", " "))
-    ax.legend(handles, names, loc="best", frameon=False)
+    # Beside the axes: a diagram with many branches has no empty corner.
+    ax.legend(handles, names, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
     ax.set_title(os.path.basename(path))
     save(fig, base, formats)
 

@@ -226,6 +226,13 @@ bool sign_change(double a, double b) { return std::isfinite(a) && std::isfinite(
 
 Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param, const PeriodicOrbit& start, double to,
                       const ContinuationOptions& options) {
+  const double p0 = param.get(model);
+  return continue_orbit(model, param, start, BranchWindow{std::min(p0, to), std::max(p0, to), to >= p0 ? 1.0 : -1.0},
+                        options);
+}
+
+Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param, const PeriodicOrbit& start,
+                      const BranchWindow& window, const ContinuationOptions& options) {
   Branch branch;
   branch.sequence = start.sequence;
   branch.period = start.period;
@@ -290,10 +297,10 @@ Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param
     }
     const CurveStep& a = *prev;
     const Tests& ta = *prev_tests;
-    // Leaving the range [p0, to] at either end (the branch may turn at a fold and come
-    // back): finish exactly at that end and stop.
-    const double lo = std::max(std::min(p0, to), param.range().first);
-    const double hi = std::min(std::max(p0, to), param.range().second);
+    // Leaving the window at either end (the branch may turn at a fold and come back): finish
+    // exactly at that end and stop.
+    const double lo = std::max(window.lo, param.range().first);
+    const double hi = std::min(window.hi, param.range().second);
     const double end_value = s.y(2) > hi ? hi : lo;
     const bool passed = (s.y(2) > hi || s.y(2) < lo) && a.y(2) != s.y(2);
     // Smooth bifurcations, in the order they occur along the step.
@@ -340,6 +347,8 @@ Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param
       graze = locate(a, s, [&](const CurveStep& c) { return orbit_of(c).status == OrbitStatus::converged ? -1.0 : 1.0; });
     }
     for (const Found& f : found) {
+      // A bifurcation at the start itself (a restart from a fold or flip) is the start, not one met.
+      if (f.at.arclength <= 1e3 * options.location_tolerance) continue;
       if (graze && f.at.arclength > graze->arclength) break;
       if (passed && (f.at.y(2) - end_value) * (a.y(2) - end_value) < 0.0) break;
       add_special(f.type, f.at, orbit_of(f.at));
@@ -376,25 +385,27 @@ Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param
     return true;
   };
   std::string reason;
-  continue_curve(engine, y0, to >= p0 ? 1.0 : -1.0, accept, options, reason);
+  continue_curve(engine, y0, window.direction, accept, options, reason);
   if (!done) branch.stop_reason = reason;
   return branch;
 }
 
 std::optional<Branch> switch_at_flip(const SingleGrainModel& model, const ModelParameter& param, const SpecialPoint& flip,
-                                     double to, const ContinuationOptions& options) {
+                                     double lo, double hi, const ContinuationOptions& options) {
   const PeriodicOrbit& o = flip.orbit;
   if (o.impacts.empty()) return std::nullopt;
   int k = std::abs(o.vertical.multipliers[0] + 1.0) < std::abs(o.vertical.multipliers[1] + 1.0) ? 0 : 1;
   const Eigen::Vector2d e = o.vertical.eigenvectors.col(k).real().normalized();
   const std::string doubled = o.sequence + o.sequence;
-  for (double side : {1.0, -1.0})
-    for (double dp : {1e-4, 1e-3}) {
+  // The doubled orbit exists on one side of the flip: try both, and continue it away from the
+  // flip (towards the flip it only merges into the period-n orbit, doubled).
+  for (double dp : {1e-5, 1e-4, 1e-3})
+    for (double side : {1.0, -1.0}) {
       SingleGrainModel m = model;
       const double p = flip.param + side * dp * std::max(1e-2, std::abs(flip.param));
-      if (!param.allowed(p)) continue;
+      if (!param.allowed(p) || p < lo || p > hi) continue;
       param.set(m, p);
-      for (double eps : {1e-3, 3e-3, 1e-2, 3e-2})
+      for (double eps : {1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1})
         for (double sign : {1.0, -1.0}) {
           const ImpactPoint guess{o.impacts[0].time + sign * eps * e(0), o.impacts[0].velocity + sign * eps * e(1),
                                   Plate::bottom};
@@ -404,20 +415,22 @@ std::optional<Branch> switch_at_flip(const SingleGrainModel& model, const ModelP
           const ImpactPoint& half = d.impacts[o.sequence.size()];
           if (std::abs(wrap_phase(half.time - d.impacts[0].time)) < 1e-6 && std::abs(half.velocity - d.impacts[0].velocity) < 1e-6)
             continue;
-          return continue_orbit(m, param, d, to, options);
+          return continue_orbit(m, param, d, BranchWindow{lo, hi, side}, options);
         }
     }
   return std::nullopt;
 }
 
-std::optional<Branch> switch_at_branch_point(const SingleGrainModel& model, const ModelParameter& param,
-                                             const SpecialPoint& bp, double to, const ContinuationOptions& options) {
-  if (bp.orbit.impacts.empty()) return std::nullopt;
+std::vector<Branch> switch_at_branch_point(const SingleGrainModel& model, const ModelParameter& param,
+                                           const SpecialPoint& bp, double lo, double hi,
+                                           const ContinuationOptions& options) {
+  std::vector<Branch> out;
+  if (bp.orbit.impacts.empty()) return out;
   OrbitProblem pb{model, &param, bp.orbit.sequence, bp.orbit.period, options};
   const CurveEngine engine = pb.engine();
   const VectorXd y = Eigen::Vector3d(bp.orbit.impacts[0].time, bp.orbit.impacts[0].velocity, bp.param);
   const auto J = jacobian_of(engine, y);
-  if (!J) return std::nullopt;
+  if (!J) return out;
   Eigen::JacobiSVD<MatrixXd> svd(*J, Eigen::ComputeFullV);
   // The null space is spanned by V's last two columns; take the direction orthogonal to
   // the branch we came along.
@@ -425,19 +438,44 @@ std::optional<Branch> switch_at_branch_point(const SingleGrainModel& model, cons
   const VectorXd d2 = svd.matrixV().col(2);
   if (std::abs(d2.dot(bp.tangent)) < std::abs(d.dot(bp.tangent))) d = d2;
   d -= d.dot(bp.tangent) * bp.tangent;
-  if (d.norm() < 1e-12) return std::nullopt;
+  if (d.norm() < 1e-12) return out;
   d.normalize();
-  if ((to - bp.param) * d(2) < 0.0) d = -d;
-  for (double h : {1e-3, 3e-3, 1e-2}) {
-    const auto y1 = correct(engine, y + h * d, d, options);
-    if (!y1) continue;
-    SingleGrainModel m = model;
-    param.set(m, (*y1)(2));
-    PeriodicOrbit start = pb.orbit(*y1);
-    if (start.status != OrbitStatus::converged) continue;
-    return continue_orbit(m, param, start, to, options);
-  }
-  return std::nullopt;
+  for (double way : {1.0, -1.0})
+    for (double h : {1e-3, 3e-3, 1e-2}) {
+      const VectorXd dir = way * d;
+      const auto y1 = correct(engine, y + h * dir, dir, options);
+      if (!y1 || (*y1)(2) < lo || (*y1)(2) > hi) continue;
+      SingleGrainModel m = model;
+      param.set(m, (*y1)(2));
+      PeriodicOrbit start = pb.orbit(*y1);
+      if (start.status != OrbitStatus::converged) continue;
+      // Away from the branch point: the parameter moves as the direction does (or, where the
+      // second branch is vertical in the parameter, either way).
+      out.push_back(continue_orbit(m, param, start, BranchWindow{lo, hi, dir(2) >= 0.0 ? 1.0 : -1.0}, options));
+      break;
+    }
+  return out;
+}
+
+std::optional<SpecialPoint> special_point_at(const SingleGrainModel& model, const ModelParameter& param,
+                                             const std::string& sequence, int period, const ImpactPoint& guess,
+                                             SpecialPointType type, const ContinuationOptions& options) {
+  OrbitProblem pb{model, &param, sequence, period, options};
+  const CurveEngine engine = pb.engine();
+  const double p = param.get(model);
+  const VectorXd y0 = Eigen::Vector3d(guess.time, guess.velocity, p);
+  const auto J0 = jacobian_of(engine, y0);
+  if (!J0) return std::nullopt;
+  const VectorXd t0 = tangent_of(*J0, Eigen::Vector3d(0.0, 0.0, 1.0));
+  const auto y = correct(engine, y0, t0, options);
+  if (!y || std::abs((*y)(2) - p) > 1e-8 * std::max(1.0, std::abs(p))) return std::nullopt;
+  SpecialPoint s;
+  s.type = type;
+  s.param = (*y)(2);
+  s.orbit = pb.orbit(*y);
+  if (s.orbit.status != OrbitStatus::converged) return std::nullopt;
+  if (const auto J = jacobian_of(engine, *y)) s.tangent = tangent_of(*J, t0);
+  return s;
 }
 
 Curve continue_special_point(const SingleGrainModel& model, const ModelParameter& param, const ModelParameter& param2,
@@ -513,37 +551,133 @@ bool on_branch(const Branch& b, double p, const PeriodicOrbit& o) {
 }
 }  // namespace
 
+std::string to_string(Direction d) {
+  switch (d) {
+    case Direction::toward_to: return "toward_to";
+    case Direction::up: return "up";
+    case Direction::down: return "down";
+    case Direction::both: return "both";
+  }
+  return "?";
+}
+
+namespace {
+
+// Whether `b` is (a stretch of) `known`: same sequence and period, and each of b's points lies on
+// known's polyline in (t0, v0) at its parameter value, up to a tolerance that allows for the
+// polyline's chords.  An orbit of period 2n and the same orbit started at its second bottom
+// impact are one orbit: every bottom impact of b's point is tried.
+bool same_branch(const Branch& b, const Branch& known) {
+  if (b.sequence.size() != known.sequence.size() || b.period != known.period || b.points.empty() || known.points.size() < 2)
+    return false;
+  auto lies_on = [&](const BranchPoint& q) {
+    for (std::size_t i = 0; i + 1 < known.points.size(); ++i) {
+      const BranchPoint &u = known.points[i], &w = known.points[i + 1];
+      const double lo = std::min(u.param, w.param), hi = std::max(u.param, w.param);
+      const double slack = 1e-9 * std::max(1.0, std::abs(q.param));
+      if (q.param < lo - slack || q.param > hi + slack) continue;
+      const double f = hi > lo ? (q.param - u.param) / (w.param - u.param) : 0.0;
+      const double t = u.orbit.impacts[0].time + f * wrap_phase(w.orbit.impacts[0].time - u.orbit.impacts[0].time);
+      const double v = u.orbit.impacts[0].velocity + f * (w.orbit.impacts[0].velocity - u.orbit.impacts[0].velocity);
+      const double chord = std::hypot(wrap_phase(w.orbit.impacts[0].time - u.orbit.impacts[0].time),
+                                      w.orbit.impacts[0].velocity - u.orbit.impacts[0].velocity);
+      const double tol = 1e-6 + 0.05 * chord;
+      for (std::size_t k = 0; k < q.orbit.impacts.size(); ++k) {
+        if (q.orbit.impacts[k].plate != Plate::bottom) continue;
+        if (std::hypot(wrap_phase(q.orbit.impacts[k].time - t), q.orbit.impacts[k].velocity - v) < tol) return true;
+      }
+    }
+    return false;
+  };
+  // Three interior points (a switched branch that is a known one retraced lies on it all along;
+  // one that only touches it at a bifurcation, where both have kinks, does not).
+  const std::size_t n = b.points.size();
+  for (std::size_t i : {n / 4, n / 2, (3 * n) / 4})
+    if (!lies_on(b.points[i])) return false;
+  return true;
+}
+
+// A branch of at most two points at one parameter value: it left the window at its start.
+bool left_at_start(const Branch& b) {
+  return b.points.size() <= 2 && (b.points.size() < 2 || b.points.front().param == b.points.back().param);
+}
+
+}  // namespace
+
 Diagram bifurcation_diagram(const SingleGrainModel& model, const ModelParameter& param, const DiagramRequest& request,
                             const ContinuationOptions& options) {
   Diagram d;
-  const double from = param.get(model);
-  for (const auto& o : find_periodic_orbits(model, request.period, options.orbit, request.sequences)) {
-    bool known = false;
-    for (const auto& b : d.branches) known = known || on_branch(b, from, o);
-    if (!known) d.branches.push_back(continue_orbit(model, param, o, request.to, options));
+  const double start = param.get(model);
+  const double from = request.from.value_or(start);
+  const double lo = std::min(from, request.to), hi = std::max(from, request.to);
+  std::vector<double> ways;
+  switch (request.direction) {
+    case Direction::toward_to: ways = {request.to >= start ? 1.0 : -1.0}; break;
+    case Direction::up: ways = {1.0}; break;
+    case Direction::down: ways = {-1.0}; break;
+    case Direction::both: ways = {1.0, -1.0}; break;
+  }
+  auto add = [&](Branch b) {
+    if (left_at_start(b)) {
+      if (request.direction != Direction::both)  // both: the other way went in
+        d.notes.push_back("a branch (" + b.sequence + ", period " + std::to_string(b.period) +
+                        ") left the window at its start: direction " + to_string(request.direction));
+      return false;
+    }
+    for (const auto& known : d.branches)
+      if (same_branch(b, known)) return false;
+    if (static_cast<int>(d.branches.size()) >= request.max_branches) {
+      d.notes.push_back("a branch (" + b.sequence + ", period " + std::to_string(b.period) + ") left out: at most " +
+                        std::to_string(request.max_branches) + " branches");
+      return false;
+    }
+    d.branches.push_back(std::move(b));
+    return true;
+  };
+  if (request.restart) {
+    SingleGrainModel m = model;
+    param.set(m, request.restart->param);
+    for (double way : ways) add(continue_orbit(m, param, request.restart->orbit, BranchWindow{lo, hi, way}, options));
+  } else {
+    for (const auto& o : find_periodic_orbits(model, request.period, options.orbit, request.sequences)) {
+      bool known = false;
+      for (const auto& b : d.branches) known = known || on_branch(b, start, o);
+      if (known) continue;
+      for (double way : ways) add(continue_orbit(model, param, o, BranchWindow{lo, hi, way}, options));
+    }
   }
   if (request.switch_branches) {
-    const std::size_t primary = d.branches.size();
-    for (std::size_t k = 0; k < primary; ++k)
-      for (const auto& s : std::vector<SpecialPoint>(d.branches[k].special_points)) {
-        std::optional<Branch> b;
-        if (s.type == SpecialPointType::flip) b = switch_at_flip(model, param, s, request.to, options);
-        if (s.type == SpecialPointType::branch_point) b = switch_at_branch_point(model, param, s, request.to, options);
-        if (b) d.branches.push_back(std::move(*b));
+    // Every flip and branch point met, on the branches switched to as well (a period-doubling
+    // cascade is followed until max_branches); a restart at a flip or branch point switches there.
+    auto switch_at = [&](const SpecialPoint& s, const std::string& where) {
+      if (s.type == SpecialPointType::flip) {
+        if (auto b = switch_at_flip(model, param, s, lo, hi, options)) add(std::move(*b));
+        else d.notes.push_back(where + ": no period-doubled orbit found next to it");
       }
+      if (s.type == SpecialPointType::branch_point)
+        for (auto& b : switch_at_branch_point(model, param, s, lo, hi, options)) add(std::move(b));
+    };
+    if (request.restart) switch_at(*request.restart, "the restart point");
+    for (std::size_t k = 0; k < d.branches.size(); ++k)
+      for (const auto& s : std::vector<SpecialPoint>(d.branches[k].special_points))
+        switch_at(s, "a " + to_string(s.type) + " of branch " + std::to_string(k) + " at " + std::to_string(s.param));
   }
   // Labels: each type numbered from 1 over the diagram's branches, in the order met.
   std::map<std::string, int> count;
   for (auto& b : d.branches)
     for (auto& s : b.special_points) s.label = to_string(s.type) + std::to_string(++count[to_string(s.type)]);
-  if (request.param2)
+  if (request.param2) {
+    std::vector<SpecialPoint> points;
+    if (request.restart) points.push_back(*request.restart);
     for (const auto& b : d.branches)
-      for (const auto& s : b.special_points)
-        if (s.type == SpecialPointType::fold || s.type == SpecialPointType::flip) {
-          SingleGrainModel m = model;
-          param.set(m, s.param);
-          d.curves.push_back(continue_special_point(m, param, *request.param2, s, request.p2_from, request.p2_to, options));
-        }
+      for (const auto& s : b.special_points) points.push_back(s);
+    for (const auto& s : points)
+      if (s.type == SpecialPointType::fold || s.type == SpecialPointType::flip) {
+        SingleGrainModel m = model;
+        param.set(m, s.param);
+        d.curves.push_back(continue_special_point(m, param, *request.param2, s, request.p2_from, request.p2_to, options));
+      }
+  }
   return d;
 }
 

@@ -81,20 +81,46 @@ struct Branch {
 // defaults when absent): the one place a Scene becomes ContinuationOptions.
 ContinuationOptions continuation_options(const Scene& scene);
 
-// Continue `start` (a converged orbit at the model's current parameter value p0) towards
-// `to`, until the parameter leaves [p0, to] at either end (a branch may turn at a fold and
-// come back), the branch ends (grazing, the parameter's allowed range), or max_points.
+// Where a branch may go: it ends where the parameter leaves [lo, hi], and its first step is
+// along the tangent whose parameter component has the sign of `direction` (+1 up, -1 down; at a
+// fold, where that component vanishes, +1 and -1 are the branch's two halves).
+struct BranchWindow {
+  double lo = 0.0, hi = 0.0;
+  double direction = 1.0;
+};
+
+// Continue `start` (a converged orbit at the model's current parameter value p0) in `window`
+// until the parameter leaves it at either end (a branch may turn at a fold and come back), the
+// branch ends (grazing, the parameter's allowed range), or max_points.  The form with `to`
+// continues from p0 towards `to` in [p0, to].
+Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param, const PeriodicOrbit& start,
+                      const BranchWindow& window, const ContinuationOptions& options = {});
 Branch continue_orbit(const SingleGrainModel& model, const ModelParameter& param, const PeriodicOrbit& start,
                       double to, const ContinuationOptions& options = {});
 
-// Branch switching.  At a flip of a period-n orbit, the period-2n orbit that bifurcates
-// (sequence doubled) is started off the flip along the multiplier's eigenvector and
-// continued towards `to`.  At a branch point, the second branch is followed along the
-// direction of the 2-d null space orthogonal to the first branch.
+// Branch switching, in the window [lo, hi] of the diagram.  At a flip of a period-n orbit, the
+// period-2n orbit that bifurcates (sequence doubled) is started off the flip along the
+// multiplier's eigenvector, on the side of the flip where it exists (below a supercritical
+// flip's parameter or above it, whichever the orbit is found on), and continued away from the
+// flip.  At a branch point, the second branch is followed along the direction of the 2-d null
+// space orthogonal to the first branch, both ways.
 std::optional<Branch> switch_at_flip(const SingleGrainModel& model, const ModelParameter& param,
-                                     const SpecialPoint& flip, double to, const ContinuationOptions& options = {});
-std::optional<Branch> switch_at_branch_point(const SingleGrainModel& model, const ModelParameter& param,
-                                             const SpecialPoint& bp, double to, const ContinuationOptions& options = {});
+                                     const SpecialPoint& flip, double lo, double hi,
+                                     const ContinuationOptions& options = {});
+std::vector<Branch> switch_at_branch_point(const SingleGrainModel& model, const ModelParameter& param,
+                                           const SpecialPoint& bp, double lo, double hi,
+                                           const ContinuationOptions& options = {});
+
+// A point to restart from (a row of continue's CSV, e.g. fold1): the orbit of `sequence` and
+// `period` through `guess` (its first bottom impact) at the model's current parameter value,
+// corrected onto its branch with the bordered (pseudo-arclength) corrector, which stays
+// regular at a fold where Newton at fixed parameter does not; as a special point of `type`
+// with the branch's tangent there, so that it can be continued, switched at, or followed in two
+// parameters.  nullopt when the guess does not correct onto a branch within 1e-8 (relative) of
+// the parameter value.
+std::optional<SpecialPoint> special_point_at(const SingleGrainModel& model, const ModelParameter& param,
+                                             const std::string& sequence, int period, const ImpactPoint& guess,
+                                             SpecialPointType type, const ContinuationOptions& options = {});
 
 // Two-parameter continuation of a fold or flip point in (param, param2): unknowns
 // (t0, v0, p1, p2), equations F = 0 and det(M -+ I) = 0.  Points are (p1, p2) with the
@@ -112,23 +138,33 @@ Curve continue_special_point(const SingleGrainModel& model, const ModelParameter
                              const SpecialPoint& point, double p2_from, double p2_to,
                              const ContinuationOptions& options = {});
 
-// A bifurcation diagram, as `shallowbox continue` computes it: every orbit of `period` (of the
-// given impact sequences, all if empty) found at the model's current parameter value, each
-// continued towards `to` (an orbit already on a branch found is not started again); with
-// `switch_branches` also the period-doubled branch born at each flip and the second branch at
-// each branch point of those; with `param2`, every fold and flip continued in (param, param2)
-// over [p2_from, p2_to].
+// A bifurcation diagram, as `shallowbox continue` computes it, in the window between the
+// model's current parameter value (or `from`, when given) and `to`: every orbit of `period` (of
+// the given impact sequences, all if empty) found at the model's current value, each continued
+// towards `to` (an orbit already on a branch found is not started again) -- or, with `restart`,
+// that point's branch instead, in `direction`; with `switch_branches` also the period-doubled
+// branch born at every flip and the second branch at every branch point met, on the branches
+// found and on those switched to (a branch already in the diagram is not added twice; at most
+// `max_branches`); with `param2`, every fold and flip continued in (param, param2) over
+// [p2_from, p2_to].
+enum class Direction { toward_to, up, down, both };
+std::string to_string(Direction d);
 struct DiagramRequest {
   int period = 1;
   std::vector<std::string> sequences;
   double to = 0.0;
+  std::optional<double> from;
+  std::optional<SpecialPoint> restart;
+  Direction direction = Direction::toward_to;
   bool switch_branches = false;
+  int max_branches = 64;
   const ModelParameter* param2 = nullptr;
   double p2_from = 0.0, p2_to = 0.0;
 };
 struct Diagram {
   std::vector<Branch> branches;
   std::vector<Curve> curves;
+  std::vector<std::string> notes;  // e.g. branches left out at max_branches, switches that found nothing
 };
 Diagram bifurcation_diagram(const SingleGrainModel& model, const ModelParameter& param, const DiagramRequest& request,
                             const ContinuationOptions& options = {});
