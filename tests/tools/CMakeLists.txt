@@ -123,6 +123,9 @@ function(shallowbox_file_test name file depends)
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DFILE=${file} ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/file_check.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS fast DEPENDS "${depends}")
 endfunction()
+# A resumed run's summary counts the wall time of both invocations.
+shallowbox_file_test(simulate_resumed_summary_counts_every_invocation ${sim}/resumed/summary.json cli.simulate_s2_resume
+  "-DREGEX=\"invocations\": 2,.*\"wall_seconds_total\": [0-9.e-]+,\n  \"wall_seconds_total_is_lower_bound\": false")
 shallowbox_file_test(simulate_writes_extended_xyz_snapshots ${sim}/straight/snapshots/snapshot_00000040.xyz cli.simulate_s2
   "-DREGEX=^461\nLattice=\"33 0 0 0 33 0 0 0 1.78\" Properties=species:S:1:pos:R:3:velo:R:3:spin:R:3:mass:R:1:radius:R:1 Time=251.327"
   -DCOUNT_OF=heavy -DCOUNT=170)
@@ -299,7 +302,7 @@ shallowbox_cli_test(lattice_bad_set_exits_2 2 NO_STDOUT ARGS lattice ${m}/S2_A0.
 
 # The ladder: every tier on the fixed-point question, the lattice on regularity; CSV with units.
 shallowbox_cli_test(ladder_prints_every_tier 0 ARGS ladder ${m}/S2_A0.062.toml --out ${sim}/ladder.csv
-  STDOUT "closed form, no gravity.*impact map, no gravity.*impact map, gravity \\(reference\\).*soft contact, Odeint, K = 10000.*soft contact, CVODE, K = 1000000.*event-driven simulator, one grain .* 0.32201762.*lattice model, 1000000 T")
+  STDOUT "closed form, no gravity.*impact map, no gravity.*impact map, gravity \\(reference\\).*soft contact, Odeint, K = 10000.*soft contact, CVODE, K = 1000000.*event-driven simulator, one grain +0\\.322 .*lattice model, 1000000 T")
 set_tests_properties(cli.ladder_prints_every_tier PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.simulate_s2)
 shallowbox_file_test(ladder_writes_its_table ${sim}/ladder.csv cli.ladder_prints_every_tier
   "-DREGEX=^question,tier,quantity,answer,wall_seconds\\[s\\],relative_error,note\n")

@@ -232,7 +232,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
         std::printf("\n");
       }
       for (std::size_t t = 0; t < targets.size(); ++t) {
-        std::printf("  %s: %ld bursts\n", targets[t].name.c_str(), targets[t].samples.bursts());
+        std::printf("  %s: %s\n", targets[t].name.c_str(), counted(targets[t].samples.bursts(), "burst").c_str());
         for (int k = 0; k < statistic_count; ++k)
           std::printf("    %-12s run %10.4g +- %-10.3g model %10.4g%s\n", std::string(statistic_names[k]).c_str(),
                       targets[t].value[k], targets[t].error[k], result.best.model[t][k], oo.use[k] ? "" : "  (not matched)");

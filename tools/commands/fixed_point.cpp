@@ -173,9 +173,9 @@ void register_fixed_point(CLI::App& app, CommandRunner& run) {
                       o.vertical.multipliers[0].imag(), o.vertical.multipliers[1].real(), o.vertical.multipliers[1].imag());
         std::snprintf(trans, sizeof trans, "%.4g, %.4g", std::abs(o.transverse.multipliers[0]),
                       std::abs(o.transverse.multipliers[1]));
-        std::printf("%-8s %12.8f %12.8f %12.8f  %-26s %-13s %-26s %s\n", o.sequence.c_str(), o.bottom_impact_phase(),
+        std::printf("%-8s %12.8f %12.8f %12.8f  %-26s %-13s %-26s %d\n", o.sequence.c_str(), o.bottom_impact_phase(),
                     o.impacts[0].velocity, o.vertical_energy, mult, maps::to_string(o.vertical.type).c_str(), trans,
-                    o.stable() ? "yes" : "no");
+                    o.stable() ? 1 : 0);
       }
       if (orbits.empty()) std::printf("# no periodic orbit of period %d found\n", a->period);
       if (bowl)

@@ -1,4 +1,5 @@
 // shallowbox ladder SCENE: every tier on the same questions, with its cost and its error.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -71,11 +72,24 @@ void register_ladder(CLI::App& app, CommandRunner& run) {
         std::cout << nlohmann::json{{"scene", a->scene.path}, {"rungs", js}}.dump(2) << "\n";
         return exit_ok;
       }
-      std::printf("%-18s %-52s %14s %10s %12s  %s\n", "question", "tier", "answer", "wall [s]", "rel. error", "note");
+      // Columns as wide as their widest entry; numbers to 4 significant digits (the CSV and
+      // --json have 12), the relative error to 3.
+      std::vector<std::array<std::string, 6>> table = {{"question", "tier", "answer", "wall [s]", "rel. error", "note"}};
       for (const auto& r : rungs)
-        std::printf("%-18s %-52s %14s %10.3g %12s  %s\n", r.question.substr(0, 18).c_str(), r.tier.substr(0, 52).c_str(),
-                    std::isfinite(r.answer) ? number_text(r.answer).c_str() : "-", r.wall,
-                    std::isfinite(r.error) ? number_text(r.error).c_str() : "-", r.note.c_str());
+        table.push_back({r.question, r.tier, console_number(r.answer), console_number(r.wall, 3), console_number(r.error, 3),
+                         r.note});
+      std::array<std::size_t, 6> width{};
+      for (const auto& row : table)
+        for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+      for (const auto& row : table) {
+        std::string line;
+        for (std::size_t c = 0; c < row.size(); ++c) {
+          const std::string pad(c + 1 < row.size() ? width[c] - row[c].size() : 0, ' ');
+          // Text left-aligned, numbers right-aligned; two spaces between columns.
+          line += (c >= 2 && c <= 4 ? pad + row[c] : row[c] + pad) + (c + 1 < row.size() ? "  " : "");
+        }
+        std::printf("%s\n", line.c_str());
+      }
       return exit_ok;
     };
   });

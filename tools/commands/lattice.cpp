@@ -108,9 +108,12 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
         std::cout << shown.dump(2) << "\n";
         return exit_ok;
       }
-      std::printf("%ld periods, %lld bursts, mean period %s T, CV %s, %.3g site updates/s: %s\n", model.periods(),
-                  static_cast<long long>(g.bursts), summary["mean_period"].dump().c_str(), summary["cv"].dump().c_str(),
-                  summary["site_updates_per_second"].get<double>(), dir.c_str());
+      auto shown_number = [&](const char* key) {
+        return summary[key].is_number() ? console_number(summary[key].get<double>()) : std::string("-");
+      };
+      std::printf("%ld periods, %s, mean period %s T, CV %s, %.3g site updates/s: %s\n", model.periods(),
+                  counted(static_cast<long long>(g.bursts), "burst").c_str(), shown_number("mean_period").c_str(),
+                  shown_number("cv").c_str(), summary["site_updates_per_second"].get<double>(), dir.c_str());
       return exit_ok;
     };
   });

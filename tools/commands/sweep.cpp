@@ -270,11 +270,11 @@ int run_sweep(const Args& a) {
       std::string where;
       for (std::size_t x = 0; x < axes.size(); ++x)
         where += (where.empty() ? "" : ", ") + axes[x].key + " = " + number_text(value_of[cell][x]);
-      std::fprintf(progress_out, "sweep: %ld/%ld %s seed %ld (%s): %s; %ld bursts, CV %s, PSD(delta) peak %s T p %s; ETA %s\n", now_done,
+      std::fprintf(progress_out, "sweep: %ld/%ld %s seed %ld (%s): %s; %s, CV %s, PSD(delta) peak %s T p %s; ETA %s\n", now_done,
                   end - begin, cell_name(cell).c_str(), seed, where.c_str(), ran ? "simulated" : "already done",
-                  r.value("bursts", 0L), r["cv"].is_null() ? "-" : number_text(r["cv"].get<double>()).c_str(),
-                  r["psd_delta_peak_period"].is_null() ? "-" : number_text(r["psd_delta_peak_period"].get<double>()).c_str(),
-                  r["psd_delta_peak_p_value"].is_null() ? "-" : number_text(r["psd_delta_peak_p_value"].get<double>()).c_str(),
+                  counted(r.value("bursts", 0L), "burst").c_str(), r["cv"].is_null() ? "-" : console_number(r["cv"].get<double>()).c_str(),
+                  r["psd_delta_peak_period"].is_null() ? "-" : console_number(r["psd_delta_peak_period"].get<double>()).c_str(),
+                  r["psd_delta_peak_p_value"].is_null() ? "-" : console_number(r["psd_delta_peak_p_value"].get<double>(), 2).c_str(),
                   eta.c_str());
       std::fflush(progress_out);
     } catch (...) {

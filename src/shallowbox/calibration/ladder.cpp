@@ -71,7 +71,7 @@ LadderReport speed_accuracy_ladder(const Scene& scene, int species, const std::s
              "E_v"};
       s.answer = r.ok ? r.vertical_energy : std::nan("");
       s.wall = r.wall_seconds;
-      s.note = r.ok ? "t_c = " + number_text(r.contact_duration) + ", " + std::to_string(r.rhs_evaluations) + " RHS calls"
+      s.note = r.ok ? "t_c = " + console_number(r.contact_duration) + ", " + std::to_string(r.rhs_evaluations) + " RHS calls"
                     : r.message;
       rungs.push_back(s);
     }
@@ -98,8 +98,8 @@ LadderReport speed_accuracy_ladder(const Scene& scene, int species, const std::s
     s.answer = ref_period;
     s.wall = r.wall_seconds;
     s.error = 0;
-    s.note = "CV " + (std::isfinite(ref_cv) ? number_text(ref_cv) : std::string("-")) + ", " +
-             std::to_string(r.samples.bursts()) + " bursts in " + std::to_string(r.samples.periods) + " T";
+    s.note = "CV " + console_number(ref_cv) + ", " + counted(r.samples.bursts(), "burst") + " in " +
+             std::to_string(r.samples.periods) + " T";
     rungs.push_back(s);
     report.reference_note = "reference: " + against;
     // The lattice on the run's own scene with this scene's [lattice] and [analysis].
@@ -111,8 +111,7 @@ LadderReport speed_accuracy_ladder(const Scene& scene, int species, const std::s
     const BurstPrediction p = predict_bursts(lattice_scene, {periods, 1});
     l.wall = p.wall_seconds;
     l.answer = p.bursts >= 3 ? p.value.mean_period() : std::nan("");
-    l.note = "CV " + (std::isfinite(p.value.cv()) ? number_text(p.value.cv()) : std::string("-")) + ", " + std::to_string(p.bursts) +
-             " bursts; " + (ls.calibration.empty() ? "parameters not calibrated" : "calibrated [lattice]");
+    l.note = "CV " + console_number(p.value.cv()) + ", " + counted(p.bursts, "burst") + "; " + (ls.calibration.empty() ? "parameters not calibrated" : "calibrated [lattice]");
     if (std::isfinite(ref_period) && std::isfinite(l.answer)) l.error = (l.answer - ref_period) / ref_period;
     rungs.push_back(l);
   }

@@ -1,3 +1,4 @@
+#include <cmath>
 #include "shallowbox/core/output.hpp"
 
 #include "shallowbox/core/errors.hpp"
@@ -11,6 +12,17 @@
 #include <unistd.h>
 
 namespace shallowbox {
+
+std::string counted(long long n, std::string_view noun) {
+  return std::to_string(n) + " " + std::string(noun) + (n == 1 ? "" : "s");
+}
+
+std::string console_number(double x, int digits) {
+  if (!std::isfinite(x)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
 
 std::string number_text(double x) {
   char buf[32];

@@ -17,6 +17,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 // The one formatter of every output but scene files, which use detail::shortest_number (the
 // shortest text that reads back to the same double).
 std::string number_text(double x);
+// A number for the console, rounded to what it means: `digits` significant digits (%.4g by
+// default); "-" when it is not finite.  Files keep number_text's 12.
+std::string console_number(double x, int digits = 4);
+// "1 burst", "3 bursts": a count with its noun (the plural by an s).
+std::string counted(long long n, std::string_view noun);
 
 // The resolved scene beside a command's results: DIR/scene.toml.
 std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene);

@@ -31,6 +31,21 @@ SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long ta
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t events0 = sim.events();
   const RunDirectory files{dir};
+  // The wall time of the invocations before a resume, from the summary the last one wrote
+  // (an invocation killed before writing one is not counted: the total is then a lower bound).
+  double wall_before = 0.0;
+  long invocations_before = 0;
+  bool uncounted = false;
+  if (resuming) {
+    const nlohmann::json prev = read_summary(files);  // {} when absent or unreadable
+    const auto number = [&](const char* key, double fallback) {
+      return prev.contains(key) && prev[key].is_number() ? prev[key].get<double>() : fallback;
+    };
+    wall_before = number("wall_seconds_total", number("wall_seconds", 0.0));
+    invocations_before = static_cast<long>(number("invocations", prev.empty() ? 0.0 : 1.0));
+    uncounted = prev.empty() || (prev.contains("wall_seconds_total_is_lower_bound") && prev["wall_seconds_total_is_lower_bound"] == true) ||
+                number("periods", -1.0) != static_cast<double>(sim.periods());
+  }
   const fs::path snapshots = files.snapshots();
   if (!resuming) write_snapshot_files(snapshots, snapshot_stem(0), snapshot(scene, sim));
   if (hooks.note && scene.box.has_plates() && scene.drive.gravity && scene.drive.peak_acceleration_over_g() > 100.0)
@@ -77,6 +92,9 @@ SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long ta
                             {"events", sim.events()},
                             {"events_this_invocation", sim.events() - events0},
                             {"wall_seconds", wall},
+                            {"wall_seconds_total", wall_before + wall},
+                            {"wall_seconds_total_is_lower_bound", uncounted},
+                            {"invocations", invocations_before + 1},
                             {"events_per_second", static_cast<double>(sim.events() - events0) / std::max(wall, 1e-9)},
                             {"overlaps", outcome.overlaps}};
   if (outcome.interrupted) summary["interrupted_at_period"] = sim.periods();
