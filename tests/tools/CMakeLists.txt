@@ -551,6 +551,10 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
   add_test(NAME cli.every_computing_command_prints_json
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_everywhere_test.py $<TARGET_FILE:shallowbox> ${m} ${sim}/json_everywhere)
   set_tests_properties(cli.every_computing_command_prints_json PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+  # analyze on an ensemble: each run as analysed alone, the pooled statistics of all intervals.
+  add_test(NAME cli.analyze_an_ensemble_pools_its_runs
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_analysis_test.py $<TARGET_FILE:shallowbox> ${m} ${sim}/ensemble_analysis)
+  set_tests_properties(cli.analyze_an_ensemble_pools_its_runs PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
   # shallowbox plot draws every kind of output (real PNG/SVG with labelled axes) and refuses bad
   # input; matplotlib's drawing is not what the sanitizers check.
   add_test(NAME cli.plot_draws_every_kind_and_refuses_bad_input

@@ -21,6 +21,66 @@ namespace shallowbox::cli {
 namespace {
 namespace fs = std::filesystem;
 
+struct AnalyzeArgs {
+  std::string dir;
+  bool json = false, no_plots = false;
+  int surrogates = 200;
+  double threshold = 0, hysteresis = 0;
+  long min_gap = -1, skip = -1;
+};
+
+// An ensemble: every run's files as a single analyze writes them, the ensemble's record and a
+// per-seed table with the pooled line.
+int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::BurstLevels& levels) {
+  const runs::EnsembleReport e = runs::analyze_ensemble(dir, a.skip, levels, a.surrogates);
+  std::vector<std::string> written;
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    const fs::path run = e.dirs[k];
+    nlohmann::json one = runs::run_report_json(e.runs[k]);
+    one["run"] = run.string();
+    write_file_atomically(run / "spectrum.csv", runs::spectrum_csv(e.runs[k].statistics));
+    write_file_atomically(run / "analysis.json", one.dump(2) + "\n");
+    written.push_back((run / "analysis.json").string());
+    written.push_back((run / "spectrum.csv").string());
+    if (!a.no_plots && run_plot_script("shallowbox_plots.py", {"run", run.string(), "--format", "png"})) {
+      written.push_back((run / "timeseries.png").string());
+      written.push_back((run / "spectrum.png").string());
+    }
+  }
+  nlohmann::json out = runs::ensemble_report_json(e);
+  out["ensemble_dir"] = dir.string();
+  write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
+  written.insert(written.begin(), (dir / "analysis.json").string());
+  out["written"] = written;
+  if (a.json) {
+    std::cout << out.dump(2) << "\n";
+    return exit_ok;
+  }
+  std::printf("%s: ensemble of %zu runs, each analysed after its first %ld periods\n", dir.c_str(), e.runs.size(),
+              e.runs.empty() ? 0L : e.runs.front().skip);
+  std::printf("  %6s %8s %16s %8s %s\n", "seed", "bursts", "mean period [T]", "CV", "PSD(delta) peak");
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    const analysis::RunStatistics& st = e.runs[k].statistics;
+    std::string peak = "none sought";
+    if (st.peak_delta.found)
+      peak = console_number(st.peak_delta.period) + " T, p " + console_number(st.peak_delta.surrogate_p, 2) +
+             (st.psd_delta_significant() ? "" : " (not significant)");
+    std::printf("  %6ld %8zu %16s %8s %s\n", e.seeds[k], st.detection.bursts.size(),
+                st.cv_defined() ? console_number(st.intervals.mean).c_str() : "-",
+                st.cv_defined() ? console_number(st.intervals.cv).c_str() : "-", peak.c_str());
+  }
+  std::printf("  pooled (%s): mean period %s +- %s T, CV %s +- %s; over seeds sd %s T and %s; significant PSD(delta) "
+              "peak in %ld of %zu runs\n",
+              counted(e.intervals, "interval").c_str(), console_number(e.mean_period).c_str(),
+              console_number(e.mean_period_se, 2).c_str(), console_number(e.cv, 3).c_str(), console_number(e.cv_se, 2).c_str(),
+              console_number(e.seed_mean_period_sd, 3).c_str(), console_number(e.seed_cv_sd, 2).c_str(),
+              e.significant_delta_peaks, e.runs.size());
+  std::string list;
+  for (const auto& w : written) list += (list.empty() ? "" : ", ") + w;
+  std::printf("  written: %s\n", list.c_str());
+  return exit_ok;
+}
+
 }  // namespace
 
 void register_analyze(CLI::App& app, CommandRunner& run) {
@@ -39,16 +99,13 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       "the segregation index of every snapshot (docs/analysis.md). Times in periods T, energies in\n"
       "m_L (sigma omega)^2. Writes DIR/analysis.json, DIR/spectrum.csv and, with Debian's\n"
       "python3-matplotlib, DIR/timeseries.png (as the paper's Figure 2) and DIR/spectrum.png\n"
-      "(Figure 3). --json prints the JSON; otherwise a short table.");
-  struct Args {
-    std::string dir;
-    bool json = false, no_plots = false;
-    int surrogates = 200;
-    double threshold = 0, hysteresis = 0;
-    long min_gap = -1, skip = -1;
-  };
-  auto a = std::make_shared<Args>();
-  cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate")->required();
+      "(Figure 3). --json prints the JSON; otherwise a short table.\n"
+      "An ensemble directory (simulate --seeds: ensemble.json, seed_K/) is analysed as one: each\n"
+      "run as above (its own files in seed_K/), then per-seed lines and the pooled statistics\n"
+      "(all intervals together: mean period and CV with standard errors; their spread over\n"
+      "seeds; the runs with a significant PSD(delta) peak) in DIR/analysis.json.");
+  auto a = std::make_shared<AnalyzeArgs>();
+  cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate (or an ensemble directory)")->required();
   cmd->add_flag("--json", a->json, "Print the analysis as JSON");
   cmd->add_flag("--no-plots", a->no_plots, "Do not draw the PNG figures");
   cmd->add_option("--threshold", a->threshold, "Burst start level, x the reference (default: the scene's burst_threshold)")
@@ -69,6 +126,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       if (a->threshold > 0) levels.threshold = a->threshold;
       if (a->hysteresis > 0) levels.hysteresis = a->hysteresis;
       if (a->min_gap >= 0) levels.min_gap = a->min_gap;
+      if (runs::is_ensemble(dir)) return analyze_ensemble(*a, dir, levels);
       const runs::RunReport report = runs::analyze_run(runs::RunDirectory{dir}, a->skip, levels, a->surrogates);
       const analysis::RunStatistics& st = report.statistics;
       nlohmann::json out = runs::run_report_json(report);

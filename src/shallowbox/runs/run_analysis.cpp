@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "shallowbox/core/errors.hpp"
@@ -155,6 +156,87 @@ nlohmann::json run_report_json(const RunReport& r) {
   out["segregation"] = seg;
   out["segregation_note"] = "(f - f0)/(1 - f0), f the fraction of like neighbours closer than 1.3 sigma: 0 mixed, 1 segregated";
   return out;
+}
+
+bool is_ensemble(const fs::path& dir) { return fs::exists(dir / "ensemble.json"); }
+
+EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevels& levels, int surrogates) {
+  std::ifstream in(dir / "ensemble.json");
+  const nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
+  if (!meta.is_object() || !meta.contains("seeds") || !meta["seeds"].is_array() || meta["seeds"].size() != 2)
+    throw InputError((dir / "ensemble.json").string() + ": not an ensemble's record (no \"seeds\": [first, last])");
+  const long first = meta["seeds"][0].get<long>(), last = meta["seeds"][1].get<long>();
+  EnsembleReport e;
+  std::string missing;
+  for (long s = first; s <= last; ++s) {
+    const fs::path run = dir / ("seed_" + std::to_string(s));
+    if (!fs::exists(run / "observables.h5")) {
+      missing += (missing.empty() ? "" : ", ") + run.filename().string();
+      continue;
+    }
+    e.seeds.push_back(s);
+    e.dirs.push_back(run);
+  }
+  if (!missing.empty())
+    throw InputError(dir.string() + ": the ensemble's runs " + missing +
+                     " are missing (rerun the same simulate --seeds command to complete it)");
+  std::vector<double> pooled, means, cvs;
+  for (const fs::path& run : e.dirs) {
+    e.runs.push_back(analyze_run(RunDirectory{run}, skip, levels, surrogates));
+    const analysis::RunStatistics& st = e.runs.back().statistics;
+    for (std::size_t k = 1; k < st.peak_times.size(); ++k) pooled.push_back(st.peak_times[k] - st.peak_times[k - 1]);
+    if (st.cv_defined()) means.push_back(st.intervals.mean), cvs.push_back(st.intervals.cv);
+    e.significant_delta_peaks += st.psd_delta_significant() ? 1 : 0;
+  }
+  auto mean_sd = [](const std::vector<double>& x) {
+    double m = 0, v = 0;
+    for (double y : x) m += y;
+    m /= static_cast<double>(x.size());
+    for (double y : x) v += (y - m) * (y - m);
+    return std::pair{m, x.size() > 1 ? std::sqrt(v / static_cast<double>(x.size() - 1)) : analysis::RunStatistics::undefined};
+  };
+  e.intervals = static_cast<long>(pooled.size());
+  if (pooled.size() >= 2) {
+    const auto [m, sd] = mean_sd(pooled);
+    const double n = static_cast<double>(pooled.size());
+    e.mean_period = m;
+    e.mean_period_se = sd / std::sqrt(n);
+    e.cv = sd / m;
+    e.cv_se = e.cv * std::sqrt((1.0 + 2.0 * e.cv * e.cv) / (2.0 * n));
+  }
+  if (means.size() >= 2) e.seed_mean_period_sd = mean_sd(means).second, e.seed_cv_sd = mean_sd(cvs).second;
+  return e;
+}
+
+nlohmann::json ensemble_report_json(const EnsembleReport& e) {
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json runs = nlohmann::json::array();
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    const analysis::RunStatistics& st = e.runs[k].statistics;
+    runs.push_back({{"seed", e.seeds[k]},
+                    {"run", e.dirs[k].string()},
+                    {"periods", st.periods},
+                    {"skipped_periods", e.runs[k].skip},
+                    {"bursts", st.peak_times.size()},
+                    {"mean_period", st.cv_defined() ? num(st.intervals.mean) : nullptr},
+                    {"cv", st.cv_defined() ? num(st.intervals.cv) : nullptr},
+                    {"psd_delta_peak_period", st.peak_delta.found ? num(st.peak_delta.period) : nullptr},
+                    {"psd_delta_significant", st.psd_delta_significant()}});
+  }
+  return {{"ensemble", true},
+          {"runs", runs},
+          {"seeds", e.seeds.size()},
+          {"pooled_intervals", e.intervals},
+          {"mean_period", num(e.mean_period)},
+          {"mean_period_se", num(e.mean_period_se)},
+          {"cv", num(e.cv)},
+          {"cv_se", num(e.cv_se)},
+          {"seed_mean_period_sd", num(e.seed_mean_period_sd)},
+          {"seed_cv_sd", num(e.seed_cv_sd)},
+          {"psd_delta_significant_runs", e.significant_delta_peaks},
+          {"units", {{"mean_period", "T"}, {"cv", "1"}}},
+          {"note", "pooled: the burst intervals of every run together; se of the mean sd/sqrt(n), of the CV "
+                   "CV sqrt((1 + 2 CV^2) / (2 n)); seed_*_sd: the spread of the runs' own values over seeds"}};
 }
 
 std::string spectrum_csv(const analysis::RunStatistics& st) {

@@ -55,6 +55,28 @@ struct RunReport {
 RunReport analyze_run(const RunDirectory& run, long skip, const BurstLevels& levels = {}, int surrogates = 200);
 // run_statistics_json with the power law and the segregation.
 nlohmann::json run_report_json(const RunReport& report);
+// An ensemble of `simulate --seeds` (DIR/ensemble.json, DIR/seed_K/): every run analysed as
+// analyze_run does, and the ensemble's statistics: the burst intervals of all runs pooled (mean
+// period and CV with standard errors: sd/sqrt(n) and CV sqrt((1 + 2 CV^2) / (2 n))), the spread
+// over seeds (sd) of the runs' mean period and CV, and the runs with a significant PSD(delta)
+// peak.  InputError for a directory without ensemble.json or with a seed's run missing.
+struct EnsembleReport {
+  std::vector<long> seeds;
+  std::vector<std::filesystem::path> dirs;
+  std::vector<RunReport> runs;
+  long intervals = 0;  // pooled
+  double mean_period = analysis::RunStatistics::undefined, mean_period_se = analysis::RunStatistics::undefined;
+  double cv = analysis::RunStatistics::undefined, cv_se = analysis::RunStatistics::undefined;
+  double seed_mean_period_sd = analysis::RunStatistics::undefined, seed_cv_sd = analysis::RunStatistics::undefined;
+  long significant_delta_peaks = 0;
+};
+bool is_ensemble(const std::filesystem::path& dir);
+EnsembleReport analyze_ensemble(const std::filesystem::path& dir, long skip, const BurstLevels& levels = {},
+                                int surrogates = 200);
+// The ensemble's record (analysis.json of the ensemble directory): per-seed summaries and the
+// pooled statistics, with units.
+nlohmann::json ensemble_report_json(const EnsembleReport& report);
+
 // The Welch PSDs of E_Hh and delta as CSV (frequency in 1/T; powers with units in the header).
 std::string spectrum_csv(const analysis::RunStatistics& s);
 
