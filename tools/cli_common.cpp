@@ -105,7 +105,7 @@ void check_output_file(const std::filesystem::path& path, const std::string& ext
   // The files a run, an ensemble or a sweep writes into its directory.
   static const char* const run_files[] = {"checkpoint.bin", "checkpoint.previous.bin", "observables.h5", "summary.json",
                                           "scene.toml", "analysis.json", "sweep_plan.json", "sweep.csv", "sweep.json",
-                                          "ensemble.json", ".lock"};
+                                          "ensemble.json", "trajectory.xyz", ".lock"};
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   const std::string name = path.filename().string();
   for (const char* f : run_files)

@@ -129,6 +129,14 @@ shallowbox_file_test(simulate_resumed_summary_counts_every_invocation ${sim}/res
 shallowbox_file_test(simulate_writes_extended_xyz_snapshots ${sim}/straight/snapshots/snapshot_00000040.xyz cli.simulate_s2
   "-DREGEX=^461\nLattice=\"33 0 0 0 33 0 0 0 1.78\" Properties=species:S:1:pos:R:3:velo:R:3:spin:R:3:mass:R:1:radius:R:1 Time=251.327"
   -DCOUNT_OF=heavy -DCOUNT=170)
+# Every snapshot's frame in one multi-frame extended XYZ (OVITO plays it as an animation), the
+# same after a resume.
+shallowbox_file_test(simulate_writes_one_trajectory_of_every_snapshot ${sim}/straight/trajectory.xyz cli.simulate_s2
+  "-DREGEX=^461\nLattice=.* Time=0 period=0 .*\n461\nLattice=.* period=20 .*\n461\nLattice=.* period=40 " -DCOUNT_OF=Lattice= -DCOUNT=3)
+add_test(NAME cli.simulate_resumed_trajectory_equals_the_uninterrupted_one
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/straight/trajectory.xyz ${sim}/resumed/trajectory.xyz)
+set_tests_properties(cli.simulate_resumed_trajectory_equals_the_uninterrupted_one PROPERTIES LABELS fast
+                     DEPENDS "cli.simulate_s2;cli.simulate_s2_resume")
 add_test(NAME cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones
          COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/straight/snapshots/snapshot_00000040.xyz ${sim}/resumed/snapshots/snapshot_00000040.xyz)
 set_tests_properties(cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones PROPERTIES LABELS fast
@@ -150,8 +158,9 @@ add_test(NAME cli.refused_outputs_left_the_run_intact
 set_tests_properties(cli.refused_outputs_left_the_run_intact PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean
   DEPENDS "cli.picture_refuses_to_replace_a_runs_data;cli.scan_refuses_to_replace_a_checkpoint;cli.simulate_s2_resume")
 shallowbox_file_test(picture_draws_every_grain_heavy_blue_light_red ${sim}/top.svg cli.picture_of_a_snapshot
-  "-DREGEX=170 heavy \\(blue\\), 291 light \\(red\\)" -DCOUNT_OF=<circle -DCOUNT=461)
-shallowbox_file_test(picture_colours_heavy_blue ${sim}/top.svg cli.picture_of_a_snapshot "-DCOUNT_OF=#1f4fd8" -DCOUNT=170)
+  "-DREGEX=x \\[σ\\].*y \\[σ\\].*>170 heavy</text>.*>291 light</text>.*period 20 \\(t = 125.664 1/ω\\), top view from above the lid"
+  "-DCOUNT_OF=<circle class=\"grain" -DCOUNT=461)
+shallowbox_file_test(picture_colours_heavy_blue ${sim}/top.svg cli.picture_of_a_snapshot "-DCOUNT_OF=<circle class=\"grain heavy\" fill=\"#1f4fd8\"" -DCOUNT=170)
 shallowbox_cli_test(picture_of_a_missing_file_exits_2 2 NO_STDOUT ARGS picture ${sim}/none.h5 STDERR "none.h5: no such snapshot file")
 shallowbox_cli_test(picture_of_a_non_snapshot_exits_2 2 NO_STDOUT ARGS picture ${m}/S1.toml --out ${sim}/x.svg
   STDERR "S1.toml: cannot open as an HDF5 file")
@@ -512,7 +521,8 @@ set_tests_properties(cli.roles_analyze_sees_the_heavy_grains PROPERTIES DEPENDS 
 shallowbox_cli_test(roles_picture_colours_by_role 0 ARGS picture ${sim}/steel/snapshots/snapshot_00000000.h5 --out ${sim}/steel.svg
   STDOUT "461 grains")
 set_tests_properties(cli.roles_picture_colours_by_role PROPERTIES DEPENDS cli.roles_simulate_renamed_species)
-shallowbox_file_test(roles_picture_has_170_blue_grains ${sim}/steel.svg cli.roles_picture_colours_by_role "-DCOUNT_OF=#1f4fd8" -DCOUNT=170)
+shallowbox_file_test(roles_picture_has_170_blue_grains ${sim}/steel.svg cli.roles_picture_colours_by_role
+  "-DCOUNT_OF=<circle class=\"grain heavy\" fill=\"#1f4fd8\"" -DCOUNT=170)
 
 # Scans and continuation reject exactly what the loader rejects, with its message (mu_d <= mu_s).
 shallowbox_cli_test(scan_refuses_what_check_refuses 2 NO_STDOUT

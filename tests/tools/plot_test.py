@@ -65,6 +65,7 @@ run("lattice-scan", s2, "--param", "lattice.impurity_fraction=0:0.4:3", "--param
     "lattice.recompression_rate=0.002:0.02:3", "--periods", "5000", "--out", W("regularity.csv"))
 run("lattice", s2, "--periods", "20000", "--out", W("run"))
 run("analyze", W("run"), "--no-plots", "--surrogates", "20")
+run("simulate", s2, "--set", "species.light.count=60", "--set", "species.heavy.count=30", "--periods", "5", "--out", W("sim"))
 
 bif = figure([W("branch.csv")], ["drive.amplitude (A/σ)", "vertical energy [m_L·(σω)²]", "fold1", "stable",
                                  "unstable", "branch 0: bt, period 1"], [W("branch.png"), W("branch.svg")])
@@ -81,6 +82,12 @@ figure([W("regularity.csv"), "--out", W("reg")], ["CV of burst intervals", "mean
 figure([W("run"), "--format", "svg"], ["t [T]", "burst", "frequency [1/T]"],
        [W("run/timeseries.svg"), W("run/spectrum.svg")])
 figure([W("run"), "--window", "1000:3000", "--out", W("window.png")], [], [W("window.png")])
+snap = W("sim/snapshots/snapshot_00000000.h5")
+figure([snap, "--out", W("top")], ["x [σ]", "y [σ]", "30 heavy", "60 light", "90 grains of diameter σ"],
+       [W("top.png"), W("top.svg")])
+# picture draws the same top view as a PNG when asked for one.
+p = run("picture", snap, "--out", W("picture.png"))
+check(open(W("picture.png"), "rb").read()[:8] == b"\x89PNG\r\n\x1a\n", f"picture --out .png: {p.stdout}")
 
 # Bad input: exit 2, a message naming what is wrong, no file written.
 before = sorted(os.listdir(work))
@@ -110,4 +117,4 @@ check(sorted(os.listdir(W("unanalysed"))) == ["observables.h5"], "a refused plot
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print(f"plot: {len(bif['written'])} + 7 figures drawn and checked, {len(bad)} bad inputs refused")
+print(f"plot: {len(bif['written'])} + 8 figures drawn and checked, {len(bad)} bad inputs refused")

@@ -9,6 +9,7 @@
 
 #include "../cli_common.hpp"
 #include "shallowbox/core/scene.hpp"
+#include "shallowbox/runs/run_files.hpp"
 
 namespace shallowbox::cli {
 namespace {
@@ -99,6 +100,7 @@ void register_plot(CLI::App& app, CommandRunner& run) {
       "  scan's CSV           stability diagram (or basins): attractor per cell and its energy\n"
       "  lattice-scan's CSV   regularity map: bursts, mean period, CV (grey: no bursts)\n"
       "  a sweep directory    burst rate, mean interval, CV, significant PSD(delta) peaks\n"
+      "  a snapshot (.h5)     the top view of 'picture': axes in sigma, colour legend with counts\n"
       "  a run directory      after 'shallowbox analyze DIR': time series with the bursts shaded\n"
       "                       and the spectra; --window FROM:TO (periods): that stretch alone\n"
       "Writes BASE.png and BASE.svg (a run: BASE_timeseries.*, BASE_spectrum.*); BASE defaults to\n"
@@ -110,7 +112,7 @@ void register_plot(CLI::App& app, CommandRunner& run) {
     bool json = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("input", a->input, "A CSV of continue, scan or lattice-scan, or a run or sweep directory")->required();
+  cmd->add_option("input", a->input, "A CSV of continue, scan or lattice-scan, a snapshot, or a run or sweep directory")->required();
   cmd->add_option("--out", a->out, "BASE of the files written (BASE.png, BASE.svg; an extension picks that format)");
   cmd->add_option("--format", a->format, "Comma-separated formats among png, svg, pdf (default png,svg)");
   cmd->add_option("--y", a->y, "continue: the column drawn against the key (default vertical_energy)");
@@ -161,6 +163,13 @@ void register_plot(CLI::App& app, CommandRunner& run) {
                          (in / "seed_1").string() + " after analyze");
         } else {
           throw BadInput(a->input + ": neither a run (observables.h5) nor a sweep (sweep.csv, sweep.json) directory");
+        }
+      } else if (in.extension() == ".h5") {
+        kind = "snapshot";
+        try {
+          (void)runs::read_snapshot(in);  // a snapshot's datasets, checked as picture checks them
+        } catch (const std::runtime_error& e) {
+          throw BadInput(e.what());
         }
       } else {
         const Table t = read_table(in);

@@ -16,6 +16,8 @@ KIND and what it draws (INPUT is what the command wrote):
                the grid (cells without bursts grey)                            -> BASE.EXT
   sweep        a sweep directory (sweep.csv, sweep.json): burst rate, mean interval, CV and the
                seeds with a significant PSD(delta) peak                        -> BASE.EXT
+  snapshot     a snapshot of simulate (DIR/snapshots/snapshot_P.h5): the top view of `picture`,
+               axes in sigma, heavy blue, light red, a legend with counts          -> BASE.EXT
   run          a run directory after `analyze` (observables.h5, analysis.json, spectrum.csv): the
                time series, bursts shaded -> BASE_timeseries.EXT, and the spectra with their
                peaks -> BASE_spectrum.EXT; with --window FROM:TO (periods) the time series of
@@ -387,6 +389,47 @@ def sweep(d, base, formats, labels):
     save(fig, base, formats)
 
 
+# --- a snapshot -------------------------------------------------------------------------------
+def snapshot(path, base, formats):
+    """The top view of `picture`: grains as discs of diameter sigma seen from above the lid
+    (lower grains first), heavy blue, light red, others grey; axes in sigma; legend with counts."""
+    import h5py
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    with h5py.File(path, "r") as h:
+        pos = h["position"][:]
+        species = h["species"][:]
+        a = dict(h.attrs)
+    text = lambda v: v.decode() if isinstance(v, bytes) else str(v)  # noqa: E731
+    roles = text(a["species_roles"]).split(",")
+    lx, ly = float(a["length_x"]), float(a["length_y"])
+    colours = {"heavy": "#1f4fd8", "light": "#d81f1f"}
+    order = np.argsort(pos[:, 2])
+    fig, ax = plt.subplots(figsize=(7.2, 6.4 * ly / lx + 0.8))
+    patches = [Circle((pos[i, 0], pos[i, 1]), 0.5) for i in order]
+    fills = [colours.get(roles[species[i]], "#888888") for i in order]
+    ax.add_collection(PatchCollection(patches, facecolor=fills, edgecolor="k", linewidth=0.3))
+    periodic = text(a.get("periodic", "F F F")).split()[:2] == ["T", "T"]
+    ax.add_patch(plt.Rectangle((0, 0), lx, ly, fill=False, ls="--" if periodic else "-", lw=1))
+    ax.set_xlim(-0.5, lx + 0.5)
+    ax.set_ylim(-0.5, ly + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [σ]")
+    ax.set_ylabel("y [σ]")
+    handles = []
+    for role, colour in list(colours.items()) + [("other", "#888888")]:
+        n = sum(1 for k in species if (roles[k] if roles[k] in colours else "other") == role)
+        if n:
+            handles.append(Line2D([], [], ls="", marker="o", ms=9, mfc=colour, mec="k", label=f"{n} {role}"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    unit = text(a["time_unit"]).replace("omega", "ω").replace("sigma", "σ")
+    ax.set_title(f"period {int(a['period'])} (t = {float(a['time']):.6g} {unit}), top view from above the lid\n"
+                 f"{len(species)} grains of diameter σ; {'dashed edge: periodic sides' if periodic else 'solid edge: walls'}",
+                 fontsize=10)
+    save(fig, base, formats)
+
+
 # --- a run ------------------------------------------------------------------------------------
 def run(d, base, formats, window):
     import h5py
@@ -463,7 +506,7 @@ def run(d, base, formats, window):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["bifurcation", "curves", "stability", "regularity", "sweep", "run"])
+    p.add_argument("kind", choices=["bifurcation", "curves", "stability", "regularity", "sweep", "run", "snapshot"])
     p.add_argument("input")
     p.add_argument("--out", default="", help="BASE of the files written (default beside INPUT)")
     p.add_argument("--format", default="png,svg")
@@ -482,6 +525,8 @@ def main():
         stability(o.input, base, formats, labels)
     elif o.kind == "regularity":
         regularity(o.input, base, formats, labels)
+    elif o.kind == "snapshot":
+        snapshot(o.input, base, formats)
     elif o.kind == "sweep":
         sweep(o.input, base or f"{o.input}/sweep", formats, labels)
     else:

@@ -1,9 +1,12 @@
 #include "shallowbox/runs/run_directory.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
 #include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/output.hpp"
 #include "shallowbox/core/units.hpp"
 
 namespace shallowbox::runs {
@@ -167,6 +170,24 @@ void write_snapshot_files(const fs::path& dir, const std::string& stem, const Sn
   fs::create_directories(dir);
   write_snapshot(dir / (stem + ".h5"), s);
   write_extended_xyz(dir / (stem + ".xyz"), s);
+}
+
+void write_trajectory(const RunDirectory& run) {
+  if (!fs::exists(run.snapshots())) return;
+  std::vector<fs::path> frames;
+  for (const auto& entry : fs::directory_iterator(run.snapshots()))
+    if (entry.path().extension() == ".xyz" && entry.path().stem().string().rfind("snapshot_", 0) == 0)
+      frames.push_back(entry.path());
+  std::sort(frames.begin(), frames.end());  // snapshot_PPPPPPPP: by period
+  std::string text;
+  for (const auto& f : frames) {
+    std::FILE* in = std::fopen(f.c_str(), "rb");
+    if (!in) throw std::runtime_error(f.string() + ": cannot read the snapshot for trajectory.xyz");
+    char buffer[65536];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, in)) > 0;) text.append(buffer, n);
+    std::fclose(in);
+  }
+  write_file_atomically(run.trajectory(), text);
 }
 
 std::string snapshot_stem(std::int64_t period) {

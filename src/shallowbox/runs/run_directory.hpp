@@ -34,6 +34,7 @@ struct RunDirectory {
   std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
   std::filesystem::path previous_checkpoint() const { return dir / "checkpoint.previous.bin"; }
   std::filesystem::path snapshots() const { return dir / "snapshots"; }
+  std::filesystem::path trajectory() const { return dir / "trajectory.xyz"; }
   // True when scene.toml and observables.h5 are there: a run to read.
   bool readable() const;
 };
@@ -57,6 +58,10 @@ Snapshot snapshot(const Scene& scene, edmd::GasSimulation& sim);
 std::string snapshot_stem(std::int64_t period);
 // DIR/STEM.h5 and DIR/STEM.xyz (DIR created).
 void write_snapshot_files(const std::filesystem::path& dir, const std::string& stem, const Snapshot& s);
+// DIR/trajectory.xyz: every snapshot's extended-XYZ frame (snapshots/snapshot_*.xyz) in the
+// order of their periods, one multi-frame file OVITO opens as an animation.  Rewritten whole
+// (atomically) from the snapshots, so a resumed run's trajectory is the uninterrupted one's.
+void write_trajectory(const RunDirectory& run);
 
 // The series after the first `skip` periods: from a run directory's observables.h5 (E_Lh and
 // the cluster columns when the run has them: a lattice run has neither), or from a run's rows.

@@ -320,34 +320,79 @@ void write_extended_xyz(const fs::path& path, const Snapshot& s) {
 }
 
 std::string top_view_svg(const Snapshot& s, double scale) {
-  const double margin = 1.0, width = (s.box(0) + 2 * margin) * scale, height = (s.box(1) + 2 * margin) * scale + 24;
+  // Layout (pixels): the box drawn at `scale` px per sigma inside margins that hold the tick
+  // labels (left, bottom), the axis titles, the colour legend (right) and a two-line caption.
+  long counts[3] = {0, 0, 0};
+  for (int k : s.species) ++counts[s.species_roles[k] == "heavy" ? 0 : s.species_roles[k] == "light" ? 1 : 2];
+  const double left = 52, right = 130, top = 12, box_w = s.box(0) * scale, box_h = s.box(1) * scale;
+  std::string unit = s.time_unit;
+  for (std::size_t at; (at = unit.find("omega")) != std::string::npos;) unit.replace(at, 5, "\u03c9");
+  for (std::size_t at; (at = unit.find("sigma")) != std::string::npos;) unit.replace(at, 5, "\u03c3");
+  const std::string line1 = "period " + std::to_string(s.period) + " (t = " + console_number(s.time, 6) + " " + unit +
+                            "), top view from above the lid";
+  const std::string line2 = std::to_string(counts[0] + counts[1] + counts[2]) + " grains of diameter \u03c3" +
+                            (s.periodic_xy ? "; dashed edge: periodic sides" : "; solid edge: walls");
+  const double width = std::max(left + box_w + right, 380.0);
+  // Caption font: 13 px, or smaller so that the longer line fits the canvas (0.56 em per character).
+  const double caption_font =
+      std::min(13.0, (width - 16) / (0.56 * static_cast<double>(std::max(line1.size(), line2.size()))));
+  const double bottom = 44 + 2.6 * caption_font;
+  const double height = top + box_h + bottom;
   std::ostringstream o;
   o.precision(6);
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
-    << width << ' ' << height << "\">\n";
+    << width << ' ' << height << "\" font-family=\"sans-serif\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  auto X = [&](double x) { return (x + margin) * scale; };
-  auto Y = [&](double y) { return (s.box(1) + margin - y) * scale; };  // y up
-  o << "<rect x=\"" << X(0) << "\" y=\"" << Y(s.box(1)) << "\" width=\"" << s.box(0) * scale << "\" height=\""
-    << s.box(1) * scale << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"" << (s.periodic_xy ? " stroke-dasharray=\"4 3\"" : "")
-    << "/>\n";
-  auto colour = [&](int k) {
+  auto X = [&](double x) { return left + x * scale; };
+  auto Y = [&](double y) { return top + (s.box(1) - y) * scale; };  // y up
+  o << "<rect x=\"" << X(0) << "\" y=\"" << Y(s.box(1)) << "\" width=\"" << box_w << "\" height=\"" << box_h
+    << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"" << (s.periodic_xy ? " stroke-dasharray=\"4 3\"" : "") << "/>\n";
+  // Ticks every 1, 2, 5, 10, ... sigma: about six along the longer side.
+  const double span = std::max(s.box(0), s.box(1));
+  double step = 1;
+  for (double c : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0})
+    if (span / c <= 7) {
+      step = c;
+      break;
+    }
+  for (double x = 0; x <= s.box(0) + 1e-9; x += step)
+    o << "<line x1=\"" << X(x) << "\" y1=\"" << Y(0) << "\" x2=\"" << X(x) << "\" y2=\"" << Y(0) + 5
+      << "\" stroke=\"black\"/><text x=\"" << X(x) << "\" y=\"" << Y(0) + 18 << "\" font-size=\"11\" text-anchor=\"middle\">"
+      << number_text(x) << "</text>\n";
+  for (double y = 0; y <= s.box(1) + 1e-9; y += step)
+    o << "<line x1=\"" << X(0) - 5 << "\" y1=\"" << Y(y) << "\" x2=\"" << X(0) << "\" y2=\"" << Y(y)
+      << "\" stroke=\"black\"/><text x=\"" << X(0) - 8 << "\" y=\"" << Y(y) + 4 << "\" font-size=\"11\" text-anchor=\"end\">"
+      << number_text(y) << "</text>\n";
+  o << "<text x=\"" << X(0.5 * s.box(0)) << "\" y=\"" << Y(0) + 34 << "\" font-size=\"12\" text-anchor=\"middle\">x [\u03c3]</text>\n";
+  o << "<text x=\"14\" y=\"" << Y(0.5 * s.box(1)) << "\" font-size=\"12\" text-anchor=\"middle\" transform=\"rotate(-90 14 "
+    << Y(0.5 * s.box(1)) << ")\">y [\u03c3]</text>\n";
+  const char* const fills[3] = {"#1f4fd8", "#d81f1f", "#888888"};
+  const char* const names[3] = {"heavy", "light", "other"};
+  auto kind = [&](int k) {
     const std::string& role = s.species_roles[k];
-    return role == "heavy" ? "#1f4fd8" : role == "light" ? "#d81f1f" : "#888888";
+    return role == "heavy" ? 0 : role == "light" ? 1 : 2;
   };
   // Lower grains first, so the picture shows what a camera above the lid sees.
   std::vector<std::size_t> order(s.position.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.position[a](2) < s.position[b](2); });
-  for (std::size_t i : order)
-    o << "<circle cx=\"" << X(s.position[i](0)) << "\" cy=\"" << Y(s.position[i](1)) << "\" r=\"" << 0.5 * scale
-      << "\" fill=\"" << colour(s.species[i]) << "\" stroke=\"black\" stroke-width=\"0.3\"/>\n";
-  long counts[3] = {0, 0, 0};
-  for (int k : s.species) ++counts[s.species_roles[k] == "heavy" ? 0 : s.species_roles[k] == "light" ? 1 : 2];
-  o << "<text x=\"" << X(0) << "\" y=\"" << height - 8 << "\" font-family=\"sans-serif\" font-size=\"13\">period "
-    << s.period << " (t = " << s.time << ' ' << s.time_unit << "): " << counts[0] << " heavy (blue), " << counts[1]
-    << " light (red)" << (counts[2] ? ", " + std::to_string(counts[2]) + " other (grey)" : "") << "; top view, sigma = "
-    << scale << " px</text>\n";
+  for (std::size_t i : order) {
+    const int k = kind(s.species[i]);
+    o << "<circle class=\"grain " << names[k] << "\" fill=\"" << fills[k] << "\" cx=\"" << X(s.position[i](0)) << "\" cy=\""
+      << Y(s.position[i](1)) << "\" r=\"" << 0.5 * scale << "\" stroke=\"black\" stroke-width=\"0.3\"/>\n";
+  }
+  // The colour legend, with the counts.
+  double ly = top + 14;
+  for (int k = 0; k < 3; ++k) {
+    if (counts[k] == 0) continue;
+    o << "<circle class=\"legend\" fill=\"" << fills[k] << "\" cx=\"" << X(s.box(0)) + 20 << "\" cy=\"" << ly
+      << "\" r=\"6\" stroke=\"black\" stroke-width=\"0.3\"/><text x=\"" << X(s.box(0)) + 32 << "\" y=\"" << ly + 4
+      << "\" font-size=\"12\">" << counts[k] << " " << names[k] << "</text>\n";
+    ly += 20;
+  }
+  const double cy = Y(0) + 44 + caption_font;
+  o << "<text x=\"8\" y=\"" << cy << "\" font-size=\"" << caption_font << "\">" << line1 << "</text>\n";
+  o << "<text x=\"8\" y=\"" << cy + 1.3 * caption_font << "\" font-size=\"" << caption_font << "\">" << line2 << "</text>\n";
   o << "</svg>\n";
   return o.str();
 }

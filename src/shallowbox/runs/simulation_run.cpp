@@ -85,6 +85,7 @@ SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long ta
       break;
     }
   }
+  write_trajectory(files);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.overlaps = sim.overlaps();
   nlohmann::json summary = {{"periods", sim.periods()},
