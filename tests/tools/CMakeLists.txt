@@ -442,7 +442,9 @@ shallowbox_cli_test(validate_against_a_run 0 ARGS validate ${m}/S2_A0.062.toml -
   STDOUT "lattice_long +held-out +[0-9]+ +[0-9]+ .*held-out runs compared: 1; RMS relative error: mean period 0\\.[0-2][0-9]*, CV 0\\.[0-3].*agrees in 1 of 1")
 set_tests_properties(cli.validate_against_a_run PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_file_test(validate_writes_its_table ${sim}/validation.csv cli.validate_against_a_run
-  "-DREGEX=^# shallowbox validate .*\nrun,role,sim_periods,sim_bursts,sim_mean_period,sim_mean_period_se,sim_cv,sim_cv_se,model_periods,model_bursts,model_mean_period,model_mean_period_se,model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds,model_wall_seconds,speedup\n.*lattice_long,held-out,100000,")
+  "-DREGEX=^run,role,sim_periods\\[T\\],sim_bursts,sim_mean_period\\[T\\],sim_mean_period_se\\[T\\],sim_cv,sim_cv_se,model_periods\\[T\\],model_bursts,model_mean_period\\[T\\],model_mean_period_se\\[T\\],model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds\\[s\\],model_wall_seconds\\[s\\],speedup\n.*lattice_long,held-out,100000,")
+shallowbox_file_test(validate_writes_its_metadata_beside_the_table ${sim}/validation.json cli.validate_against_a_run
+  "-DREGEX=\"calibrated_scene\": .*\"relative_errors\": \"\\(model - simulator\\) / simulator\"")
 # ... and the calibrated scene with the held-out errors and the domain of the runs' scenes.
 shallowbox_file_test(validate_writes_the_validated_scene ${sim}/validated.toml cli.validate_against_a_run
   "-DREGEX=expected_period_error = 0\\.[0-9].*\\[lattice.domain\\]\n\"box.bowl_drop\" = \\[0.04, 0.04\\]\n\"box.height\" = \\[1.78, 1.78\\]")

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Every command that computes prints one JSON object with --json (and nothing else on standard
-output): the convention of docs/cli.md, checked across all of them on small inputs.
+output), and every CSV the commands write is one header row and its rows (no comment lines,
+a unit in brackets where a column has one, as many fields in every row): the conventions of
+docs/cli.md, checked across all of them on small inputs.
 
     json_everywhere_test.py SHALLOWBOX MODELS WORKDIR
 """
@@ -20,7 +22,7 @@ W = lambda name: os.path.join(work, name)  # noqa: E731
 commands = [
     ["keys", "--json"],
     ["fixed-point", s2, "--species", "heavy", "--json"],
-    ["continue", s2, "--species", "heavy", "--param", "box.height=1.78:1.7", "--json"],
+    ["continue", s2, "--species", "heavy", "--param", "box.height=1.78:1.7", "--out", W("branch.csv"), "--json"],
     ["scan", s2, "--species", "heavy", "--param", "drive.amplitude=0.03:0.09:3", "--out", W("scan.csv"), "--json"],
     ["lattice", s2, "--periods", "3000", "--out", W("lattice"), "--json"],
     ["lattice-scan", os.path.join(models, "lattice", "cluster_only.toml"), "--param", "lattice.edge_trigger=1e-4:1e-3:2",
@@ -31,11 +33,12 @@ commands = [
     ["sweep", s2, *small, "--param", "box.bowl_drop=0.03,0.04", "--seeds", "1:1", "--periods", "40", "--skip", "0",
      "--out", W("sweep"), "--no-plot", "--json"],
     ["predict", s2, "--json"],
-    ["ladder", s2, "--json"],
+    ["ladder", s2, "--out", W("ladder.csv"), "--json"],
     ["calibrate", s2, "--against", W("lattice"), "--skip", "0", "--free", "expansion=0.2:0.8", "--evaluations", "4",
      "--replicates", "1", "--out", W("cal"), "--json"],
     ["plot", W("scan.csv"), "--format", "svg", "--json"],
-    ["validate", W("cal/scene.toml"), "--against", W("lattice"), "--skip", "0", "--replicates", "1", "--json"],
+    ["validate", W("cal/scene.toml"), "--against", W("lattice"), "--skip", "0", "--replicates", "1",
+     "--out", W("validation.csv"), "--json"],
 ]
 
 
@@ -58,6 +61,33 @@ for c in commands:
         failed.append(f"{c[0]}: empty JSON")
     else:
         print(f"{c[0]}: JSON with {len(j)} entries")
+# The CSV dialect, in every CSV written above (and the units a reader needs: periods in T).
+import csv  # noqa: E402
+
+tables = []
+for root, _, files in os.walk(work):
+    tables += [os.path.join(root, f) for f in files if f.endswith(".csv")]
+for path in tables:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    name = os.path.relpath(path, work)
+    if not rows or rows[0][0].startswith("#"):
+        failed.append(f"{name}: opens with a comment line, or is empty")
+        continue
+    header = rows[0]
+    if any(not h or h != h.strip() for h in header) or len(set(header)) != len(header):
+        failed.append(f"{name}: header {header}: empty, padded or repeated column names")
+    bad = [i for i, r in enumerate(rows[1:], 2) if len(r) != len(header)]
+    if bad:
+        failed.append(f"{name}: rows {bad[:5]} have another number of fields than the header's {len(header)}")
+    for h in header:
+        if ("period" in h and "periods" not in h and h.endswith("_period") and "[" not in h):
+            failed.append(f"{name}: column {h} has no unit")
+for expected in ("scan.csv", "lattice_scan.csv", "branch.csv", "ladder.csv", "validation.csv", "sweep/sweep.csv",
+                 "lattice/spectrum.csv"):
+    if not os.path.exists(W(expected)):
+        failed.append(f"{expected}: not written")
+print(f"{len(tables)} CSV files in one dialect")
 if failed:
     print("\n".join(failed))
     sys.exit(1)

@@ -53,6 +53,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {
     run = [a] {
+      namespace fs = std::filesystem;
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       if (!a->write_scene.empty()) check_output_file(a->write_scene, ".toml", a->force);
       const Scene calibrated = load_scene(a->calibrated);
@@ -66,11 +67,10 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       // Written: the CSV table, the validated scene (when asked), the JSON record.
       nlohmann::json rows = nlohmann::json::array();
       std::ostringstream csv;
-      csv << "# shallowbox validate " << a->calibrated << ": lattice tier vs simulator; times in T, wall times in s, "
-             "relative errors (model - simulator) / simulator\n"
-             "run,role,sim_periods,sim_bursts,sim_mean_period,sim_mean_period_se,sim_cv,sim_cv_se,model_periods,model_bursts,"
-             "model_mean_period,model_mean_period_se,model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds,"
-             "model_wall_seconds,speedup\n";
+      // One header row with units (docs/cli.md); what the table is goes to FILE.json beside it.
+      csv << "run,role,sim_periods[T],sim_bursts,sim_mean_period[T],sim_mean_period_se[T],sim_cv,sim_cv_se,model_periods[T],"
+             "model_bursts,model_mean_period[T],model_mean_period_se[T],model_cv,model_cv_se,period_error,cv_error,"
+             "sim_wall_seconds[s],model_wall_seconds[s],speedup\n";
       for (const calibration::ValidationRow& r : report.rows) {
         const calibration::StatisticVector &sv = r.simulator_value, &se = r.simulator_error;
         const calibration::BurstPrediction& p = r.model;
@@ -99,7 +99,6 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       }
       const double rms_p = report.rms_period_error, rms_c = report.rms_cv_error;
       const int n_both = report.held_out_compared, agree = report.occurrence_agrees;
-      if (!a->out.empty()) write_file_atomically(a->out, csv.str());
       if (!a->write_scene.empty()) {
         if (n_both == 0) throw BadInput("--write-scene: no held-out run where both tiers burst: no error to record");
         write_file_atomically(a->write_scene, "# shallowbox validate " + a->calibrated + ": the calibrated scene with its held-out errors\n"
@@ -112,7 +111,12 @@ void register_validate(CLI::App& app, CommandRunner& run) {
                                   {"rms_period_error", number_or_null(rms_p)},
                                   {"rms_cv_error", number_or_null(rms_c)},
                                   {"occurrence_agrees", agree},
-                                  {"units", {{"time", "T"}, {"wall", "s"}}}};
+                                  {"units", {{"time", "T"}, {"wall", "s"}}},
+                                  {"relative_errors", "(model - simulator) / simulator"}};
+      if (!a->out.empty()) {
+        write_file_atomically(a->out, csv.str());
+        write_file_atomically(fs::path(a->out).replace_extension(".json"), out.dump(2) + "\n");
+      }
       if (a->json) {
         std::cout << out.dump(2) << "\n";
         return exit_ok;
@@ -134,9 +138,10 @@ void register_validate(CLI::App& app, CommandRunner& run) {
                     f(r["cv_error"], "%+.1f%%", 100).c_str(), f(r["speedup"], "%.3g").c_str());
       }
       std::printf("held-out runs compared: %d; RMS relative error: mean period %s, CV %s; burst occurrence agrees in %d of %zu\n",
-                  n_both, std::isfinite(rms_p) ? number_text(rms_p).c_str() : "-", std::isfinite(rms_c) ? number_text(rms_c).c_str() : "-",
-                  agree, rows.size());
-      if (!a->out.empty()) std::printf("written: %s\n", a->out.c_str());
+                  n_both, console_number(rms_p, 3).c_str(), console_number(rms_c, 3).c_str(), agree, rows.size());
+      if (!a->out.empty())
+        std::printf("written: %s, %s%s\n", a->out.c_str(), fs::path(a->out).replace_extension(".json").c_str(),
+                    a->write_scene.empty() ? "" : (", " + a->write_scene).c_str());
       return exit_ok;
     };
   });
