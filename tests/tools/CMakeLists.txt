@@ -287,7 +287,7 @@ set_tests_properties(cli.analyze_console_names_no_peak_that_is_not_significant P
 shallowbox_cli_test(lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty 0
   ARGS lattice-scan ${m}/lattice/cluster_only.toml --set lattice.impurity_trigger=0 --param lattice.edge_trigger=0:0.001:2
        --periods 5000 --out ${sim}/no_bursts.csv
-  STDOUT "2 cells written")
+  STDOUT "2 cells; written: .*no_bursts.csv, .*no_bursts.scene.toml")
 set_tests_properties(cli.lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty PROPERTIES FIXTURES_REQUIRED sim_clean)
 shallowbox_file_test(lattice_scan_cell_without_bursts_is_empty ${sim}/no_bursts.csv
   cli.lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty "-DREGEX=\n0,0,,,,,\n0\\.001,[1-9][0-9]*,[0-9.]+,")

@@ -244,6 +244,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
       const std::vector<maps::Branch>& branches = diagram.branches;
       const std::vector<maps::Curve>& curves = diagram.curves;
 
+      std::vector<std::string> written;
       if (!a->out.empty()) {
         std::ostringstream csv;
         csv << "branch,sequence,period," << a->param
@@ -273,11 +274,13 @@ void register_continue(CLI::App& app, CommandRunner& run) {
                  << number_text(p.orbit.bottom_impact_phase()) << "," << number_text(p.orbit.vertical_energy) << "\n";
           std::filesystem::path cpath = out;
           write_file_atomically(cpath.replace_extension(".curves.csv"), cc.str());
+          written.push_back(cpath.string());
         }
         Scene resolved = scene;
         if (!resolved.maps) resolved.maps = MapsSettings{};
         std::filesystem::path spath = out;
         write_file_atomically(spath.replace_extension(".scene.toml"), to_toml(resolved));
+        written.insert(written.begin(), {out.string(), spath.string()});
       }
       if (a->json) {
         nlohmann::json sp_list = nlohmann::json::array(), br = nlohmann::json::array(), cv = nlohmann::json::array();
@@ -311,6 +314,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         }
         std::cout << nlohmann::json{{"param", a->param}, {"special_points", sp_list}, {"branches", br}, {"curves", cv}, {"notes", diagram.notes},
                                    {"direction", maps::to_string(request.direction)},
+                                   {"written", written},
                                    {"restart", restart ? nlohmann::json{{"file", restart->file}, {"label", restart->label},
                                                                         {"key", restart->key}, {"value", restart->value}}
                                                        : nlohmann::json(nullptr)}}.dump(2)
@@ -334,6 +338,11 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         for (const auto& c : curves)
           std::printf("%s curve: %zu points; %s\n", maps::to_string(c.type).c_str(), c.points.size(), c.stop_reason.c_str());
         for (const auto& n : diagram.notes) std::printf("note: %s\n", n.c_str());
+        if (!written.empty()) {
+          std::string list;
+          for (const auto& w : written) list += (list.empty() ? "" : ", ") + w;
+          std::printf("written: %s\n", list.c_str());
+        }
         if (branches.empty()) std::printf("no periodic orbit at %s = %s to continue\n", a->param.c_str(), number_text(a->from).c_str());
       }
       return exit_ok;

@@ -211,7 +211,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
       fs::path spath(a->out);
       write_file_atomically(spath.replace_extension(".scene.toml"), text);
       if (a->json) std::cout << nlohmann::json{{"cells", cells}, {"out", a->out}, {"scene", spath.string()}}.dump(2) << "\n";
-      else std::printf("%ld cells written to %s\n", cells, a->out.c_str());
+      else std::printf("%ld cells; written: %s, %s\n", cells, a->out.c_str(), spath.c_str());
       return exit_ok;
     };
   });

@@ -134,7 +134,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
         std::cout << nlohmann::json{{"cells", first.size()}, {"periodic", periodic}, {"out", a->out}, {"scene", spath.string()}}.dump(2)
                   << "\n";
       else
-        std::printf("%zu cells (%ld periodic) written to %s\n", first.size(), periodic, a->out.c_str());
+        std::printf("%zu cells (%ld periodic); written: %s, %s\n", first.size(), periodic, a->out.c_str(), spath.c_str());
       return exit_ok;
     };
   });
