@@ -35,14 +35,23 @@ maps::ScanAxis parse_scan_axis(const std::string& text) {
     double from = 0, to = 0;
     int n = 0;
     char tail = 0;
-    if (std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &n, &tail) == 3 && n >= 1 && n <= 100000) {
+    std::string range = text.substr(eq + 1);
+    if (range.size() > 4 && range.compare(range.size() - 4, 4, ":log") == 0) {
+      a.log = true;
+      range.resize(range.size() - 4);
+    }
+    if (std::sscanf(range.c_str(), "%lf:%lf:%d%c", &from, &to, &n, &tail) == 3 && n >= 1 && n <= 100000 &&
+        std::isfinite(from) && std::isfinite(to)) {
+      if (a.log && !(from > 0 && to > 0))
+        throw BadInput("--param " + text + ": a :log axis needs FROM > 0 and TO > 0 (its values are spaced evenly in log)");
       a.from = from;
       a.to = to;
       a.count = n;
       return a;
     }
   }
-  throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT, e.g. drive.amplitude=0.02:0.2:1000 (1 <= COUNT <= 100000)");
+  throw BadInput("--param " + text + ": expected KEY=FROM:TO:COUNT[:log], e.g. drive.amplitude=0.02:0.2:1000 or "
+                 "lattice.edge_trigger=1e-5:1e-3:10:log (1 <= COUNT <= 100000)");
 }
 
 std::filesystem::path plot_script(const std::string& name) {

@@ -11,7 +11,7 @@ rm -rf "$out" && mkdir -p "$out"
 # S2 cluster size: the model on its own, its regimes as functions of its parameters.
 scene="models/lattice/cluster_only.toml --set lattice.sites=170"
 # Phase diagram of burst regularity: impurity fraction x edge/impurity trigger rate.
-"$sb" lattice-scan $scene --param lattice.impurity_fraction=0:0.45:10 --param lattice.edge_trigger=1e-5:1e-3:10 \
+"$sb" lattice-scan $scene --param lattice.impurity_fraction=0:0.45:10 --param lattice.edge_trigger=1e-5:1e-3:10:log \
   --periods 60000 --out "$out/scan_triggers.csv" > /dev/null
 # ... and impurity fraction x recompression rate.
 "$sb" lattice-scan $scene --param lattice.impurity_fraction=0:0.45:10 --param lattice.recompression_rate=0.002:0.02:10 \

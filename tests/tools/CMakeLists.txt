@@ -291,6 +291,16 @@ shallowbox_cli_test(lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty 
 set_tests_properties(cli.lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty PROPERTIES FIXTURES_REQUIRED sim_clean)
 shallowbox_file_test(lattice_scan_cell_without_bursts_is_empty ${sim}/no_bursts.csv
   cli.lattice_scan_leaves_the_peak_of_a_cell_without_bursts_empty "-DREGEX=\n0,0,,,,,\n0\\.001,[1-9][0-9]*,[0-9.]+,")
+# An axis evenly spaced in log (a rate over decades), and its refusal of a non-positive end.
+shallowbox_cli_test(lattice_scan_takes_a_log_axis 0
+  ARGS lattice-scan ${m}/lattice/cluster_only.toml --param lattice.edge_trigger=1e-5:1e-3:3:log --periods 2000
+       --out ${sim}/log_axis.csv STDOUT "3 cells")
+set_tests_properties(cli.lattice_scan_takes_a_log_axis PROPERTIES FIXTURES_REQUIRED sim_clean)
+shallowbox_file_test(lattice_scan_log_axis_values ${sim}/log_axis.csv cli.lattice_scan_takes_a_log_axis
+  "-DREGEX=\n1e-05,[^\n]*\n0\\.0001,[^\n]*\n0\\.001,")
+shallowbox_cli_test(scan_log_axis_needs_positive_ends 2 NO_STDOUT
+  ARGS scan ${m}/S2_A0.062.toml --species heavy --param drive.amplitude=0:0.1:3:log --out ${sim}/never.csv
+  STDERR "a :log axis needs FROM > 0 and TO > 0")
 shallowbox_cli_test(lattice_only_scene_runs 0 ARGS lattice ${m}/lattice/cluster_only.toml --periods 5000 --out ${sim}/cluster
   STDOUT "5000 periods")
 set_tests_properties(cli.lattice_only_scene_runs PROPERTIES FIXTURES_REQUIRED sim_clean)

@@ -140,7 +140,7 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_flag("--json", a->json, "Print {\"cells\", \"out\", \"scene\"} as JSON on standard output instead of the line");
-  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice), a scene key")->required();
+  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice), a scene key; KEY=FROM:TO:COUNT:log for values evenly spaced in log")->required();
   cmd->add_option("--periods", a->periods, "Periods T per cell (default [lattice] periods)")->check(period_count());
   cmd->add_option("--out", a->out, "Output CSV file")->required();
   add_force_flag(*cmd, a->force);

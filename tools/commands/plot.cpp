@@ -81,7 +81,7 @@ std::string key_meaning(const std::string& key) {
     if (open == std::string::npos) return "";
     std::string m = k.expected.substr(open + 2);
     m = m.substr(0, m.find_first_of(":;)"));
-    return m.size() <= 40 ? m : "";
+    return m.size() <= 56 ? m : "";
   }
   return "";
 }

@@ -41,7 +41,7 @@ void register_scan(CLI::App& app, CommandRunner& run) {
   a->scene.add_to(*cmd);
   cmd->add_option("--species", a->species, "Species name in the scene (e.g. heavy)")->required();
   cmd->add_flag("--json", a->json, "Print {\"cells\", \"periodic\", \"out\", \"scene\"} as JSON on standard output instead of the line");
-  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice); keys as for 'continue'");
+  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT (once or twice); keys as for 'continue'; KEY=FROM:TO:COUNT:log for values evenly spaced in log");
   cmd->add_option("--basins", a->basins,
                   "Basins instead: NPHASE:VLO:VHI:NVEL launches, relative velocity VLO..VHI (sigma omega)");
   cmd->add_option("--out", a->out, "Output CSV file")->required();

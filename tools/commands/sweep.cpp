@@ -404,7 +404,7 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
       "Debian's python3-matplotlib, DIR/sweep.png (burst rate and CV over the grid).");
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
-  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT or KEY=V1,V2,... (once or twice); any scene key, as for --set;\n"
+  cmd->add_option("--param", a->params, "Axis KEY=FROM:TO:COUNT[:log] or KEY=V1,V2,... (once or twice); any scene key, as for --set;\n"
                   "KEY1+KEY2=... sets several keys to the same value")
       ->required();
   cmd->add_option("--seeds", a->seeds, "Seeds FIRST:LAST of every cell, e.g. 1:4")->required();

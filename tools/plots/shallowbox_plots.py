@@ -91,7 +91,8 @@ def label(column, labels):
     name, unit = split_column(column)
     if name in labels:
         return f"{name} ({pretty(labels[name])})"
-    text = name.replace("_", " ")
+    # A scene key (dotted) stays as it is written; other columns read as words.
+    text = name if "." in name else name.replace("_", " ")
     return f"{text} [{pretty(unit)}]" if unit else text
 
 
@@ -126,9 +127,14 @@ def grid_edges(values):
 
 
 def axis_scale(values):
-    """A log axis for a positive range over more than two decades (e.g. a rate 1e-5 .. 1e-3)."""
-    v = np.asarray(values, float)
-    return "log" if len(v) > 2 and v.min() > 0 and v.max() / v.min() > 100 else "linear"
+    """A log axis for positive values spaced evenly in log (an axis KEY=FROM:TO:COUNT:log) or
+    spanning more than two decades (e.g. a rate 1e-5 .. 1e-3)."""
+    v = np.unique(np.asarray(values, float))
+    if len(v) < 3 or v.min() <= 0:
+        return "linear"
+    ratios = v[1:] / v[:-1]
+    geometric = np.allclose(ratios, ratios[0], rtol=1e-6) and not np.allclose(np.diff(v), v[1] - v[0], rtol=1e-6)
+    return "log" if geometric or v.max() / v.min() > 100 else "linear"
 
 
 def grid_of(rows, axes, column):

@@ -9,6 +9,7 @@
 // Cells are independent and deterministic, so results do not depend on the thread count
 // (OpenMP over cells).
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -50,7 +51,14 @@ struct ScanAxis {
   std::string key;  // a ModelParameter key
   double from = 0.0, to = 0.0;
   int count = 1;
-  double value(int i) const { return count == 1 ? from : from + (to - from) * i / (count - 1); }
+  bool log = false;  // values evenly spaced in log (from, to > 0), e.g. a rate over decades
+  double value(int i) const {
+    if (count == 1) return from;
+    // The ends exactly; between them linear or geometric steps.
+    if (i == count - 1) return to;
+    const double f = static_cast<double>(i) / (count - 1);
+    return log ? from * std::pow(to / from, f) : from + (to - from) * f;
+  }
 };
 
 // Progress: called now and then with (cells done, cells total), from one thread at a time.
