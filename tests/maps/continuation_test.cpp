@@ -385,3 +385,25 @@ TEST(Continuation, ARestartAtAFoldContinuesBothHalves) {
   }
   EXPECT_EQ(stable_halves, 1);
 }
+
+// A branch that approaches a grazing lid impact (S1's heavy unstable bottom-lid orbit near
+// L_z = 1.4017: its second multiplier passes 1.6e4) can only creep, the map's derivative
+// diverging there; it ends after 100 creeping points instead of spending max_points (5000).
+TEST(Continuation, ABranchThatCreepsToAGrazingEnds) {
+  const Scene scene = load_scene(models + "/S1.toml");
+  const int heavy = scene.heavy_species();
+  SingleGrainModel model = single_grain_model(scene, heavy, true);
+  const ModelParameter height("box.height", scene, heavy);
+  height.set(model, 1.5);
+  const ContinuationOptions o = continuation_options(scene);
+  bool seen = false;
+  for (const auto& orbit : find_periodic_orbits(model, 1, o.orbit, {"bt"})) {
+    const Branch b = continue_orbit(model, height, orbit, 1.3, o);
+    if (b.stop_reason.rfind("the step stayed below", 0) != 0) continue;
+    seen = true;
+    EXPECT_LT(b.points.size(), 400u);
+    EXPECT_GT(std::abs(b.points.back().orbit.vertical.multipliers[1]), 1e4);
+    EXPECT_NEAR(b.points.back().param, 1.4017, 1e-3);
+  }
+  EXPECT_TRUE(seen) << "no S1 branch ended creeping";
+}

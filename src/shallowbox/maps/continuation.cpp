@@ -110,6 +110,10 @@ std::vector<CurveStep> continue_curve(const CurveEngine& engine, const VectorXd&
     return steps;
   }
   double h = o.initial_step;
+  // A branch that creeps -- every step under 1000 x min_step for 100 points -- has met a point
+  // the corrector cannot pass (a grazing impact, where the map's derivative diverges as the
+  // square root of the distance): it ends there instead of spending max_points on it.
+  int creeping = 0;
   while (static_cast<int>(steps.size()) < o.max_points) {
     int iterations = 0;
     const auto y = correct(engine, current.y + h * current.tangent, current.tangent, o, &iterations);
@@ -130,6 +134,12 @@ std::vector<CurveStep> continue_curve(const CurveEngine& engine, const VectorXd&
     steps.push_back(next);
     if (!accept(next)) return steps;
     current = next;
+    creeping = h < 1e3 * o.min_step ? creeping + 1 : 0;
+    if (creeping >= 100) {
+      stop_reason = "the step stayed below 1000 x min_step for 100 points (a singular point, e.g. a grazing impact, "
+                    "where the map's derivative diverges)";
+      return steps;
+    }
     if (iterations <= 3) h = std::min(o.max_step, 1.5 * h);
   }
   stop_reason = "max_points reached";
