@@ -31,14 +31,14 @@ def short(key):
     return key.replace("species.", "").replace("tangential_restitution", "beta0").replace("box.", "")
 
 
-def fmt(x):
+def fmt(x, digits=3):
     try:
         v = float(x)
     except ValueError:
         return "–"
     if math.isnan(v):
         return "–"
-    return f"{v:.3g}"
+    return f"{v:.{digits}g}"
 
 
 cells = [r for r in rows if r["kind"] == "cell"]
@@ -46,7 +46,7 @@ names = [field(c) for c in columns]
 print("| " + " | ".join([short(a) for a in axes] + names) + " |")
 print("|" + "---|" * (len(axes) + len(names)))
 for r in cells:
-    vals = [fmt(r[a]) for a in axes]
+    vals = [fmt(r[a], 6) for a in axes]  # an axis value as given (1.745, not 1.75)
     for n in names:
         v = fmt(r[n])
         sd = r.get(n.split("[")[0] + "_sd" + (n[n.index("["):] if "[" in n else ""), "")
