@@ -15,7 +15,12 @@ for stage in beta_both beta_split focus ship_amplitude ship_flat ship_box frozen
   { echo "# Regime campaign, stage $stage"; echo
     echo "From \`$in/$stage/sweep.csv\` (tools/regime_campaign.sh $stage; tools/regime_figures.sh wrote this)."
     echo "Times in T, energies in m_L (sigma omega)^2; mean ± spread (sd) over seeds."; echo
-    $py tools/plots/sweep_table.py "$in/$stage"; } > "docs/regime/$stage.md"
+    $py tools/plots/sweep_table.py "$in/$stage"
+    # The frozen stages: their spells (gaps over 1500 T between bursts), counted per cell.
+    case "$stage" in frozen_*)
+      echo; echo "Frozen spells (gaps between bursts longer than 1500 T; tools/plots/spell_table.py):"; echo
+      $py tools/plots/spell_table.py "$in/$stage" ;;
+    esac; } > "docs/regime/$stage.md"
   echo "$stage: docs/figures/regime_$stage.png, docs/regime/$stage.md"
 done
 # Representative runs: NAME RUN_DIR (a window of 2000 T after the transient, the last snapshot).
