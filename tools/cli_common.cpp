@@ -27,6 +27,20 @@ Scene SceneArguments::load() const { return load_scene(path, overrides); }
 
 int species_or_throw(const Scene& scene, const std::string& name) { return maps::maps_species(scene, name, "--species"); }
 
+std::string comma_list(const std::vector<std::string>& items) {
+  std::string list;
+  for (const auto& i : items) list += (list.empty() ? "" : ", ") + i;
+  return list;
+}
+
+std::vector<std::string> split_fields(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  for (std::size_t at; (at = text.find(sep, begin)) != std::string::npos; begin = at + 1) parts.push_back(text.substr(begin, at - begin));
+  parts.push_back(text.substr(begin));
+  return parts;
+}
+
 maps::ScanAxis parse_scan_axis(const std::string& text) {
   const auto eq = text.find('=');
   maps::ScanAxis a;

@@ -60,6 +60,11 @@ nlohmann::json number_or_null(double x);
 // saying that a periodic_3d scene has no plates for the maps tier).
 int species_or_throw(const Scene& scene, const std::string& name);
 
+// "a, b, c": the files a command wrote, for its "written:" line.
+std::string comma_list(const std::vector<std::string>& items);
+// The fields of `text` between `sep`s ("a,,b," -> a, "", b, ""): a CSV line, a list of names.
+std::vector<std::string> split_fields(const std::string& text, char sep);
+
 // A scan axis KEY=FROM:TO:COUNT (1 <= COUNT <= 100000), or BadInput saying so.
 maps::ScanAxis parse_scan_axis(const std::string& text);
 

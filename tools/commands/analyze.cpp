@@ -29,24 +29,34 @@ struct AnalyzeArgs {
   long min_gap = -1, skip = -1;
 };
 
+// A run's files: spectrum.csv, analysis.json (the record, with the figures drawn or why not)
+// and, unless `no_plots`, timeseries.png and spectrum.png (the script reads analysis.json, so it
+// is written before them too).  Returns the record; `written` gets every file's path.
+nlohmann::json write_run_analysis(const fs::path& dir, const runs::RunReport& report, bool no_plots,
+                                  std::vector<std::string>& written) {
+  nlohmann::json out = runs::run_report_json(report);
+  out["run"] = dir.string();
+  write_file_atomically(dir / "spectrum.csv", runs::spectrum_csv(report.statistics));
+  out["plots"] = nullptr;
+  if (!no_plots) {
+    write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
+    if (run_plot_script("shallowbox_plots.py", {"run", dir.string(), "--format", "png"})) out["plots"] = {"timeseries.png", "spectrum.png"};
+    else out["plots_note"] = "figures not drawn (needs /usr/bin/python3 with python3-matplotlib and python3-h5py)";
+  }
+  write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
+  written.push_back((dir / "analysis.json").string());
+  written.push_back((dir / "spectrum.csv").string());
+  if (out["plots"].is_array())
+    for (const auto& f : out["plots"]) written.push_back((dir / f.get<std::string>()).string());
+  return out;
+}
+
 // An ensemble: every run's files as a single analyze writes them, the ensemble's record and a
 // per-seed table with the pooled line.
 int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::BurstLevels& levels) {
   const runs::EnsembleReport e = runs::analyze_ensemble(dir, a.skip, levels, a.surrogates);
   std::vector<std::string> written;
-  for (std::size_t k = 0; k < e.runs.size(); ++k) {
-    const fs::path run = e.dirs[k];
-    nlohmann::json one = runs::run_report_json(e.runs[k]);
-    one["run"] = run.string();
-    write_file_atomically(run / "spectrum.csv", runs::spectrum_csv(e.runs[k].statistics));
-    write_file_atomically(run / "analysis.json", one.dump(2) + "\n");
-    written.push_back((run / "analysis.json").string());
-    written.push_back((run / "spectrum.csv").string());
-    if (!a.no_plots && run_plot_script("shallowbox_plots.py", {"run", run.string(), "--format", "png"})) {
-      written.push_back((run / "timeseries.png").string());
-      written.push_back((run / "spectrum.png").string());
-    }
-  }
+  for (std::size_t k = 0; k < e.runs.size(); ++k) write_run_analysis(e.dirs[k], e.runs[k], a.no_plots, written);
   nlohmann::json out = runs::ensemble_report_json(e);
   out["ensemble_dir"] = dir.string();
   write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
@@ -75,9 +85,7 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
               console_number(e.mean_period_se, 2).c_str(), console_number(e.cv, 3).c_str(), console_number(e.cv_se, 2).c_str(),
               console_number(e.seed_mean_period_sd, 3).c_str(), console_number(e.seed_cv_sd, 2).c_str(),
               e.significant_delta_peaks, e.runs.size());
-  std::string list;
-  for (const auto& w : written) list += (list.empty() ? "" : ", ") + w;
-  std::printf("  written: %s\n", list.c_str());
+  std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
 
@@ -128,19 +136,9 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       if (a->min_gap >= 0) levels.min_gap = a->min_gap;
       if (runs::is_ensemble(dir)) return analyze_ensemble(*a, dir, levels);
       const runs::RunReport report = runs::analyze_run(runs::RunDirectory{dir}, a->skip, levels, a->surrogates);
-      const analysis::RunStatistics& st = report.statistics;
-      nlohmann::json out = runs::run_report_json(report);
-      out["run"] = a->dir;
-      const long n = st.periods;
-      write_file_atomically(dir / "spectrum.csv", runs::spectrum_csv(st));
-
-      out["plots"] = nullptr;
-      if (!a->no_plots) {
-        write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
-        if (run_plot_script("shallowbox_plots.py", {"run", dir.string(), "--format", "png"})) out["plots"] = {"timeseries.png", "spectrum.png"};
-        else out["plots_note"] = "figures not drawn (needs /usr/bin/python3 with python3-matplotlib and python3-h5py)";
-      }
-      write_file_atomically(dir / "analysis.json", out.dump(2) + "\n");
+      const long n = report.statistics.periods;
+      std::vector<std::string> written;
+      nlohmann::json out = write_run_analysis(dir, report, a->no_plots, written);
       if (a->json) {
         std::cout << out.dump(2) << "\n";
         return exit_ok;
@@ -150,12 +148,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       auto show = [&](const char* key) {
         const nlohmann::json& v = out[key];
         if (v.is_null()) return std::string("-");
-        if (v.is_number_float()) {
-          char b[32];
-          std::snprintf(b, sizeof b, "%.4g", v.get<double>());
-          return std::string(b);
-        }
-        return v.dump();
+        return v.is_number_float() ? console_number(v.get<double>()) : v.dump();
       };
       const long bursts = out["bursts"].get<long>();
       std::printf("%s: %ld periods analysed after the first %ld (the start-up transient), %ld burst%s\n", a->dir.c_str(), n,
@@ -181,10 +174,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       std::printf("  before bursts: E_Lh %s, E_Hh %s; re-compaction %s T after a burst, then %s T to the next\n",
                   show("E_Lh_before_bursts").c_str(), show("E_Hh_before_bursts").c_str(), show("recompaction_time").c_str(),
                   show("wait_after_recompaction").c_str());
-      std::string written = (dir / "analysis.json").string() + ", " + (dir / "spectrum.csv").string();
-      if (out["plots"].is_array())
-        for (const auto& f : out["plots"]) written += ", " + (dir / f.get<std::string>()).string();
-      std::printf("  written: %s\n", written.c_str());
+      std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };
   });

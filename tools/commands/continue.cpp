@@ -63,21 +63,14 @@ RestartRow read_restart_row(const std::string& spec) {
   if (!in) throw BadInput("--from-point " + spec + ": cannot open " + r.file);
   std::string line;
   std::getline(in, line);
-  auto split = [](const std::string& text) {
-    std::vector<std::string> parts;
-    std::stringstream ss(text);
-    for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
-    if (!text.empty() && text.back() == ',') parts.emplace_back();
-    return parts;
-  };
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = split_fields(line, ',');
   if (line.rfind("branch,sequence,period,", 0) != 0 || header.size() < 17 || header.back() != "label")
     throw BadInput("--from-point " + spec + ": " + r.file + " is not a CSV of shallowbox continue (its header starts " +
                    "branch,sequence,period,KEY,... and ends with label)");
   r.key = header[3];
   std::string labels;
   while (std::getline(in, line)) {
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = split_fields(line, ',');
     if (f.size() != header.size() || f.back().empty()) continue;
     if (f.back() != r.label) {
       if (labels.size() < 300) labels += (labels.empty() ? "" : ", ") + f.back();
@@ -97,14 +90,6 @@ RestartRow read_restart_row(const std::string& spec) {
   }
   throw BadInput("--from-point " + spec + ": no point labelled " + r.label + " in " + r.file +
                  (labels.empty() ? std::string(" (it has no labelled points)") : "; its labels: " + labels));
-}
-
-maps::SpecialPointType special_type(const std::string& name) {
-  for (auto t : {maps::SpecialPointType::fold, maps::SpecialPointType::flip, maps::SpecialPointType::neimark_sacker,
-                 maps::SpecialPointType::branch_point, maps::SpecialPointType::grazing,
-                 maps::SpecialPointType::border_collision, maps::SpecialPointType::stick_slip})
-    if (maps::to_string(t) == name) return t;
-  return maps::SpecialPointType::grazing;
 }
 
 }  // namespace
@@ -203,8 +188,9 @@ void register_continue(CLI::App& app, CommandRunner& run) {
                          number_text(std::max(a->from, a->to)) + "] does not hold the point " + restart->label + ", at " +
                          a->param + " = " + number_text(start));
         // A flip or fold is one in any parameter (a multiplier at -1 or +1); a branch point only
-        // in the parameter it was found in.
-        maps::SpecialPointType type = special_type(restart->special);
+        // in the parameter it was found in.  Any other point restarts as a plain point: the type
+        // given is then one that nothing switches at or follows in two parameters (grazing).
+        maps::SpecialPointType type = maps::special_point_type(restart->special).value_or(maps::SpecialPointType::grazing);
         if (type == maps::SpecialPointType::branch_point && a->param != restart->key) type = maps::SpecialPointType::grazing;
         const maps::ImpactPoint guess{restart->phase, restart->velocity, maps::Plate::bottom};
         restart_point = maps::special_point_at(model, *param, restart->sequence, restart->period, guess, type,
@@ -338,11 +324,7 @@ void register_continue(CLI::App& app, CommandRunner& run) {
         for (const auto& c : curves)
           std::printf("%s curve: %zu points; %s\n", maps::to_string(c.type).c_str(), c.points.size(), c.stop_reason.c_str());
         for (const auto& n : diagram.notes) std::printf("note: %s\n", n.c_str());
-        if (!written.empty()) {
-          std::string list;
-          for (const auto& w : written) list += (list.empty() ? "" : ", ") + w;
-          std::printf("written: %s\n", list.c_str());
-        }
+        if (!written.empty()) std::printf("written: %s\n", comma_list(written).c_str());
         if (branches.empty()) std::printf("no periodic orbit at %s = %s to continue\n", a->param.c_str(), number_text(a->from).c_str());
       }
       return exit_ok;

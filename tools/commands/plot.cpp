@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::stringstream in(text);
-  for (std::string p; std::getline(in, p, sep);) parts.push_back(p);
-  return parts;
-}
-
 std::string column_name(const std::string& column) { return column.substr(0, column.find('[')); }
 
 // What a table's first line says it is; "" when none of the kinds plot draws.
@@ -38,7 +31,7 @@ Table read_table(const fs::path& path) {
   std::getline(in, first);
   if (!first.empty() && first.back() == '\r') first.pop_back();
   Table t;
-  t.header = split(first, ',');
+  t.header = split_fields(first, ',');
   auto index_of = [&](const std::string& name) {
     for (std::size_t i = 0; i < t.header.size(); ++i)
       if (column_name(t.header[i]) == name) return static_cast<long>(i);
@@ -73,7 +66,7 @@ Table read_table(const fs::path& path) {
 std::string key_meaning(const std::string& key) {
   static const std::vector<SceneKeyInfo> keys = scene_keys();
   std::string generic = key;
-  const auto parts = split(key, '.');
+  const auto parts = split_fields(key, '.');
   if (parts.size() == 3 && parts[0] == "species") generic = "species.NAME." + parts[2];
   for (const auto& k : keys) {
     if (k.key != generic) continue;
@@ -123,7 +116,7 @@ void register_plot(CLI::App& app, CommandRunner& run) {
       const bool format_given = a->format != "png,svg";
       fs::path base = a->out;
       std::vector<std::string> formats;
-      for (const auto& f : split(a->format, ','))
+      for (const auto& f : split_fields(a->format, ','))
         if (f == "png" || f == "svg" || f == "pdf") formats.push_back(f);
         else throw BadInput("--format " + a->format + ": expected png, svg or pdf, comma-separated (e.g. png,svg)");
       if (formats.empty()) throw BadInput("--format " + a->format + ": expected png, svg or pdf, comma-separated (e.g. png,svg)");
@@ -198,7 +191,7 @@ void register_plot(CLI::App& app, CommandRunner& run) {
       }
       nlohmann::json labels = nlohmann::json::object();
       for (const auto& key : axes) {
-        for (const auto& k : split(key, '+'))
+        for (const auto& k : split_fields(key, '+'))
           if (const std::string m = key_meaning(column_name(k)); !m.empty()) labels[column_name(k)] = m;
       }
       std::string format_list;
@@ -219,13 +212,13 @@ void register_plot(CLI::App& app, CommandRunner& run) {
         std::cerr << "plot: drawing " << a->input << " failed (python3 exit " << r.status << "):\n" << r.err;
         return exit_failure;
       }
-      const std::vector<std::string> written = split(r.out.substr(0, r.out.find_last_not_of('\n') + 1), '\n');
+      // The script lists every file it wrote, one per line.
+      const std::string listed = r.out.substr(0, r.out.find_last_not_of('\n') + 1);
+      const std::vector<std::string> written = listed.empty() ? std::vector<std::string>{} : split_fields(listed, '\n');
       if (a->json) {
         std::cout << nlohmann::json{{"kind", kind}, {"input", a->input}, {"written", written}}.dump(2) << "\n";
       } else {
-        std::string list;
-        for (const auto& w : written) list += (list.empty() ? "" : ", ") + w;
-        std::printf("%s (%s): written: %s\n", a->input.c_str(), kind.c_str(), list.c_str());
+        std::printf("%s (%s): written: %s\n", a->input.c_str(), kind.c_str(), comma_list(written).c_str());
       }
       return exit_ok;
     };

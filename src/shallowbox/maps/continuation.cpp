@@ -23,6 +23,14 @@ std::string to_string(SpecialPointType t) {
   return "?";
 }
 
+std::optional<SpecialPointType> special_point_type(std::string_view name) {
+  for (auto t : {SpecialPointType::fold, SpecialPointType::flip, SpecialPointType::neimark_sacker,
+                 SpecialPointType::branch_point, SpecialPointType::grazing, SpecialPointType::border_collision,
+                 SpecialPointType::stick_slip})
+    if (to_string(t) == name) return t;
+  return std::nullopt;
+}
+
 namespace {
 
 constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();

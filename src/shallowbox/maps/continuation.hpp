@@ -32,6 +32,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "shallowbox/maps/periodic_orbit.hpp"
@@ -53,6 +54,8 @@ struct ContinuationOptions {
 
 enum class SpecialPointType { fold, flip, neimark_sacker, branch_point, grazing, border_collision, stick_slip };
 std::string to_string(SpecialPointType t);
+// The inverse of to_string ("fold" -> fold); nullopt for a name that is none of them.
+std::optional<SpecialPointType> special_point_type(std::string_view name);
 
 struct BranchPoint {
   double param = 0.0;

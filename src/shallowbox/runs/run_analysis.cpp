@@ -209,7 +209,6 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
 }
 
 nlohmann::json ensemble_report_json(const EnsembleReport& e) {
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   nlohmann::json runs = nlohmann::json::array();
   for (std::size_t k = 0; k < e.runs.size(); ++k) {
     const analysis::RunStatistics& st = e.runs[k].statistics;
@@ -217,22 +216,22 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
                     {"run", e.dirs[k].string()},
                     {"periods", st.periods},
                     {"skipped_periods", e.runs[k].skip},
-                    {"bursts", st.peak_times.size()},
-                    {"mean_period", st.cv_defined() ? num(st.intervals.mean) : nullptr},
-                    {"cv", st.cv_defined() ? num(st.intervals.cv) : nullptr},
-                    {"psd_delta_peak_period", st.peak_delta.found ? num(st.peak_delta.period) : nullptr},
+                    {"bursts", st.detection.bursts.size()},
+                    {"mean_period", st.cv_defined() ? number_or_null(st.intervals.mean) : nullptr},
+                    {"cv", st.cv_defined() ? number_or_null(st.intervals.cv) : nullptr},
+                    {"psd_delta_peak_period", st.peak_delta.found ? number_or_null(st.peak_delta.period) : nullptr},
                     {"psd_delta_significant", st.psd_delta_significant()}});
   }
   return {{"ensemble", true},
           {"runs", runs},
           {"seeds", e.seeds.size()},
           {"pooled_intervals", e.intervals},
-          {"mean_period", num(e.mean_period)},
-          {"mean_period_se", num(e.mean_period_se)},
-          {"cv", num(e.cv)},
-          {"cv_se", num(e.cv_se)},
-          {"seed_mean_period_sd", num(e.seed_mean_period_sd)},
-          {"seed_cv_sd", num(e.seed_cv_sd)},
+          {"mean_period", number_or_null(e.mean_period)},
+          {"mean_period_se", number_or_null(e.mean_period_se)},
+          {"cv", number_or_null(e.cv)},
+          {"cv_se", number_or_null(e.cv_se)},
+          {"seed_mean_period_sd", number_or_null(e.seed_mean_period_sd)},
+          {"seed_cv_sd", number_or_null(e.seed_cv_sd)},
           {"psd_delta_significant_runs", e.significant_delta_peaks},
           {"units", {{"mean_period", "T"}, {"cv", "1"}}},
           {"note", "pooled: the burst intervals of every run together; se of the mean sd/sqrt(n), of the CV "
