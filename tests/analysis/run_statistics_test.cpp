@@ -51,6 +51,8 @@ TEST(RunStatistics, RecompactionAndWaitOfAHandDrawnRelaxationOscillation) {
   EXPECT_NEAR(r.recompaction_time, 360.0, 1.0);
   EXPECT_NEAR(r.wait_after_recompaction, 130.0, 1.0);
   EXPECT_EQ(r.bursts_before_recompaction, 0);
+  // delta goes from 6.5 before a burst to 9.0: the cluster's area grows by (9/6.5)^2.
+  EXPECT_NEAR(r.burst_expansion, 2.0 * std::log(9.0 / 6.5), 1e-12);
   EXPECT_NEAR(r.sigma_Hz_jump, 20.0, 1e-9);
   EXPECT_NEAR(r.E_Lh_before / r.E_Hh_before, 2.0, 1e-9);
   EXPECT_NEAR(r.E_Hv_between, 0.32, 1e-12);

@@ -89,6 +89,43 @@ TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
 // The validation workflow on two real run directories (lattice runs of the bundled scene and of
 // a lower lid): one row per run, errors where both tiers burst, RMS over the held-out rows, and
 // the validated scene carrying the errors, the domain and one record per run.
+// The summary over held-out rows: the RMS errors and the least-squares slope of the model's
+// period on the simulator's, over all rows compared and over those with regular bursts.
+TEST(Validation, TheSlopeOfTheModelsPeriodOnTheSimulatorsIsTheLeastSquaresOne) {
+  const LatticeRun a = lattice_run("slope_a");
+  std::vector<std::string> runs = {a.run.dir.string()};
+  int k = 0;
+  for (const char* change : {"box.bowl_drop=0.06", "box.bowl_drop=0.03", "box.length_x=40"})
+    runs.push_back(test_runs::lattice_run("slope_" + std::to_string(k++),
+                                          load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {change}), 10000)
+                       .run.dir.string());
+  Scene calibrated = a.scene;
+  calibrated.lattice->calibration = "fitted against " + a.run.dir.string();
+  calibration::ValidationOptions options;
+  options.skip = 500;
+  options.periods = 10000;
+  options.replicates = 2;
+  const calibration::ValidationReport report = calibration::validate(calibrated, runs, options);
+  ASSERT_EQ(report.held_out_compared, 3);
+  // The slope from the rows, written out.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, sp = 0;
+  for (const auto& row : report.rows) {
+    if (row.training) continue;
+    const double x = row.simulator_value.mean_period(), y = row.model.value.mean_period();
+    sx += x, sy += y, sxx += x * x, sxy += x * y, sp += row.period_error * row.period_error;
+  }
+  const double slope = (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
+  EXPECT_NEAR(report.period_slope, slope, 1e-9 * std::abs(slope));
+  // The "simulator" is the same model: across a twofold range of bowls its period follows.
+  EXPECT_GT(report.period_slope, 0.7);
+  EXPECT_LT(report.period_slope, 1.3);
+  EXPECT_DOUBLE_EQ(report.rms_period_error, std::sqrt(sp / 3));
+  // Every row is regular here (CV well below 1): the regular summary is the same.
+  EXPECT_EQ(report.regular_compared, 3);
+  EXPECT_DOUBLE_EQ(report.period_slope_regular, report.period_slope);
+  EXPECT_DOUBLE_EQ(report.rms_cv_error_regular, report.rms_cv_error);
+}
+
 TEST(Validation, EachRunIsPredictedOnItsOwnSceneAndTheScenePicksUpTheRecords) {
   const LatticeRun a = lattice_run("validation_a");
   const LatticeRun b =

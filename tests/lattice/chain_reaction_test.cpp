@@ -241,3 +241,52 @@ TEST(LatticeScene, TheEdgeTriggerFollowsTheLightGrainDensity) {
     EXPECT_NE(std::string(e.what()).find("lattice.light_trigger"), std::string::npos) << e.what();
   }
 }
+
+TEST(LatticeScene, TheBurstsExpansionFollowsTheMassRatio) {
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  LatticeSettings& l = *s.lattice;
+  l.expansion = 0.2;
+  l.light_kick_expansion = 2.5;
+  const int heavy = s.heavy_species();
+  auto expansion_at = [&](double m_H) {
+    s.species[static_cast<std::size_t>(heavy)].mass = m_H;
+    return lattice_parameters(s);
+  };
+  // 1 - e = (1 - expansion) exp(-light_kick_expansion m_L / (m_L + m_H)), m_L = 1.
+  for (double m_H : {4.0, 7.8, 10.0}) {
+    const DerivedParameters d = expansion_at(m_H);
+    EXPECT_NEAR(d.kick_share, 1.0 / (1.0 + m_H), 1e-15);
+    EXPECT_NEAR(d.parameters.expansion, 1.0 - 0.8 * std::exp(-2.5 / (1.0 + m_H)), 1e-14);
+  }
+  // Lighter heavy grains are kicked further: the burst expands the cluster more ...
+  EXPECT_GT(expansion_at(4.0).parameters.expansion, expansion_at(10.0).parameters.expansion);
+  // ... and the bowl takes longer to gather it: the period grows by the gathering time of the
+  // extra expansion, ln((1 - e_10) / (1 - e_4)) / (2K) (the gathering law; the wait after
+  // recompaction is the same trigger race in both; within 25 %: a front does not reach every site).
+  auto period = [&](double m_H) {
+    ChainReactionParameters p = expansion_at(m_H).parameters;
+    ChainReaction m(p);
+    return burst_statistics(m, 100000).mean;
+  };
+  const DerivedParameters light = expansion_at(4.0), heavy10 = expansion_at(10.0);
+  const double extra = std::log((1.0 - heavy10.parameters.expansion) / (1.0 - light.parameters.expansion)) /
+                       (2.0 * light.parameters.gathering_rate);
+  EXPECT_GT(extra, 50.0);
+  EXPECT_NEAR(period(4.0) - period(10.0), extra, 0.25 * extra);  // not every site is reached by every front
+  // Without the kick term the masses do not enter the expansion.
+  l.light_kick_expansion = 0.0;
+  EXPECT_EQ(expansion_at(4.0).parameters.expansion, 0.2);
+  EXPECT_EQ(expansion_at(10.0).parameters.expansion, 0.2);
+  // A scene without light grains has nothing to kick: named, not guessed.
+  l.light_kick_expansion = 2.5;
+  s.species.erase(s.species.begin() + s.light_species());
+  l.light_trigger.reset();
+  l.edge_trigger = 1e-4;
+  try {
+    lattice_parameters(s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lattice.light_kick_expansion"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no light species"), std::string::npos) << e.what();
+  }
+}

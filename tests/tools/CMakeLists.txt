@@ -377,7 +377,7 @@ shallowbox_cli_test(predict_near_where_the_model_fails_says_so_first 0 ARGS pred
   STDOUT "^[^\n]*S2_A0.062.toml\nNEAR WHERE THE MODEL FAILS: box.height = 1.73; the validation runs nearest it, at 1.74 \\(period -86%\\), 1.72 \\(period -92%\\).*What the validation measured nearest this scene.*\n  box.height = 1.73 \\(calibrated scene: 1.78\\): at 1.74: period -86%, CV -93%; at 1.72: period -92%, CV -96%\n")
 shallowbox_cli_test(predict_lists_the_training_run_nearest_a_scene 0 ARGS predict ${m}/S2_A0.062.toml --set species.heavy.mass=6.5
   --replicates 2 --periods 20000
-  STDOUT "species.heavy.mass = 6.5 \\(calibrated scene: 7.8\\): at 7.8: period -2.2%, CV -28% \\(training\\); at 6: period -9.5%")
+  STDOUT "species.heavy.mass = 6.5 \\(calibrated scene: 7.8\\): at 7.8: period -7.8%, CV -13% \\(training\\); at 6: period -2.9%")
 shallowbox_cli_test(predict_names_a_setting_never_validated 0 ARGS predict ${m}/S2_A0.062.toml --set drive.waveform=sine
   --replicates 2 --periods 20000
   STDOUT "OUTSIDE THE VALIDATED DOMAIN[^\n]*\n  drive.waveform = \"sine\": never validated\n")
@@ -388,7 +388,7 @@ shallowbox_cli_test(predict_flat_bottom_says_bursts_do_not_recur 0 ARGS predict 
 shallowbox_cli_test(check_refuses_a_trigger_given_twice 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set lattice.edge_trigger=1e-3
   STDERR "lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.629,\n *\"mean_period\": 0.501,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.628,\n *\"mean_period\": 0.499,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")

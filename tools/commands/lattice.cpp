@@ -99,7 +99,8 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
            {{"excitation_energy", p.excitation_energy}, {"excitation_energy_source", d.excitation_energy_source},
             {"relaxation_rate", p.relaxation_rate}, {"relaxation_rate_source", d.relaxation_source},
             {"sites_source", d.sites_source}, {"impurity_fraction", p.impurity_fraction},
-            {"recompression_rate", p.recompression_rate}, {"compaction_threshold", p.compaction_threshold}}},
+            {"recompression_rate", p.recompression_rate}, {"compaction_threshold", p.compaction_threshold},
+            {"expansion", p.expansion}, {"expansion_source", d.expansion_source}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
       write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
       if (a->json) {

@@ -193,6 +193,7 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         b["gathering_rate"] = pr.gathering_rate;
         b["recompression_rate"] = pr.recompression_rate;
         b["edge_trigger"] = pr.edge_trigger;
+        b["expansion"] = pr.expansion;
         b["rates_unit"] = "per period T";
         b["wall_seconds"] = pr.wall_seconds;
       }

@@ -26,7 +26,9 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       "bursts are measured with the same detection levels after --skip periods. One CSV row per\n"
       "run: role (training if the calibration names the run, else held-out), bursts, mean period\n"
       "[T] and CV with standard errors from both, relative errors, wall times [s] and the speed-up.\n"
-      "Prints a table and the RMS relative errors over the held-out runs where both burst.\n"
+      "Prints a table and the RMS relative errors over the held-out runs where both burst, the\n"
+      "least-squares slope of the lattice's mean period on the simulator's over them (1: the model\n"
+      "follows the scenes), and the same three over those whose simulator CV is below 1.\n"
       "--write-scene FILE: CALIBRATED with those errors as [lattice] expected_period_error /\n"
       "expected_cv_error, [lattice.domain] (every physics number's range over the runs'\n"
       "scenes) and one [[lattice.validation]] record per run (what its scene changed from\n"
@@ -110,6 +112,13 @@ void register_validate(CLI::App& app, CommandRunner& run) {
                                   {"held_out_compared", n_both},
                                   {"rms_period_error", number_or_null(rms_p)},
                                   {"rms_cv_error", number_or_null(rms_c)},
+                                  {"period_slope", number_or_null(report.period_slope)},
+                                  {"regular",
+                                   {{"simulator_cv_below", calibration::ValidationReport::regular_cv},
+                                    {"held_out_compared", report.regular_compared},
+                                    {"rms_period_error", number_or_null(report.rms_period_error_regular)},
+                                    {"rms_cv_error", number_or_null(report.rms_cv_error_regular)},
+                                    {"period_slope", number_or_null(report.period_slope_regular)}}},
                                   {"occurrence_agrees", agree},
                                   {"units", {{"time", "T"}, {"wall", "s"}}},
                                   {"relative_errors", "(model - simulator) / simulator"}};
@@ -139,6 +148,12 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       }
       std::printf("held-out runs compared: %d; RMS relative error: mean period %s, CV %s; burst occurrence agrees in %d of %zu\n",
                   n_both, console_number(rms_p, 3).c_str(), console_number(rms_c, 3).c_str(), agree, rows.size());
+      std::printf("slope of the lattice's period on the simulator's: %s; over the %d whose simulator CV is below %g: "
+                  "RMS period %s, CV %s, slope %s\n",
+                  console_number(report.period_slope, 3).c_str(), report.regular_compared,
+                  calibration::ValidationReport::regular_cv, console_number(report.rms_period_error_regular, 3).c_str(),
+                  console_number(report.rms_cv_error_regular, 3).c_str(),
+                  console_number(report.period_slope_regular, 3).c_str());
       if (!a->out.empty())
         std::printf("written: %s, %s%s\n", a->out.c_str(), fs::path(a->out).replace_extension(".json").c_str(),
                     a->write_scene.empty() ? "" : (", " + a->write_scene).c_str());

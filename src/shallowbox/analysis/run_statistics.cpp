@@ -84,7 +84,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   }
 
   // Before each burst, and its sigma_Hz jump.
-  std::vector<double> jumps, lh, hh, area, inside, recompaction, wait;
+  std::vector<double> jumps, lh, hh, area, inside, recompaction, wait, expansion;
   for (std::size_t k = 0; k < bursts.size(); ++k) {
     const Burst& b = bursts[k];
     const long from = std::max(b.start - o.before_window, k > 0 ? bursts[k - 1].end : 0L);
@@ -106,6 +106,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
     long top = b.start;
     for (long t = b.start; t < next; ++t)
       if (x.delta[t] > x.delta[top]) top = t;
+    if (before > 0 && x.delta[top] > 0) expansion.push_back(2.0 * std::log(x.delta[top] / before));
     const double level = before + o.recompaction_level * (x.delta[top] - before);
     // Sought from the energy's peak on (delta may settle before E_Hh peaks: then it is 0).
     long back = -1;
@@ -131,6 +132,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.light_inside_before = mean_of(inside);
   r.recompaction_time = mean_of(recompaction);
   r.wait_after_recompaction = mean_of(wait);
+  r.burst_expansion = mean_of(expansion);
   return r;
 }
 

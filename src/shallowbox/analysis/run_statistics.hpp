@@ -63,6 +63,9 @@ struct RunStatistics {
   double cluster_size_between = undefined, cluster_area_fraction_between = undefined, cluster_offset_between = undefined,
          light_inside_between = undefined, cluster_area_fraction_before = undefined, light_inside_before = undefined;
   double recompaction_time = undefined, wait_after_recompaction = undefined;  // means over bursts, periods
+  // A burst's expansion of the cluster: ln(delta_max^2 / delta_before^2), the log of its area's
+  // growth (delta_max: the largest delta before the next burst), mean over bursts.
+  double burst_expansion = undefined;
   long bursts_before_recompaction = 0, recompactions = 0;
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }

@@ -124,6 +124,7 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   out.gathering_rate = d.parameters.gathering_rate;
   out.recompression_rate = d.parameters.recompression_rate;
   out.edge_trigger = d.parameters.edge_trigger;
+  out.expansion = d.parameters.expansion;
   out.site_updates = updates;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -25,6 +25,7 @@ struct BurstPrediction {
   analysis::SpectralPeak peak;             // of the replicates' mean Welch PSD of E_Hh
   double excitation_energy = 0, relaxation_rate = 0;          // what the lattice ran with (derived or set)
   double gathering_rate = 0, recompression_rate = 0, edge_trigger = 0;  // per period
+  double expansion = 0;  // compaction a burst takes off a site (set, or with the mass ratio)
   long long site_updates = 0;
   double wall_seconds = 0;
 };

@@ -12,7 +12,6 @@ ValidationReport validate(const Scene& calibrated, const std::vector<std::string
   if (!calibrated.lattice) throw InputError("the calibrated scene has no [lattice] section: not a calibrated scene");
   const BurstStatisticsOptions so = burst_statistics_options(calibrated);
   ValidationReport report;
-  double sum_p = 0, sum_c = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const RunBursts r = load_run_bursts(runs[k], options.skip, so);
     ValidationRow row;
@@ -39,18 +38,32 @@ ValidationReport validate(const Scene& calibrated, const std::vector<std::string
       if (std::isfinite(model.cv())) row.cv_error = (model.cv() - sim.cv()) / sim.cv();
     }
     report.occurrence_agrees += row.simulator_bursts == row.model.occur;
-    if (!row.training && std::isfinite(row.period_error) && std::isfinite(row.cv_error))
-      sum_p += row.period_error * row.period_error, sum_c += row.cv_error * row.cv_error, ++report.held_out_compared;
     // Time to answer: the simulator's run against the lattice's (which simulates at least as many periods).
     if (row.model.wall_seconds > 0 && row.simulator_wall_seconds > 0)
       row.speedup = row.simulator_wall_seconds / row.model.wall_seconds;
     report.rows.push_back(std::move(row));
     if (progress) progress(static_cast<long>(k + 1), static_cast<long>(runs.size()));
   }
-  if (report.held_out_compared > 0) {
-    report.rms_period_error = std::sqrt(sum_p / report.held_out_compared);
-    report.rms_cv_error = std::sqrt(sum_c / report.held_out_compared);
-  }
+  // RMS errors and the slope of the model's period on the simulator's, over the held-out rows
+  // compared, and over those of them whose simulator bursts are regular.
+  auto summarise = [&](bool regular_only, int& count, double& rms_p, double& rms_c, double& slope) {
+    double sp = 0, sc = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    count = 0;
+    for (const ValidationRow& row : report.rows) {
+      if (row.training || !std::isfinite(row.period_error) || !std::isfinite(row.cv_error)) continue;
+      if (regular_only && !(row.simulator_value.cv() < ValidationReport::regular_cv)) continue;
+      const double x = row.simulator_value.mean_period(), y = row.model.value.mean_period();
+      sp += row.period_error * row.period_error, sc += row.cv_error * row.cv_error;
+      sx += x, sy += y, sxx += x * x, sxy += x * y, ++count;
+    }
+    if (count == 0) return;
+    rms_p = std::sqrt(sp / count), rms_c = std::sqrt(sc / count);
+    const double n = count, var = sxx - sx * sx / n;
+    if (count >= 3 && var > 0) slope = (sxy - sx * sy / n) / var;
+  };
+  summarise(false, report.held_out_compared, report.rms_period_error, report.rms_cv_error, report.period_slope);
+  summarise(true, report.regular_compared, report.rms_period_error_regular, report.rms_cv_error_regular,
+            report.period_slope_regular);
   return report;
 }
 

@@ -41,6 +41,14 @@ struct ValidationReport {
   int held_out_compared = 0;  // held-out rows where both tiers burst
   int occurrence_agrees = 0;  // rows where both tiers agree whether bursts recur
   double rms_period_error = std::nan(""), rms_cv_error = std::nan("");  // over the held-out rows compared
+  // The least-squares slope of the model's mean period on the simulator's over those rows (the
+  // model follows the simulator across the scenes when it is near 1; NaN with fewer than 3).
+  double period_slope = std::nan("");
+  // The same over the held-out rows compared whose simulator bursts are regular or nearly so
+  // (CV below regular_cv): without the scenes where rare long spells set the mean period.
+  static constexpr double regular_cv = 1.0;
+  int regular_compared = 0;
+  double rms_period_error_regular = std::nan(""), rms_cv_error_regular = std::nan(""), period_slope_regular = std::nan("");
 };
 
 // InputError for a scene without [lattice], a directory that is not a run, or a run whose

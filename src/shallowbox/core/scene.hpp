@@ -126,6 +126,11 @@ struct LatticeSettings {
   double edge_trigger = 1e-4, impurity_trigger = 1e-4;  // per period
   double propagation = 0.9, compaction_threshold = 0.8, compaction_width = 0.05, impurity_damping = 0.5;
   double expansion = 0.5, recompression_rate = 5e-3;  // recompression per period
+  // The burst's expansion with the mass ratio (docs/lattice.md, "Expansion"): when > 0, a site
+  // loses 1 - (1 - expansion) exp(-light_kick_expansion m_L / (m_L + m_H)) of its compaction,
+  // the light grains' kicks (a heavy grain's velocity change per kick is ~ m_L / (m_L + m_H))
+  // adding to what the heavy grains' own burst gives; 0: `expansion` alone, whatever the masses.
+  double light_kick_expansion = 0.0;
   double trigger_gating = 0.0;  // triggers gated by compaction like fronts (0: not, 1: fully)
   // The bowl's inward drift K per period (dr/dt = -K r); unset: gathering_share x the heavy
   // fixed point's single-grain bowl drift (maps tier), 0 on a flat bottom.

@@ -287,7 +287,11 @@ void lattice_keys(V& v, LatticeSettings& l) {
            "compaction at which passing is half as likely");
   v.number("compaction_width", l.compaction_width, d.compaction_width, greater_than(0.0), "width of that step");
   v.number("impurity_damping", l.impurity_damping, d.impurity_damping, fraction, "passing lost per impurity neighbour");
-  v.number("expansion", l.expansion, d.expansion, fraction, "compaction lost by a site when its grain is excited");
+  v.number("expansion", l.expansion, d.expansion, fraction, "compaction lost by a site when its grain is excited",
+           {"with light_kick_expansion > 0: the heavy grains' own part"});
+  v.number("light_kick_expansion", l.light_kick_expansion, d.light_kick_expansion, closed_interval(0.0, 100.0),
+           "the light grains' kicks' part of a burst's expansion, per m_L/(m_L+m_H) (0: none)",
+           {"log of the area growth per m_L/(m_L+m_H)"});
   v.number("recompression_rate", l.recompression_rate, d.recompression_rate, fraction, "per period", {"per period"});
   v.number("trigger_gating", l.trigger_gating, d.trigger_gating, fraction, "how far triggers are gated by compaction",
            {"0: triggers ignore compaction, 1: gated like fronts"});

@@ -53,6 +53,20 @@ DerivedParameters lattice_parameters(const Scene& scene) {
                        " sigma^2) fill the box (" + std::to_string(area) + " sigma^2): no room for a light gas");
     d.light_density = static_cast<double>(scene.species[light].count) / (area - cluster);
   }
+  // The burst's expansion: the heavy grains' own part, and the light grains' kicks, each of
+  // which changes a heavy grain's velocity by ~ (1 + alpha) m_L / (m_L + m_H) of the relative one.
+  if (l.light_kick_expansion > 0.0) {
+    if (light < 0 || heavy < 0)
+      throw InputError(std::string("lattice.light_kick_expansion = ") + std::to_string(l.light_kick_expansion) +
+                       ": the expansion follows the light-to-heavy mass ratio, but the scene has no " +
+                       (heavy < 0 ? "heavy" : "light") + " species; set lattice.light_kick_expansion = 0");
+    const double m_L = scene.species[light].mass, m_H = scene.species[heavy].mass;
+    d.kick_share = m_L / (m_L + m_H);
+    p.expansion = 1.0 - (1.0 - l.expansion) * std::exp(-l.light_kick_expansion * d.kick_share);
+    d.expansion_source = "1 - (1 - expansion) exp(-light_kick_expansion m_L/(m_L+m_H))";
+  } else {
+    d.expansion_source = "scene";
+  }
   if (l.light_trigger) {
     p.edge_trigger = std::min(1.0, *l.light_trigger * d.light_density);
     d.trigger_source = "light_trigger x light-grain density";

@@ -16,9 +16,10 @@ namespace shallowbox::lattice {
 struct DerivedParameters {
   ChainReactionParameters parameters;
   std::string excitation_energy_source, relaxation_source, sites_source;  // "scene" or how derived
-  std::string gathering_source, trigger_source;
+  std::string gathering_source, trigger_source, expansion_source;
   double single_grain_drift = 0;  // the maps tier's bowl drift rate K of a lone heavy grain, 1/T (0: none)
   double light_density = 0;       // n_L: light grains per unit area the close-packed cluster leaves free, 1/sigma^2
+  double kick_share = 0;          // m_L / (m_L + m_H) when the expansion follows the mass ratio (0: it does not)
 };
 
 // Throws InputError with the key to set when a value can be neither read nor

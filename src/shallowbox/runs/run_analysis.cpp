@@ -112,6 +112,9 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
       {"recompaction_time", number_or_null(s.recompaction_time)},
       {"wait_after_recompaction", number_or_null(s.wait_after_recompaction)},
       {"bursts_before_recompaction", s.bursts_before_recompaction},
+      {"burst_expansion", number_or_null(s.burst_expansion)},
+      {"burst_expansion_note", "ln(delta_max^2 / delta_before^2): the log of the cluster's area growth in a burst "
+                               "(delta_max the largest delta before the next burst), mean over bursts"},
       {"recompaction_note", "after a burst's peak, periods until delta is back within " +
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
