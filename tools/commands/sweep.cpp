@@ -100,6 +100,7 @@ const std::vector<Statistic>& statistics() {
       {"light_inside_before", "", [](const json& j) { return field(j, "light_inside_before_bursts"); }},
       {"recompaction_time", "T", [](const json& j) { return field(j, "recompaction_time"); }},
       {"wait_after_recompaction", "T", [](const json& j) { return field(j, "wait_after_recompaction"); }},
+      {"burst_expansion", "", [](const json& j) { return field(j, "burst_expansion"); }},
       {"events", "", [](const json& j) { return field(j, "events"); }},
       {"wall_seconds", "s", [](const json& j) { return field(j, "wall_seconds"); }},
   };
