@@ -162,6 +162,8 @@ TEST(Validation, EachRunIsPredictedOnItsOwnSceneAndTheScenePicksUpTheRecords) {
 
   const Scene v = calibration::validated_scene(calibrated, report);
   EXPECT_EQ(v.lattice->expected_period_error, report.rms_period_error);
+  EXPECT_EQ(v.lattice->expected_period_error_regular, report.rms_period_error_regular);  // the one held-out run is regular
+  EXPECT_EQ(v.lattice->regular_scenes, 1);
   ASSERT_EQ(v.lattice->validation_runs.size(), 2u);
   EXPECT_TRUE(v.lattice->validation_runs[0].changed.empty());
   ASSERT_EQ(v.lattice->validation_runs[1].changed.size(), 1u);

@@ -362,7 +362,7 @@ shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STD
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 50%, CV \\+- 63%.*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 14%, CV \\+- 44% where the\n  simulator's bursts are regular \\(11 scenes\\); \\+- 50%, \\+- 63% over all, frozen spells included.*Answered in [0-9.]+ s")
 # Outside the validated domain it says so first, by how much, and prints no held-out error bars.
 shallowbox_cli_test(predict_outside_the_validated_domain_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5
   --set species.heavy.restitution=0.9 --replicates 2 --periods 20000

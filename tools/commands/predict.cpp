@@ -177,6 +177,13 @@ void register_predict(CLI::App& app, CommandRunner& run) {
                                        {"cv", number_or_null(ls.expected_cv_error.value_or(std::nan("")))},
                                        {"relative", true},
                                        {"source", "held-out scenes against the simulator (docs/VALIDATION.md)"}};
+        if (b.contains("expected_model_error") && b["expected_model_error"]["mean_period"].is_number() &&
+            ls.expected_period_error_regular && ls.regular_scenes)
+          b["expected_model_error"]["regular"] = {
+              {"mean_period", *ls.expected_period_error_regular},
+              {"cv", number_or_null(ls.expected_cv_error_regular.value_or(std::nan("")))},
+              {"scenes", *ls.regular_scenes},
+              {"note", "over the held-out scenes whose simulator bursts are regular (CV < 1), the frozen spells left out"}};
         else if (ls.expected_period_error || ls.expected_cv_error)
           b["expected_model_error"] = {
               {"mean_period", nullptr}, {"cv", nullptr},
@@ -260,10 +267,16 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         const double ep = absolute(me["mean_period"], se["mean_period"], period), ec = absolute(me["cv"], se["cv"], cv);
         std::printf("  yes: mean period %s T, CV %s, %s\n", rounded(period, ep).c_str(), rounded(cv, ec).c_str(),
                     b["regularity"].get<std::string>().c_str());
-        if (me["mean_period"].is_number())
+        auto percent = [](const nlohmann::json& x) { return number_text(std::round(100 * x.get<double>())); };
+        if (me["mean_period"].is_number() && me.contains("regular"))
+          std::printf("  expected error (held-out scenes, docs/VALIDATION.md): period +- %s%%, CV +- %s%% where the\n"
+                      "  simulator's bursts are regular (%s scenes); +- %s%%, +- %s%% over all, frozen spells included\n",
+                      percent(me["regular"]["mean_period"]).c_str(), percent(me["regular"]["cv"]).c_str(),
+                      number_text(me["regular"]["scenes"].get<double>()).c_str(), percent(me["mean_period"]).c_str(),
+                      percent(me["cv"]).c_str());
+        else if (me["mean_period"].is_number())
           std::printf("  expected error (held-out scenes, docs/VALIDATION.md): period +- %s%%, CV +- %s%%\n",
-                      number_text(std::round(100 * me["mean_period"].get<double>())).c_str(),
-                      number_text(std::round(100 * me["cv"].get<double>())).c_str());
+                      percent(me["mean_period"]).c_str(), percent(me["cv"]).c_str());
         else
           std::printf("  expected model error: %s; statistical: period +- %s T, CV +- %s\n", me["source"].get<std::string>().c_str(),
                       rounded(ep, ep / 10).c_str(), rounded(ec, ec / 10).c_str());

@@ -427,6 +427,9 @@ Scene calibrated_scene(const Scene& scene, const LatticeObjective& objective, co
   calibrated.analysis = detection;
   calibrated.lattice->expected_period_error.reset();  // set only by held-out validation
   calibrated.lattice->expected_cv_error.reset();
+  calibrated.lattice->expected_period_error_regular.reset();
+  calibrated.lattice->expected_cv_error_regular.reset();
+  calibrated.lattice->regular_scenes.reset();
   parse_scene(to_toml(calibrated), "the calibrated scene");  // what is written must load
   return calibrated;
 }

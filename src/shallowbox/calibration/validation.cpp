@@ -74,6 +74,12 @@ Scene validated_scene(const Scene& calibrated, const ValidationReport& report) {
   LatticeSettings& l = *validated.lattice;
   l.expected_period_error = report.rms_period_error;
   l.expected_cv_error = report.rms_cv_error;
+  l.expected_period_error_regular.reset(), l.expected_cv_error_regular.reset(), l.regular_scenes.reset();
+  if (report.regular_compared > 0) {
+    l.expected_period_error_regular = report.rms_period_error_regular;
+    l.expected_cv_error_regular = report.rms_cv_error_regular;
+    l.regular_scenes = report.regular_compared;
+  }
   std::vector<Scene> scenes;
   l.validation_runs.clear();
   for (const ValidationRow& row : report.rows) {

@@ -153,6 +153,10 @@ struct LatticeSettings {
   // (unset: uncalibrated, error unknown).
   std::string calibration;
   std::optional<double> expected_period_error, expected_cv_error;
+  // ... and the same over the held-out scenes whose simulator bursts are regular (CV < 1: the
+  // frozen spells left out), with how many there were.
+  std::optional<double> expected_period_error_regular, expected_cv_error_regular;
+  std::optional<long> regular_scenes;
   // The region of scene space the expected errors were measured on ([lattice.domain]: a
   // dotted scene key and its [min, max] over the validation's scenes).
   struct DomainRange {

@@ -326,6 +326,11 @@ void lattice_keys(V& v, LatticeSettings& l) {
                     "relative error of the predicted mean burst period", {"relative"});
   v.optional_number("expected_cv_error", l.expected_cv_error, at_least(0.0), "relative error of the predicted CV",
                     {"relative"});
+  v.optional_number("expected_period_error_regular", l.expected_period_error_regular, at_least(0.0),
+                    "the same where the simulator's bursts are regular (CV < 1)", {"relative"});
+  v.optional_number("expected_cv_error_regular", l.expected_cv_error_regular, at_least(0.0),
+                    "the CV's where the simulator's bursts are regular (CV < 1)", {"relative"});
+  v.optional_integer("regular_scenes", l.regular_scenes, 0, "held-out scenes those two were measured on", integer_max);
   v.rule([&](auto& r) {
     if (l.impurity_fraction + l.hole_fraction >= 1.0)
       r.errors().add(r.errors().where(r.table().source()) + ": lattice.impurity_fraction + lattice.hole_fraction = " +
