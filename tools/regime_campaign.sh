@@ -65,7 +65,7 @@ for s in "$@"; do
       ship frozen_edge --param box.height=1.74,1.745,1.75,1.755,1.76 --seeds 1:2 --periods 100000 ;;&
     frozen_spells|all)
       # The frozen spells' statistics (how often a spell starts, how long it lasts) need many
-      # spells: ten seeds at three lids, 10^5 T each (~25 min on 2 cores; issue 16).
+      # spells: ten seeds at three lids, 10^5 T each (~1-1.5 h on 2 cores; issue 16).
       ship frozen_spells --param box.height=1.74,1.75,1.76 --seeds 1:10 --periods 100000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
