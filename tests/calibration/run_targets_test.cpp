@@ -86,9 +86,6 @@ TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
             std::string::npos);
 }
 
-// The validation workflow on two real run directories (lattice runs of the bundled scene and of
-// a lower lid): one row per run, errors where both tiers burst, RMS over the held-out rows, and
-// the validated scene carrying the errors, the domain and one record per run.
 // The summary over held-out rows: the RMS errors and the least-squares slope of the model's
 // period on the simulator's, over all rows compared and over those with regular bursts.
 TEST(Validation, TheSlopeOfTheModelsPeriodOnTheSimulatorsIsTheLeastSquaresOne) {
@@ -126,6 +123,9 @@ TEST(Validation, TheSlopeOfTheModelsPeriodOnTheSimulatorsIsTheLeastSquaresOne) {
   EXPECT_DOUBLE_EQ(report.rms_cv_error_regular, report.rms_cv_error);
 }
 
+// The validation workflow on two real run directories (lattice runs of the bundled scene and of
+// a lower lid): one row per run, errors where both tiers burst, RMS over the held-out rows, and
+// the validated scene carrying the errors, the domain and one record per run.
 TEST(Validation, EachRunIsPredictedOnItsOwnSceneAndTheScenePicksUpTheRecords) {
   const LatticeRun a = lattice_run("validation_a");
   const LatticeRun b =

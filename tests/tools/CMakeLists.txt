@@ -1,11 +1,14 @@
 # Command-line behaviour, end to end through the real executable.
 function(shallowbox_cli_test name rc)
-  cmake_parse_arguments(T "NO_STDOUT" "STDOUT;STDERR;OUT_FILE" "ARGS" ${ARGN})
+  # PARSE_ARGV keeps a ";" inside an argument (a regex "...; ..."), which ${ARGN} would split
+  # there and so silently cut the regex short; it travels to run_cli.cmake as <semicolon>.
+  cmake_parse_arguments(PARSE_ARGV 2 T "NO_STDOUT" "STDOUT;STDERR;OUT_FILE" "ARGS")
   list(JOIN T_ARGS "|" args)  # ";" would be split by add_test
   set(defs -DEXE=$<TARGET_FILE:shallowbox> "-DARGS=${args}" -DRC=${rc})
   foreach(v STDOUT STDERR OUT_FILE)
     if(DEFINED T_${v})
-      list(APPEND defs "-D${v}=${T_${v}}")
+      string(REPLACE ";" "<semicolon>" value "${T_${v}}")
+      list(APPEND defs "-D${v}=${value}")
     endif()
   endforeach()
   if(T_NO_STDOUT)
@@ -374,7 +377,7 @@ shallowbox_cli_test(predict_json_lists_the_domain_departures 0 ARGS predict ${m}
 # measured nearest the scene (from the scene's [[lattice.validation]] records).
 shallowbox_cli_test(predict_near_where_the_model_fails_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.73
   --replicates 2 --periods 20000
-  STDOUT "^[^\n]*S2_A0.062.toml\nNEAR WHERE THE MODEL FAILS: box.height = 1.73; the validation runs nearest it, at 1.74 \\(period -86%\\), 1.72 \\(period -92%\\).*What the validation measured nearest this scene.*\n  box.height = 1.73 \\(calibrated scene: 1.78\\): at 1.74: period -86%, CV -93%; at 1.72: period -92%, CV -96%\n")
+  STDOUT "^[^\n]*S2_A0.062.toml\nNEAR WHERE THE MODEL FAILS: box.height = 1.73; the validation runs nearest it, at 1.74 \\(period -87%\\), 1.72 \\(period -93%\\).*What the validation measured nearest this scene.*\n  box.height = 1.73 \\(calibrated scene: 1.78\\): at 1.74: period -87%, CV -91%; at 1.72: period -93%, CV -95%\n")
 shallowbox_cli_test(predict_lists_the_training_run_nearest_a_scene 0 ARGS predict ${m}/S2_A0.062.toml --set species.heavy.mass=6.5
   --replicates 2 --periods 20000
   STDOUT "species.heavy.mass = 6.5 \\(calibrated scene: 7.8\\): at 7.8: period -7.8%, CV -13% \\(training\\); at 6: period -2.9%")
@@ -666,3 +669,8 @@ add_test(NAME cli.docs_scenes_key_reference_is_the_loaders
 set_tests_properties(cli.docs_scenes_key_reference_is_the_loaders PROPERTIES LABELS fast)
 shallowbox_cli_test(keys_lists_every_key 0 ARGS keys
   STDOUT "box.height  \\(real, default required\\): 1 < box.height < 2.*species.NAME.mass  \\(real, default required\\).*lattice.expansion  \\(real, default 0.5\\): 0 <= lattice.expansion <= 1")
+# A calibrated scene written before the regular-scene errors existed (no expected_*_regular keys)
+# still gets its held-out error bars inside the validated domain, without the regular line.
+add_test(NAME cli.predict_without_regular_errors_prints_the_overall_ones
+         COMMAND bash -c "set -e; f='${sim}/overall_errors_only.toml'; grep -v -e '_error_regular' -e '^regular_scenes' '${m}/S2_A0.062.toml' > \"$f\"; out=$('$<TARGET_FILE:shallowbox>' predict \"$f\" --replicates 2 --periods 20000); echo \"$out\" | grep -q 'expected error (held-out scenes, docs/VALIDATION.md): period +- 50%, CV +- 63%$'; ! echo \"$out\" | grep -q 'bursts are regular'")
+set_tests_properties(cli.predict_without_regular_errors_prints_the_overall_ones PROPERTIES LABELS fast)

@@ -2,6 +2,11 @@
 #   -DEXE=... -DARGS="a|b|c" -DRC=expected-status
 #   [-DSTDOUT=regex] [-DSTDERR=regex] [-DNO_STDOUT=1]  [-DOUT_FILE=path: stdout copied there]
 string(REPLACE "|" ";" ARGS "${ARGS}")
+foreach(v STDOUT STDERR)
+  if(DEFINED ${v})
+    string(REPLACE "<semicolon>" ";" ${v} "${${v}}")
+  endif()
+endforeach()
 execute_process(COMMAND ${EXE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc STREQUAL RC)
   message(FATAL_ERROR "exit status ${rc}, expected ${RC}\nstdout:\n${out}\nstderr:\n${err}")

@@ -52,7 +52,9 @@ void register_predict(CLI::App& app, CommandRunner& run) {
       "'shallowbox calibrate' when its calibration key says so) over --replicates runs of --periods.\n"
       "Every answer names its tier and its expected error: the statistical error of the replicates\n"
       "and, for a calibrated scene, the model error measured on held-out scenes (the [lattice]\n"
-      "expected_period_error / expected_cv_error keys, docs/VALIDATION.md). Those error bars are\n"
+      "expected_period_error / expected_cv_error keys, docs/VALIDATION.md; and, where the scene\n"
+      "records them, the same over the held-out scenes whose simulator bursts are regular,\n"
+      "expected_*_error_regular). Those error bars are\n"
       "printed only inside the calibration's validated domain ([lattice.domain], written by\n"
       "'shallowbox validate --write-scene'); outside it the keys that lie outside come first.\n"
       "For each physics key SCENE changes from the calibrated scene, the validation runs nearest\n"
@@ -172,19 +174,18 @@ void register_predict(CLI::App& app, CommandRunner& run) {
             b["note"] = b["note"].get<std::string>() +
                         "; nothing recompacts the cluster after a burst (no bowl to gather it, recompression_rate 0)";
         }
-        if ((ls.expected_period_error || ls.expected_cv_error) && errors_apply)
+        if ((ls.expected_period_error || ls.expected_cv_error) && errors_apply) {
           b["expected_model_error"] = {{"mean_period", number_or_null(ls.expected_period_error.value_or(std::nan("")))},
                                        {"cv", number_or_null(ls.expected_cv_error.value_or(std::nan("")))},
                                        {"relative", true},
                                        {"source", "held-out scenes against the simulator (docs/VALIDATION.md)"}};
-        if (b.contains("expected_model_error") && b["expected_model_error"]["mean_period"].is_number() &&
-            ls.expected_period_error_regular && ls.regular_scenes)
-          b["expected_model_error"]["regular"] = {
-              {"mean_period", *ls.expected_period_error_regular},
-              {"cv", number_or_null(ls.expected_cv_error_regular.value_or(std::nan("")))},
-              {"scenes", *ls.regular_scenes},
-              {"note", "over the held-out scenes whose simulator bursts are regular (CV < 1), the frozen spells left out"}};
-        else if (ls.expected_period_error || ls.expected_cv_error)
+          if (ls.expected_period_error && ls.expected_period_error_regular && ls.regular_scenes)
+            b["expected_model_error"]["regular"] = {
+                {"mean_period", *ls.expected_period_error_regular},
+                {"cv", number_or_null(ls.expected_cv_error_regular.value_or(std::nan("")))},
+                {"scenes", *ls.regular_scenes},
+                {"note", "over the held-out scenes whose simulator bursts are regular (CV < 1), the frozen spells left out"}};
+        } else if (ls.expected_period_error || ls.expected_cv_error)
           b["expected_model_error"] = {
               {"mean_period", nullptr}, {"cv", nullptr},
               {"source", ls.domain.empty() ? "unknown: the calibration records no validated domain ([lattice.domain])"
