@@ -4,7 +4,7 @@
 # none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
 #   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus ship_amplitude ship_flat
-#                                         ship_box frozen_edge frozen_spells s1 (see below), or all
+#                                         ship_box frozen_edge frozen_spells heavy_only s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -67,12 +67,16 @@ for s in "$@"; do
       # The frozen spells' statistics (how often a spell starts, how long it lasts) need many
       # spells: ten seeds at three lids, 10^5 T each (~1-1.5 h on 2 cores; issue 16).
       ship frozen_spells --param box.height=1.74,1.75,1.76 --seeds 1:10 --periods 100000 ;;&
+    heavy_only|all)
+      # Is the frozen state the heavy cluster's own?  The bundled scene without its light
+      # grains: does a gathered heavy cluster burst by itself, and does the lid decide (issue 16)?
+      ship heavy_only --set species.light.count=0 --param box.height=1.70,1.74,1.76,1.78 --seeds 1:2 --periods 100000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only s1 all)" >&2; exit 2 ;;
   esac
 done

@@ -73,6 +73,42 @@ TEST(RunStatistics, RecompactionIsNeverNegativeWhenDeltaSettlesBeforeTheEnergyPe
   EXPECT_NEAR(r.recompaction_time, 0.0, 1e-9);
 }
 
+TEST(RunStatistics, TheTriggerHazardCountsTheGatheredClustersPeriodsAndBurstsByAreaFraction) {
+  // The sawtooth's bursts start at 250 T into each 500 T cycle and end at 270 T.  The cluster
+  // holds all 170 heavy grains at area fraction 0.5, closing to 0.6 in the 100 T before a
+  // burst, except 30 T early in the quiet phase (370-399 T) where it holds only 100 (below 85 %).
+  // Counted from 100 T after a burst's end (370 T) to the next start: per cycle 250 T at 0.5
+  // (the 30 T of a broken-up cluster left out), 100 T at 0.6, and the burst starts from 0.6.
+  RunSeries s = sawtooth();
+  for (std::size_t t = 0; t < s.delta.size(); ++t) {
+    const long k = static_cast<long>(t % 500);
+    s.cluster_area_fraction.push_back(k >= 150 && k < 250 ? 0.6 : 0.5);
+    s.cluster_size.push_back(k >= 370 && k < 400 ? 100.0 : 170.0);
+    s.cluster_offset.push_back(0.0);
+    s.cluster_light_inside.push_back(3.0);
+  }
+  RunStatisticsOptions o = levels();
+  o.heavy_count = 170;
+  const RunStatistics r = run_statistics(s, o);
+  ASSERT_EQ(r.detection.bursts.size(), 12u);
+  ASSERT_EQ(r.detection.bursts[0].end - r.detection.bursts[0].start, 20);
+  ASSERT_EQ(r.trigger_hazard.size(), 5u);  // below 0.45, [0.45, 0.55), [0.55, 0.65), [0.65, 0.72), above
+  const long gaps = 11;
+  EXPECT_EQ(r.trigger_hazard[0].periods, 0);
+  EXPECT_EQ(r.trigger_hazard[1].periods, 250 * gaps);
+  EXPECT_EQ(r.trigger_hazard[1].bursts, 0);
+  EXPECT_EQ(r.trigger_hazard[2].periods, 100 * gaps);
+  EXPECT_EQ(r.trigger_hazard[2].bursts, gaps);
+  EXPECT_NEAR(r.trigger_hazard[2].hazard(), 0.01, 1e-12);
+  EXPECT_DOUBLE_EQ(r.trigger_hazard[2].lo, 0.55);
+  EXPECT_DOUBLE_EQ(r.trigger_hazard[4].hi, 1.0);
+  EXPECT_TRUE(std::isnan(r.trigger_hazard[4].hazard()));
+  // Without the heavy count (or the cluster columns) there is no hazard.
+  EXPECT_TRUE(run_statistics(s, levels()).trigger_hazard.empty());
+  o.hazard_edges = {0.5, 0.4};
+  EXPECT_THROW(run_statistics(s, o), InputError);
+}
+
 TEST(RunStatistics, UnequalLengthsAreRefused) {
   RunSeries s = sawtooth(100);
   s.delta.pop_back();

@@ -51,6 +51,17 @@ nlohmann::json write_run_analysis(const fs::path& dir, const runs::RunReport& re
   return out;
 }
 
+// "trigger hazard ...: 0-0.45 7.4 (63 in 8545 T), ..." or nothing without the cluster columns.
+void print_hazard(const std::vector<analysis::HazardBin>& bins) {
+  if (bins.empty()) return;
+  std::string line;
+  for (const auto& b : bins)
+    line += (line.empty() ? "" : ", ") + number_text(b.lo) + "-" + number_text(b.hi) + " " +
+            (b.periods > 0 ? console_number(1e3 * b.hazard(), 2) : std::string("-")) + " (" + std::to_string(b.bursts) +
+            " in " + std::to_string(b.periods) + " T)";
+  std::printf("  trigger hazard of the gathered cluster per 10^3 T, by its area fraction: %s\n", line.c_str());
+}
+
 // An ensemble: every run's files as a single analyze writes them, the ensemble's record and a
 // per-seed table with the pooled line.
 int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::BurstLevels& levels) {
@@ -85,6 +96,7 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
               console_number(e.mean_period_se, 2).c_str(), console_number(e.cv, 3).c_str(), console_number(e.cv_se, 2).c_str(),
               console_number(e.seed_mean_period_sd, 3).c_str(), console_number(e.seed_cv_sd, 2).c_str(),
               e.significant_delta_peaks, e.runs.size());
+  print_hazard(e.trigger_hazard);
   std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
@@ -103,15 +115,17 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       "significance against AR(1) surrogates, the lag of the E_Hh - sigma_Hz cross-correlation\n"
       "maximum, E_Hv between bursts beside the maps tier's fixed-point energy of the heavy grains,\n"
       "E_Lh and E_Hh before bursts, the heavy cluster between and before bursts, the time to\n"
-      "re-compaction after a burst and the wait after it, a power-law fit of burst sizes, and\n"
-      "the segregation index of every snapshot (docs/analysis.md). Times in periods T, energies in\n"
+      "re-compaction after a burst and the wait after it, the trigger hazard of the gathered\n"
+      "cluster by its area fraction (bursts per period spent there), a power-law fit of burst\n"
+      "sizes, and the segregation index of every snapshot (docs/analysis.md). Times in periods T, energies in\n"
       "m_L (sigma omega)^2. Writes DIR/analysis.json, DIR/spectrum.csv and, with Debian's\n"
       "python3-matplotlib, DIR/timeseries.png (as the paper's Figure 2) and DIR/spectrum.png\n"
       "(Figure 3). --json prints the JSON; otherwise a short table.\n"
       "An ensemble directory (simulate --seeds: ensemble.json, seed_K/) is analysed as one: each\n"
       "run as above (its own files in seed_K/), then per-seed lines and the pooled statistics\n"
       "(all intervals together: mean period and CV with standard errors; their spread over\n"
-      "seeds; the runs with a significant PSD(delta) peak) in DIR/analysis.json.");
+      "seeds; the runs with a significant PSD(delta) peak; the trigger hazard summed) in\n"
+      "DIR/analysis.json.");
   auto a = std::make_shared<AnalyzeArgs>();
   cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate (or an ensemble directory)")->required();
   cmd->add_flag("--json", a->json, "Print the analysis as JSON");
@@ -174,6 +188,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       std::printf("  before bursts: E_Lh %s, E_Hh %s; re-compaction %s T after a burst, then %s T to the next\n",
                   show("E_Lh_before_bursts").c_str(), show("E_Hh_before_bursts").c_str(), show("recompaction_time").c_str(),
                   show("wait_after_recompaction").c_str());
+      print_hazard(report.statistics.trigger_hazard);
       std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };

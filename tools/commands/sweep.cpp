@@ -68,6 +68,17 @@ double field(const json& j, const char* key) {
   return it->get<double>();
 }
 
+// The trigger hazard pooled over analyze's area-fraction bins inside [lo, hi): bursts / periods.
+double hazard_between(const json& j, double lo, double hi) {
+  const auto it = j.find("trigger_hazard");
+  if (it == j.end() || !it->is_array()) return std::nan("");
+  double bursts = 0, periods = 0;
+  for (const json& b : *it)
+    if (b["area_fraction"][0].get<double>() >= lo - 1e-12 && b["area_fraction"][1].get<double>() <= hi + 1e-12)
+      bursts += b["bursts"].get<double>(), periods += b["periods"].get<double>();
+  return periods > 0 ? bursts / periods : std::nan("");
+}
+
 const std::vector<Statistic>& statistics() {
   static const std::vector<Statistic> s = {
       {"periods_analysed", "T", [](const json& j) { return field(j, "periods"); }},
@@ -101,6 +112,8 @@ const std::vector<Statistic>& statistics() {
       {"recompaction_time", "T", [](const json& j) { return field(j, "recompaction_time"); }},
       {"wait_after_recompaction", "T", [](const json& j) { return field(j, "wait_after_recompaction"); }},
       {"burst_expansion", "", [](const json& j) { return field(j, "burst_expansion"); }},
+      {"hazard_gathered", "1/T", [](const json& j) { return hazard_between(j, 0.45, 0.65); }},
+      {"hazard_closed", "1/T", [](const json& j) { return hazard_between(j, 0.72, 1.0); }},
       {"events", "", [](const json& j) { return field(j, "events"); }},
       {"wall_seconds", "s", [](const json& j) { return field(j, "wall_seconds"); }},
   };

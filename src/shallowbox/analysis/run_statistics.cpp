@@ -33,7 +33,36 @@ double mean_of(const std::vector<double>& v) {
   return n > 0 ? s / static_cast<double>(n) : RunStatistics::undefined;
 }
 
+std::vector<HazardBin> trigger_hazard(const RunSeries& x, const std::vector<Burst>& bursts, const RunStatisticsOptions& o) {
+  std::vector<HazardBin> bins;
+  if (o.heavy_count <= 0 || x.cluster_size.empty()) return bins;
+  const auto& e = o.hazard_edges;
+  for (std::size_t k = 1; k < e.size(); ++k)
+    if (!(e[k] > e[k - 1])) throw InputError("run_statistics: hazard bin edges must increase");
+  for (std::size_t k = 0; k <= e.size(); ++k)
+    bins.push_back({k == 0 ? 0.0 : e[k - 1], k == e.size() ? 1.0 : e[k], 0, 0});
+  const double min_size = o.hazard_min_cluster_share * static_cast<double>(o.heavy_count);
+  auto bin_of = [&](double f) {
+    return static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), f) - e.begin());
+  };
+  for (std::size_t k = 0; k + 1 < bursts.size(); ++k) {
+    const long from = bursts[k].end + o.hazard_settle, to = bursts[k + 1].start;
+    for (long t = from; t < to; ++t) {
+      const double f = x.cluster_area_fraction[t];
+      if (!(x.cluster_size[t] >= min_size) || !std::isfinite(f)) continue;
+      HazardBin& b = bins[bin_of(f)];
+      ++b.periods;
+      if (t + 1 == to) ++b.bursts;
+    }
+  }
+  return bins;
+}
+
 }  // namespace
+
+double HazardBin::hazard() const {
+  return periods > 0 ? static_cast<double>(bursts) / static_cast<double>(periods) : RunStatistics::undefined;
+}
 
 RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) {
   const long n = static_cast<long>(x.E_Hh.size());
@@ -133,6 +162,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.recompaction_time = mean_of(recompaction);
   r.wait_after_recompaction = mean_of(wait);
   r.burst_expansion = mean_of(expansion);
+  r.trigger_hazard = trigger_hazard(x, bursts, o);
   return r;
 }
 

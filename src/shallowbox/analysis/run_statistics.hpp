@@ -19,6 +19,12 @@
 //    peak; wait_after = the next burst's start - that period (0 and counted in
 //    bursts_before_recompaction when the next burst came first).  Only bursts followed by
 //    another one count.
+//  - trigger hazard (runs with the cluster columns): over the quiet periods from `hazard_settle`
+//    after a burst's end until the next burst's start, while the largest heavy cluster holds at
+//    least `hazard_min_cluster_share` of the heavy grains (of `heavy_count`), the periods spent
+//    in each bin of its area fraction and the bursts that start from each bin (the bin of the
+//    period before the start).  hazard = bursts / periods: the rate at which a gathered cluster
+//    is triggered, per period, as a function of how closed it is.
 // Units: times in samples (periods T), energies and lengths as the series.
 
 #include <limits>
@@ -44,6 +50,21 @@ struct RunStatisticsOptions {
   long max_lag = 200;       // periods, cross-correlation E_Hh - sigma_Hz
   long before_window = 20;  // periods
   double recompaction_level = 0.1;
+  // Trigger hazard: bin edges of the cluster's area fraction (bins below the first, between
+  // edges and above the last), the settling time after a burst's end, the cluster's share of
+  // the heavy grains, and that count (0: no hazard).
+  std::vector<double> hazard_edges = {0.45, 0.55, 0.65, 0.72};
+  long hazard_settle = 100;
+  double hazard_min_cluster_share = 0.85;
+  long heavy_count = 0;
+};
+
+// The quiet periods a gathered cluster spent in one bin of its area fraction [lo, hi), and the
+// bursts that started from there.
+struct HazardBin {
+  double lo = 0, hi = 0;
+  long periods = 0, bursts = 0;
+  double hazard() const;  // bursts / periods per period; NaN without periods
 };
 
 struct RunStatistics {
@@ -67,6 +88,7 @@ struct RunStatistics {
   // growth (delta_max: the largest delta before the next burst), mean over bursts.
   double burst_expansion = undefined;
   long bursts_before_recompaction = 0, recompactions = 0;
+  std::vector<HazardBin> trigger_hazard;  // empty without cluster columns or heavy_count
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }
 };

@@ -44,11 +44,22 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
     b.baseline = *a.fixed_point_energy;
     b.size_above_median = true;  // sizes above the quiet level, not the fixed point
   }
+  if (const int h = scene.heavy_species(); h >= 0) a.options.heavy_count = scene.species[h].count;
   a.options.welch.segment = settings.welch_segment;
   a.options.peak.max_frequency = 1.0 / settings.psd_min_period;
   a.options.peak.surrogates = surrogates;
   return a;
 }
+
+namespace {
+nlohmann::json hazard_json(const std::vector<analysis::HazardBin>& bins) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& b : bins)
+    out.push_back({{"area_fraction", {b.lo, b.hi}}, {"periods", b.periods}, {"bursts", b.bursts},
+                   {"hazard", number_or_null(b.hazard())}});
+  return out;
+}
+}  // namespace
 
 nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAnalysis& a, long skip) {
   using nlohmann::json;
@@ -58,6 +69,7 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
     list.push_back({{"start", b.start + skip}, {"peak", b.peak + skip}, {"end", b.end + skip}, {"peak_E_Hh", b.peak_value},
                     {"size", b.size}});
   const bool cv = s.cv_defined();
+  const json hazard = hazard_json(s.trigger_hazard);
   json out = {
       {"periods", s.periods},
       {"skipped_periods", skip},
@@ -115,6 +127,13 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
       {"burst_expansion", number_or_null(s.burst_expansion)},
       {"burst_expansion_note", "ln(delta_max^2 / delta_before^2): the log of the cluster's area growth in a burst "
                                "(delta_max the largest delta before the next burst), mean over bursts"},
+      {"trigger_hazard", hazard},
+      {"trigger_hazard_note",
+       "quiet periods from " + std::to_string(a.options.hazard_settle) +
+           " T after a burst's end to the next burst's start while the largest heavy cluster holds >= " +
+           number_text(a.options.hazard_min_cluster_share) +
+           " of the heavy grains, by its area fraction [lo, hi): periods spent there, bursts started from there, "
+           "hazard = bursts / periods (1/T); empty without the cluster columns"},
       {"recompaction_note", "after a burst's peak, periods until delta is back within " +
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
@@ -190,6 +209,10 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     for (std::size_t k = 1; k < st.peak_times.size(); ++k) pooled.push_back(st.peak_times[k] - st.peak_times[k - 1]);
     if (st.cv_defined()) means.push_back(st.intervals.mean), cvs.push_back(st.intervals.cv);
     e.significant_delta_peaks += st.psd_delta_significant() ? 1 : 0;
+    if (e.trigger_hazard.empty()) e.trigger_hazard = st.trigger_hazard;
+    else if (e.trigger_hazard.size() == st.trigger_hazard.size())
+      for (std::size_t k = 0; k < st.trigger_hazard.size(); ++k)
+        e.trigger_hazard[k].periods += st.trigger_hazard[k].periods, e.trigger_hazard[k].bursts += st.trigger_hazard[k].bursts;
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -236,9 +259,11 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
           {"seed_mean_period_sd", number_or_null(e.seed_mean_period_sd)},
           {"seed_cv_sd", number_or_null(e.seed_cv_sd)},
           {"psd_delta_significant_runs", e.significant_delta_peaks},
-          {"units", {{"mean_period", "T"}, {"cv", "1"}}},
+          {"trigger_hazard", hazard_json(e.trigger_hazard)},
+          {"units", {{"mean_period", "T"}, {"cv", "1"}, {"trigger_hazard", "1/T"}}},
           {"note", "pooled: the burst intervals of every run together; se of the mean sd/sqrt(n), of the CV "
-                   "CV sqrt((1 + 2 CV^2) / (2 n)); seed_*_sd: the spread of the runs' own values over seeds"}};
+                   "CV sqrt((1 + 2 CV^2) / (2 n)); seed_*_sd: the spread of the runs' own values over seeds; trigger_hazard: every run's periods and bursts per "
+                   "area-fraction bin summed (analysis.json of a run explains them)"}};
 }
 
 std::string spectrum_csv(const analysis::RunStatistics& st) {
