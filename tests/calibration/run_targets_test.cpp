@@ -63,6 +63,41 @@ TEST(RunTargets, ASimulatorRunDirectoryLoadsAsATarget) {
   EXPECT_EQ(loaded.scene, scene);
 }
 
+// An ensemble directory (simulate --seeds) is one scene's runs: its bursts are every seed's
+// pooled, as the calibration and the validation read it.
+TEST(RunTargets, AnEnsembleDirectoryPoolsItsSeedsBursts) {
+  const fs::path dir = fresh_dir("ensemble_target");
+  std::vector<LatticeRun> seeds;
+  for (int seed : {1, 2}) {
+    Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"simulation.seed=" + std::to_string(seed)});
+    seeds.push_back(test_runs::lattice_run("ensemble_target/seed_" + std::to_string(seed), s, 10000));
+  }
+  write_file_atomically(dir / "ensemble.json", "{\"seeds\": [1, 2]}\n");
+  const calibration::BurstStatisticsOptions options = calibration::burst_statistics_options(seeds[0].scene);
+  const calibration::RunBursts pooled = calibration::load_run_bursts(dir, 500, options);
+  calibration::BurstSamples both = calibration::load_run_bursts(seeds[0].run.dir, 500, options).samples;
+  both.append(calibration::load_run_bursts(seeds[1].run.dir, 500, options).samples);
+  ASSERT_GE(both.bursts(), 6);
+  EXPECT_EQ(pooled.samples.periods, 2 * 9500);
+  EXPECT_EQ(pooled.samples.intervals, both.intervals);  // intervals within each run, none across
+  EXPECT_EQ(pooled.samples.sizes, both.sizes);
+  EXPECT_EQ(pooled.scene, seeds[0].scene);
+  // A seed of another scene, or a missing seed, is refused, naming the run.
+  auto message = [&] {
+    try {
+      calibration::load_run_bursts(dir, 500, options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  test_runs::lattice_run("ensemble_target/seed_2",
+                         load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"simulation.seed=2", "box.height=1.74"}), 10000);
+  EXPECT_NE(message().find("seed_2: its scene differs from"), std::string::npos) << message();
+  fs::remove_all(dir / "seed_2");
+  EXPECT_NE(message().find("the ensemble's runs seed_2 are missing"), std::string::npos) << message();
+}
+
 TEST(RunTargets, WhatIsNotARunOrTooShortOrWithoutBurstsIsBadInputNamingIt) {
   const fs::path empty = fresh_dir("not_a_run");
   const calibration::BurstStatisticsOptions options;

@@ -472,6 +472,11 @@ shallowbox_cli_test(simulate_an_ensemble_again_extends_it 0 ARGS simulate ${m}/S
 set_tests_properties(cli.simulate_an_ensemble_again_extends_it PROPERTIES DEPENDS cli.simulate_an_ensemble)
 shallowbox_file_test(simulate_ensemble_merges_the_summaries ${sim}/ensemble/ensemble.json cli.simulate_an_ensemble_again_extends_it
   "-DREGEX=\"overlaps\": 0,\n  \"periods\": 20,.*\"seed\": 4,.*\"seed\": 5,.*\"seeds\": \\[\n    4,\n    5\n  \\]")
+# Rerunning into the ensemble with another scene would mix two scenes: refused, nothing run.
+shallowbox_cli_test(simulate_an_ensemble_of_another_scene_is_refused 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --periods 20
+  --seeds 4:5 --set box.height=1.75 --out ${sim}/ensemble STDERR "seed_4/scene.toml is another scene than this command's")
+set_tests_properties(cli.simulate_an_ensemble_of_another_scene_is_refused PROPERTIES DEPENDS cli.simulate_an_ensemble_again_extends_it)
+set_tests_properties(cli.simulate_ensemble_merges_the_summaries PROPERTIES DEPENDS cli.simulate_an_ensemble_of_another_scene_is_refused)
 shallowbox_cli_test(simulate_bad_seeds_exit_2 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --seeds 5:4 --out ${sim}/ens_bad
   STDERR "--seeds 5:4: expected FIRST:LAST with 0 <= FIRST <= LAST")
 

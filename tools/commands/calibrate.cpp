@@ -117,7 +117,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
   auto a = std::make_shared<Args>();
   a->scene.add_to(*cmd);
   cmd->add_flag("--json", a->json, "Print calibration.json (with the files written) on standard output instead of the table");
-  cmd->add_option("--against", a->against, "Simulator run directories to match (one or more)")->required()->expected(1, -1);
+  cmd->add_option("--against", a->against, "Simulator run directories to match (one or more; an ensemble directory of simulate --seeds counts as one run, its seeds pooled)")->required()->expected(1, -1);
   cmd->add_option("--out", a->out, "Output directory (created; must be empty or absent)")->required();
   cmd->add_option("--free", a->free,
                   "A free parameter KEY=LOWER:UPPER[:log] (repeatable); default edge_trigger=1e-6:1e-2:log,\n"

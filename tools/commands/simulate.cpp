@@ -178,6 +178,27 @@ int run_ensemble(const SimulateArguments& a) {
   const fs::path dir(a.out);
   const MpiRanks& ranks = mpi_ranks();
   const auto [begin, end] = ranks.block(last - first + 1);
+  // A run already there must be of this scene (its seed aside; its length and file cadence may
+  // differ): refused before anything runs, so that rerunning with another scene into the same
+  // DIR cannot mix two scenes in one ensemble.
+  auto comparable = [&](Scene x) {
+    x.simulation->periods = target;
+    x.simulation->snapshot_every = scene.simulation->snapshot_every;
+    x.simulation->checkpoint_every = scene.simulation->checkpoint_every;
+    x.simulation->seed = 0;
+    return to_toml(x);
+  };
+  const std::string wanted = comparable(scene);
+  for (long k = begin; k < end; ++k) {
+    const runs::RunDirectory run{dir / ("seed_" + std::to_string(first + k))};
+    if (!fs::exists(run.scene()) || !(fs::exists(run.checkpoint()) || fs::exists(run.summary()))) continue;
+    Scene there = load_scene(run.scene());
+    if (!there.simulation) there.simulation = SimulationSettings{};
+    if (comparable(there) != wanted)
+      throw BadInput("--out " + dir.string() + ": " + run.scene().string() +
+                     " is another scene than this command's (beyond the seed, length and snapshot/checkpoint cadence); "
+                     "give another --out, or the scene that made the ensemble");
+  }
   int status = exit_ok;
   nlohmann::json mine = nlohmann::json::array();
   for (long k = begin; k < end; ++k) {
@@ -240,7 +261,8 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       "period is then one time unit sigma sqrt(m_L/kT) and summary.json has mean_free_time.\n"
       "Progress (period, events/s, ETA) on a terminal.\n"
       "Ensembles: --seeds FIRST:LAST runs one simulation per seed into DIR/seed_K (a run already\n"
-      "complete is kept, one with a checkpoint is resumed: rerun the same command after a kill)\n"
+      "complete is kept, one with a checkpoint is resumed: rerun the same command after a kill;\n"
+      "a DIR whose runs are of another scene is refused)\n"
       "and writes DIR/ensemble.json with every run's summary; under 'mpirun -np K' the seeds are\n"
       "split across the ranks (each run identical to a single-process one) and rank 0 writes it.");
   auto a = std::make_shared<SimulateArguments>();

@@ -43,7 +43,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("calibrated", a->calibrated, "A calibrated scene (from shallowbox calibrate)")->required();
-  cmd->add_option("--against", a->against, "Simulator run directories")->required()->expected(1, -1);
+  cmd->add_option("--against", a->against, "Simulator run directories (an ensemble directory of simulate --seeds is one row, its seeds' bursts pooled)")->required()->expected(1, -1);
   cmd->add_option("--out", a->out, "CSV file for the table");
   cmd->add_option("--write-scene", a->write_scene,
                   "TOML file: the calibrated scene with the held-out errors and the validated domain");

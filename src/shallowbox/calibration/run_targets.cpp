@@ -9,7 +9,8 @@
 
 namespace shallowbox::calibration {
 
-RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options) {
+namespace {
+RunBursts load_one_run(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options) {
   const runs::RunDirectory run{run_dir};
   if (!run.readable())
     throw InputError(run_dir.string() + ": no observables.h5 and scene.toml (not a simulate run directory?)");
@@ -32,6 +33,33 @@ RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const
   r.samples = burst_samples(e, d, o);
   r.wall_seconds = runs::read_summary(run).value("wall_seconds", 0.0);
   return r;
+}
+}  // namespace
+
+RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options) {
+  if (!runs::is_ensemble(run_dir)) return load_one_run(run_dir, skip, options);
+  // An ensemble: one scene with several seeds, its bursts pooled (intervals within each run).
+  const runs::EnsembleRuns e = runs::ensemble_runs(run_dir);
+  if (e.dirs.empty()) throw InputError(run_dir.string() + ": an ensemble without runs");
+  RunBursts pooled = load_one_run(e.dirs.front(), skip, options);
+  auto seedless = [](Scene s) {
+    if (s.simulation) s.simulation->seed = 0;
+    return to_toml(s);
+  };
+  const std::string scene = seedless(pooled.scene);
+  for (std::size_t k = 1; k < e.dirs.size(); ++k) {
+    const RunBursts r = load_one_run(e.dirs[k], skip, options);
+    if (seedless(r.scene) != scene)
+      throw InputError(e.dirs[k].string() + ": its scene differs from " + e.dirs.front().string() +
+                       "'s in more than the seed (an ensemble is one scene)");
+    pooled.samples.append(r.samples);
+    pooled.wall_seconds = pooled.wall_seconds > 0 && r.wall_seconds > 0 ? pooled.wall_seconds + r.wall_seconds : 0.0;
+    pooled.baseline += r.baseline;
+    pooled.detection_baseline += r.detection_baseline;
+  }
+  pooled.baseline /= static_cast<double>(e.dirs.size());
+  pooled.detection_baseline /= static_cast<double>(e.dirs.size());
+  return pooled;
 }
 
 CalibrationTarget load_calibration_target(const std::filesystem::path& run_dir, const std::optional<LatticeSettings>& lattice,

@@ -22,6 +22,10 @@ struct RunBursts {
 
 // InputError for a directory that is not a run (no observables.h5 and scene.toml), a gas run,
 // or one too short for `skip` (fewer than 16 periods left).  skip < 0: runs::default_skip.
+// An ensemble directory (simulate --seeds: ensemble.json, seed_K/) is read as one run of its
+// scene: every seed's bursts pooled (intervals within each run, periods and wall times summed,
+// baselines averaged), the scene that of its first seed; InputError when a seed's scene
+// differs in more than the seed or a seed's run is missing.
 RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options);
 
 // A run as a calibration target: its scene with `lattice` as the [lattice] section (the

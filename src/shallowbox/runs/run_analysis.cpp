@@ -180,28 +180,11 @@ nlohmann::json run_report_json(const RunReport& r) {
   return out;
 }
 
-bool is_ensemble(const fs::path& dir) { return fs::exists(dir / "ensemble.json"); }
-
 EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevels& levels, int surrogates) {
-  std::ifstream in(dir / "ensemble.json");
-  const nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
-  if (!meta.is_object() || !meta.contains("seeds") || !meta["seeds"].is_array() || meta["seeds"].size() != 2)
-    throw InputError((dir / "ensemble.json").string() + ": not an ensemble's record (no \"seeds\": [first, last])");
-  const long first = meta["seeds"][0].get<long>(), last = meta["seeds"][1].get<long>();
+  EnsembleRuns found = ensemble_runs(dir);
   EnsembleReport e;
-  std::string missing;
-  for (long s = first; s <= last; ++s) {
-    const fs::path run = dir / ("seed_" + std::to_string(s));
-    if (!fs::exists(run / "observables.h5")) {
-      missing += (missing.empty() ? "" : ", ") + run.filename().string();
-      continue;
-    }
-    e.seeds.push_back(s);
-    e.dirs.push_back(run);
-  }
-  if (!missing.empty())
-    throw InputError(dir.string() + ": the ensemble's runs " + missing +
-                     " are missing (rerun the same simulate --seeds command to complete it)");
+  e.seeds = std::move(found.seeds);
+  e.dirs = std::move(found.dirs);
   std::vector<double> pooled, means, cvs;
   for (const fs::path& run : e.dirs) {
     e.runs.push_back(analyze_run(RunDirectory{run}, skip, levels, surrogates));

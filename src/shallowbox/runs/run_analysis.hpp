@@ -71,7 +71,6 @@ struct EnsembleReport {
   long significant_delta_peaks = 0;
   std::vector<analysis::HazardBin> trigger_hazard;  // the runs' periods and bursts per bin, summed
 };
-bool is_ensemble(const std::filesystem::path& dir);
 EnsembleReport analyze_ensemble(const std::filesystem::path& dir, long skip, const BurstLevels& levels = {},
                                 int surrogates = 200);
 // The ensemble's record (analysis.json of the ensemble directory): per-seed summaries and the

@@ -232,6 +232,31 @@ void write_observables(const RunDirectory& run, const std::vector<lattice::Latti
               {{"time_unit", "one row per drive period T = 2 pi / omega"}, {"model", "lattice chain reaction"}});
 }
 
+bool is_ensemble(const std::filesystem::path& dir) { return std::filesystem::exists(dir / "ensemble.json"); }
+
+EnsembleRuns ensemble_runs(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "ensemble.json");
+  const nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
+  if (!meta.is_object() || !meta.contains("seeds") || !meta["seeds"].is_array() || meta["seeds"].size() != 2)
+    throw InputError((dir / "ensemble.json").string() + ": not an ensemble's record (no \"seeds\": [first, last])");
+  const long first = meta["seeds"][0].get<long>(), last = meta["seeds"][1].get<long>();
+  EnsembleRuns e;
+  std::string missing;
+  for (long s = first; s <= last; ++s) {
+    const std::filesystem::path run = dir / ("seed_" + std::to_string(s));
+    if (!std::filesystem::exists(run / "observables.h5")) {
+      missing += (missing.empty() ? "" : ", ") + run.filename().string();
+      continue;
+    }
+    e.seeds.push_back(s);
+    e.dirs.push_back(run);
+  }
+  if (!missing.empty())
+    throw InputError(dir.string() + ": the ensemble's runs " + missing +
+                     " are missing (rerun the same simulate --seeds command to complete it)");
+  return e;
+}
+
 nlohmann::json read_summary(const RunDirectory& run) {
   std::ifstream in(run.summary());
   if (!in) return nlohmann::json::object();

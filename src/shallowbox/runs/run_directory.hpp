@@ -39,6 +39,16 @@ struct RunDirectory {
   bool readable() const;
 };
 
+// An ensemble directory (simulate --seeds FIRST:LAST): ensemble.json and DIR/seed_K.
+bool is_ensemble(const std::filesystem::path& dir);
+struct EnsembleRuns {
+  std::vector<long> seeds;
+  std::vector<std::filesystem::path> dirs;  // DIR/seed_K, in seed order
+};
+// Its runs.  InputError when ensemble.json holds no "seeds": [first, last] or a seed's run has
+// no observables.h5 (naming them: rerun the same simulate --seeds command to complete it).
+EnsembleRuns ensemble_runs(const std::filesystem::path& dir);
+
 // The observables' table, one column per quantity with its units and meaning: a shallow box's
 // per-period rows, a gas's per-time-unit rows.
 std::vector<Column> observables_columns(const std::vector<edmd::PeriodObservables>& rows);
