@@ -2,7 +2,10 @@
 # docs/VALIDATION.md from scratch: (1) the simulator runs of the bundled S2 (the paper's regime,
 # docs/REGIME.md): two training scenes (the bundled A = 0.062, and the same with m_H = 5, for the
 # expansion's mass term) and seventeen held-out ones,
-# each of 10^5 T (~2-4 min each, ~30 min for all on 2 cores with -j2; extended if shorter); (2) the calibration of the
+# each of 10^5 T (~2-4 min each, ~30 min for all on 2 cores with -j2; extended if shorter), two of
+# them (L_z = 1.76 and 1.74, where rare long spells make one run's mean a poor estimate) ensembles
+# of ten seeds (~1 h more on 2 cores; the same runs as tools/regime_campaign.sh frozen_spells
+# makes, bit for bit: the same scene and seeds); (2) the calibration of the
 # lattice model on the two training runs (~1 min); (3) the calibrated lattice carried to every
 # run's scene, predicted and compared (docs/validation/validation.csv).  Bursts are measured as the
 # scenes' [analysis] says (against the heavy fixed point's vertical energy).
@@ -32,10 +35,11 @@ runs=(
   "held_062_h170 models/S2_A0.062.toml --set box.height=1.70"
   "held_062_box40 models/S2_A0.062.toml --set box.length_x=40 --set box.length_y=40 --set species.light.count=427 --set species.heavy.count=250"
   "held_062_betaL01 models/S2_A0.062.toml --set species.light.tangential_restitution=-0.1"
-  # held out: where between L_z = 1.78 and 1.70 the frozen spells set in (and 1.70 again with
-  # another seed), and the mass ratio on both sides of 7.8
-  "held_062_h176 models/S2_A0.062.toml --set box.height=1.76"
-  "held_062_h174 models/S2_A0.062.toml --set box.height=1.74"
+  # held out: where between L_z = 1.78 and 1.70 the frozen spells set in (1.76 and 1.74 over ten
+  # seeds each, pooled as one row; 1.70 again with another seed), and the mass ratio on both
+  # sides of 7.8
+  "held_062_h176_10seeds models/S2_A0.062.toml --set box.height=1.76 --seeds 1:10"
+  "held_062_h174_10seeds models/S2_A0.062.toml --set box.height=1.74 --seeds 1:10"
   "held_062_h172 models/S2_A0.062.toml --set box.height=1.72"
   "held_062_h170_seed2 models/S2_A0.062.toml --set box.height=1.70 --set simulation.seed=2"
   "held_062_mass4 models/S2_A0.062.toml --set species.heavy.mass=4.0"
@@ -45,6 +49,11 @@ runs=(
 one() {
   set -- $1
   local name=$1; shift
+  if [[ " $* " == *" --seeds "* ]]; then  # an ensemble: rerunning keeps finished seeds, resumes the rest
+    "$sb" simulate "$@" --periods "$periods" $every --out "runs/validation/$name" >> "runs/validation/$name.log" 2>&1
+    echo "$name: done"
+    return
+  fi
   if [ -f "runs/validation/$name/summary.json" ]; then  # a shorter run is extended, bitwise as if straight
     "$sb" simulate --resume "runs/validation/$name" --periods "$periods" >> "runs/validation/$name.log" 2>&1
     echo "$name: $periods periods"
@@ -80,7 +89,7 @@ against=(runs/validation/train_062 runs/validation/train_mass5 runs/validation/h
          runs/validation/held_062_flat runs/validation/held_062_betaH06 runs/validation/held_062_bowl006
          runs/validation/held_062_light200 runs/validation/held_062_h170
          runs/validation/held_062_box40 runs/validation/held_062_betaL01
-         runs/validation/held_062_h176 runs/validation/held_062_h174 runs/validation/held_062_h172
+         runs/validation/held_062_h176_10seeds runs/validation/held_062_h174_10seeds runs/validation/held_062_h172
          runs/validation/held_062_h170_seed2 runs/validation/held_062_mass4 runs/validation/held_062_mass6
          runs/validation/held_062_mass10)
 "$sb" validate runs/validation/calibration/scene.toml --skip 2000 --against "${against[@]}" --out docs/validation/validation.csv \

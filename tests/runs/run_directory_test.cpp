@@ -114,3 +114,15 @@ TEST(RunReport, ARunDirectoryIsAnalysedWithItsScenesLevels) {
     EXPECT_NE(std::string(e.what()).find("no observables.h5"), std::string::npos) << e.what();
   }
 }
+
+// One scene for an ensemble: the seed, the length, the file cadence, the description and the
+// other tiers' settings may differ between its runs; the physics and [analysis] may not.
+TEST(RunDirectory, AnEnsemblesRunsAreOneSceneWhateverTheirSeedsAndTheOtherTiersSettings) {
+  const Scene a = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  const Scene b = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml",
+                             {"simulation.seed=7", "simulation.periods=50", "simulation.snapshot_every=10",
+                              "lattice.light_trigger=0.5", "maps.max_points=20", "description=another text"});
+  EXPECT_TRUE(runs::same_simulated_scene(a, b));
+  EXPECT_FALSE(runs::same_simulated_scene(a, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.height=1.75"})));
+  EXPECT_FALSE(runs::same_simulated_scene(a, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"analysis.burst_min_gap=10"})));
+}

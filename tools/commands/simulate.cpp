@@ -178,26 +178,16 @@ int run_ensemble(const SimulateArguments& a) {
   const fs::path dir(a.out);
   const MpiRanks& ranks = mpi_ranks();
   const auto [begin, end] = ranks.block(last - first + 1);
-  // A run already there must be of this scene (its seed aside; its length and file cadence may
-  // differ): refused before anything runs, so that rerunning with another scene into the same
-  // DIR cannot mix two scenes in one ensemble.
-  auto comparable = [&](Scene x) {
-    x.simulation->periods = target;
-    x.simulation->snapshot_every = scene.simulation->snapshot_every;
-    x.simulation->checkpoint_every = scene.simulation->checkpoint_every;
-    x.simulation->seed = 0;
-    return to_toml(x);
-  };
-  const std::string wanted = comparable(scene);
+  // A run already there must be of this scene (runs::same_simulated_scene: its seed, length, file
+  // cadence and the other tiers' settings aside): refused before anything runs, so that rerunning
+  // with another scene into the same DIR cannot mix two scenes in one ensemble.
   for (long k = begin; k < end; ++k) {
     const runs::RunDirectory run{dir / ("seed_" + std::to_string(first + k))};
     if (!fs::exists(run.scene()) || !(fs::exists(run.checkpoint()) || fs::exists(run.summary()))) continue;
-    Scene there = load_scene(run.scene());
-    if (!there.simulation) there.simulation = SimulationSettings{};
-    if (comparable(there) != wanted)
+    if (!runs::same_simulated_scene(load_scene(run.scene()), scene))
       throw BadInput("--out " + dir.string() + ": " + run.scene().string() +
-                     " is another scene than this command's (beyond the seed, length and snapshot/checkpoint cadence); "
-                     "give another --out, or the scene that made the ensemble");
+                     " is another scene than this command's (beyond the seed, length, snapshot/checkpoint cadence and "
+                     "the [maps] and [lattice] settings); give another --out, or the scene that made the ensemble");
   }
   int status = exit_ok;
   nlohmann::json mine = nlohmann::json::array();

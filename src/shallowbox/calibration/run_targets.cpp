@@ -42,14 +42,9 @@ RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const
   const runs::EnsembleRuns e = runs::ensemble_runs(run_dir);
   if (e.dirs.empty()) throw InputError(run_dir.string() + ": an ensemble without runs");
   RunBursts pooled = load_one_run(e.dirs.front(), skip, options);
-  auto seedless = [](Scene s) {
-    if (s.simulation) s.simulation->seed = 0;
-    return to_toml(s);
-  };
-  const std::string scene = seedless(pooled.scene);
   for (std::size_t k = 1; k < e.dirs.size(); ++k) {
     const RunBursts r = load_one_run(e.dirs[k], skip, options);
-    if (seedless(r.scene) != scene)
+    if (!runs::same_simulated_scene(r.scene, pooled.scene))
       throw InputError(e.dirs[k].string() + ": its scene differs from " + e.dirs.front().string() +
                        "'s in more than the seed (an ensemble is one scene)");
     pooled.samples.append(r.samples);

@@ -25,7 +25,7 @@ struct RunBursts {
 // An ensemble directory (simulate --seeds: ensemble.json, seed_K/) is read as one run of its
 // scene: every seed's bursts pooled (intervals within each run, periods and wall times summed,
 // baselines averaged), the scene that of its first seed; InputError when a seed's scene
-// differs in more than the seed or a seed's run is missing.
+// differs in more than the seed (runs::same_simulated_scene) or a seed's run is missing.
 RunBursts load_run_bursts(const std::filesystem::path& run_dir, long skip, const BurstStatisticsOptions& options);
 
 // A run as a calibration target: its scene with `lattice` as the [lattice] section (the

@@ -232,6 +232,16 @@ void write_observables(const RunDirectory& run, const std::vector<lattice::Latti
               {{"time_unit", "one row per drive period T = 2 pi / omega"}, {"model", "lattice chain reaction"}});
 }
 
+bool same_simulated_scene(Scene a, Scene b) {
+  for (Scene* s : {&a, &b}) {
+    s->description.clear();
+    s->maps.reset();
+    s->lattice.reset();
+    s->simulation.reset();
+  }
+  return to_toml(a) == to_toml(b);
+}
+
 bool is_ensemble(const std::filesystem::path& dir) { return std::filesystem::exists(dir / "ensemble.json"); }
 
 EnsembleRuns ensemble_runs(const std::filesystem::path& dir) {

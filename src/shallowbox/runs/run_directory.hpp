@@ -49,6 +49,11 @@ struct EnsembleRuns {
 // no observables.h5 (naming them: rerun the same simulate --seeds command to complete it).
 EnsembleRuns ensemble_runs(const std::filesystem::path& dir);
 
+// Whether two runs' scenes are one scene as far as an ensemble goes: equal in what the simulator
+// simulates and what analyze reads ([analysis]), whatever their description, [maps] and
+// [lattice] (the other tiers' settings), seed, length and snapshot/checkpoint cadence.
+bool same_simulated_scene(Scene a, Scene b);
+
 // The observables' table, one column per quantity with its units and meaning: a shallow box's
 // per-period rows, a gas's per-time-unit rows.
 std::vector<Column> observables_columns(const std::vector<edmd::PeriodObservables>& rows);
