@@ -78,7 +78,9 @@ TEST(RunStatistics, TheTriggerHazardCountsTheGatheredClustersPeriodsAndBurstsByA
   // holds all 170 heavy grains at area fraction 0.5, closing to 0.6 in the 100 T before a
   // burst, except 30 T early in the quiet phase (370-399 T) where it holds only 100 (below 85 %).
   // Counted from 100 T after a burst's end (370 T) to the next start: per cycle 250 T at 0.5
-  // (the 30 T of a broken-up cluster left out), 100 T at 0.6, and the burst starts from 0.6.
+  // (the 30 T of a broken-up cluster left out), 100 T at 0.6, and the burst starts from 0.6;
+  // also the 250 T before the first burst (150 at 0.5, 100 at 0.6) and the 100 T at 0.5 after
+  // the last one's settling, which ends the series without a burst.
   RunSeries s = sawtooth();
   for (std::size_t t = 0; t < s.delta.size(); ++t) {
     const long k = static_cast<long>(t % 500);
@@ -95,10 +97,10 @@ TEST(RunStatistics, TheTriggerHazardCountsTheGatheredClustersPeriodsAndBurstsByA
   ASSERT_EQ(r.trigger_hazard.size(), 5u);  // below 0.45, [0.45, 0.55), [0.55, 0.65), [0.65, 0.72), above
   const long gaps = 11;
   EXPECT_EQ(r.trigger_hazard[0].periods, 0);
-  EXPECT_EQ(r.trigger_hazard[1].periods, 250 * gaps);
+  EXPECT_EQ(r.trigger_hazard[1].periods, 250 * gaps + 150 + 100);
   EXPECT_EQ(r.trigger_hazard[1].bursts, 0);
-  EXPECT_EQ(r.trigger_hazard[2].periods, 100 * gaps);
-  EXPECT_EQ(r.trigger_hazard[2].bursts, gaps);
+  EXPECT_EQ(r.trigger_hazard[2].periods, 100 * (gaps + 1));
+  EXPECT_EQ(r.trigger_hazard[2].bursts, gaps + 1);
   EXPECT_NEAR(r.trigger_hazard[2].hazard(), 0.01, 1e-12);
   EXPECT_DOUBLE_EQ(r.trigger_hazard[2].lo, 0.55);
   EXPECT_DOUBLE_EQ(r.trigger_hazard[4].hi, 1.0);

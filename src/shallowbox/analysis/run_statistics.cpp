@@ -45,14 +45,20 @@ std::vector<HazardBin> trigger_hazard(const RunSeries& x, const std::vector<Burs
   auto bin_of = [&](double f) {
     return static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), f) - e.begin());
   };
-  for (std::size_t k = 0; k + 1 < bursts.size(); ++k) {
-    const long from = bursts[k].end + o.hazard_settle, to = bursts[k + 1].start;
+  // Every quiet stretch counts: before the first burst, between bursts (from the settling time
+  // after one's end to the next's start, which is the event) and after the last (censored: no
+  // event), so that a cluster that stays closed to the end of the run counts its time.
+  const long n = static_cast<long>(x.cluster_size.size()), count = static_cast<long>(bursts.size());
+  for (long k = -1; k < count; ++k) {
+    const long from = k < 0 ? 0 : bursts[k].end + o.hazard_settle;
+    const bool event = k + 1 < count;
+    const long to = event ? bursts[k + 1].start : n;
     for (long t = from; t < to; ++t) {
       const double f = x.cluster_area_fraction[t];
       if (!(x.cluster_size[t] >= min_size) || !std::isfinite(f)) continue;
       HazardBin& b = bins[bin_of(f)];
       ++b.periods;
-      if (t + 1 == to) ++b.bursts;
+      if (event && t + 1 == to) ++b.bursts;
     }
   }
   return bins;

@@ -19,8 +19,9 @@
 //    peak; wait_after = the next burst's start - that period (0 and counted in
 //    bursts_before_recompaction when the next burst came first).  Only bursts followed by
 //    another one count.
-//  - trigger hazard (runs with the cluster columns): over the quiet periods from `hazard_settle`
-//    after a burst's end until the next burst's start, while the largest heavy cluster holds at
+//  - trigger hazard (runs with the cluster columns): over the quiet periods (from the series'
+//    start to the first burst, from `hazard_settle` after a burst's end to the next burst's start,
+//    and after the last burst to the end), while the largest heavy cluster holds at
 //    least `hazard_min_cluster_share` of the heavy grains (of `heavy_count`), the periods spent
 //    in each bin of its area fraction and the bursts that start from each bin (the bin of the
 //    period before the start).  hazard = bursts / periods: the rate at which a gathered cluster

@@ -129,8 +129,9 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
                                "(delta_max the largest delta before the next burst), mean over bursts"},
       {"trigger_hazard", hazard},
       {"trigger_hazard_note",
-       "quiet periods from " + std::to_string(a.options.hazard_settle) +
-           " T after a burst's end to the next burst's start while the largest heavy cluster holds >= " +
+       "quiet periods (from " + std::to_string(a.options.hazard_settle) +
+           " T after a burst's end to the next burst's start, before the first burst and after the last) while the "
+           "largest heavy cluster holds >= " +
            number_text(a.options.hazard_min_cluster_share) +
            " of the heavy grains, by its area fraction [lo, hi): periods spent there, bursts started from there, "
            "hazard = bursts / periods (1/T); empty without the cluster columns"},
