@@ -221,7 +221,20 @@ int run_sweep(const Args& a) {
     } catch (const json::exception&) {
       throw BadInput(dir.string() + "/sweep_plan.json: not JSON; not a sweep directory");
     }
-    if (previous != plan)
+    // The same sweep: the same axes, seeds and periods, and the same scene as far as the runs go
+    // (runs::same_simulated_scene: a changed [lattice] or [maps] of the base scene, such as a
+    // refit of the bundled scene, does not make its runs another sweep's).
+    bool same = previous.is_object() && previous.value("periods", json()) == plan["periods"] &&
+                previous.value("seeds", json()) == plan["seeds"] && previous.value("axes", json()) == plan["axes"] &&
+                previous.contains("scene") && previous["scene"].is_string();
+    if (same) {
+      try {
+        same = runs::same_simulated_scene(parse_scene(previous["scene"].get<std::string>(), "sweep_plan.json"), base);
+      } catch (const InputError&) {
+        same = false;
+      }
+    }
+    if (!same)
       throw BadInput("--out " + dir.string() + ": holds another sweep (its sweep_plan.json differs: scene, axes, seeds or periods)");
   } else if (ranks.root()) {
     if (!runs::DirectoryLock::empty_but_the_lock(dir))
