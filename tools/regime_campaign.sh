@@ -4,7 +4,7 @@
 # none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
 #   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus ship_amplitude ship_flat
-#                                         ship_box frozen_edge frozen_spells heavy_only s1 (see below), or all
+#                                         ship_box frozen_edge frozen_spells heavy_only phase_offset s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -71,12 +71,19 @@ for s in "$@"; do
       # Is the frozen state the heavy cluster's own?  The bundled scene without its light
       # grains: does a gathered heavy cluster burst by itself, and does the lid decide (issue 16)?
       ship heavy_only --set species.light.count=0 --param box.height=1.70,1.74,1.76,1.78 --seeds 1:2 --periods 100000 ;;&
+    phase_offset|all)
+      # What sets the gathered cluster's trigger hazard (docs/VALIDATION.md, "What starts a
+      # burst")?  The two species' restitutions move the light and heavy fixed points' impact
+      # phases apart or together (maps tier) without touching the lid: the 2 x 2 grid has two
+      # cells with the bundled phase offset (0.09 rad) and two far from it (-0.03, 0.21 rad).
+      ship phase_offset --param species.heavy.restitution=0.92,0.96 --param species.light.restitution=0.95,0.99 \
+        --seeds 1:2 --periods 100000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset s1 all)" >&2; exit 2 ;;
   esac
 done
