@@ -202,7 +202,7 @@ shallowbox_file_test(simulate_failure_state_is_a_readable_snapshot ${sim}/collap
 # (Its default --skip: a tenth of a run shorter than 10000 periods, here 4 of 40.)
 # (40 periods hold no period of 100 T or more, the shortest a peak is sought at: no peak.)
 shallowbox_cli_test(analyze_json_has_the_documented_fields 0 ARGS analyze ${sim}/straight --json --surrogates 20
-  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"skipped_periods\": 4,.*\"xcorr_lag\": -?[0-9]+")
+  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"skipped_periods\": 4,.*\"trigger_hazard\": \\[\n *\\{\n *\"area_fraction\": \\[\n *0\\.0,\n *0\\.45\n *\\],\n *\"bursts\": [0-9]+,\n *\"hazard\": .*\"periods\": [0-9]+.*\"xcorr_lag\": -?[0-9]+")
 set_tests_properties(cli.analyze_json_has_the_documented_fields PROPERTIES DEPENDS cli.simulate_s2)
 shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cli.analyze_json_has_the_documented_fields
   "-DREGEX=^frequency\\[1/T\\],power\\[\\(m_L\\*\\(sigma\\*omega\\)\\^2\\)\\^2\\*T\\],power_delta\\[sigma\\^2\\*T\\]\n0,")
