@@ -73,7 +73,7 @@ TEST(RunStatistics, RecompactionIsNeverNegativeWhenDeltaSettlesBeforeTheEnergyPe
   EXPECT_NEAR(r.recompaction_time, 0.0, 1e-9);
 }
 
-TEST(RunStatistics, TheTriggerHazardCountsTheGatheredClustersPeriodsAndBurstsByAreaFraction) {
+TEST(RunStatistics, TheHazardsCountQuietPeriodsAndBurstsByAreaFractionAndByTimeSinceABurst) {
   // The sawtooth's bursts start at 250 T into each 500 T cycle and end at 270 T.  The cluster
   // holds all 170 heavy grains at area fraction 0.5, closing to 0.6 in the 100 T before a
   // burst, except 30 T early in the quiet phase (370-399 T) where it holds only 100 (below 85 %).
@@ -105,8 +105,22 @@ TEST(RunStatistics, TheTriggerHazardCountsTheGatheredClustersPeriodsAndBurstsByA
   EXPECT_DOUBLE_EQ(r.trigger_hazard[2].lo, 0.55);
   EXPECT_DOUBLE_EQ(r.trigger_hazard[4].hi, 1.0);
   EXPECT_TRUE(std::isnan(r.trigger_hazard[4].hazard()));
-  // Without the heavy count (or the cluster columns) there is no hazard.
+  // By the time since a burst's end: eleven quiet stretches of 480 T ended by a burst (at 479 T,
+  // in the bin 400-600) and the last one's 230 T, ended by the series' end.
+  const auto& after = r.hazard_after_burst;
+  ASSERT_EQ(after.size(), 12u);
+  EXPECT_EQ(after[0].periods, 12 * 100);  // 0-100
+  EXPECT_EQ(after[2].periods, 11 * 100 + 30);  // 200-300
+  EXPECT_EQ(after[4].periods, 11 * 80);  // 400-600
+  EXPECT_EQ(after[4].bursts, 11);
+  long bursts = 0;
+  for (const auto& b : after) bursts += b.bursts;
+  EXPECT_EQ(bursts, 11);
+  EXPECT_EQ(after[5].periods, 0);
+  EXPECT_TRUE(std::isinf(after.back().hi));
+  // Without the heavy count (or the cluster columns) there is no hazard by area fraction.
   EXPECT_TRUE(run_statistics(s, levels()).trigger_hazard.empty());
+  EXPECT_EQ(run_statistics(s, levels()).hazard_after_burst.size(), 12u);
   o.hazard_edges = {0.5, 0.4};
   EXPECT_THROW(run_statistics(s, o), InputError);
 }

@@ -51,15 +51,19 @@ nlohmann::json write_run_analysis(const fs::path& dir, const runs::RunReport& re
   return out;
 }
 
-// "trigger hazard ...: 0-0.45 7.4 (63 in 8545 T), ..." or nothing without the cluster columns.
-void print_hazard(const std::vector<analysis::HazardBin>& bins) {
+// "  TITLE: 0-0.45 7.4 (63 in 8545 T), ..." or nothing without bins.
+void print_hazard(const char* title, const std::vector<analysis::HazardBin>& bins) {
   if (bins.empty()) return;
   std::string line;
   for (const auto& b : bins)
-    line += (line.empty() ? "" : ", ") + number_text(b.lo) + "-" + number_text(b.hi) + " " +
+    line += (line.empty() ? "" : ", ") + number_text(b.lo) + (std::isfinite(b.hi) ? "-" + number_text(b.hi) : "+") + " " +
             (b.periods > 0 ? console_number(1e3 * b.hazard(), 2) : std::string("-")) + " (" + std::to_string(b.bursts) +
             " in " + std::to_string(b.periods) + " T)";
-  std::printf("  trigger hazard of the gathered cluster per 10^3 T, by its area fraction: %s\n", line.c_str());
+  std::printf("  %s: %s\n", title, line.c_str());
+}
+void print_hazards(const std::vector<analysis::HazardBin>& by_area, const std::vector<analysis::HazardBin>& by_time) {
+  print_hazard("trigger hazard of the gathered cluster per 10^3 T, by its area fraction", by_area);
+  print_hazard("hazard per 10^3 T by the time since the last burst's end [T]", by_time);
 }
 
 // An ensemble: every run's files as a single analyze writes them, the ensemble's record and a
@@ -96,7 +100,7 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
               console_number(e.mean_period_se, 2).c_str(), console_number(e.cv, 3).c_str(), console_number(e.cv_se, 2).c_str(),
               console_number(e.seed_mean_period_sd, 3).c_str(), console_number(e.seed_cv_sd, 2).c_str(),
               e.significant_delta_peaks, e.runs.size());
-  print_hazard(e.trigger_hazard);
+  print_hazards(e.trigger_hazard, e.hazard_after_burst);
   std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
@@ -116,15 +120,16 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       "maximum, E_Hv between bursts beside the maps tier's fixed-point energy of the heavy grains,\n"
       "E_Lh and E_Hh before bursts, the heavy cluster between and before bursts, the time to\n"
       "re-compaction after a burst and the wait after it, the trigger hazard of the gathered\n"
-      "cluster by its area fraction (bursts per period spent there), a power-law fit of burst\n"
-      "sizes, and the segregation index of every snapshot (docs/analysis.md). Times in periods\n"
-      "T, energies in m_L (sigma omega)^2. Writes DIR/analysis.json, DIR/spectrum.csv and, with\n"
-      "Debian's python3-matplotlib, DIR/timeseries.png (as the paper's Figure 2) and\n"
-      "DIR/spectrum.png (Figure 3). --json prints the JSON; otherwise a short table.\n"
+      "cluster by its area fraction and the hazard by the time since a burst (bursts per period\n"
+      "spent there), a power-law fit of burst sizes, and the segregation index of every snapshot\n"
+      "(docs/analysis.md). Times in periods T, energies in m_L (sigma omega)^2. Writes\n"
+      "DIR/analysis.json, DIR/spectrum.csv and, with Debian's python3-matplotlib,\n"
+      "DIR/timeseries.png (as the paper's Figure 2) and DIR/spectrum.png (Figure 3). --json\n"
+      "prints the JSON; otherwise a short table.\n"
       "An ensemble directory (simulate --seeds: ensemble.json, seed_K/) is analysed as one: each\n"
       "run as above (its own files in seed_K/), then per-seed lines and the pooled statistics\n"
       "(all intervals together: mean period and CV with standard errors; their spread over\n"
-      "seeds; the runs with a significant PSD(delta) peak; the trigger hazard summed) in\n"
+      "seeds; the runs with a significant PSD(delta) peak; the hazards summed) in\n"
       "DIR/analysis.json.");
   auto a = std::make_shared<AnalyzeArgs>();
   cmd->add_option("run_dir", a->dir, "Run directory written by shallowbox simulate (or an ensemble directory)")->required();
@@ -188,7 +193,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       std::printf("  before bursts: E_Lh %s, E_Hh %s; re-compaction %s T after a burst, then %s T to the next\n",
                   show("E_Lh_before_bursts").c_str(), show("E_Hh_before_bursts").c_str(), show("recompaction_time").c_str(),
                   show("wait_after_recompaction").c_str());
-      print_hazard(report.statistics.trigger_hazard);
+      print_hazards(report.statistics.trigger_hazard, report.statistics.hazard_after_burst);
       std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };

@@ -64,6 +64,27 @@ std::vector<HazardBin> trigger_hazard(const RunSeries& x, const std::vector<Burs
   return bins;
 }
 
+std::vector<HazardBin> hazard_after_burst(const std::vector<Burst>& bursts, long n, const std::vector<double>& e) {
+  std::vector<HazardBin> bins;
+  if (bursts.empty()) return bins;
+  for (std::size_t k = 1; k < e.size(); ++k)
+    if (!(e[k] > e[k - 1])) throw InputError("run_statistics: hazard bin edges must increase");
+  for (std::size_t k = 0; k <= e.size(); ++k)
+    bins.push_back({k == 0 ? 0.0 : e[k - 1], k == e.size() ? std::numeric_limits<double>::infinity() : e[k], 0, 0});
+  // From each burst's end: a stretch of L quiet periods at times 0 .. L-1, ended by the next
+  // burst's start (an event in the bin of L - 1) or by the series' end (none).
+  for (std::size_t k = 0; k < bursts.size(); ++k) {
+    const bool event = k + 1 < bursts.size();
+    const double length = static_cast<double>((event ? bursts[k + 1].start : n) - bursts[k].end);
+    if (length <= 0) continue;
+    for (HazardBin& b : bins) {
+      b.periods += static_cast<long>(std::max(0.0, std::min(length, b.hi) - b.lo));
+      if (event && length - 1 >= b.lo && length - 1 < b.hi) ++b.bursts;
+    }
+  }
+  return bins;
+}
+
 }  // namespace
 
 double HazardBin::hazard() const {
@@ -169,6 +190,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.wait_after_recompaction = mean_of(wait);
   r.burst_expansion = mean_of(expansion);
   r.trigger_hazard = trigger_hazard(x, bursts, o);
+  r.hazard_after_burst = hazard_after_burst(bursts, n, o.after_burst_edges);
   return r;
 }
 

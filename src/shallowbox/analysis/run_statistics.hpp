@@ -26,6 +26,9 @@
 //    in each bin of its area fraction and the bursts that start from each bin (the bin of the
 //    period before the start).  hazard = bursts / periods: the rate at which a gathered cluster
 //    is triggered, per period, as a function of how closed it is.
+//  - hazard after a burst (any run, the lattice's too): the quiet periods spent at each time
+//    since the last burst's end (bins of `after_burst_edges`; the stretch after the last burst
+//    counted without an event) and the bursts that start there.
 // Units: times in samples (periods T), energies and lengths as the series.
 
 #include <limits>
@@ -58,10 +61,13 @@ struct RunStatisticsOptions {
   long hazard_settle = 100;
   double hazard_min_cluster_share = 0.85;
   long heavy_count = 0;
+  // Hazard after a burst: bin edges of the time since the last burst's end [T] (bins from 0 to
+  // the first edge, between edges, and above the last).
+  std::vector<double> after_burst_edges = {100, 200, 300, 400, 600, 800, 1000, 1500, 2000, 3000, 5000};
 };
 
-// The quiet periods a gathered cluster spent in one bin of its area fraction [lo, hi), and the
-// bursts that started from there.
+// The quiet periods spent in one bin [lo, hi) (of the gathered cluster's area fraction, or of the
+// time since the last burst's end), and the bursts that started from there.
 struct HazardBin {
   double lo = 0, hi = 0;
   long periods = 0, bursts = 0;
@@ -90,6 +96,7 @@ struct RunStatistics {
   double burst_expansion = undefined;
   long bursts_before_recompaction = 0, recompactions = 0;
   std::vector<HazardBin> trigger_hazard;  // empty without cluster columns or heavy_count
+  std::vector<HazardBin> hazard_after_burst;  // lo, hi in T (the last bin's hi is infinite); empty without bursts
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }
 };

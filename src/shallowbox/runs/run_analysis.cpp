@@ -52,12 +52,19 @@ RunAnalysis run_analysis(const Scene& scene, const BurstLevels& levels, int surr
 }
 
 namespace {
-nlohmann::json hazard_json(const std::vector<analysis::HazardBin>& bins) {
+// `key` names the binned quantity ("area_fraction", "time_since_burst"); an infinite edge is null.
+nlohmann::json hazard_json(const std::vector<analysis::HazardBin>& bins, const char* key) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& b : bins)
-    out.push_back({{"area_fraction", {b.lo, b.hi}}, {"periods", b.periods}, {"bursts", b.bursts},
+    out.push_back({{key, {number_or_null(b.lo), number_or_null(b.hi)}}, {"periods", b.periods}, {"bursts", b.bursts},
                    {"hazard", number_or_null(b.hazard())}});
   return out;
+}
+// The runs' hazards pooled: periods and bursts per bin summed (runs with no bins add nothing).
+void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
+  if (sum.empty()) sum = run;
+  else if (sum.size() == run.size())
+    for (std::size_t k = 0; k < run.size(); ++k) sum[k].periods += run[k].periods, sum[k].bursts += run[k].bursts;
 }
 }  // namespace
 
@@ -69,7 +76,8 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
     list.push_back({{"start", b.start + skip}, {"peak", b.peak + skip}, {"end", b.end + skip}, {"peak_E_Hh", b.peak_value},
                     {"size", b.size}});
   const bool cv = s.cv_defined();
-  const json hazard = hazard_json(s.trigger_hazard);
+  const json hazard = hazard_json(s.trigger_hazard, "area_fraction");
+  const json after = hazard_json(s.hazard_after_burst, "time_since_burst");
   json out = {
       {"periods", s.periods},
       {"skipped_periods", skip},
@@ -135,6 +143,10 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
            number_text(a.options.hazard_min_cluster_share) +
            " of the heavy grains, by its area fraction [lo, hi): periods spent there, bursts started from there, "
            "hazard = bursts / periods (1/T); empty without the cluster columns"},
+      {"hazard_after_burst", after},
+      {"hazard_after_burst_note",
+       "quiet periods by the time since the last burst's end [lo, hi) in T (null: no upper edge), the stretch after the "
+       "last burst counted without a burst: periods spent there, bursts started there, hazard = bursts / periods (1/T)"},
       {"recompaction_note", "after a burst's peak, periods until delta is back within " +
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
@@ -193,10 +205,8 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     for (std::size_t k = 1; k < st.peak_times.size(); ++k) pooled.push_back(st.peak_times[k] - st.peak_times[k - 1]);
     if (st.cv_defined()) means.push_back(st.intervals.mean), cvs.push_back(st.intervals.cv);
     e.significant_delta_peaks += st.psd_delta_significant() ? 1 : 0;
-    if (e.trigger_hazard.empty()) e.trigger_hazard = st.trigger_hazard;
-    else if (e.trigger_hazard.size() == st.trigger_hazard.size())
-      for (std::size_t k = 0; k < st.trigger_hazard.size(); ++k)
-        e.trigger_hazard[k].periods += st.trigger_hazard[k].periods, e.trigger_hazard[k].bursts += st.trigger_hazard[k].bursts;
+    add_hazard(e.trigger_hazard, st.trigger_hazard);
+    add_hazard(e.hazard_after_burst, st.hazard_after_burst);
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -243,11 +253,12 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
           {"seed_mean_period_sd", number_or_null(e.seed_mean_period_sd)},
           {"seed_cv_sd", number_or_null(e.seed_cv_sd)},
           {"psd_delta_significant_runs", e.significant_delta_peaks},
-          {"trigger_hazard", hazard_json(e.trigger_hazard)},
-          {"units", {{"mean_period", "T"}, {"cv", "1"}, {"trigger_hazard", "1/T"}}},
+          {"trigger_hazard", hazard_json(e.trigger_hazard, "area_fraction")},
+          {"hazard_after_burst", hazard_json(e.hazard_after_burst, "time_since_burst")},
+          {"units", {{"mean_period", "T"}, {"cv", "1"}, {"trigger_hazard", "1/T"}, {"hazard_after_burst", "1/T"}}},
           {"note", "pooled: the burst intervals of every run together; se of the mean sd/sqrt(n), of the CV "
-                   "CV sqrt((1 + 2 CV^2) / (2 n)); seed_*_sd: the spread of the runs' own values over seeds; trigger_hazard: every run's periods and bursts per "
-                   "area-fraction bin summed (analysis.json of a run explains them)"}};
+                   "CV sqrt((1 + 2 CV^2) / (2 n)); seed_*_sd: the spread of the runs' own values over seeds; trigger_hazard, hazard_after_burst: every run's "
+                   "periods and bursts per bin summed (analysis.json of a run explains them)"}};
 }
 
 std::string spectrum_csv(const analysis::RunStatistics& st) {

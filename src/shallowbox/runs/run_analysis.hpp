@@ -69,7 +69,7 @@ struct EnsembleReport {
   double cv = analysis::RunStatistics::undefined, cv_se = analysis::RunStatistics::undefined;
   double seed_mean_period_sd = analysis::RunStatistics::undefined, seed_cv_sd = analysis::RunStatistics::undefined;
   long significant_delta_peaks = 0;
-  std::vector<analysis::HazardBin> trigger_hazard;  // the runs' periods and bursts per bin, summed
+  std::vector<analysis::HazardBin> trigger_hazard, hazard_after_burst;  // the runs' periods and bursts per bin, summed
 };
 EnsembleReport analyze_ensemble(const std::filesystem::path& dir, long skip, const BurstLevels& levels = {},
                                 int surrogates = 200);
