@@ -4,7 +4,7 @@
 # none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
 #   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus ship_amplitude ship_flat
-#                                         ship_box frozen_edge frozen_spells heavy_only phase_offset s1 (see below), or all
+#                                         ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -78,12 +78,26 @@ for s in "$@"; do
       # cells with the bundled phase offset (0.09 rad) and two far from it (-0.03, 0.21 rad).
       ship phase_offset --param species.heavy.restitution=0.92,0.96 --param species.light.restitution=0.95,0.99 \
         --seeds 1:2 --periods 100000 ;;&
+    heavy_pairs|all)
+      # The heavy grains' restitution decides (stage phase_offset).  Which of its two roles: the
+      # plates' (how fast a heavy grain returns to its fixed point, |lambda| 0.85-0.92) or the
+      # heavy-heavy collisions' (how fast neighbours dissipate their relative motion)?  The
+      # bundled scene with a heavy-heavy pair override of restitution 0.92 or 0.96 (frictions and
+      # beta0 as the species'), each against the heavy species' own 0.92 and 0.96.
+      for e_HH in 0.92 0.96; do
+        { cat models/S2_A0.062.toml
+          printf '\n[[pairs.override]]\nspecies = ["heavy", "heavy"]\nrestitution = %s\n' "$e_HH"
+          printf 'tangential_restitution = 0.45\nstatic_friction = 0.1\ndynamic_friction = 0.05\n'
+        } > "$out/S2_heavy_pair_$e_HH.toml"
+        stage_on "$out/S2_heavy_pair_$e_HH.toml" "heavy_pairs_${e_HH/./}" --param species.heavy.restitution=0.92,0.96 \
+          --seeds 1:2 --periods 100000
+      done ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset|heavy_pairs) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs s1 all)" >&2; exit 2 ;;
   esac
 done
