@@ -2,9 +2,9 @@
 """How far a lone heavy grain on its stable fixed point is dephased by small random velocity kicks
 (issue 16, docs/VALIDATION.md): from `shallowbox fixed-point --json` (the multipliers and
 eigenvectors of the bottom-impact map's Jacobian J, in (phase [rad], velocity [sigma omega])), the
-sum over n of the squared phase of J^n e_v, e_v a unit velocity kick: the stationary phase
-variance per unit kick variance of a grain kicked independently every period.  Only rebuilds J
-and sums; one line per scene.
+sums over n of the squared phase and the squared velocity of J^n e_v, e_v a unit velocity kick:
+the stationary phase and velocity variances per unit kick variance of a grain kicked
+independently every period.  Only rebuilds J and sums; one line per scene.
     phase_response.py SCENE [--set KEY=VALUE ...] [-- SCENE2 --set ...]"""
 import json
 import subprocess
@@ -28,9 +28,11 @@ for g in groups:
     V = np.array([[complex(*orbit["eigenvectors"][k][i]) for k in range(2)] for i in range(2)])
     lam = [complex(*m) for m in orbit["multipliers"]]
     J = (V @ np.diag(lam) @ np.linalg.inv(V)).real
-    x, phase2 = np.array([0.0, 1.0]), 0.0
+    x, phase2, velocity2 = np.array([0.0, 1.0]), 0.0, 0.0
     for _ in range(5000):
         phase2 += x[0] ** 2
+        velocity2 += x[1] ** 2
         x = J @ x
-    print(f"{' '.join(g)}: sum_n (J^n e_v)_phase^2 = {phase2:.1f} rad^2 per (sigma omega)^2; "
+    print(f"{' '.join(g)}: sum_n (J^n e_v)_phase^2 = {phase2:.1f} rad^2 per (sigma omega)^2, "
+          f"sum_n (J^n e_v)_v^2 = {velocity2:.2f}; "
           f"|multiplier| {abs(lam[0]):.4f}, angle {np.degrees(abs(np.angle(lam[0]))):.1f} deg")
