@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/VALIDATION.md from scratch: (1) the simulator runs of the bundled S2 (the paper's regime,
 # docs/REGIME.md): two training scenes (the bundled A = 0.062, and the same with m_H = 5, for the
-# expansion's mass term) and seventeen held-out ones,
+# expansion's mass term) and nineteen held-out ones,
 # each of 10^5 T (~2-4 min each, ~30 min for all on 2 cores with -j2; extended if shorter), two of
 # them (L_z = 1.76 and 1.74, where rare long spells make one run's mean a poor estimate) ensembles
 # of ten seeds (~1 h more on 2 cores; the same runs as tools/regime_campaign.sh frozen_spells
@@ -45,6 +45,10 @@ runs=(
   "held_062_mass4 models/S2_A0.062.toml --set species.heavy.mass=4.0"
   "held_062_mass6 models/S2_A0.062.toml --set species.heavy.mass=6.0"
   "held_062_mass10 models/S2_A0.062.toml --set species.heavy.mass=10.0"
+  # held out: the heavy grains' restitution, which decides frozen against regular (docs/VALIDATION.md,
+  # "What starts a burst")
+  "held_062_eH092 models/S2_A0.062.toml --set species.heavy.restitution=0.92"
+  "held_062_eH096 models/S2_A0.062.toml --set species.heavy.restitution=0.96"
 )
 one() {
   set -- $1
@@ -91,6 +95,6 @@ against=(runs/validation/train_062 runs/validation/train_mass5 runs/validation/h
          runs/validation/held_062_box40 runs/validation/held_062_betaL01
          runs/validation/held_062_h176_10seeds runs/validation/held_062_h174_10seeds runs/validation/held_062_h172
          runs/validation/held_062_h170_seed2 runs/validation/held_062_mass4 runs/validation/held_062_mass6
-         runs/validation/held_062_mass10)
+         runs/validation/held_062_mass10 runs/validation/held_062_eH092 runs/validation/held_062_eH096)
 "$sb" validate runs/validation/calibration/scene.toml --skip 2000 --against "${against[@]}" --out docs/validation/validation.csv \
   --write-scene docs/validation/validated_scene.toml --force | tee docs/validation/validation.txt

@@ -365,11 +365,11 @@ shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STD
 
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
-  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 13%, CV \\+- 41% where the\n  simulator's bursts are regular \\(10 scenes\\); \\+- 50%, \\+- 65% over all, frozen spells included.*Answered in [0-9.]+ s")
+  STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 14%, CV \\+- 40% where the\n  simulator's bursts are regular \\(11 scenes\\); \\+- 50%, \\+- 66% over all, frozen spells included.*Answered in [0-9.]+ s")
 # Outside the validated domain it says so first, by how much, and prints no held-out error bars.
 shallowbox_cli_test(predict_outside_the_validated_domain_says_so_first 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5
-  --set species.heavy.restitution=0.9 --replicates 2 --periods 20000
-  STDOUT "^[^\n]*S2_A0.062.toml\nOUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n  box.height = 1.5: 11.8% below the validated 1.7 to 1.78\n  species.heavy.restitution = 0.9: 4.3% below the validated 0.94 \\(never varied\\)\nNEAR WHERE THE MODEL FAILS: box.height = 1.5; [^\n]*\nFixed points.*yes: mean period [0-9]+ T.*expected model error: unknown: the scene lies outside the validated domain")
+  --set species.light.restitution=0.9 --replicates 2 --periods 20000
+  STDOUT "^[^\n]*S2_A0.062.toml\nOUTSIDE THE VALIDATED DOMAIN: the burst answer below is the model's, without error bars:\n  box.height = 1.5: 11.8% below the validated 1.7 to 1.78\n  species.light.restitution = 0.9: 7.2% below the validated 0.97 \\(never varied\\)\nNEAR WHERE THE MODEL FAILS: box.height = 1.5; [^\n]*\nFixed points.*yes: mean period [0-9]+ T.*expected model error: unknown: the scene lies outside the validated domain")
 shallowbox_cli_test(predict_json_lists_the_domain_departures 0 ARGS predict ${m}/S2_A0.062.toml --set box.height=1.5 --json
   --replicates 2 --periods 20000
   STDOUT "\"domain\": {\n *\"inside\": false,\n *\"outside\": \\[\n *{\n *\"key\": \"box.height\",\n *\"validated\": \\[\n *1.7,\n *1.78\n *\\],\n *\"value\": 1.5")
@@ -391,7 +391,7 @@ shallowbox_cli_test(predict_flat_bottom_says_bursts_do_not_recur 0 ARGS predict 
 shallowbox_cli_test(check_refuses_a_trigger_given_twice 2 NO_STDOUT ARGS check ${m}/S2_A0.062.toml --set lattice.edge_trigger=1e-3
   STDERR "lattice.light_trigger and lattice.edge_trigger both set: edge_trigger is derived from light_trigger")
 shallowbox_cli_test(predict_json_has_every_answer 0 ARGS predict ${m}/S2_A0.062.toml --json --replicates 2 --periods 10000
-  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.65,\n *\"mean_period\": 0.503,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
+  STDOUT "\"bursts\": {.*\"cv\": 0\\.[0-9]+,.*\"expected_model_error\": {\n *\"cv\": 0.655,\n *\"mean_period\": 0.498,.*\"occur\": true,.*\"psd_peak_period\": .*\"statistical_error\": {.*\"tier\": \"lattice chain reaction, .*\"fixed_points\": \\[.*\"species\": \"light\",.*\"stable\": true,.*\"vertical_energy\": 0.0413.*\"species\": \"heavy\",.*\"vertical_energy\": 0.32201")
 shallowbox_cli_test(predict_without_a_stable_heavy_fixed_point_says_no_bursts 0 ARGS predict ${m}/S2_A0.062.toml
   --set drive.amplitude=0.8 STDOUT "heavy .* unstable, saddle.*Bursts \\(impact map\\):\n  no: the heavy grains have no stable vertical fixed point")
 shallowbox_cli_test(predict_refuses_the_gas 2 NO_STDOUT ARGS predict ${m}/validation/hard_sphere_gas.toml STDERR "periodic_3d gas has no plates")
@@ -681,5 +681,5 @@ shallowbox_cli_test(keys_lists_every_key 0 ARGS keys
 # A calibrated scene written before the regular-scene errors existed (no expected_*_regular keys)
 # still gets its held-out error bars inside the validated domain, without the regular line.
 add_test(NAME cli.predict_without_regular_errors_prints_the_overall_ones
-         COMMAND bash -c "set -e; f='${sim}/overall_errors_only.toml'; grep -v -e '_error_regular' -e '^regular_scenes' '${m}/S2_A0.062.toml' > \"$f\"; out=$('$<TARGET_FILE:shallowbox>' predict \"$f\" --replicates 2 --periods 20000); echo \"$out\" | grep -q 'expected error (held-out scenes, docs/VALIDATION.md): period +- 50%, CV +- 65%$'; ! echo \"$out\" | grep -q 'bursts are regular'")
+         COMMAND bash -c "set -e; f='${sim}/overall_errors_only.toml'; grep -v -e '_error_regular' -e '^regular_scenes' '${m}/S2_A0.062.toml' > \"$f\"; out=$('$<TARGET_FILE:shallowbox>' predict \"$f\" --replicates 2 --periods 20000); echo \"$out\" | grep -q 'expected error (held-out scenes, docs/VALIDATION.md): period +- 50%, CV +- 66%$'; ! echo \"$out\" | grep -q 'bursts are regular'")
 set_tests_properties(cli.predict_without_regular_errors_prints_the_overall_ones PROPERTIES LABELS fast)
