@@ -180,9 +180,11 @@ int run_ensemble(const SimulateArguments& a) {
   const auto [begin, end] = ranks.block(last - first + 1);
   // A run already there must be of this scene (runs::same_simulated_scene: its seed, length, file
   // cadence and the other tiers' settings aside): refused before anything runs, so that rerunning
-  // with another scene into the same DIR cannot mix two scenes in one ensemble.
-  for (long k = begin; k < end; ++k) {
-    const runs::RunDirectory run{dir / ("seed_" + std::to_string(first + k))};
+  // with another scene into the same DIR cannot mix two scenes in one ensemble.  Every rank
+  // checks every seed, so that under mpirun all refuse alike rather than one leaving the rest
+  // waiting in the gather below.
+  for (long seed = first; seed <= last; ++seed) {
+    const runs::RunDirectory run{dir / ("seed_" + std::to_string(seed))};
     if (!fs::exists(run.scene()) || !(fs::exists(run.checkpoint()) || fs::exists(run.summary()))) continue;
     if (!runs::same_simulated_scene(load_scene(run.scene()), scene))
       throw BadInput("--out " + dir.string() + ": " + run.scene().string() +

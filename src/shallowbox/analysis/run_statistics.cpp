@@ -33,14 +33,19 @@ double mean_of(const std::vector<double>& v) {
   return n > 0 ? s / static_cast<double>(n) : RunStatistics::undefined;
 }
 
-std::vector<HazardBin> trigger_hazard(const RunSeries& x, const std::vector<Burst>& bursts, const RunStatisticsOptions& o) {
-  std::vector<HazardBin> bins;
-  if (o.heavy_count <= 0 || x.cluster_size.empty()) return bins;
-  const auto& e = o.hazard_edges;
+// Empty bins [0, e0), [e0, e1), ..., [e_last, top); InputError unless the edges increase.
+std::vector<HazardBin> hazard_bins(const std::vector<double>& e, double top) {
   for (std::size_t k = 1; k < e.size(); ++k)
     if (!(e[k] > e[k - 1])) throw InputError("run_statistics: hazard bin edges must increase");
-  for (std::size_t k = 0; k <= e.size(); ++k)
-    bins.push_back({k == 0 ? 0.0 : e[k - 1], k == e.size() ? 1.0 : e[k], 0, 0});
+  std::vector<HazardBin> bins;
+  for (std::size_t k = 0; k <= e.size(); ++k) bins.push_back({k == 0 ? 0.0 : e[k - 1], k == e.size() ? top : e[k], 0, 0});
+  return bins;
+}
+
+std::vector<HazardBin> trigger_hazard(const RunSeries& x, const std::vector<Burst>& bursts, const RunStatisticsOptions& o) {
+  if (o.heavy_count <= 0 || x.cluster_size.empty()) return {};
+  const auto& e = o.hazard_edges;
+  std::vector<HazardBin> bins = hazard_bins(e, 1.0);
   const double min_size = o.hazard_min_cluster_share * static_cast<double>(o.heavy_count);
   auto bin_of = [&](double f) {
     return static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), f) - e.begin());
@@ -65,12 +70,8 @@ std::vector<HazardBin> trigger_hazard(const RunSeries& x, const std::vector<Burs
 }
 
 std::vector<HazardBin> hazard_after_burst(const std::vector<Burst>& bursts, long n, const std::vector<double>& e) {
-  std::vector<HazardBin> bins;
-  if (bursts.empty()) return bins;
-  for (std::size_t k = 1; k < e.size(); ++k)
-    if (!(e[k] > e[k - 1])) throw InputError("run_statistics: hazard bin edges must increase");
-  for (std::size_t k = 0; k <= e.size(); ++k)
-    bins.push_back({k == 0 ? 0.0 : e[k - 1], k == e.size() ? std::numeric_limits<double>::infinity() : e[k], 0, 0});
+  if (bursts.empty()) return {};
+  std::vector<HazardBin> bins = hazard_bins(e, std::numeric_limits<double>::infinity());
   // From each burst's end: a stretch of L quiet periods at times 0 .. L-1, ended by the next
   // burst's start (an event in the bin of L - 1) or by the series' end (none).
   for (std::size_t k = 0; k < bursts.size(); ++k) {
