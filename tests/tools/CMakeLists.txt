@@ -517,6 +517,11 @@ shallowbox_cli_test(sweep_refuses_a_directory_of_another_sweep 2 NO_STDOUT
   ARGS sweep ${m}/S2_A0.062.toml --param species.heavy.tangential_restitution=0.3,0.6 --seeds 1:2 --periods 60 --skip 10
   --out ${sweep}/grid STDERR "holds another sweep")
 set_tests_properties(cli.sweep_refuses_a_directory_of_another_sweep PROPERTIES DEPENDS cli.sweep_runs_a_grid_of_seeds)
+# Every sweep into the grid takes its directory lock: one at a time, or a second one meets
+# "another sweep is writing into this directory" instead of what it checks.
+set_tests_properties(cli.sweep_runs_a_grid_of_seeds cli.sweep_rerun_keeps_finished_runs
+                     cli.sweep_rerun_after_a_refit_keeps_finished_runs cli.sweep_refuses_a_directory_of_another_sweep
+                     PROPERTIES RESOURCE_LOCK sweep_grid)
 shallowbox_cli_test(sweep_bad_cell_exits_2_before_running 2 NO_STDOUT
   ARGS sweep ${m}/S2_A0.062.toml --param species.heavy.dynamic_friction=0.02:0.5:2 --seeds 1:1 --periods 60 --skip 10
   --out ${sweep}/bad STDERR "sweep cell_0001 \\(species.heavy.dynamic_friction = 0.5\\):.*expected species.heavy.dynamic_friction <= static_friction")
