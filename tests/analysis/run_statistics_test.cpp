@@ -125,6 +125,40 @@ TEST(RunStatistics, TheHazardsCountQuietPeriodsAndBurstsByAreaFractionAndByTimeS
   EXPECT_THROW(run_statistics(s, o), InputError);
 }
 
+TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrownOnesReachTheBurstLevel) {
+  // Each 500 T cycle of the sawtooth gets a failed attempt (E_Hh 1e-4 for 5 T at 100 T, above
+  // the attempt level and below the burst's), a second one 15 T after it (too soon: fewer than 20
+  // quiet periods before it), the burst (1e-3, grown) and a one-period flicker 2 T after the
+  // burst's end (its tail: not counted).  So two attempts per cycle, one of which grew.
+  RunSeries s = sawtooth();
+  for (std::size_t t = 0; t < s.E_Hh.size(); ++t) {
+    const long k = static_cast<long>(t % 500);
+    if ((k >= 100 && k < 105) || (k >= 120 && k < 123) || k == 272) s.E_Hh[t] = 1e-4;
+  }
+  RunStatisticsOptions o = levels();
+  o.bursts.threshold = 50.0;  // bursts above 5e-4, attempts above 5e-5 = 5x the median
+  const RunStatistics r = run_statistics(s, o);
+  ASSERT_EQ(r.detection.bursts.size(), 12u);
+  ASSERT_TRUE(r.attempts_defined());
+  EXPECT_NEAR(r.attempt_level, 5e-5, 1e-18);
+  EXPECT_EQ(r.attempts, 24);
+  EXPECT_EQ(r.grown_attempts, 12);
+  // With a longer quiet requirement the attempt 145 T after the fizzle still counts, with a
+  // shorter one the second fizzle and the flicker count too.
+  o.attempt_quiet = 100;
+  EXPECT_EQ(run_statistics(s, o).attempts, 24);
+  o.attempt_quiet = 2;
+  EXPECT_EQ(run_statistics(s, o).attempts, 48);
+  EXPECT_EQ(run_statistics(s, o).grown_attempts, 12);
+  // At the default threshold (20x the median) the attempt level is only 2x the quiet level:
+  // not counted, rather than counting noise.
+  const RunStatistics low = run_statistics(s, levels());
+  EXPECT_FALSE(low.attempts_defined());
+  EXPECT_EQ(low.attempts, 0);
+  o.attempt_share = 1.0;
+  EXPECT_THROW(run_statistics(s, o), InputError);
+}
+
 TEST(RunStatistics, UnequalLengthsAreRefused) {
   RunSeries s = sawtooth(100);
   s.delta.pop_back();

@@ -65,6 +65,13 @@ void print_hazards(const std::vector<analysis::HazardBin>& by_area, const std::v
   print_hazard("trigger hazard of the gathered cluster per 10^3 T, by its area fraction", by_area);
   print_hazard("hazard per 10^3 T by the time since the last burst's end [T]", by_time);
 }
+// Chain-reaction attempts (analysis.json's attempt_*): how often one starts, how many grow.
+void print_attempts(bool defined, long attempts, long grown, long periods) {
+  if (!defined) return std::printf("  chain-reaction attempts: not counted (their level is within 3x E_Hh's quiet level)\n"), void();
+  std::printf("  chain-reaction attempts: %s per 10^3 T, %ld of %ld grew into bursts (%s)\n",
+              console_number(1e3 * static_cast<double>(attempts) / static_cast<double>(std::max(periods, 1L)), 3).c_str(), grown,
+              attempts, attempts > 0 ? console_number(static_cast<double>(grown) / static_cast<double>(attempts), 2).c_str() : "-");
+}
 
 // An ensemble: every run's files as a single analyze writes them, the ensemble's record and a
 // per-seed table with the pooled line.
@@ -101,6 +108,7 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
               console_number(e.seed_mean_period_sd, 3).c_str(), console_number(e.seed_cv_sd, 2).c_str(),
               e.significant_delta_peaks, e.runs.size());
   print_hazards(e.trigger_hazard, e.hazard_after_burst);
+  print_attempts(e.attempt_periods > 0, e.attempts, e.grown_attempts, e.attempt_periods);
   std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
@@ -121,7 +129,8 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       "E_Lh and E_Hh before bursts, the heavy cluster between and before bursts, the time to\n"
       "re-compaction after a burst and the wait after it, the trigger hazard of the gathered\n"
       "cluster by its area fraction and the hazard by the time since a burst (bursts per period\n"
-      "spent there), a power-law fit of burst sizes, and the segregation index of every snapshot\n"
+      "spent there), the chain-reaction attempts (excursions of E_Hh above a tenth of the burst\n"
+      "threshold's level) and the share of them that grew into bursts, a power-law fit of burst sizes, and the segregation index of every snapshot\n"
       "(docs/analysis.md). Times in periods T, energies in m_L (sigma omega)^2. Writes\n"
       "DIR/analysis.json, DIR/spectrum.csv and, with Debian's python3-matplotlib,\n"
       "DIR/timeseries.png (as the paper's Figure 2) and DIR/spectrum.png (Figure 3). --json\n"
@@ -194,6 +203,8 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
                   show("E_Lh_before_bursts").c_str(), show("E_Hh_before_bursts").c_str(), show("recompaction_time").c_str(),
                   show("wait_after_recompaction").c_str());
       print_hazards(report.statistics.trigger_hazard, report.statistics.hazard_after_burst);
+      const analysis::RunStatistics& st = report.statistics;
+      print_attempts(st.attempts_defined(), st.attempts, st.grown_attempts, st.periods);
       std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };

@@ -114,6 +114,8 @@ const std::vector<Statistic>& statistics() {
       {"burst_expansion", "", [](const json& j) { return field(j, "burst_expansion"); }},
       {"hazard_gathered", "1/T", [](const json& j) { return hazard_between(j, 0.45, 0.65); }},
       {"hazard_closed", "1/T", [](const json& j) { return hazard_between(j, 0.72, 1.0); }},
+      {"attempt_rate", "1/T", [](const json& j) { return field(j, "attempt_rate"); }},
+      {"attempt_growth", "", [](const json& j) { return field(j, "attempt_growth"); }},
       {"events", "", [](const json& j) { return field(j, "events"); }},
       {"wall_seconds", "s", [](const json& j) { return field(j, "wall_seconds"); }},
   };

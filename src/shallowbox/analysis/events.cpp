@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace shallowbox::analysis {
 
@@ -63,6 +64,36 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
     t = e;
   }
   return d;
+}
+
+AttemptCount count_attempts(const std::vector<double>& x, double burst_level, double share, long quiet) {
+  if (!(share > 0.0 && share < 1.0) || quiet < 1)
+    throw InputError("count_attempts: share " + std::to_string(share) + ", quiet " + std::to_string(quiet) +
+                     ": expected a share in (0, 1) and quiet >= 1 sample");
+  AttemptCount c;
+  c.level = share * burst_level;
+  if (x.empty()) return c;
+  std::vector<double> sorted(x);
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  if (!(c.level > 3.0 * sorted[sorted.size() / 2])) return c;
+  c.defined = true;
+  long below = quiet;
+  bool above = false, counting = false, reached = false;
+  for (double v : x) {
+    if (v > c.level) {
+      if (!above) {
+        counting = below >= quiet;
+        if (counting) ++c.attempts, reached = false;
+      }
+      above = true;
+      below = 0;
+      if (counting && v > burst_level && !reached) ++c.grown, reached = true;
+    } else {
+      above = false;
+      ++below;
+    }
+  }
+  return c;
 }
 
 }  // namespace shallowbox::analysis

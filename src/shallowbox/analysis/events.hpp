@@ -37,4 +37,20 @@ struct BurstDetection {
 // Throws InputError for threshold < hysteresis or hysteresis <= 0.
 BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& options = {});
 
+// Chain-reaction attempts (docs/analysis.md): the excursions of x above `share` x burst_level
+// (maximal runs of samples above it) that start after at least `quiet` samples below it (so a
+// burst's flickering tail starts none; the series' start counts as quiet), and how many of them
+// reach burst_level.  Counted only when that level is above 3x x's median, so that the quiet
+// level's noise is not taken for attempts (defined false, counts 0).  InputError unless
+// 0 < share < 1 and quiet >= 1.
+inline constexpr double default_attempt_share = 0.1;
+inline constexpr long default_attempt_quiet = 20;
+struct AttemptCount {
+  bool defined = false;
+  double level = 0;  // share x burst_level, as x
+  long attempts = 0, grown = 0;
+};
+AttemptCount count_attempts(const std::vector<double>& x, double burst_level, double share = default_attempt_share,
+                            long quiet = default_attempt_quiet);
+
 }  // namespace shallowbox::analysis

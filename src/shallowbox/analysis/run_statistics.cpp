@@ -192,6 +192,9 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.burst_expansion = mean_of(expansion);
   r.trigger_hazard = trigger_hazard(x, bursts, o);
   r.hazard_after_burst = hazard_after_burst(bursts, n, o.after_burst_edges);
+
+  const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet);
+  if (attempts.defined) r.attempt_level = attempts.level, r.attempts = attempts.attempts, r.grown_attempts = attempts.grown;
   return r;
 }
 

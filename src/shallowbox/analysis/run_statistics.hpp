@@ -29,8 +29,16 @@
 //  - hazard after a burst (any run, the lattice's too): the quiet periods spent at each time
 //    since the last burst's end (bins of `after_burst_edges`; the stretch after the last burst
 //    counted without an event) and the bursts that start there.
+//  - chain-reaction attempts (any run): the excursions of E_Hh above `attempt_share` x the
+//    burst threshold's level (maximal runs of periods above it) that start after at least
+//    `attempt_quiet` periods below it (so a burst's flickering tail is not counted), and how
+//    many of them grow to the threshold itself.  At the default 0.1 and a threshold of 1 % of the heavy fixed
+//    point's energy, an attempt is about one heavy grain's worth of horizontal energy in the
+//    cluster, a grown one a chain reaction of several.  Defined when the attempt level is above
+//    3x E_Hh's median (the quiet level), so that quiet noise is not counted.
 // Units: times in samples (periods T), energies and lengths as the series.
 
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -64,6 +72,9 @@ struct RunStatisticsOptions {
   // Hazard after a burst: bin edges of the time since the last burst's end [T] (bins from 0 to
   // the first edge, between edges, and above the last).
   std::vector<double> after_burst_edges = {100, 200, 300, 400, 600, 800, 1000, 1500, 2000, 3000, 5000};
+  // Chain-reaction attempts: their level, as a share of the burst threshold's, in (0, 1).
+  double attempt_share = default_attempt_share;
+  long attempt_quiet = default_attempt_quiet;  // periods below the attempt level before an attempt
 };
 
 // The quiet periods spent in one bin [lo, hi) (of the gathered cluster's area fraction, or of the
@@ -97,6 +108,11 @@ struct RunStatistics {
   long bursts_before_recompaction = 0, recompactions = 0;
   std::vector<HazardBin> trigger_hazard;  // empty without cluster columns or heavy_count
   std::vector<HazardBin> hazard_after_burst;  // lo, hi in T (the last bin's hi is infinite); empty without bursts
+  // Chain-reaction attempts: the level (as E_Hh; NaN when it is not above 3x E_Hh's median, and
+  // then no counts), the excursions above it and those that reached the burst threshold.
+  double attempt_level = undefined;
+  long attempts = 0, grown_attempts = 0;
+  bool attempts_defined() const { return !std::isnan(attempt_level); }
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }
 };

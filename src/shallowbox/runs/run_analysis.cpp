@@ -60,6 +60,22 @@ nlohmann::json hazard_json(const std::vector<analysis::HazardBin>& bins, const c
                    {"hazard", number_or_null(b.hazard())}});
   return out;
 }
+// Chain-reaction attempts: counts, rate per period and the share that grew into bursts (null
+// when the attempt level is not defined or nothing was counted).
+nlohmann::json attempts_json(bool defined, double level, long attempts, long grown, long periods) {
+  using nlohmann::json;
+  const bool any = defined && attempts > 0;
+  return {{"attempt_level", defined ? json(level) : json(nullptr)},
+          {"attempts", defined ? json(attempts) : json(nullptr)},
+          {"grown_attempts", defined ? json(grown) : json(nullptr)},
+          {"attempt_rate", defined && periods > 0 ? json(static_cast<double>(attempts) / static_cast<double>(periods)) : json(nullptr)},
+          {"attempt_growth", any ? json(static_cast<double>(grown) / static_cast<double>(attempts)) : json(nullptr)}};
+}
+const char* const attempt_note =
+    "chain-reaction attempts: excursions of E_Hh above attempt_level (0.1 x the burst threshold's level; about one heavy "
+    "grain's worth of horizontal energy when the threshold is 1 % of the fixed point's) after at least 20 T below it, "
+    "counted when that level is above 3x E_Hh's median; grown_attempts reached the burst threshold; attempt_rate per T; "
+    "attempt_growth = grown / attempts";
 // The runs' hazards pooled: periods and bursts per bin summed (runs with no bins add nothing).
 void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
   if (sum.empty()) sum = run;
@@ -147,9 +163,11 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
       {"hazard_after_burst_note",
        "quiet periods by the time since the last burst's end [lo, hi) in T (null: no upper edge), the stretch after the "
        "last burst counted without a burst: periods spent there, bursts started there, hazard = bursts / periods (1/T)"},
+      {"attempt_note", attempt_note},
       {"recompaction_note", "after a burst's peak, periods until delta is back within " +
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
+  out.update(attempts_json(s.attempts_defined(), s.attempt_level, s.attempts, s.grown_attempts, s.periods));
   return out;
 }
 
@@ -207,6 +225,7 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     e.significant_delta_peaks += st.psd_delta_significant() ? 1 : 0;
     add_hazard(e.trigger_hazard, st.trigger_hazard);
     add_hazard(e.hazard_after_burst, st.hazard_after_burst);
+    if (st.attempts_defined()) e.attempts += st.attempts, e.grown_attempts += st.grown_attempts, e.attempt_periods += st.periods;
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -242,7 +261,7 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
                     {"psd_delta_peak_period", st.peak_delta.found ? number_or_null(st.peak_delta.period) : nullptr},
                     {"psd_delta_significant", st.psd_delta_significant()}});
   }
-  return {{"ensemble", true},
+  nlohmann::json out = {{"ensemble", true},
           {"runs", runs},
           {"seeds", e.seeds.size()},
           {"pooled_intervals", e.intervals},
@@ -255,10 +274,16 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
           {"psd_delta_significant_runs", e.significant_delta_peaks},
           {"trigger_hazard", hazard_json(e.trigger_hazard, "area_fraction")},
           {"hazard_after_burst", hazard_json(e.hazard_after_burst, "time_since_burst")},
-          {"units", {{"mean_period", "T"}, {"cv", "1"}, {"trigger_hazard", "1/T"}, {"hazard_after_burst", "1/T"}}},
+          {"units", {{"mean_period", "T"}, {"cv", "1"}, {"trigger_hazard", "1/T"}, {"hazard_after_burst", "1/T"}, {"attempt_rate", "1/T"}}},
           {"note", "pooled: the burst intervals of every run together; se of the mean sd/sqrt(n), of the CV "
                    "CV sqrt((1 + 2 CV^2) / (2 n)); seed_*_sd: the spread of the runs' own values over seeds; trigger_hazard, hazard_after_burst: every run's "
-                   "periods and bursts per bin summed (analysis.json of a run explains them)"}};
+                   "periods and bursts per bin summed (analysis.json of a run explains them); attempts: summed over the runs "
+                   "that define them"}};
+  out.update(attempts_json(e.attempt_periods > 0, analysis::RunStatistics::undefined, e.attempts, e.grown_attempts,
+                           e.attempt_periods));
+  out.erase("attempt_level");
+  out["attempt_note"] = attempt_note;
+  return out;
 }
 
 std::string spectrum_csv(const analysis::RunStatistics& st) {

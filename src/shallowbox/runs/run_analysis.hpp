@@ -70,6 +70,8 @@ struct EnsembleReport {
   double seed_mean_period_sd = analysis::RunStatistics::undefined, seed_cv_sd = analysis::RunStatistics::undefined;
   long significant_delta_peaks = 0;
   std::vector<analysis::HazardBin> trigger_hazard, hazard_after_burst;  // the runs' periods and bursts per bin, summed
+  // Chain-reaction attempts summed over the runs that define them, and those runs' periods.
+  long attempts = 0, grown_attempts = 0, attempt_periods = 0;
 };
 EnsembleReport analyze_ensemble(const std::filesystem::path& dir, long skip, const BurstLevels& levels = {},
                                 int surrogates = 200);
