@@ -74,6 +74,31 @@ TEST(BurstStatistics, PoolingAppendsBurstsButNotIntervalsAcrossSeries) {
   EXPECT_EQ(pooled.periods, 1200);
 }
 
+TEST(BurstStatistics, ChainReactionAttemptsArePooledAndKeptByTheBootstrap) {
+  // Against a fixed reference of 0.1 (bursts above 1e-3, attempts above 1e-4, the quiet level
+  // 1e-5): three bursts and one attempt that fizzled at 2e-4.  Pooled twice: 8 attempts, 6 grown.
+  std::vector<double> e, d;
+  series({100, 300, 500}, 10, 0.05, 0.1, 600, e, d);
+  for (double& x : e) x = x > 0.01 ? x : 1e-5;
+  for (long t = 200; t < 203; ++t) e[static_cast<std::size_t>(t)] = 2e-4;
+  BurstStatisticsOptions o;
+  o.bursts.baseline = 0.1, o.bursts.threshold = 0.01, o.bursts.hysteresis = 0.003;
+  BurstSamples pooled = burst_samples(e, d, o);
+  EXPECT_EQ(pooled.attempts, 4);
+  EXPECT_EQ(pooled.grown_attempts, 3);
+  pooled.append(burst_samples(e, d, o));
+  EXPECT_EQ(pooled.attempts, 8);
+  EXPECT_EQ(pooled.attempt_periods, 1200);
+  EXPECT_DOUBLE_EQ(pooled.attempt_growth(), 0.75);
+  EXPECT_DOUBLE_EQ(pooled.attempt_rate(), 8.0 / 1200.0);
+  EXPECT_DOUBLE_EQ(resample(pooled, 3).attempt_growth(), 0.75);
+  // Against the median (threshold 5x) the attempt level would be half the quiet level: not counted.
+  const BurstSamples by_median = burst_samples(e, d);
+  EXPECT_EQ(by_median.attempt_periods, 0);
+  EXPECT_TRUE(std::isnan(by_median.attempt_growth()));
+  EXPECT_TRUE(std::isnan(by_median.attempt_rate()));
+}
+
 TEST(BurstStatistics, UnequalSeriesAreRejected) {
   EXPECT_THROW(burst_samples(std::vector<double>(10, 1.0), std::vector<double>(9, 1.0)), shallowbox::InputError);
 }

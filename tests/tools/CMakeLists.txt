@@ -202,7 +202,7 @@ shallowbox_file_test(simulate_failure_state_is_a_readable_snapshot ${sim}/collap
 # (Its default --skip: a tenth of a run shorter than 10000 periods, here 4 of 40.)
 # (40 periods hold no period of 100 T or more, the shortest a peak is sought at: no peak.)
 shallowbox_cli_test(analyze_json_has_the_documented_fields 0 ARGS analyze ${sim}/straight --json --surrogates 20
-  STDOUT "\"E_Hv_between_bursts\":.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"skipped_periods\": 4,.*\"trigger_hazard\": \\[\n *\\{\n *\"area_fraction\": \\[\n *0\\.0,\n *0\\.45\n *\\],\n *\"bursts\": [0-9]+,\n *\"hazard\": .*\"periods\": [0-9]+.*\"xcorr_lag\": -?[0-9]+")
+  STDOUT "\"E_Hv_between_bursts\":.*\"attempt_growth\": (null|[-0-9.e]+),\n *\"attempt_level\": (null|[-0-9.e]+),\n *\"attempt_note\": \"chain-reaction attempts: .*\"attempt_rate\": (null|[-0-9.e]+),\n *\"attempts\": (null|[0-9]+),.*\"bursts\": [0-9]+,.*\"cv\":.*\"fixed_point_energy\": 0\\.322[0-9]+,.*\"mean_period\":.*\"psd_min_period\": 100\.0,.*\"psd_peak_period\": null,.*\"psd_peak_q\":.*\"segregation\": \\[.*\"index\":.*\"skipped_periods\": 4,.*\"trigger_hazard\": \\[\n *\\{\n *\"area_fraction\": \\[\n *0\\.0,\n *0\\.45\n *\\],\n *\"bursts\": [0-9]+,\n *\"hazard\": .*\"periods\": [0-9]+.*\"xcorr_lag\": -?[0-9]+")
 set_tests_properties(cli.analyze_json_has_the_documented_fields PROPERTIES DEPENDS cli.simulate_s2)
 shallowbox_file_test(analyze_writes_the_spectrum ${sim}/straight/spectrum.csv cli.analyze_json_has_the_documented_fields
   "-DREGEX=^frequency\\[1/T\\],power\\[\\(m_L\\*\\(sigma\\*omega\\)\\^2\\)\\^2\\*T\\],power_delta\\[sigma\\^2\\*T\\]\n0,")
@@ -455,7 +455,7 @@ shallowbox_cli_test(validate_against_a_run 0 ARGS validate ${m}/S2_A0.062.toml -
   STDOUT "lattice_long +held-out +[0-9]+ +[0-9]+ .*held-out runs compared: 1; RMS relative error: mean period 0\\.[0-2][0-9]*, CV 0\\.[0-3].*agrees in 1 of 1")
 set_tests_properties(cli.validate_against_a_run PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_file_test(validate_writes_its_table ${sim}/validation.csv cli.validate_against_a_run
-  "-DREGEX=^run,role,sim_periods\\[T\\],sim_bursts,sim_mean_period\\[T\\],sim_mean_period_se\\[T\\],sim_cv,sim_cv_se,model_periods\\[T\\],model_bursts,model_mean_period\\[T\\],model_mean_period_se\\[T\\],model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds\\[s\\],model_wall_seconds\\[s\\],speedup\n.*lattice_long,held-out,100000,")
+  "-DREGEX=^run,role,sim_periods\\[T\\],sim_bursts,sim_mean_period\\[T\\],sim_mean_period_se\\[T\\],sim_cv,sim_cv_se,model_periods\\[T\\],model_bursts,model_mean_period\\[T\\],model_mean_period_se\\[T\\],model_cv,model_cv_se,period_error,cv_error,sim_wall_seconds\\[s\\],model_wall_seconds\\[s\\],speedup,sim_attempt_rate\\[1/T\\],sim_attempt_growth,model_attempt_rate\\[1/T\\],model_attempt_growth\n.*lattice_long,held-out,100000,[^\n]*,0\\.00[0-9]+,0\\.[0-9]+,0\\.00[0-9]+,0\\.[0-9]+\n")
 shallowbox_file_test(validate_writes_its_metadata_beside_the_table ${sim}/validation.json cli.validate_against_a_run
   "-DREGEX=\"calibrated_scene\": .*\"relative_errors\": \"\\(model - simulator\\) / simulator\"")
 # ... and the calibrated scene with the held-out errors and the domain of the runs' scenes.

@@ -72,7 +72,8 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       // One header row with units (docs/cli.md); what the table is goes to FILE.json beside it.
       csv << "run,role,sim_periods[T],sim_bursts,sim_mean_period[T],sim_mean_period_se[T],sim_cv,sim_cv_se,model_periods[T],"
              "model_bursts,model_mean_period[T],model_mean_period_se[T],model_cv,model_cv_se,period_error,cv_error,"
-             "sim_wall_seconds[s],model_wall_seconds[s],speedup\n";
+             "sim_wall_seconds[s],model_wall_seconds[s],speedup,sim_attempt_rate[1/T],sim_attempt_growth,"
+             "model_attempt_rate[1/T],model_attempt_growth\n";
       for (const calibration::ValidationRow& r : report.rows) {
         const calibration::StatisticVector &sv = r.simulator_value, &se = r.simulator_error;
         const calibration::BurstPrediction& p = r.model;
@@ -83,18 +84,23 @@ void register_validate(CLI::App& app, CommandRunner& run) {
             << "," << cell(se.cv()) << "," << p.periods << "," << p.bursts << "," << (p.occur ? cell(p.value.mean_period()) : "")
             << "," << cell(p.period_error) << "," << cell(p.value.cv()) << "," << cell(p.cv_error) << "," << cell(r.period_error)
             << "," << cell(r.cv_error) << "," << cell(r.simulator_wall_seconds) << "," << cell(p.wall_seconds) << ","
-            << cell(r.speedup) << "\n";
+            << cell(r.speedup) << "," << cell(r.simulator.attempt_rate()) << "," << cell(r.simulator.attempt_growth()) << ","
+            << cell(p.attempt_rate) << "," << cell(p.attempt_growth) << "\n";
         rows.push_back({{"run", r.run},
                         {"role", role},
                         {"simulator", {{"periods", r.simulator.periods}, {"bursts", r.simulator.bursts()},
                                        {"mean_period", sim_bursts ? number_or_null(sv.mean_period()) : nlohmann::json(nullptr)},
                                        {"mean_period_se", sim_bursts ? number_or_null(se.mean_period()) : nlohmann::json(nullptr)},
                                        {"cv", number_or_null(sv.cv())}, {"cv_se", number_or_null(se.cv())},
-                                       {"wall_seconds", r.simulator_wall_seconds}}},
+                                       {"wall_seconds", r.simulator_wall_seconds},
+                                       {"attempt_rate", number_or_null(r.simulator.attempt_rate())},
+                                       {"attempt_growth", number_or_null(r.simulator.attempt_growth())}}},
                         {"lattice", {{"periods", p.periods}, {"bursts", p.bursts}, {"occur", p.occur},
                                      {"mean_period", p.occur ? number_or_null(p.value.mean_period()) : nlohmann::json(nullptr)},
                                      {"mean_period_se", number_or_null(p.period_error)}, {"cv", number_or_null(p.value.cv())},
-                                     {"cv_se", number_or_null(p.cv_error)}, {"wall_seconds", p.wall_seconds}}},
+                                     {"cv_se", number_or_null(p.cv_error)}, {"wall_seconds", p.wall_seconds},
+                                     {"attempt_rate", number_or_null(p.attempt_rate)},
+                                     {"attempt_growth", number_or_null(p.attempt_growth)}}},
                         {"period_error", number_or_null(r.period_error)},
                         {"cv_error", number_or_null(r.cv_error)},
                         {"speedup", number_or_null(r.speedup)}});
@@ -120,7 +126,11 @@ void register_validate(CLI::App& app, CommandRunner& run) {
                                     {"rms_cv_error", number_or_null(report.rms_cv_error_regular)},
                                     {"period_slope", number_or_null(report.period_slope_regular)}}},
                                   {"occurrence_agrees", agree},
-                                  {"units", {{"time", "T"}, {"wall", "s"}}},
+                                  {"units", {{"time", "T"}, {"wall", "s"}, {"attempt_rate", "1/T"}}},
+                                  {"attempts",
+                                   "chain-reaction attempts: excursions of E_Hh above a tenth of the burst threshold's level after "
+                                   ">= 20 T below it; attempt_growth: the share of them that reached the burst threshold "
+                                   "(docs/analysis.md)"},
                                   {"relative_errors", "(model - simulator) / simulator"}};
       if (!a->out.empty()) {
         write_file_atomically(a->out, csv.str());
@@ -130,20 +140,21 @@ void register_validate(CLI::App& app, CommandRunner& run) {
         std::cout << out.dump(2) << "\n";
         return exit_ok;
       }
-      std::printf("%-34s %-9s %7s %9s %6s   %7s %9s %6s   %8s %8s %9s\n", "run", "role", "bursts", "period", "CV", "bursts",
-                  "period", "CV", "err(T)", "err(CV)", "speed-up");
-      std::printf("%-34s %-9s %24s   %24s\n", "", "", "--- simulator ---", "--- lattice ---");
+      std::printf("%-34s %-9s %7s %9s %6s %6s   %7s %9s %6s %6s   %8s %8s %9s\n", "run", "role", "bursts", "period", "CV",
+                  "growth", "bursts", "period", "CV", "growth", "err(T)", "err(CV)", "speed-up");
+      std::printf("%-34s %-9s %31s   %31s\n", "", "", "------- simulator -------", "-------- lattice --------");
       for (const auto& r : rows) {
         auto f = [](const nlohmann::json& x, const char* fmt, double scale = 1.0) {
           char b[32] = "-";
           if (x.is_number()) std::snprintf(b, sizeof b, fmt, scale * x.get<double>());
           return std::string(b);
         };
-        std::printf("%-34s %-9s %7ld %9s %6s   %7ld %9s %6s   %8s %8s %9s\n", r["run"].get<std::string>().c_str(),
+        std::printf("%-34s %-9s %7ld %9s %6s %6s   %7ld %9s %6s %6s   %8s %8s %9s\n", r["run"].get<std::string>().c_str(),
                     r["role"].get<std::string>().c_str(), r["simulator"]["bursts"].get<long>(),
                     f(r["simulator"]["mean_period"], "%.0f").c_str(), f(r["simulator"]["cv"], "%.3f").c_str(),
-                    r["lattice"]["bursts"].get<long>(), f(r["lattice"]["mean_period"], "%.0f").c_str(),
-                    f(r["lattice"]["cv"], "%.3f").c_str(), f(r["period_error"], "%+.1f%%", 100).c_str(),
+                    f(r["simulator"]["attempt_growth"], "%.2f").c_str(), r["lattice"]["bursts"].get<long>(),
+                    f(r["lattice"]["mean_period"], "%.0f").c_str(), f(r["lattice"]["cv"], "%.3f").c_str(),
+                    f(r["lattice"]["attempt_growth"], "%.2f").c_str(), f(r["period_error"], "%+.1f%%", 100).c_str(),
                     f(r["cv_error"], "%+.1f%%", 100).c_str(), f(r["speedup"], "%.3g").c_str());
       }
       std::printf("held-out runs compared: %d; RMS relative error: mean period %s, CV %s; burst occurrence agrees in %d of %zu\n",

@@ -28,6 +28,14 @@ void BurstSamples::append(const BurstSamples& other) {
   sizes.insert(sizes.end(), other.sizes.begin(), other.sizes.end());
   peaks.insert(peaks.end(), other.peaks.begin(), other.peaks.end());
   jumps.insert(jumps.end(), other.jumps.begin(), other.jumps.end());
+  attempts += other.attempts, grown_attempts += other.grown_attempts, attempt_periods += other.attempt_periods;
+}
+
+double BurstSamples::attempt_rate() const {
+  return attempt_periods > 0 ? static_cast<double>(attempts) / static_cast<double>(attempt_periods) : std::nan("");
+}
+double BurstSamples::attempt_growth() const {
+  return attempts > 0 ? static_cast<double>(grown_attempts) / static_cast<double>(attempts) : std::nan("");
 }
 
 BurstSamples burst_samples(const std::vector<double>& E_Hh, const std::vector<double>& delta,
@@ -52,6 +60,10 @@ BurstSamples burst_samples(const std::vector<double>& E_Hh, const std::vector<do
     for (long t = b.start; t < std::min(n, b.end + w); ++t) top = std::max(top, delta[static_cast<std::size_t>(t)]);
     s.jumps.push_back(before > 0 ? top / before - 1.0 : 0.0);
   }
+  if (d.baseline > 0) {
+    const analysis::AttemptCount a = analysis::count_attempts(E_Hh, options.bursts.threshold * d.baseline);
+    if (a.defined) s.attempts = a.attempts, s.grown_attempts = a.grown, s.attempt_periods = n;
+  }
   return s;
 }
 
@@ -71,6 +83,7 @@ BurstSamples resample(const BurstSamples& s, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   BurstSamples r;
   r.periods = s.periods;
+  r.attempts = s.attempts, r.grown_attempts = s.grown_attempts, r.attempt_periods = s.attempt_periods;
   if (!s.intervals.empty()) {
     std::uniform_int_distribution<std::size_t> pick(0, s.intervals.size() - 1);
     r.intervals.reserve(s.intervals.size());

@@ -45,6 +45,11 @@ struct StatisticVector {
 struct BurstSamples {
   long periods = 0;  // analysed, summed over the series
   std::vector<double> intervals, sizes, peaks, jumps;
+  // Chain-reaction attempts (analysis::count_attempts at the detection's levels), summed over the
+  // series that define them, and those series' periods (not resampled by the bootstrap).
+  long attempts = 0, grown_attempts = 0, attempt_periods = 0;
+  double attempt_rate() const;    // per period; NaN when no series defined them
+  double attempt_growth() const;  // grown / attempts; NaN without attempts
   long bursts() const { return static_cast<long>(sizes.size()); }
   void append(const BurstSamples& other);
 };

@@ -105,6 +105,8 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
     }
   }
   out.value = summarize(pooled);
+  out.attempt_rate = pooled.attempt_rate();
+  out.attempt_growth = pooled.attempt_growth();
   out.bursts = pooled.bursts();
   out.periods = pooled.periods;
   // Bursts recur: at least 3 per replicate on average (as a simulator run needs 3 in its

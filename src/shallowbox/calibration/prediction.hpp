@@ -5,6 +5,8 @@
 // with seeds seed..seed+R-1; bursts are detected with the scene's [analysis] levels; the
 // answer is the pooled statistics with the replicates' standard errors and the mean PSD.
 
+#include <cmath>
+
 #include "shallowbox/analysis/spectrum.hpp"
 #include "shallowbox/analysis/statistics.hpp"
 #include "shallowbox/calibration/burst_statistics.hpp"
@@ -28,6 +30,7 @@ struct BurstPrediction {
   double expansion = 0;  // compaction a burst takes off a site (set, or with the mass ratio)
   long long site_updates = 0;
   double wall_seconds = 0;
+  double attempt_rate = std::nan(""), attempt_growth = std::nan("");  // chain-reaction attempts, pooled (BurstSamples)
 };
 
 // Burst detection with the scene's [analysis] levels (threshold, hysteresis, min gap).
