@@ -4,7 +4,8 @@
 # none at 0.055)?  Each stage is one `shallowbox sweep` (resumable: rerun this script after a
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
 #   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus ship_amplitude ship_flat
-#                                         ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution s1 (see below), or all
+#                                         ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution
+#                                         heavy_restitution s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -97,12 +98,18 @@ for s in "$@"; do
       # the lids where the bundled one freezes (L_z = 1.70, 1.74): does it burst again?
       ship lid_restitution --param box.height=1.70,1.74 --param species.heavy.restitution=0.96,0.98 \
         --seeds 1:2 --periods 100000 ;;&
+    heavy_restitution|all)
+      # How does the plate restitution of the heavy grains set the burst's expansion and the
+      # period where the bundled lid keeps the bursts regular?  The bundled scene over alpha_H
+      # from frozen (0.92) past the validated range (0.97, 0.98); with stage heavy_pairs, which
+      # tells the plates' restitution from the grain-grain one (docs/lattice.md, "Expansion").
+      ship heavy_restitution --param species.heavy.restitution=0.92,0.94,0.96,0.97,0.98 --seeds 1:2 --periods 100000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset|heavy_pairs|lid_restitution) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset|heavy_pairs|lid_restitution|heavy_restitution) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution heavy_restitution s1 all)" >&2; exit 2 ;;
   esac
 done
