@@ -143,6 +143,23 @@ TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrown
   EXPECT_NEAR(r.attempt_level, 5e-5, 1e-18);
   EXPECT_EQ(r.attempts, 24);
   EXPECT_EQ(r.grown_attempts, 12);
+  EXPECT_TRUE(r.attempts_by_area_fraction.empty());  // no cluster columns
+  // With a gathered cluster at area fraction 0.5 until 200 T into each cycle and 0.6 after:
+  // every fizzle starts from the 0.45-0.55 bin, every burst from 0.55-0.65.
+  RunSeries c = s;
+  for (std::size_t t = 0; t < c.E_Hh.size(); ++t) {
+    c.cluster_area_fraction.push_back(t % 500 < 200 ? 0.5 : 0.6);
+    c.cluster_size.push_back(170.0), c.cluster_offset.push_back(0.0), c.cluster_light_inside.push_back(0.0);
+  }
+  RunStatisticsOptions oc = o;
+  oc.heavy_count = 170;
+  const RunStatistics rc = run_statistics(c, oc);
+  ASSERT_EQ(rc.attempts_by_area_fraction.size(), 5u);
+  EXPECT_EQ(rc.attempts_by_area_fraction[1].attempts, 12);
+  EXPECT_EQ(rc.attempts_by_area_fraction[1].grown, 0);
+  EXPECT_EQ(rc.attempts_by_area_fraction[2].attempts, 12);
+  EXPECT_DOUBLE_EQ(rc.attempts_by_area_fraction[2].growth(), 1.0);
+  EXPECT_TRUE(std::isnan(rc.attempts_by_area_fraction[4].growth()));
   // With a longer quiet requirement the attempt 145 T after the fizzle still counts, with a
   // shorter one the second fizzle and the flicker count too.
   o.attempt_quiet = 100;

@@ -79,15 +79,16 @@ AttemptCount count_attempts(const std::vector<double>& x, double burst_level, do
   c.defined = true;
   long below = quiet;
   bool above = false, counting = false, reached = false;
-  for (double v : x) {
+  for (std::size_t t = 0; t < x.size(); ++t) {
+    const double v = x[t];
     if (v > c.level) {
       if (!above) {
         counting = below >= quiet;
-        if (counting) ++c.attempts, reached = false;
+        if (counting) ++c.attempts, reached = false, c.starts.push_back(static_cast<long>(t)), c.grew.push_back(0);
       }
       above = true;
       below = 0;
-      if (counting && v > burst_level && !reached) ++c.grown, reached = true;
+      if (counting && v > burst_level && !reached) ++c.grown, reached = true, c.grew.back() = 1;
     } else {
       above = false;
       ++below;

@@ -49,6 +49,8 @@ struct AttemptCount {
   bool defined = false;
   double level = 0;  // share x burst_level, as x
   long attempts = 0, grown = 0;
+  std::vector<long> starts;          // each attempt's first sample above the level
+  std::vector<std::uint8_t> grew;    // 1 where it reached burst_level
 };
 AttemptCount count_attempts(const std::vector<double>& x, double burst_level, double share = default_attempt_share,
                             long quiet = default_attempt_quiet);

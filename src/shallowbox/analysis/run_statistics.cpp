@@ -88,6 +88,10 @@ std::vector<HazardBin> hazard_after_burst(const std::vector<Burst>& bursts, long
 
 }  // namespace
 
+double AttemptBin::growth() const {
+  return attempts > 0 ? static_cast<double>(grown) / static_cast<double>(attempts) : RunStatistics::undefined;
+}
+
 double HazardBin::hazard() const {
   return periods > 0 ? static_cast<double>(bursts) / static_cast<double>(periods) : RunStatistics::undefined;
 }
@@ -195,6 +199,19 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
 
   const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet);
   if (attempts.defined) r.attempt_level = attempts.level, r.attempts = attempts.attempts, r.grown_attempts = attempts.grown;
+  if (attempts.defined && clusters && o.heavy_count > 0) {
+    const auto& e = o.hazard_edges;
+    for (const HazardBin& b : hazard_bins(e, 1.0)) r.attempts_by_area_fraction.push_back({b.lo, b.hi, 0, 0});
+    const double min_size = o.hazard_min_cluster_share * static_cast<double>(o.heavy_count);
+    for (std::size_t k = 0; k < attempts.starts.size(); ++k) {
+      const long t = attempts.starts[k] - 1;  // the period before the attempt
+      if (t < 0 || !(x.cluster_size[t] >= min_size) || !std::isfinite(x.cluster_area_fraction[t])) continue;
+      AttemptBin& b = r.attempts_by_area_fraction[static_cast<std::size_t>(
+          std::upper_bound(e.begin(), e.end(), x.cluster_area_fraction[t]) - e.begin())];
+      ++b.attempts;
+      b.grown += attempts.grew[k];
+    }
+  }
   return r;
 }
 

@@ -32,7 +32,9 @@
 //  - chain-reaction attempts (any run): the excursions of E_Hh above `attempt_share` x the
 //    burst threshold's level (maximal runs of periods above it) that start after at least
 //    `attempt_quiet` periods below it (so a burst's flickering tail is not counted), and how
-//    many of them grow to the threshold itself.  At the default 0.1 and a threshold of 1 % of the heavy fixed
+//    many of them grow to the threshold itself; with the cluster columns also by the gathered
+//    cluster's area fraction in the period before the attempt (the trigger hazard's bins and
+//    cluster share).  At the default 0.1 and a threshold of 1 % of the heavy fixed
 //    point's energy, an attempt is about one heavy grain's worth of horizontal energy in the
 //    cluster, a grown one a chain reaction of several.  Defined when the attempt level is above
 //    3x E_Hh's median (the quiet level), so that quiet noise is not counted.
@@ -85,6 +87,14 @@ struct HazardBin {
   double hazard() const;  // bursts / periods per period; NaN without periods
 };
 
+// Chain-reaction attempts that started from one bin [lo, hi) of the gathered cluster's area
+// fraction, and those that grew into bursts.
+struct AttemptBin {
+  double lo = 0, hi = 0;
+  long attempts = 0, grown = 0;
+  double growth() const;  // grown / attempts; NaN without attempts
+};
+
 struct RunStatistics {
   static constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
   long periods = 0;
@@ -112,6 +122,7 @@ struct RunStatistics {
   // then no counts), the excursions above it and those that reached the burst threshold.
   double attempt_level = undefined;
   long attempts = 0, grown_attempts = 0;
+  std::vector<AttemptBin> attempts_by_area_fraction;  // empty without cluster columns, heavy_count or attempts
   bool attempts_defined() const { return !std::isnan(attempt_level); }
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }

@@ -71,11 +71,25 @@ nlohmann::json attempts_json(bool defined, double level, long attempts, long gro
           {"attempt_rate", defined && periods > 0 ? json(static_cast<double>(attempts) / static_cast<double>(periods)) : json(nullptr)},
           {"attempt_growth", any ? json(static_cast<double>(grown) / static_cast<double>(attempts)) : json(nullptr)}};
 }
+nlohmann::json attempt_bins_json(const std::vector<analysis::AttemptBin>& bins) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& b : bins)
+    out.push_back({{"area_fraction", {b.lo, b.hi}}, {"attempts", b.attempts}, {"grown", b.grown},
+                   {"growth", number_or_null(b.growth())}});
+  return out;
+}
+void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<analysis::AttemptBin>& run) {
+  if (sum.empty()) sum = run;
+  else if (sum.size() == run.size())
+    for (std::size_t k = 0; k < run.size(); ++k) sum[k].attempts += run[k].attempts, sum[k].grown += run[k].grown;
+}
 const char* const attempt_note =
     "chain-reaction attempts: excursions of E_Hh above attempt_level (0.1 x the burst threshold's level; about one heavy "
     "grain's worth of horizontal energy when the threshold is 1 % of the fixed point's) after at least 20 T below it, "
     "counted when that level is above 3x E_Hh's median; grown_attempts reached the burst threshold; attempt_rate per T; "
-    "attempt_growth = grown / attempts";
+    "attempt_growth = grown / attempts; attempts_by_area_fraction: those that started while the largest cluster held the "
+    "trigger hazard's share of the heavy grains, by its area fraction in the period before (empty without the cluster "
+    "columns)";
 // The runs' hazards pooled: periods and bursts per bin summed (runs with no bins add nothing).
 void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
   if (sum.empty()) sum = run;
@@ -168,6 +182,7 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
   out.update(attempts_json(s.attempts_defined(), s.attempt_level, s.attempts, s.grown_attempts, s.periods));
+  out["attempts_by_area_fraction"] = attempt_bins_json(s.attempts_by_area_fraction);
   return out;
 }
 
@@ -226,6 +241,7 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     add_hazard(e.trigger_hazard, st.trigger_hazard);
     add_hazard(e.hazard_after_burst, st.hazard_after_burst);
     if (st.attempts_defined()) e.attempts += st.attempts, e.grown_attempts += st.grown_attempts, e.attempt_periods += st.periods;
+    add_attempt_bins(e.attempts_by_area_fraction, st.attempts_by_area_fraction);
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -282,6 +298,7 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
   out.update(attempts_json(e.attempt_periods > 0, analysis::RunStatistics::undefined, e.attempts, e.grown_attempts,
                            e.attempt_periods));
   out.erase("attempt_level");
+  out["attempts_by_area_fraction"] = attempt_bins_json(e.attempts_by_area_fraction);
   out["attempt_note"] = attempt_note;
   return out;
 }
