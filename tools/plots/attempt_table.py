@@ -1,22 +1,20 @@
 #!/usr/bin/python3
 """Chain-reaction attempts and their growth (issue 16, docs/VALIDATION.md, "Attempts that
 fizzle") of runs already analysed by `shallowbox analyze` (a run's or an ensemble's
-analysis.json: attempt_rate, attempt_growth, attempts_by_area_fraction): one Markdown row per
-run, the attempts per 10^3 T, the share that grew into bursts, and that share by the gathered
+analysis.json: attempts, grown_attempts, attempts_by_area_fraction): one Markdown row per run,
+the attempts per 10^3 T, the share that grew into bursts, and that share by the gathered
 cluster's area fraction with the attempts counted there in brackets ('-' where fewer than
 MIN_ATTEMPTS started there).  NAME=RUN1,RUN2,... pools runs (the seeds of a sweep cell) by adding
-their counts.  Only adds, divides and formats.
-    attempt_table.py [--min-attempts 5] NAME=RUN_DIR[,RUN_DIR...] ..."""
+their counts.  --plot FILE.png also draws the growth against the area fraction (binomial error
+bars), one line per run, and --lattice G a dashed line at the lattice's growth G.  Only adds,
+divides, formats and draws.
+    attempt_table.py [--min-attempts 5] [--plot FILE.png [--lattice G]] NAME=RUN_DIR[,RUN_DIR...] ..."""
 import json
 import sys
 
-args = sys.argv[1:]
-min_attempts = 5
-if args[:1] == ["--min-attempts"]:
-    min_attempts, args = int(args[1]), args[2:]
-header = False
-for arg in args:
-    name, runs = arg.split("=", 1)
+
+def pooled(runs):
+    """Summed attempts, grown attempts, periods and per-bin counts of the runs' analysis.json."""
     attempts = grown = periods = 0
     bins = None
     for run in runs.split(","):
@@ -32,7 +30,26 @@ for arg in args:
             for b, r in zip(bins, run_bins):
                 b["attempts"] += r["attempts"]
                 b["grown"] += r["grown"]
-    bins = bins or []
+    return attempts, grown, periods, bins or []
+
+
+args = sys.argv[1:]
+min_attempts, plot, lattice = 5, None, None
+while args and args[0].startswith("--"):
+    if args[0] == "--min-attempts":
+        min_attempts = int(args[1])
+    elif args[0] == "--plot":
+        plot = args[1]
+    elif args[0] == "--lattice":
+        lattice = float(args[1])
+    else:
+        sys.exit(f"attempt_table.py: unknown option {args[0]}")
+    args = args[2:]
+header = False
+curves = []
+for arg in args:
+    name, runs = arg.split("=", 1)
+    attempts, grown, periods, bins = pooled(runs)
     if not header:
         print("| run | attempts per 10³ T | grown | " +
               " | ".join(f"grown, {b['area_fraction'][0]:g}–{b['area_fraction'][1]:g}" for b in bins) + " |")
@@ -41,3 +58,29 @@ for arg in args:
     cells = [f"{b['grown'] / b['attempts']:.2f} ({b['attempts']})" if b["attempts"] >= min_attempts else "–" for b in bins]
     print(f"| {name} | {f'{1e3 * attempts / periods:.2g}' if periods else '–'} | "
           f"{f'{grown / attempts:.2f}' if attempts else '–'} | " + " | ".join(cells) + " |")
+    curves.append((name, [b for b in bins if b["attempts"] >= min_attempts]))
+if plot:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for name, bins in curves:
+        if not bins:
+            continue
+        # Bin centres; the open top bin drawn at 0.78, the bottom one at 0.40.
+        x = [0.40 if b["area_fraction"][0] == 0 else 0.78 if b["area_fraction"][1] >= 1 else
+             0.5 * (b["area_fraction"][0] + b["area_fraction"][1]) for b in bins]
+        g = [b["grown"] / b["attempts"] for b in bins]
+        e = [(gi * (1 - gi) / b["attempts"]) ** 0.5 for gi, b in zip(g, bins)]
+        ax.errorbar(x, g, yerr=e, marker="o", capsize=3, label=name)
+    if lattice is not None:
+        ax.axhline(lattice, color="k", ls="--", lw=1, label=f"lattice, every scene (~{lattice:g})")
+    ax.set_xlabel("area fraction of the gathered heavy cluster before the attempt")
+    ax.set_ylabel("share of chain-reaction attempts that grew into a burst")
+    ax.set_yscale("log")
+    ax.set_ylim(3e-3, 1.5)
+    ax.legend(fontsize=8, loc="lower left")
+    ax.set_title("Attempts that fizzle (shallowbox analyze; simulator runs)")
+    fig.tight_layout()
+    fig.savefig(plot, dpi=120)
+    print(f"written: {plot}")
