@@ -83,13 +83,15 @@ void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<
   else if (sum.size() == run.size())
     for (std::size_t k = 0; k < run.size(); ++k) sum[k].attempts += run[k].attempts, sum[k].grown += run[k].grown;
 }
-const char* const attempt_note =
-    "chain-reaction attempts: excursions of E_Hh above attempt_level (0.1 x the burst threshold's level; about one heavy "
-    "grain's worth of horizontal energy when the threshold is 1 % of the fixed point's) after at least 20 T below it, "
-    "counted when that level is above 3x E_Hh's median; grown_attempts reached the burst threshold; attempt_rate per T; "
-    "attempt_growth = grown / attempts; attempts_by_area_fraction: those that started while the largest cluster held the "
-    "trigger hazard's share of the heavy grains, by its area fraction in the period before (empty without the cluster "
-    "columns)";
+std::string attempt_note(double share, long quiet) {
+  return "chain-reaction attempts: excursions of E_Hh above attempt_level (" + number_text(share) +
+         " x the burst threshold's level; about one heavy grain's worth of horizontal energy at 0.1 when the threshold is "
+         "1 % of the fixed point's) after at least " + std::to_string(quiet) +
+         " T below it, counted when that level is above 3x E_Hh's median; grown_attempts reached the burst threshold; "
+         "attempt_rate per T; attempt_growth = grown / attempts; attempts_by_area_fraction: those that started while the "
+         "largest cluster held the trigger hazard's share of the heavy grains, by its area fraction in the period before "
+         "(empty without the cluster columns)";
+}
 // The runs' hazards pooled: periods and bursts per bin summed (runs with no bins add nothing).
 void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
   if (sum.empty()) sum = run;
@@ -177,7 +179,7 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
       {"hazard_after_burst_note",
        "quiet periods by the time since the last burst's end [lo, hi) in T (null: no upper edge), the stretch after the "
        "last burst counted without a burst: periods spent there, bursts started there, hazard = bursts / periods (1/T)"},
-      {"attempt_note", attempt_note},
+      {"attempt_note", attempt_note(a.options.attempt_share, a.options.attempt_quiet)},
       {"recompaction_note", "after a burst's peak, periods until delta is back within " +
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
@@ -299,7 +301,8 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
                            e.attempt_periods));
   out.erase("attempt_level");
   out["attempts_by_area_fraction"] = attempt_bins_json(e.attempts_by_area_fraction);
-  out["attempt_note"] = attempt_note;
+  const analysis::RunStatisticsOptions used = e.runs.empty() ? analysis::RunStatisticsOptions{} : e.runs.front().setup.options;
+  out["attempt_note"] = attempt_note(used.attempt_share, used.attempt_quiet);
   return out;
 }
 
