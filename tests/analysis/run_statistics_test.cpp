@@ -149,7 +149,8 @@ TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrown
   RunSeries c = s;
   for (std::size_t t = 0; t < c.E_Hh.size(); ++t) {
     c.cluster_area_fraction.push_back(t % 500 < 200 ? 0.5 : 0.6);
-    c.cluster_size.push_back(170.0), c.cluster_offset.push_back(0.0), c.cluster_light_inside.push_back(0.0);
+    c.cluster_size.push_back(170.0), c.cluster_offset.push_back(0.0);
+    c.cluster_light_inside.push_back(t % 500 < 200 ? 12.0 : 22.0);  // light grains trapped: 12, then 22
   }
   RunStatisticsOptions oc = o;
   oc.heavy_count = 170;
@@ -160,6 +161,15 @@ TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrown
   EXPECT_EQ(rc.attempts_by_area_fraction[2].attempts, 12);
   EXPECT_DOUBLE_EQ(rc.attempts_by_area_fraction[2].growth(), 1.0);
   EXPECT_TRUE(std::isnan(rc.attempts_by_area_fraction[4].growth()));
+  // Both bins lie in the loose range 0.45-0.65: by trapped light grains the fizzles are in
+  // 10-15, the bursts in 20-25.
+  ASSERT_EQ(rc.attempts_by_light_inside.size(), 5u);
+  EXPECT_EQ(rc.attempts_by_light_inside[1].attempts, 12);
+  EXPECT_EQ(rc.attempts_by_light_inside[1].grown, 0);
+  EXPECT_EQ(rc.attempts_by_light_inside[3].attempts, 12);
+  EXPECT_EQ(rc.attempts_by_light_inside[3].grown, 12);
+  EXPECT_TRUE(std::isinf(rc.attempts_by_light_inside.back().hi));
+  EXPECT_DOUBLE_EQ(rc.attempts_by_area_fraction.back().hi, 1.0);
   // With a longer quiet requirement the attempt 145 T after the fizzle still counts, with a
   // shorter one the second fizzle and the flicker count too.
   o.attempt_quiet = 100;

@@ -66,19 +66,24 @@ void print_hazards(const std::vector<analysis::HazardBin>& by_area, const std::v
   print_hazard("hazard per 10^3 T by the time since the last burst's end [T]", by_time);
 }
 // Chain-reaction attempts (analysis.json's attempt_*): how often one starts, how many grow.
-void print_attempts(bool defined, long attempts, long grown, long periods, const std::vector<analysis::AttemptBin>& bins) {
+void print_attempt_bins(const char* title, const std::vector<analysis::AttemptBin>& bins) {
+  std::string line;
+  for (const auto& b : bins) {
+    if (!line.empty()) line += ", ";
+    line += console_number(b.lo, 2) + (std::isinf(b.hi) ? std::string("+") : "-" + console_number(b.hi, 2)) + " " +
+            (b.attempts > 0 ? console_number(b.growth(), 2) : std::string("-")) + " (" + std::to_string(b.grown) + "/" +
+            std::to_string(b.attempts) + ")";
+  }
+  if (!line.empty()) std::printf("  %s: %s\n", title, line.c_str());
+}
+void print_attempts(bool defined, long attempts, long grown, long periods, const std::vector<analysis::AttemptBin>& by_area,
+                    const std::vector<analysis::AttemptBin>& by_light) {
   if (!defined) return std::printf("  chain-reaction attempts: not counted (their level is within 3x E_Hh's quiet level)\n"), void();
   std::printf("  chain-reaction attempts: %s per 10^3 T, %ld of %ld grew into bursts (%s)\n",
               console_number(1e3 * static_cast<double>(attempts) / static_cast<double>(std::max(periods, 1L)), 3).c_str(), grown,
               attempts, attempts > 0 ? console_number(static_cast<double>(grown) / static_cast<double>(attempts), 2).c_str() : "-");
-  std::string line;
-  for (const auto& b : bins) {
-    if (!line.empty()) line += ", ";
-    line += console_number(b.lo, 2) + "-" + console_number(b.hi, 2) + " " +
-            (b.attempts > 0 ? console_number(b.growth(), 2) : std::string("-")) + " (" + std::to_string(b.grown) + "/" +
-            std::to_string(b.attempts) + ")";
-  }
-  if (!line.empty()) std::printf("  their growth by the gathered cluster's area fraction: %s\n", line.c_str());
+  print_attempt_bins("their growth by the gathered cluster's area fraction", by_area);
+  print_attempt_bins("from a loose one (area fraction 0.45-0.65), by the light grains trapped in it", by_light);
 }
 
 // An ensemble: every run's files as a single analyze writes them, the ensemble's record and a
@@ -116,7 +121,8 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
               console_number(e.seed_mean_period_sd, 3).c_str(), console_number(e.seed_cv_sd, 2).c_str(),
               e.significant_delta_peaks, e.runs.size());
   print_hazards(e.trigger_hazard, e.hazard_after_burst);
-  print_attempts(e.attempt_periods > 0, e.attempts, e.grown_attempts, e.attempt_periods, e.attempts_by_area_fraction);
+  print_attempts(e.attempt_periods > 0, e.attempts, e.grown_attempts, e.attempt_periods, e.attempts_by_area_fraction,
+                 e.attempts_by_light_inside);
   std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
@@ -212,7 +218,8 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
                   show("wait_after_recompaction").c_str());
       print_hazards(report.statistics.trigger_hazard, report.statistics.hazard_after_burst);
       const analysis::RunStatistics& st = report.statistics;
-      print_attempts(st.attempts_defined(), st.attempts, st.grown_attempts, st.periods, st.attempts_by_area_fraction);
+      print_attempts(st.attempts_defined(), st.attempts, st.grown_attempts, st.periods, st.attempts_by_area_fraction,
+                     st.attempts_by_light_inside);
       std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };

@@ -6,14 +6,17 @@ the attempts per 10^3 T, the share that grew into bursts, and that share by the 
 cluster's area fraction with the attempts counted there in brackets ('-' where fewer than
 MIN_ATTEMPTS started there).  NAME=RUN1,RUN2,... pools runs (the seeds of a sweep cell) by adding
 their counts.  --plot FILE.png also draws the growth against the area fraction (binomial error
-bars), one line per run, and --lattice G a dashed line at the lattice's growth G.  Only adds,
-divides, formats and draws.
-    attempt_table.py [--min-attempts 5] [--plot FILE.png [--lattice G]] NAME=RUN_DIR[,RUN_DIR...] ..."""
+bars), one line per run, and --lattice G a dashed line at the lattice's growth G.  --by
+light_inside splits by the light grains trapped in the cluster instead (attempts_by_light_inside:
+those that started from a loose cluster, area fraction 0.45-0.65).  Only adds, divides, formats
+and draws.
+    attempt_table.py [--min-attempts 5] [--by area_fraction|light_inside] [--plot FILE.png [--lattice G]]
+                     NAME=RUN_DIR[,RUN_DIR...] ..."""
 import json
 import sys
 
 
-def pooled(runs):
+def pooled(runs, by):
     """Summed attempts, grown attempts, periods and per-bin counts of the runs' analysis.json."""
     attempts = grown = periods = 0
     bins = None
@@ -23,7 +26,7 @@ def pooled(runs):
             continue
         attempts, grown = attempts + a["attempts"], grown + a["grown_attempts"]
         periods += sum(r["periods"] for r in a["runs"]) if a.get("ensemble") else a["periods"]
-        run_bins = a.get("attempts_by_area_fraction") or []
+        run_bins = a.get(f"attempts_by_{by}") or []
         if bins is None:
             bins = [dict(b) for b in run_bins]
         else:
@@ -34,7 +37,7 @@ def pooled(runs):
 
 
 args = sys.argv[1:]
-min_attempts, plot, lattice = 5, None, None
+min_attempts, plot, lattice, by = 5, None, None, "area_fraction"
 while args and args[0].startswith("--"):
     if args[0] == "--min-attempts":
         min_attempts = int(args[1])
@@ -42,17 +45,26 @@ while args and args[0].startswith("--"):
         plot = args[1]
     elif args[0] == "--lattice":
         lattice = float(args[1])
+    elif args[0] == "--by" and args[1] in ("area_fraction", "light_inside"):
+        by = args[1]
     else:
         sys.exit(f"attempt_table.py: unknown option {args[0]}")
     args = args[2:]
 header = False
 curves = []
+
+
+def edge(b, k):
+    v = b[by][k]
+    return "" if v is None else f"{v:g}"
+
+
 for arg in args:
     name, runs = arg.split("=", 1)
-    attempts, grown, periods, bins = pooled(runs)
+    attempts, grown, periods, bins = pooled(runs, by)
     if not header:
         print("| run | attempts per 10³ T | grown | " +
-              " | ".join(f"grown, {b['area_fraction'][0]:g}–{b['area_fraction'][1]:g}" for b in bins) + " |")
+              " | ".join(f"grown, {edge(b, 0)}–{edge(b, 1)}" for b in bins) + " |")
         print("|---" * (len(bins) + 3) + "|")
         header = True
     cells = [f"{b['grown'] / b['attempts']:.2f} ({b['attempts']})" if b["attempts"] >= min_attempts else "–" for b in bins]
@@ -67,19 +79,27 @@ if plot:
     for name, bins in curves:
         if not bins:
             continue
-        # Bin centres; the open top bin drawn at 0.78, the bottom one at 0.40.
-        x = [0.40 if b["area_fraction"][0] == 0 else 0.78 if b["area_fraction"][1] >= 1 else
-             0.5 * (b["area_fraction"][0] + b["area_fraction"][1]) for b in bins]
+        # Bin centres; the open top bin drawn a half bin beyond its lower edge, the bottom one
+        # a half bin below its upper edge.
+        def centre(b):
+            lo, hi = b[by]
+            if hi is None or (by == "area_fraction" and hi >= 1):
+                return lo + (2.5 if by == "light_inside" else 0.06)
+            if lo == 0:
+                return hi - (2.5 if by == "light_inside" else 0.05)
+            return 0.5 * (lo + hi)
+        x = [centre(b) for b in bins]
         g = [b["grown"] / b["attempts"] for b in bins]
         e = [(gi * (1 - gi) / b["attempts"]) ** 0.5 for gi, b in zip(g, bins)]
         ax.errorbar(x, g, yerr=e, marker="o", capsize=3, label=name)
     if lattice is not None:
         ax.axhline(lattice, color="k", ls="--", lw=1, label=f"lattice, every scene (~{lattice:g})")
-    ax.set_xlabel("area fraction of the gathered heavy cluster before the attempt")
+    ax.set_xlabel("area fraction of the gathered heavy cluster before the attempt" if by == "area_fraction" else
+                  "light grains trapped in the loose gathered cluster before the attempt")
     ax.set_ylabel("share of chain-reaction attempts that grew into a burst")
     ax.set_yscale("log")
     ax.set_ylim(3e-3, 1.5)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="best")
     ax.set_title("Attempts that fizzle (shallowbox analyze; simulator runs)")
     fig.tight_layout()
     fig.savefig(plot, dpi=120)

@@ -34,12 +34,14 @@
 //    `attempt_quiet` periods below it (so a burst's flickering tail is not counted), and how
 //    many of them grow to the threshold itself; with the cluster columns also by the gathered
 //    cluster's area fraction in the period before the attempt (the trigger hazard's bins and
-//    cluster share).  At the default 0.1 and a threshold of 1 % of the heavy fixed
+//    cluster share) and, for those that started from a loose gathered cluster (area fraction in
+//    `light_inside_area`), by the light grains trapped in it then (`light_inside_edges`).  At the default 0.1 and a threshold of 1 % of the heavy fixed
 //    point's energy, an attempt is about one heavy grain's worth of horizontal energy in the
 //    cluster, a grown one a chain reaction of several.  Defined when the attempt level is above
 //    3x E_Hh's median (the quiet level), so that quiet noise is not counted.
 // Units: times in samples (periods T), energies and lengths as the series.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -77,6 +79,8 @@ struct RunStatisticsOptions {
   // Chain-reaction attempts: their level, as a share of the burst threshold's, in (0, 1).
   double attempt_share = default_attempt_share;
   long attempt_quiet = default_attempt_quiet;  // periods below the attempt level before an attempt
+  std::vector<double> light_inside_edges = {10, 15, 20, 25};
+  std::array<double, 2> light_inside_area = {0.45, 0.65};
 };
 
 // The quiet periods spent in one bin [lo, hi) (of the gathered cluster's area fraction, or of the
@@ -88,7 +92,7 @@ struct HazardBin {
 };
 
 // Chain-reaction attempts that started from one bin [lo, hi) of the gathered cluster's area
-// fraction, and those that grew into bursts.
+// fraction (or of the light grains trapped in it), and those that grew into bursts.
 struct AttemptBin {
   double lo = 0, hi = 0;
   long attempts = 0, grown = 0;
@@ -123,6 +127,7 @@ struct RunStatistics {
   double attempt_level = undefined;
   long attempts = 0, grown_attempts = 0;
   std::vector<AttemptBin> attempts_by_area_fraction;  // empty without cluster columns, heavy_count or attempts
+  std::vector<AttemptBin> attempts_by_light_inside;   // lo, hi: trapped light grains (the last hi infinite); as above
   bool attempts_defined() const { return !std::isnan(attempt_level); }
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }

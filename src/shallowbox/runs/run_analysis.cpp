@@ -71,10 +71,11 @@ nlohmann::json attempts_json(bool defined, double level, long attempts, long gro
           {"attempt_rate", defined && periods > 0 ? json(static_cast<double>(attempts) / static_cast<double>(periods)) : json(nullptr)},
           {"attempt_growth", any ? json(static_cast<double>(grown) / static_cast<double>(attempts)) : json(nullptr)}};
 }
-nlohmann::json attempt_bins_json(const std::vector<analysis::AttemptBin>& bins) {
+// `key` names the binned quantity ("area_fraction", "light_inside"); an infinite edge is null.
+nlohmann::json attempt_bins_json(const std::vector<analysis::AttemptBin>& bins, const char* key) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& b : bins)
-    out.push_back({{"area_fraction", {b.lo, b.hi}}, {"attempts", b.attempts}, {"grown", b.grown},
+    out.push_back({{key, {number_or_null(b.lo), number_or_null(b.hi)}}, {"attempts", b.attempts}, {"grown", b.grown},
                    {"growth", number_or_null(b.growth())}});
   return out;
 }
@@ -83,14 +84,16 @@ void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<
   else if (sum.size() == run.size())
     for (std::size_t k = 0; k < run.size(); ++k) sum[k].attempts += run[k].attempts, sum[k].grown += run[k].grown;
 }
-std::string attempt_note(double share, long quiet) {
-  return "chain-reaction attempts: excursions of E_Hh above attempt_level (" + number_text(share) +
+std::string attempt_note(const analysis::RunStatisticsOptions& o) {
+  return "chain-reaction attempts: excursions of E_Hh above attempt_level (" + number_text(o.attempt_share) +
          " x the burst threshold's level; about one heavy grain's worth of horizontal energy at 0.1 when the threshold is "
-         "1 % of the fixed point's) after at least " + std::to_string(quiet) +
+         "1 % of the fixed point's) after at least " + std::to_string(o.attempt_quiet) +
          " T below it, counted when that level is above 3x E_Hh's median; grown_attempts reached the burst threshold; "
          "attempt_rate per T; attempt_growth = grown / attempts; attempts_by_area_fraction: those that started while the "
-         "largest cluster held the trigger hazard's share of the heavy grains, by its area fraction in the period before "
-         "(empty without the cluster columns)";
+         "largest cluster held >= " + number_text(o.hazard_min_cluster_share) +
+         " of the heavy grains, by its area fraction in the period before (empty without the cluster columns); "
+         "attempts_by_light_inside: of those, the ones from an area fraction in [" + number_text(o.light_inside_area[0]) +
+         ", " + number_text(o.light_inside_area[1]) + "), by the light grains trapped in the cluster then (null: no upper edge)";
 }
 // The runs' hazards pooled: periods and bursts per bin summed (runs with no bins add nothing).
 void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
@@ -179,12 +182,13 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
       {"hazard_after_burst_note",
        "quiet periods by the time since the last burst's end [lo, hi) in T (null: no upper edge), the stretch after the "
        "last burst counted without a burst: periods spent there, bursts started there, hazard = bursts / periods (1/T)"},
-      {"attempt_note", attempt_note(a.options.attempt_share, a.options.attempt_quiet)},
+      {"attempt_note", attempt_note(a.options)},
       {"recompaction_note", "after a burst's peak, periods until delta is back within " +
                                 number_text(a.options.recompaction_level) +
                                 " of its jump above its level before the burst; then the wait for the next burst"}};
   out.update(attempts_json(s.attempts_defined(), s.attempt_level, s.attempts, s.grown_attempts, s.periods));
-  out["attempts_by_area_fraction"] = attempt_bins_json(s.attempts_by_area_fraction);
+  out["attempts_by_area_fraction"] = attempt_bins_json(s.attempts_by_area_fraction, "area_fraction");
+  out["attempts_by_light_inside"] = attempt_bins_json(s.attempts_by_light_inside, "light_inside");
   return out;
 }
 
@@ -244,6 +248,7 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     add_hazard(e.hazard_after_burst, st.hazard_after_burst);
     if (st.attempts_defined()) e.attempts += st.attempts, e.grown_attempts += st.grown_attempts, e.attempt_periods += st.periods;
     add_attempt_bins(e.attempts_by_area_fraction, st.attempts_by_area_fraction);
+    add_attempt_bins(e.attempts_by_light_inside, st.attempts_by_light_inside);
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -300,9 +305,10 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
   out.update(attempts_json(e.attempt_periods > 0, analysis::RunStatistics::undefined, e.attempts, e.grown_attempts,
                            e.attempt_periods));
   out.erase("attempt_level");
-  out["attempts_by_area_fraction"] = attempt_bins_json(e.attempts_by_area_fraction);
+  out["attempts_by_area_fraction"] = attempt_bins_json(e.attempts_by_area_fraction, "area_fraction");
+  out["attempts_by_light_inside"] = attempt_bins_json(e.attempts_by_light_inside, "light_inside");
   const analysis::RunStatisticsOptions used = e.runs.empty() ? analysis::RunStatisticsOptions{} : e.runs.front().setup.options;
-  out["attempt_note"] = attempt_note(used.attempt_share, used.attempt_quiet);
+  out["attempt_note"] = attempt_note(used);
   return out;
 }
 
