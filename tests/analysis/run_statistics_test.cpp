@@ -118,8 +118,22 @@ TEST(RunStatistics, TheHazardsCountQuietPeriodsAndBurstsByAreaFractionAndByTimeS
   EXPECT_EQ(bursts, 11);
   EXPECT_EQ(after[5].periods, 0);
   EXPECT_TRUE(std::isinf(after.back().hi));
+  // The gathered cluster by the time since a burst's end (the same bins): 0-100 T is 270-369 T
+  // into a cycle (area fraction 0.5) in all twelve stretches; 100-200 T loses the 30 T of the
+  // broken-up cluster; 400-600 T is 670-749 T, i.e. 170-249 T into the next cycle (0.6), in the
+  // eleven stretches that reach it.
+  const auto& cluster = r.cluster_after_burst;
+  ASSERT_EQ(cluster.size(), 12u);
+  EXPECT_EQ(cluster[0].periods, 12 * 100);
+  EXPECT_DOUBLE_EQ(cluster[0].mean_light_inside(), 3.0);
+  EXPECT_DOUBLE_EQ(cluster[0].mean_area_fraction(), 0.5);
+  EXPECT_EQ(cluster[1].periods, 12 * 70);
+  EXPECT_EQ(cluster[4].periods, 11 * 80);
+  EXPECT_NEAR(cluster[4].mean_area_fraction(), 0.6, 1e-12);
+  EXPECT_TRUE(std::isnan(cluster.back().mean_light_inside()));
   // Without the heavy count (or the cluster columns) there is no hazard by area fraction.
   EXPECT_TRUE(run_statistics(s, levels()).trigger_hazard.empty());
+  EXPECT_TRUE(run_statistics(s, levels()).cluster_after_burst.empty());
   EXPECT_EQ(run_statistics(s, levels()).hazard_after_burst.size(), 12u);
   o.hazard_edges = {0.5, 0.4};
   EXPECT_THROW(run_statistics(s, o), InputError);

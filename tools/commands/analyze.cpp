@@ -65,6 +65,20 @@ void print_hazards(const std::vector<analysis::HazardBin>& by_area, const std::v
   print_hazard("trigger hazard of the gathered cluster per 10^3 T, by its area fraction", by_area);
   print_hazard("hazard per 10^3 T by the time since the last burst's end [T]", by_time);
 }
+// The gathered cluster between bursts (analysis.json's cluster_after_burst): trapped light grains
+// and area fraction by the time since the last burst's end.
+void print_cluster_after_burst(const std::vector<analysis::ClusterBin>& bins) {
+  std::string line;
+  for (const auto& b : bins) {
+    if (b.periods < 100) continue;
+    if (!line.empty()) line += ", ";
+    line += console_number(b.lo, 4) + (std::isinf(b.hi) ? std::string("+") : "-" + console_number(b.hi, 4)) + " " +
+            console_number(b.mean_light_inside(), 3) + " / " + console_number(b.mean_area_fraction(), 2);
+  }
+  if (!line.empty())
+    std::printf("  gathered cluster by the time since the last burst's end [T]: trapped light grains / area fraction %s\n",
+                line.c_str());
+}
 // Chain-reaction attempts (analysis.json's attempt_*): how often one starts, how many grow.
 void print_attempt_bins(const char* title, const std::vector<analysis::AttemptBin>& bins) {
   std::string line;
@@ -123,6 +137,7 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
   print_hazards(e.trigger_hazard, e.hazard_after_burst);
   print_attempts(e.attempt_periods > 0, e.attempts, e.grown_attempts, e.attempt_periods, e.attempts_by_area_fraction,
                  e.attempts_by_light_inside);
+  print_cluster_after_burst(e.cluster_after_burst);
   std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
@@ -221,6 +236,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       const analysis::RunStatistics& st = report.statistics;
       print_attempts(st.attempts_defined(), st.attempts, st.grown_attempts, st.periods, st.attempts_by_area_fraction,
                      st.attempts_by_light_inside);
+      print_cluster_after_burst(st.cluster_after_burst);
       std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };

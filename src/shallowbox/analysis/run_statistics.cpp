@@ -88,6 +88,13 @@ std::vector<HazardBin> hazard_after_burst(const std::vector<Burst>& bursts, long
 
 }  // namespace
 
+double ClusterBin::mean_light_inside() const {
+  return periods > 0 ? light_inside / static_cast<double>(periods) : RunStatistics::undefined;
+}
+double ClusterBin::mean_area_fraction() const {
+  return periods > 0 ? area_fraction / static_cast<double>(periods) : RunStatistics::undefined;
+}
+
 double AttemptBin::growth() const {
   return attempts > 0 ? static_cast<double>(grown) / static_cast<double>(attempts) : RunStatistics::undefined;
 }
@@ -196,6 +203,24 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.burst_expansion = mean_of(expansion);
   r.trigger_hazard = trigger_hazard(x, bursts, o);
   r.hazard_after_burst = hazard_after_burst(bursts, n, o.after_burst_edges);
+  if (clusters && o.heavy_count > 0 && !bursts.empty()) {
+    const auto& e = o.after_burst_edges;
+    for (const HazardBin& b : hazard_bins(e, std::numeric_limits<double>::infinity()))
+      r.cluster_after_burst.push_back({b.lo, b.hi, 0, 0, 0});
+    const double min_size = o.hazard_min_cluster_share * static_cast<double>(o.heavy_count);
+    for (std::size_t k = 0; k < bursts.size(); ++k) {
+      const long to = k + 1 < bursts.size() ? bursts[k + 1].start : n;
+      for (long t = bursts[k].end; t < to; ++t) {
+        const double f = x.cluster_area_fraction[t], trapped = x.cluster_light_inside[t];
+        if (!(x.cluster_size[t] >= min_size) || !std::isfinite(f) || !std::isfinite(trapped)) continue;
+        ClusterBin& b = r.cluster_after_burst[static_cast<std::size_t>(
+            std::upper_bound(e.begin(), e.end(), static_cast<double>(t - bursts[k].end)) - e.begin())];
+        ++b.periods;
+        b.light_inside += trapped;
+        b.area_fraction += f;
+      }
+    }
+  }
 
   const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet);
   if (attempts.defined) r.attempt_level = attempts.level, r.attempts = attempts.attempts, r.grown_attempts = attempts.grown;

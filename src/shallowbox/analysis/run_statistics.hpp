@@ -28,7 +28,8 @@
 //    is triggered, per period, as a function of how closed it is.
 //  - hazard after a burst (any run, the lattice's too): the quiet periods spent at each time
 //    since the last burst's end (bins of `after_burst_edges`; the stretch after the last burst
-//    counted without an event) and the bursts that start there.
+//    counted without an event) and the bursts that start there; with the cluster columns also
+//    the gathered cluster's mean trapped light grains and area fraction there.
 //  - chain-reaction attempts (any run): the excursions of E_Hh above `attempt_share` x the
 //    burst threshold's level (maximal runs of periods above it) that start after at least
 //    `attempt_quiet` periods below it (so a burst's flickering tail is not counted), and how
@@ -91,6 +92,17 @@ struct HazardBin {
   double hazard() const;  // bursts / periods per period; NaN without periods
 };
 
+// The gathered cluster in one bin [lo, hi) of the time since the last burst's end: the quiet
+// periods spent there while it held the trigger hazard's share of the heavy grains, and the sums
+// of its trapped light grains and area fraction over them.
+struct ClusterBin {
+  double lo = 0, hi = 0;
+  long periods = 0;
+  double light_inside = 0, area_fraction = 0;  // sums over the periods
+  double mean_light_inside() const;    // NaN without periods
+  double mean_area_fraction() const;   // NaN without periods
+};
+
 // Chain-reaction attempts that started from one bin [lo, hi) of the gathered cluster's area
 // fraction (or of the light grains trapped in it), and those that grew into bursts.
 struct AttemptBin {
@@ -128,6 +140,10 @@ struct RunStatistics {
   long attempts = 0, grown_attempts = 0;
   std::vector<AttemptBin> attempts_by_area_fraction;  // empty without cluster columns, heavy_count or attempts
   std::vector<AttemptBin> attempts_by_light_inside;   // lo, hi: trapped light grains (the last hi infinite); as above
+  // The gathered cluster by the time since the last burst's end (after_burst_edges; T): how its
+  // trapped light grains and its closure evolve between bursts.  Empty without cluster columns,
+  // heavy_count or bursts.
+  std::vector<ClusterBin> cluster_after_burst;
   bool attempts_defined() const { return !std::isnan(attempt_level); }
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }

@@ -84,6 +84,24 @@ void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<
   else if (sum.size() == run.size())
     for (std::size_t k = 0; k < run.size(); ++k) sum[k].attempts += run[k].attempts, sum[k].grown += run[k].grown;
 }
+nlohmann::json cluster_after_burst_json(const std::vector<analysis::ClusterBin>& bins) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& b : bins)
+    out.push_back({{"time_since_burst", {number_or_null(b.lo), number_or_null(b.hi)}}, {"periods", b.periods},
+                   {"light_inside", number_or_null(b.mean_light_inside())},
+                   {"area_fraction", number_or_null(b.mean_area_fraction())}});
+  return out;
+}
+void add_cluster_bins(std::vector<analysis::ClusterBin>& sum, const std::vector<analysis::ClusterBin>& run) {
+  if (sum.empty()) sum = run;
+  else if (sum.size() == run.size())
+    for (std::size_t k = 0; k < run.size(); ++k)
+      sum[k].periods += run[k].periods, sum[k].light_inside += run[k].light_inside, sum[k].area_fraction += run[k].area_fraction;
+}
+const char* const cluster_after_burst_note =
+    "the gathered cluster (largest cluster holding the trigger hazard's share of the heavy grains) in the quiet periods "
+    "by the time since the last burst's end [lo, hi) in T (null: no upper edge): periods spent there, its mean trapped "
+    "light grains and mean area fraction; empty without the cluster columns";
 std::string attempt_note(const analysis::RunStatisticsOptions& o) {
   return "chain-reaction attempts: excursions of E_Hh above attempt_level (" + number_text(o.attempt_share) +
          " x the burst threshold's level; about one heavy grain's worth of horizontal energy at 0.1 when the threshold is "
@@ -189,6 +207,8 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
   out.update(attempts_json(s.attempts_defined(), s.attempt_level, s.attempts, s.grown_attempts, s.periods));
   out["attempts_by_area_fraction"] = attempt_bins_json(s.attempts_by_area_fraction, "area_fraction");
   out["attempts_by_light_inside"] = attempt_bins_json(s.attempts_by_light_inside, "light_inside");
+  out["cluster_after_burst"] = cluster_after_burst_json(s.cluster_after_burst);
+  out["cluster_after_burst_note"] = cluster_after_burst_note;
   return out;
 }
 
@@ -249,6 +269,7 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     if (st.attempts_defined()) e.attempts += st.attempts, e.grown_attempts += st.grown_attempts, e.attempt_periods += st.periods;
     add_attempt_bins(e.attempts_by_area_fraction, st.attempts_by_area_fraction);
     add_attempt_bins(e.attempts_by_light_inside, st.attempts_by_light_inside);
+    add_cluster_bins(e.cluster_after_burst, st.cluster_after_burst);
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -307,6 +328,8 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
   out.erase("attempt_level");
   out["attempts_by_area_fraction"] = attempt_bins_json(e.attempts_by_area_fraction, "area_fraction");
   out["attempts_by_light_inside"] = attempt_bins_json(e.attempts_by_light_inside, "light_inside");
+  out["cluster_after_burst"] = cluster_after_burst_json(e.cluster_after_burst);
+  out["cluster_after_burst_note"] = cluster_after_burst_note;
   const analysis::RunStatisticsOptions used = e.runs.empty() ? analysis::RunStatisticsOptions{} : e.runs.front().setup.options;
   out["attempt_note"] = attempt_note(used);
   return out;
