@@ -2,6 +2,7 @@
 #include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -19,7 +20,7 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
   } else {
   std::vector<double> sorted(x);
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-  d.baseline = sorted[sorted.size() / 2];
+  d.baseline = d.median = sorted[sorted.size() / 2];
   if (!(d.baseline > 0.0)) {
     // A series that is mostly exactly zero (a perfectly locked cluster): its quietest
     // nonzero level is the baseline; without one there is nothing to detect.
@@ -35,7 +36,7 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
   if (o.size_above_median) {
     std::vector<double> sorted(x);
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-    quiet = sorted[sorted.size() / 2];
+    quiet = d.median = sorted[sorted.size() / 2];
   }
   const long n = static_cast<long>(x.size());
   for (long t = 0; t < n;) {
@@ -66,16 +67,19 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
   return d;
 }
 
-AttemptCount count_attempts(const std::vector<double>& x, double burst_level, double share, long quiet) {
+AttemptCount count_attempts(const std::vector<double>& x, double burst_level, double share, long quiet, double median) {
   if (!(share > 0.0 && share < 1.0) || quiet < 1)
     throw InputError("count_attempts: share " + std::to_string(share) + ", quiet " + std::to_string(quiet) +
                      ": expected a share in (0, 1) and quiet >= 1 sample");
   AttemptCount c;
   c.level = share * burst_level;
   if (x.empty()) return c;
-  std::vector<double> sorted(x);
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-  if (!(c.level > 3.0 * sorted[sorted.size() / 2])) return c;
+  if (std::isnan(median)) {
+    std::vector<double> sorted(x);
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    median = sorted[sorted.size() / 2];
+  }
+  if (!(c.level > 3.0 * median)) return c;
   c.defined = true;
   long below = quiet;
   bool above = false, counting = false, reached = false;

@@ -6,6 +6,7 @@
 // the burst (x - the series' median with size_above_median), in x units x samples.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace shallowbox::analysis {
@@ -29,6 +30,9 @@ struct Burst {
 
 struct BurstDetection {
   double baseline = 0;
+  // The series' median when the detection computed it (a median baseline, or sizes above the
+  // median); NaN otherwise.
+  double median = std::numeric_limits<double>::quiet_NaN();
   std::vector<Burst> bursts;
   // Samples outside every burst (the quiescent, fixed-point phases).
   std::vector<std::uint8_t> quiescent;  // 1 outside every burst
@@ -41,8 +45,9 @@ BurstDetection detect_bursts(const std::vector<double>& x, const BurstOptions& o
 // (maximal runs of samples above it) that start after at least `quiet` samples below it (so a
 // burst's flickering tail starts none; the series' start counts as quiet), and how many of them
 // reach burst_level.  Counted only when that level is above 3x x's median, so that the quiet
-// level's noise is not taken for attempts (defined false, counts 0).  InputError unless
-// 0 < share < 1 and quiet >= 1.
+// level's noise is not taken for attempts (defined false, counts 0); `median`: x's, when the
+// caller has it (BurstDetection::median), else computed here.  InputError unless 0 < share < 1
+// and quiet >= 1.
 inline constexpr double default_attempt_share = 0.1;
 inline constexpr long default_attempt_quiet = 20;
 struct AttemptCount {
@@ -53,6 +58,6 @@ struct AttemptCount {
   std::vector<std::uint8_t> grew;    // 1 where it reached burst_level
 };
 AttemptCount count_attempts(const std::vector<double>& x, double burst_level, double share = default_attempt_share,
-                            long quiet = default_attempt_quiet);
+                            long quiet = default_attempt_quiet, double median = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace shallowbox::analysis

@@ -222,7 +222,8 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
     }
   }
 
-  const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet);
+  const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet,
+                                                r.detection.median);
   if (attempts.defined) r.attempt_level = attempts.level, r.attempts = attempts.attempts, r.grown_attempts = attempts.grown;
   if (attempts.defined && clusters && o.heavy_count > 0) {
     // Each attempt that started from a gathered cluster (the period before it), by that

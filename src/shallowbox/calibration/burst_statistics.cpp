@@ -61,7 +61,9 @@ BurstSamples burst_samples(const std::vector<double>& E_Hh, const std::vector<do
     s.jumps.push_back(before > 0 ? top / before - 1.0 : 0.0);
   }
   if (d.baseline > 0) {
-    const analysis::AttemptCount a = analysis::count_attempts(E_Hh, options.bursts.threshold * d.baseline);
+    const analysis::AttemptCount a = analysis::count_attempts(E_Hh, options.bursts.threshold * d.baseline,
+                                                              analysis::default_attempt_share,
+                                                              analysis::default_attempt_quiet, d.median);
     if (a.defined) s.attempts = a.attempts, s.grown_attempts = a.grown, s.attempt_periods = n;
   }
   return s;
