@@ -79,11 +79,6 @@ nlohmann::json attempt_bins_json(const std::vector<analysis::AttemptBin>& bins, 
                    {"growth", number_or_null(b.growth())}});
   return out;
 }
-void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<analysis::AttemptBin>& run) {
-  if (sum.empty()) sum = run;
-  else if (sum.size() == run.size())
-    for (std::size_t k = 0; k < run.size(); ++k) sum[k].attempts += run[k].attempts, sum[k].grown += run[k].grown;
-}
 nlohmann::json cluster_after_burst_json(const std::vector<analysis::ClusterBin>& bins) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& b : bins)
@@ -91,12 +86,6 @@ nlohmann::json cluster_after_burst_json(const std::vector<analysis::ClusterBin>&
                    {"light_inside", number_or_null(b.mean_light_inside())},
                    {"area_fraction", number_or_null(b.mean_area_fraction())}});
   return out;
-}
-void add_cluster_bins(std::vector<analysis::ClusterBin>& sum, const std::vector<analysis::ClusterBin>& run) {
-  if (sum.empty()) sum = run;
-  else if (sum.size() == run.size())
-    for (std::size_t k = 0; k < run.size(); ++k)
-      sum[k].periods += run[k].periods, sum[k].light_inside += run[k].light_inside, sum[k].area_fraction += run[k].area_fraction;
 }
 const char* const cluster_after_burst_note =
     "the gathered cluster (largest cluster holding the trigger hazard's share of the heavy grains) in the quiet periods "
@@ -113,11 +102,23 @@ std::string attempt_note(const analysis::RunStatisticsOptions& o) {
          "attempts_by_light_inside: of those, the ones from an area fraction in [" + number_text(o.light_inside_area[0]) +
          ", " + number_text(o.light_inside_area[1]) + "), by the light grains trapped in the cluster then (null: no upper edge)";
 }
-// The runs' hazards pooled: periods and bursts per bin summed (runs with no bins add nothing).
-void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
+// The runs' binned counts pooled: `add` sums one bin into another; runs with no bins add nothing.
+template <class Bin, class Add>
+void add_bins(std::vector<Bin>& sum, const std::vector<Bin>& run, Add add) {
   if (sum.empty()) sum = run;
   else if (sum.size() == run.size())
-    for (std::size_t k = 0; k < run.size(); ++k) sum[k].periods += run[k].periods, sum[k].bursts += run[k].bursts;
+    for (std::size_t k = 0; k < run.size(); ++k) add(sum[k], run[k]);
+}
+void add_hazard(std::vector<analysis::HazardBin>& sum, const std::vector<analysis::HazardBin>& run) {
+  add_bins(sum, run, [](auto& s, const auto& r) { s.periods += r.periods, s.bursts += r.bursts; });
+}
+void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<analysis::AttemptBin>& run) {
+  add_bins(sum, run, [](auto& s, const auto& r) { s.attempts += r.attempts, s.grown += r.grown; });
+}
+void add_cluster_bins(std::vector<analysis::ClusterBin>& sum, const std::vector<analysis::ClusterBin>& run) {
+  add_bins(sum, run, [](auto& s, const auto& r) {
+    s.periods += r.periods, s.light_inside += r.light_inside, s.area_fraction += r.area_fraction;
+  });
 }
 }  // namespace
 
