@@ -92,11 +92,16 @@ TEST(BurstStatistics, ChainReactionAttemptsArePooledAndKeptByTheBootstrap) {
   EXPECT_DOUBLE_EQ(pooled.attempt_growth(), 0.75);
   EXPECT_DOUBLE_EQ(pooled.attempt_rate(), 8.0 / 1200.0);
   EXPECT_DOUBLE_EQ(resample(pooled, 3).attempt_growth(), 0.75);
+  // The seventh statistic, with a binomial error sqrt(g (1 - g) / attempts).
+  EXPECT_EQ(statistic_names[6], "attempt_growth");
+  EXPECT_DOUBLE_EQ(summarize(pooled).attempt_growth(), 0.75);
+  EXPECT_NEAR(bootstrap_errors(pooled).attempt_growth(), std::sqrt(0.75 * 0.25 / 8.0), 1e-15);
   // Against the median (threshold 5x) the attempt level would be half the quiet level: not counted.
   const BurstSamples by_median = burst_samples(e, d);
   EXPECT_EQ(by_median.attempt_periods, 0);
   EXPECT_TRUE(std::isnan(by_median.attempt_growth()));
   EXPECT_TRUE(std::isnan(by_median.attempt_rate()));
+  EXPECT_TRUE(std::isnan(bootstrap_errors(by_median).attempt_growth()));
 }
 
 TEST(BurstStatistics, UnequalSeriesAreRejected) {

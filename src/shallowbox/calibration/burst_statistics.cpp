@@ -78,6 +78,7 @@ StatisticVector summarize(const BurstSamples& s) {
   v[3] = relative_spread(s.sizes);
   v[4] = mean(s.peaks);
   v[5] = mean(s.jumps);
+  v[6] = s.attempt_growth();
   return v;
 }
 
@@ -115,6 +116,11 @@ StatisticVector bootstrap_errors(const BurstSamples& samples, int resamples, std
   for (int k = 0; k < statistic_count; ++k)
     se[k] = count[k] >= 2 ? std::sqrt(std::max(0.0, (sum2[k] - sum[k] * sum[k] / count[k]) / (count[k] - 1)))
                           : std::nan("");
+  // The attempts are not resampled: the share that grew has a binomial error.
+  const double g = samples.attempt_growth();
+  se[6] = std::isfinite(g) ? std::sqrt(std::max(g * (1.0 - g), 1.0 / static_cast<double>(samples.attempts)) /
+                                       static_cast<double>(samples.attempts))
+                           : std::nan("");
   return se;
 }
 

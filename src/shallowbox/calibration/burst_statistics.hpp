@@ -10,6 +10,9 @@
 //   delta_jump   mean relative jump of delta in a burst: max delta within the burst (and
 //                `jump_window` periods after its end) / mean delta over the `jump_window`
 //                periods before its start - 1
+//   attempt_growth  share of the chain-reaction attempts that grew into a burst
+//                (analysis::count_attempts; its standard error binomial, since the bootstrap
+//                resamples bursts, not attempts)
 // Standard errors by a bootstrap over the pooled bursts (fixed seed, reproducible).
 
 #include <array>
@@ -22,12 +25,12 @@
 
 namespace shallowbox::calibration {
 
-inline constexpr int statistic_count = 6;
+inline constexpr int statistic_count = 7;
 inline constexpr std::array<std::string_view, statistic_count> statistic_names = {
-    "mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump"};
+    "mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump", "attempt_growth"};
 inline constexpr std::array<std::string_view, statistic_count> statistic_units = {
-    "T", "1", "m_L (sigma omega)^2 T", "1", "m_L (sigma omega)^2", "1"};
-// The six statistics by name, and by index k (statistic_names' order) for the loops of the
+    "T", "1", "m_L (sigma omega)^2 T", "1", "m_L (sigma omega)^2", "1", "1"};
+// The seven statistics by name, and by index k (statistic_names' order) for the loops of the
 // calibration's objective over them.  NaN: undefined (too few bursts).
 struct StatisticVector {
   std::array<double, statistic_count> values{};
@@ -39,6 +42,7 @@ struct StatisticVector {
   double size_cv() const { return values[3]; }
   double mean_peak() const { return values[4]; }  // m_L (sigma omega)^2
   double delta_jump() const { return values[5]; }
+  double attempt_growth() const { return values[6]; }
 };
 
 // The per-burst samples of one or more series (pooled); intervals only within a series.

@@ -64,7 +64,8 @@ struct ObjectiveOptions {
   int replicates = 4;                  // lattice runs per target and evaluation
   long periods = 0;                    // per replicate; 0: as long as the target's analysed run
   std::uint64_t seed = 1;              // replicate r uses seed + r (common random numbers)
-  std::array<bool, statistic_count> use{true, true, true, true, true, true};
+  // The first six by default; attempt_growth when asked for (--statistics).
+  std::array<bool, statistic_count> use{true, true, true, true, true, true, false};
   double relative_floor = 0.05;        // error floor, relative to the target value
   double undefined_penalty = 3.0;      // residual of a statistic the model leaves undefined
   BurstStatisticsOptions statistics;   // the same detection as the targets'
