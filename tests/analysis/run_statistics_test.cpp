@@ -184,6 +184,29 @@ TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrown
   EXPECT_EQ(rc.attempts_by_light_inside[3].grown, 12);
   EXPECT_TRUE(std::isinf(rc.attempts_by_light_inside.back().hi));
   EXPECT_DOUBLE_EQ(rc.attempts_by_area_fraction.back().hi, 1.0);
+  // By the time since the last burst's end (the burst ends 270 T into each cycle): each fizzle
+  // comes 330 T after it (300-400), each burst's attempt 480 T after (400-600); the first
+  // cycle's two come before any burst and are left out.
+  for (const RunStatistics* x : {&r, &rc}) {
+    ASSERT_EQ(x->attempts_after_burst.size(), 12u);
+    EXPECT_EQ(x->attempts_after_burst[3].attempts, 11);
+    EXPECT_EQ(x->attempts_after_burst[3].grown, 0);
+    EXPECT_EQ(x->attempts_after_burst[4].attempts, 11);
+    EXPECT_EQ(x->attempts_after_burst[4].grown, 11);
+    EXPECT_EQ(x->attempts_after_burst[0].attempts, 0);
+  }
+  EXPECT_TRUE(r.attempts_by_light_inside_settled.empty());  // no cluster columns
+  // Settled (300-600 T after a burst): both kinds, by their trapped light grains.
+  ASSERT_EQ(rc.attempts_by_light_inside_settled.size(), 5u);
+  EXPECT_EQ(rc.attempts_by_light_inside_settled[1].attempts, 11);
+  EXPECT_EQ(rc.attempts_by_light_inside_settled[1].grown, 0);
+  EXPECT_EQ(rc.attempts_by_light_inside_settled[3].attempts, 11);
+  EXPECT_EQ(rc.attempts_by_light_inside_settled[3].grown, 11);
+  RunStatisticsOptions late = oc;
+  late.light_inside_settled = {400, 600};  // the fizzles, 330 T after, are out of the window
+  const RunStatistics rl = run_statistics(c, late);
+  EXPECT_EQ(rl.attempts_by_light_inside_settled[1].attempts, 0);
+  EXPECT_EQ(rl.attempts_by_light_inside_settled[3].attempts, 11);
   // With a longer quiet requirement the attempt 145 T after the fizzle still counts, with a
   // shorter one the second fizzle and the flicker count too.
   o.attempt_quiet = 100;

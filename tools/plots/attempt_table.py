@@ -8,12 +8,21 @@ MIN_ATTEMPTS started there).  NAME=RUN1,RUN2,... pools runs (the seeds of a swee
 their counts.  --plot FILE.png also draws the growth against the area fraction (binomial error
 bars), one line per run, and --lattice G a dashed line at the lattice's growth G.  --by
 light_inside splits by the light grains trapped in the cluster instead (attempts_by_light_inside:
-those that started from a loose cluster, area fraction 0.45-0.65).  Only adds, divides, formats
-and draws.
-    attempt_table.py [--min-attempts 5] [--by area_fraction|light_inside] [--plot FILE.png [--lattice G]]
+those that started from a loose cluster, area fraction 0.45-0.65), light_inside_settled by the
+same, for those 300-600 T after a burst's end (attempts_by_light_inside_settled), after_burst by
+the time since the last burst's end (attempts_after_burst; lattice runs have it too).  Only adds,
+divides, formats and draws.
+    attempt_table.py [--min-attempts 5] [--by area_fraction|light_inside|light_inside_settled|after_burst]
+                     [--plot FILE.png [--lattice G]]
                      NAME=RUN_DIR[,RUN_DIR...] ..."""
 import json
 import sys
+
+# --by: the analysis.json field, and the key of each bin's [lo, hi)
+FIELDS = {"area_fraction": ("attempts_by_area_fraction", "area_fraction"),
+          "light_inside": ("attempts_by_light_inside", "light_inside"),
+          "light_inside_settled": ("attempts_by_light_inside_settled", "light_inside"),
+          "after_burst": ("attempts_after_burst", "time_since_burst")}
 
 
 def pooled(runs, by):
@@ -26,7 +35,7 @@ def pooled(runs, by):
             continue
         attempts, grown = attempts + a["attempts"], grown + a["grown_attempts"]
         periods += sum(r["periods"] for r in a["runs"]) if a.get("ensemble") else a["periods"]
-        run_bins = a.get(f"attempts_by_{by}") or []
+        run_bins = a.get(FIELDS[by][0]) or []
         if bins is None:
             bins = [dict(b) for b in run_bins]
         else:
@@ -45,7 +54,7 @@ while args and args[0].startswith("--"):
         plot = args[1]
     elif args[0] == "--lattice":
         lattice = float(args[1])
-    elif args[0] == "--by" and args[1] in ("area_fraction", "light_inside"):
+    elif args[0] == "--by" and args[1] in FIELDS:
         by = args[1]
     else:
         sys.exit(f"attempt_table.py: unknown option {args[0]}")
@@ -54,8 +63,11 @@ header = False
 curves = []
 
 
+key = FIELDS[by][1]
+
+
 def edge(b, k):
-    v = b[by][k]
+    v = b[key][k]
     return "" if v is None else f"{v:g}"
 
 
@@ -82,11 +94,12 @@ if plot:
         # Bin centres; the open top bin drawn a half bin beyond its lower edge, the bottom one
         # a half bin below its upper edge.
         def centre(b):
-            lo, hi = b[by]
-            if hi is None or (by == "area_fraction" and hi >= 1):
-                return lo + (2.5 if by == "light_inside" else 0.06)
+            lo, hi = b[key]
+            half = {"light_inside": 2.5, "area_fraction": 0.05, "time_since_burst": 50}[key]
+            if hi is None or (key == "area_fraction" and hi >= 1):
+                return lo + (1.2 if key == "area_fraction" else 1) * half
             if lo == 0:
-                return hi - (2.5 if by == "light_inside" else 0.05)
+                return hi - half
             return 0.5 * (lo + hi)
         x = [centre(b) for b in bins]
         g = [b["grown"] / b["attempts"] for b in bins]
@@ -94,13 +107,15 @@ if plot:
         ax.errorbar(x, g, yerr=e, marker="o", capsize=3, label=name)
     if lattice is not None:
         ax.axhline(lattice, color="k", ls="--", lw=1, label=f"lattice, every scene (~{lattice:g})")
-    ax.set_xlabel("area fraction of the gathered heavy cluster before the attempt" if by == "area_fraction" else
-                  "light grains trapped in the loose gathered cluster before the attempt")
+    ax.set_xlabel({"area_fraction": "area fraction of the gathered heavy cluster before the attempt",
+                   "light_inside": "light grains trapped in the loose gathered cluster before the attempt",
+                   "light_inside_settled": "light grains trapped in the gathered cluster, 300-600 T after a burst",
+                   "after_burst": "time since the last burst's end [T]"}[by])
     ax.set_ylabel("share of chain-reaction attempts that grew into a burst")
     ax.set_yscale("log")
     ax.set_ylim(3e-3, 1.5)
     ax.legend(fontsize=8, loc="best")
-    ax.set_title("Attempts that fizzle (shallowbox analyze; simulator runs)")
+    ax.set_title("Attempts that fizzle (shallowbox analyze)")
     fig.tight_layout()
     fig.savefig(plot, dpi=120)
     print(f"written: {plot}")

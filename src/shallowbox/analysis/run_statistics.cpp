@@ -225,30 +225,46 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet,
                                                 r.detection.median);
   if (attempts.defined) r.attempt_level = attempts.level, r.attempts = attempts.attempts, r.grown_attempts = attempts.grown;
+  auto empty_bins = [](const std::vector<double>& e) {
+    std::vector<AttemptBin> bins;
+    for (const HazardBin& b : hazard_bins(e, std::numeric_limits<double>::infinity())) bins.push_back({b.lo, b.hi, 0, 0});
+    return bins;
+  };
+  auto add = [&](std::vector<AttemptBin>& bins, const std::vector<double>& e, double v, std::size_t k) {
+    AttemptBin& b = bins[static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), v) - e.begin())];
+    ++b.attempts;
+    b.grown += attempts.grew[k];
+  };
+  // The time since the last burst's end before each attempt (NaN before the first burst).
+  std::vector<double> since(attempts.starts.size(), std::nan(""));
+  if (attempts.defined && !bursts.empty()) {
+    r.attempts_after_burst = empty_bins(o.after_burst_edges);
+    std::size_t j = 0;  // bursts[0, j) ended at or before the attempt's start
+    for (std::size_t k = 0; k < attempts.starts.size(); ++k) {
+      while (j < bursts.size() && bursts[j].end <= attempts.starts[k]) ++j;
+      if (j == 0) continue;
+      since[k] = static_cast<double>(attempts.starts[k] - bursts[j - 1].end);
+      add(r.attempts_after_burst, o.after_burst_edges, since[k], k);
+    }
+  }
   if (attempts.defined && clusters && o.heavy_count > 0) {
     // Each attempt that started from a gathered cluster (the period before it), by that
     // period's area fraction, and, among those from a loose one, by its trapped light grains.
-    auto empty_bins = [](const std::vector<double>& e) {
-      std::vector<AttemptBin> bins;
-      for (const HazardBin& b : hazard_bins(e, std::numeric_limits<double>::infinity())) bins.push_back({b.lo, b.hi, 0, 0});
-      return bins;
-    };
-    auto add = [&](std::vector<AttemptBin>& bins, const std::vector<double>& e, double v, std::size_t k) {
-      AttemptBin& b = bins[static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), v) - e.begin())];
-      ++b.attempts;
-      b.grown += attempts.grew[k];
-    };
     r.attempts_by_area_fraction = empty_bins(o.hazard_edges);
     r.attempts_by_area_fraction.back().hi = 1.0;
     r.attempts_by_light_inside = empty_bins(o.light_inside_edges);
+    r.attempts_by_light_inside_settled = empty_bins(o.light_inside_edges);
     const double min_size = o.hazard_min_cluster_share * static_cast<double>(o.heavy_count);
     for (std::size_t k = 0; k < attempts.starts.size(); ++k) {
       const long t = attempts.starts[k] - 1;  // the period before the attempt
       const double f = t < 0 ? std::nan("") : x.cluster_area_fraction[t];
       if (t < 0 || !(x.cluster_size[t] >= min_size) || !std::isfinite(f)) continue;
       add(r.attempts_by_area_fraction, o.hazard_edges, f, k);
-      if (f >= o.light_inside_area[0] && f < o.light_inside_area[1] && std::isfinite(x.cluster_light_inside[t]))
+      if (!std::isfinite(x.cluster_light_inside[t])) continue;
+      if (f >= o.light_inside_area[0] && f < o.light_inside_area[1])
         add(r.attempts_by_light_inside, o.light_inside_edges, x.cluster_light_inside[t], k);
+      if (since[k] >= o.light_inside_settled[0] && since[k] < o.light_inside_settled[1])
+        add(r.attempts_by_light_inside_settled, o.light_inside_edges, x.cluster_light_inside[t], k);
     }
   }
   return r;

@@ -36,7 +36,9 @@
 //    many of them grow to the threshold itself; with the cluster columns also by the gathered
 //    cluster's area fraction in the period before the attempt (the trigger hazard's bins and
 //    cluster share) and, for those that started from a loose gathered cluster (area fraction in
-//    `light_inside_area`), by the light grains trapped in it then (`light_inside_edges`).  At the default 0.1 and a threshold of 1 % of the heavy fixed
+//    `light_inside_area`), by the light grains trapped in it then (`light_inside_edges`); and by
+//    the time since the last burst's end (`after_burst_edges`), with the trapped light grains
+//    of those `light_inside_settled` after it.  At the default 0.1 and a threshold of 1 % of the heavy fixed
 //    point's energy, an attempt is about one heavy grain's worth of horizontal energy in the
 //    cluster, a grown one a chain reaction of several.  Defined when the attempt level is above
 //    3x E_Hh's median (the quiet level), so that quiet noise is not counted.
@@ -82,6 +84,9 @@ struct RunStatisticsOptions {
   long attempt_quiet = default_attempt_quiet;  // periods below the attempt level before an attempt
   std::vector<double> light_inside_edges = {10, 15, 20, 25};
   std::array<double, 2> light_inside_area = {0.45, 0.65};
+  // attempts_by_light_inside_settled: the attempts this long after the last burst's end (T),
+  // when the cluster has recompacted and not yet closed, by the light grains trapped in it.
+  std::array<double, 2> light_inside_settled = {300, 600};
 };
 
 // The quiet periods spent in one bin [lo, hi) (of the gathered cluster's area fraction, or of the
@@ -140,6 +145,12 @@ struct RunStatistics {
   long attempts = 0, grown_attempts = 0;
   std::vector<AttemptBin> attempts_by_area_fraction;  // empty without cluster columns, heavy_count or attempts
   std::vector<AttemptBin> attempts_by_light_inside;   // lo, hi: trapped light grains (the last hi infinite); as above
+  // By the time since the last burst's end (after_burst_edges; T; any run with bursts, the
+  // lattice's too; attempts before the first burst left out), and, with the cluster columns,
+  // those light_inside_settled after it from a gathered cluster, by its trapped light grains:
+  // the trapped count rises while the cluster recompacts, so attempts_by_light_inside mixes
+  // the two.
+  std::vector<AttemptBin> attempts_after_burst, attempts_by_light_inside_settled;
   // The gathered cluster by the time since the last burst's end (after_burst_edges; T): how its
   // trapped light grains and its closure evolve between bursts.  Empty without cluster columns,
   // heavy_count or bursts.

@@ -100,7 +100,12 @@ std::string attempt_note(const analysis::RunStatisticsOptions& o) {
          "largest cluster held >= " + number_text(o.hazard_min_cluster_share) +
          " of the heavy grains, by its area fraction in the period before (empty without the cluster columns); "
          "attempts_by_light_inside: of those, the ones from an area fraction in [" + number_text(o.light_inside_area[0]) +
-         ", " + number_text(o.light_inside_area[1]) + "), by the light grains trapped in the cluster then (null: no upper edge)";
+         ", " + number_text(o.light_inside_area[1]) + "), by the light grains trapped in the cluster then (null: no upper edge); "
+         "attempts_after_burst: by the time since the last burst's end [lo, hi) in T (attempts before the first burst left "
+         "out; any run); attempts_by_light_inside_settled: those from the gathered cluster " +
+         number_text(o.light_inside_settled[0]) + "-" + number_text(o.light_inside_settled[1]) +
+         " T after a burst's end (recompacted, not yet closed), by its trapped light grains: the trapped count rises while "
+         "the cluster recompacts, so attempts_by_light_inside mixes the two";
 }
 // The runs' binned counts pooled: `add` sums one bin into another; runs with no bins add nothing.
 template <class Bin, class Add>
@@ -208,6 +213,8 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
   out.update(attempts_json(s.attempts_defined(), s.attempt_level, s.attempts, s.grown_attempts, s.periods));
   out["attempts_by_area_fraction"] = attempt_bins_json(s.attempts_by_area_fraction, "area_fraction");
   out["attempts_by_light_inside"] = attempt_bins_json(s.attempts_by_light_inside, "light_inside");
+  out["attempts_after_burst"] = attempt_bins_json(s.attempts_after_burst, "time_since_burst");
+  out["attempts_by_light_inside_settled"] = attempt_bins_json(s.attempts_by_light_inside_settled, "light_inside");
   out["cluster_after_burst"] = cluster_after_burst_json(s.cluster_after_burst);
   out["cluster_after_burst_note"] = cluster_after_burst_note;
   return out;
@@ -270,6 +277,8 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     if (st.attempts_defined()) e.attempts += st.attempts, e.grown_attempts += st.grown_attempts, e.attempt_periods += st.periods;
     add_attempt_bins(e.attempts_by_area_fraction, st.attempts_by_area_fraction);
     add_attempt_bins(e.attempts_by_light_inside, st.attempts_by_light_inside);
+    add_attempt_bins(e.attempts_after_burst, st.attempts_after_burst);
+    add_attempt_bins(e.attempts_by_light_inside_settled, st.attempts_by_light_inside_settled);
     add_cluster_bins(e.cluster_after_burst, st.cluster_after_burst);
   }
   auto mean_sd = [](const std::vector<double>& x) {
@@ -329,6 +338,8 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
   out.erase("attempt_level");
   out["attempts_by_area_fraction"] = attempt_bins_json(e.attempts_by_area_fraction, "area_fraction");
   out["attempts_by_light_inside"] = attempt_bins_json(e.attempts_by_light_inside, "light_inside");
+  out["attempts_after_burst"] = attempt_bins_json(e.attempts_after_burst, "time_since_burst");
+  out["attempts_by_light_inside_settled"] = attempt_bins_json(e.attempts_by_light_inside_settled, "light_inside");
   out["cluster_after_burst"] = cluster_after_burst_json(e.cluster_after_burst);
   out["cluster_after_burst_note"] = cluster_after_burst_note;
   const analysis::RunStatisticsOptions used = e.runs.empty() ? analysis::RunStatisticsOptions{} : e.runs.front().setup.options;

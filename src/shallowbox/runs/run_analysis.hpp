@@ -73,6 +73,7 @@ struct EnsembleReport {
   // Chain-reaction attempts summed over the runs that define them, and those runs' periods.
   long attempts = 0, grown_attempts = 0, attempt_periods = 0;
   std::vector<analysis::AttemptBin> attempts_by_area_fraction, attempts_by_light_inside;  // the runs' counts per bin, summed
+  std::vector<analysis::AttemptBin> attempts_after_burst, attempts_by_light_inside_settled;  // the same
   std::vector<analysis::ClusterBin> cluster_after_burst;  // the runs' periods and sums per bin, summed
 };
 EnsembleReport analyze_ensemble(const std::filesystem::path& dir, long skip, const BurstLevels& levels = {},
