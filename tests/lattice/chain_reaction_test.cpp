@@ -10,6 +10,9 @@
 #include "shallowbox/analysis/events.hpp"
 #include "shallowbox/analysis/statistics.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
+#include "shallowbox/maps/periodic_orbit.hpp"
+
+#include <complex>
 
 using namespace shallowbox;
 using namespace shallowbox::lattice;
@@ -287,6 +290,133 @@ TEST(LatticeScene, TheBurstsExpansionFollowsTheMassRatio) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("lattice.light_kick_expansion"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no light species"), std::string::npos) << e.what();
+  }
+}
+
+// Dephasing (docs/lattice.md, "Dephasing"): the fronts' passing probability 1 - 1/sqrt(1 + 2V).
+namespace {
+ChainReactionParameters compact_no_triggers() {
+  ChainReactionParameters p;
+  p.impurity_fraction = 0.0;
+  p.edge_trigger = p.impurity_trigger = 0.0;
+  p.propagation = 1.0;
+  p.impurity_damping = 0.0;
+  p.compaction_threshold = 0.0;  // compact everywhere: the gate is open
+  p.compaction_width = 0.01;
+  p.expansion = 0.0;
+  p.relaxation_rate = 0.0;
+  return p;
+}
+}  // namespace
+
+TEST(ChainReaction, AFrontSpansAClusterOutOfPhaseAndDiesInASynchronisedOne) {
+  // V = front_noise x (gas_exposure + excited_weight x excited) / heavy grains; the
+  // front passes times 1 - 1/sqrt(1 + 2V).  On a triangular lattice a one-shot front spans
+  // when its passing probability is well above bond percolation's 2 sin(pi/18) = 0.347.
+  auto spans = [](double noise, double gas, double weight, int seeds) {
+    int n = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      ChainReactionParameters p = compact_no_triggers();
+      p.sites = 2000;
+      p.front_noise = noise;
+      p.gas_exposure = gas;
+      p.excited_weight = weight;
+      p.seed = static_cast<std::uint64_t>(seed);
+      ChainReaction m(p);
+      m.seed_front_at_left();
+      m.run(250);
+      n += m.front_spanned() ? 1 : 0;
+    }
+    return n;
+  };
+  // No gas, no weight: V = 0, nothing passes.
+  EXPECT_EQ(spans(1.0, 0.0, 0.0, 5), 0);
+  // gas_exposure 2000 and front_noise 20: V = 20, passing 1 - 1/sqrt(41) = 0.84: spans.
+  EXPECT_EQ(spans(20.0, 2000.0, 0.0, 10), 10);
+  // V = 0.2: passing 0.087, far below the threshold: dies.
+  EXPECT_EQ(spans(0.2, 2000.0, 0.0, 10), 0);
+  // The same weak dephasing, but each excited grain counts as many light grains: the front
+  // dephases the cluster it crosses and carries itself.  With 2 x 10^4 per excited grain one
+  // is enough (V = 2.2 from the first step: passing 0.6); with 10^3 the first steps pass 0.23
+  // and most single fronts die before they have dephased the cluster (a nucleation barrier).
+  EXPECT_EQ(spans(0.2, 2000.0, 20000.0, 10), 10);
+  const int weak = spans(0.2, 2000.0, 1000.0, 10);
+  EXPECT_LT(weak, 10);
+  EXPECT_GT(weak, spans(0.2, 2000.0, 0.0, 10));
+  // Dephasing off (front_noise 0): fronts do not see the phase, whatever the rest.
+  EXPECT_EQ(spans(0.0, 0.0, 0.0, 5), 5);
+}
+
+TEST(ChainReaction, DephasingOffIsThePlainModelDrawForDraw) {
+  // front_noise 0 (the default) draws nothing more: gas_exposure and excited_weight alone change nothing.
+  ChainReactionParameters p = quasi_periodic();
+  ChainReaction plain(p);
+  p.gas_exposure = 10.0, p.excited_weight = 5.0;
+  ChainReaction off(p);
+  std::vector<LatticeObservables> a, b;
+  plain.run(5000, &a);
+  off.run(5000, &b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k].E_Hh, b[k].E_Hh) << k;
+  p.front_noise = -1.0;
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.front_noise = 1.0, p.gas_exposure = std::nan("");
+  EXPECT_THROW(ChainReaction{p}, InputError);
+}
+
+TEST(LatticeScene, TheDephasingFollowsTheKickResponseTheMassRatioAndTheLightGas) {
+  Scene s = load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml");
+  LatticeSettings& l = *s.lattice;
+  l.dephasing = 50.0;
+  const int heavy = s.heavy_species(), light = s.light_species();
+  const DerivedParameters d = lattice_parameters(s);
+  const double m_H = s.species[static_cast<std::size_t>(heavy)].mass, q = 1.0 / (1.0 + m_H);
+  // front_noise = dephasing x R_v x (m_L/(m_L+m_H))^2, m_L = 1.
+  EXPECT_NEAR(d.parameters.front_noise, 50.0 * d.kick_response * q * q, 1e-12);
+  // R_v = sum_n ((M^n e_v)_v)^2 in closed form from the multipliers and eigenvectors: with
+  // e_v = sum_k c_k v_k and a_k = c_k (v_k)_v, (M^n e_v)_v = sum_k a_k lambda_k^n and the sum is
+  // sum_{k,l} a_k a_l / (1 - lambda_k lambda_l).
+  const auto fp = maps::stable_fixed_point(s, heavy, true);
+  ASSERT_TRUE(fp);
+  const Eigen::Matrix2cd& V = fp->vertical.eigenvectors;
+  const Eigen::Vector2cd c = V.inverse() * Eigen::Vector2cd(0.0, 1.0);
+  std::complex<double> exact = 0.0;
+  for (int k = 0; k < 2; ++k)
+    for (int m = 0; m < 2; ++m)
+      exact += c[k] * V(1, k) * c[m] * V(1, m) / (1.0 - fp->vertical.multipliers[k] * fp->vertical.multipliers[m]);
+  EXPECT_NEAR(exact.imag(), 0.0, 1e-9);
+  EXPECT_NEAR(d.kick_response, exact.real(), 1e-9 * exact.real());
+  // A springier heavy grain returns more slowly: a larger response.
+  Scene springy = s;
+  springy.species[static_cast<std::size_t>(heavy)].coefficients.normal_restitution = 0.96;
+  EXPECT_GT(lattice_parameters(springy).kick_response, d.kick_response);
+  // The gas at the edge: n_L sigma^2 per edge site.
+  const double area = s.box.length_x * s.box.length_y, cluster = 170 * std::sqrt(3.0) / 2;
+  const double n_L = static_cast<double>(s.species[static_cast<std::size_t>(light)].count) / (area - cluster);
+  EXPECT_NEAR(d.parameters.gas_exposure, n_L * static_cast<double>(ChainReaction(d.parameters).edge_sites()), 1e-9);
+  // An excited grain's kicks over a trapped light grain's: (1/4)(2 eps/m_H) / (q^2 2 E_L/m_L).
+  EXPECT_NEAR(d.parameters.excited_weight, 0.25 * (2 * d.parameters.excitation_energy / m_H) / (q * q * 2 * d.light_energy),
+              1e-9);
+  EXPECT_GT(d.light_energy, 0.0);
+  // A heavier heavy species is dephased less by each light kick.
+  Scene heavier = s;
+  heavier.species[static_cast<std::size_t>(heavy)].mass = 10.0;
+  EXPECT_NEAR(lattice_parameters(heavier).parameters.front_noise / d.parameters.front_noise,
+              std::pow((1.0 / 11.0) / q, 2), 1e-12);
+  // Off: nothing derived.
+  l.dephasing = 0.0;
+  EXPECT_EQ(lattice_parameters(s).parameters.front_noise, 0.0);
+  // A scene without light grains: named.
+  l.dephasing = 50.0;
+  l.light_kick_expansion = 0.0;
+  l.light_trigger.reset();
+  s.species.erase(s.species.begin() + light);
+  try {
+    lattice_parameters(s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lattice.dephasing"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no light species"), std::string::npos) << e.what();
   }
 }

@@ -38,9 +38,10 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       "lattice",
       "The lattice chain-reaction model of bursts (docs/lattice.md) on the scene's heavy cluster:\n"
       "fronts of excitation on a triangular lattice, gated by compaction, blocked by light-grain\n"
-      "impurities. Parameters from the [lattice] section; unset ones derived from the scene (cluster\n"
-      "size = count of heavy grains, excitation energy and relaxation rate from the heavy fixed point\n"
-      "of the maps tier). Writes DIR/scene.toml, DIR/observables.h5 (one row per period T, the\n"
+      "impurities; with lattice.dephasing > 0 also failing where the light grains' kicks leave the\n"
+      "cluster in phase. Parameters from the [lattice] section; unset ones derived from the scene\n"
+      "(cluster size = count of heavy grains, excitation energy and relaxation rate from the heavy\n"
+      "fixed point of the maps tier, the dephasing's kick response and weights too). Writes DIR/scene.toml, DIR/observables.h5 (one row per period T, the\n"
       "simulator's names E_Hh, E_Hv, delta, sigma_Hz, plus excited_fraction, mean_compaction,\n"
       "newly_excited; units as attributes) and DIR/summary.json with bursts, mean period and CV.\n"
       "'shallowbox analyze DIR' analyses it like a simulator run.");
@@ -100,7 +101,9 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
             {"relaxation_rate", p.relaxation_rate}, {"relaxation_rate_source", d.relaxation_source},
             {"sites_source", d.sites_source}, {"impurity_fraction", p.impurity_fraction},
             {"recompression_rate", p.recompression_rate}, {"compaction_threshold", p.compaction_threshold},
-            {"expansion", p.expansion}, {"expansion_source", d.expansion_source}}},
+            {"expansion", p.expansion}, {"expansion_source", d.expansion_source},
+            {"front_noise", p.front_noise}, {"gas_exposure", p.gas_exposure}, {"kick_response", d.kick_response},
+            {"excited_weight", p.excited_weight}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
       write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
       if (a->json) {

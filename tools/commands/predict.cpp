@@ -202,6 +202,9 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         b["recompression_rate"] = pr.recompression_rate;
         b["edge_trigger"] = pr.edge_trigger;
         b["expansion"] = pr.expansion;
+        if (pr.front_noise > 0)
+          b["dephasing"] = {{"front_noise", pr.front_noise}, {"gas_exposure", pr.gas_exposure}, {"kick_response", pr.kick_response},
+                            {"note", "fronts pass times 1 - 1/sqrt(1 + 2 front_noise (trapped + gas_exposure) / heavy grains)"}};
         b["rates_unit"] = "per period T";
         b["wall_seconds"] = pr.wall_seconds;
       }

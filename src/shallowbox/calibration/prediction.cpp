@@ -127,6 +127,7 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   out.recompression_rate = d.parameters.recompression_rate;
   out.edge_trigger = d.parameters.edge_trigger;
   out.expansion = d.parameters.expansion;
+  out.front_noise = d.parameters.front_noise, out.gas_exposure = d.parameters.gas_exposure, out.kick_response = d.kick_response;
   out.site_updates = updates;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

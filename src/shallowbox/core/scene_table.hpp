@@ -295,6 +295,9 @@ void lattice_keys(V& v, LatticeSettings& l) {
   v.number("recompression_rate", l.recompression_rate, d.recompression_rate, fraction, "per period", {"per period"});
   v.number("trigger_gating", l.trigger_gating, d.trigger_gating, fraction, "how far triggers are gated by compaction",
            {"0: triggers ignore compaction, 1: gated like fronts"});
+  v.number("dephasing", l.dephasing, d.dephasing, closed_interval(0.0, 1e9),
+           "the light grains' dephasing of the fronts, per kick response and (m_L/(m_L+m_H))^2 (0: fronts ignore phase)",
+           {"phase variance per light grain's kicks per heavy grain, in units of the front's"});
   v.optional_number("gathering_rate", l.gathering_rate, fraction, "the bowl's inward drift K per period, dr/dt = -K r",
                     {"per period", true,
                      "gathering_rate: derived, gathering_share x the heavy fixed point's bowl drift (maps tier; 0 if flat)"});

@@ -43,6 +43,9 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
                          {"trigger_gating", p.trigger_gating}})
     require(v >= 0 && v <= 1, name, v, "a probability or fraction in [0, 1]");
   require(p.compaction_width > 0, "compaction_width", p.compaction_width, "> 0");
+  require(p.front_noise >= 0 && std::isfinite(p.front_noise), "front_noise", p.front_noise, ">= 0");
+  require(p.gas_exposure >= 0 && std::isfinite(p.gas_exposure), "gas_exposure", p.gas_exposure, ">= 0");
+  require(p.excited_weight >= 0 && std::isfinite(p.excited_weight), "excited_weight", p.excited_weight, ">= 0");
   require(p.excitation_energy > 0, "excitation_energy", p.excitation_energy, "> 0");
   require(p.quiescent_energy >= 0, "quiescent_energy", p.quiescent_energy, ">= 0");
   std::uint64_t s = p.seed;
@@ -152,11 +155,18 @@ void ChainReaction::step() {
   }
   // 2.-3. fronts: a grain passes its excitation on once, in the step after its own
   const double damping = 1.0 - p_.impurity_damping;
+  // The dephasing: the excited grains are those of the last step (the front's own kicks).
+  const double phase =
+      p_.front_noise > 0
+          ? 1.0 - 1.0 / std::sqrt(1.0 + 2.0 * p_.front_noise *
+                                            (p_.gas_exposure + p_.excited_weight * static_cast<double>(excited_list_.size())) /
+                                            static_cast<double>(std::max(1L, heavy_)))
+          : 1.0;
   for (int k : active_) {
     for (int d = 0; d < 6; ++d) {
       const int m = neighbour_[6 * k + d];
       if (m < 0 || kind_[m] != heavy || excited_[m]) continue;
-      double prob = p_.propagation * gate(m);
+      double prob = p_.propagation * phase * gate(m);
       for (int q = 0; q < impurity_neighbours_[m]; ++q) prob *= damping;
       if (uniform() < prob) excite(m);
     }

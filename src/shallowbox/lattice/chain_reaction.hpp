@@ -53,6 +53,13 @@ struct ChainReactionParameters {
   double excitation_energy = 0.32;  // horizontal energy of an excited grain, m_L (sigma omega)^2
   double quiescent_energy = 1e-5;   // E_Hh of a locked cluster (sets the burst baseline)
   double gap = 0.78;                // L_z - sigma, for the sigma_Hz proxy
+  // Dephasing (docs/lattice.md, "Dephasing"): with front_noise > 0 a front passes only to the
+  // extent the cluster is out of phase, times 1 - 1/sqrt(1 + 2V), V = front_noise x
+  // (gas_exposure + excited_weight x excited heavy grains) / heavy grains: the phase variance
+  // the light grains' kicks (gas_exposure of them, in units of one light grain's) and the
+  // excited grains' (excited_weight light grains' worth each) leave on a heavy grain, in units
+  // of the variance a front needs.  0 (default): fronts do not see the phase.
+  double front_noise = 0.0, gas_exposure = 0.0, excited_weight = 0.0;
   std::uint64_t seed = LatticeSettings{}.seed;
 };
 

@@ -75,7 +75,12 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   }
   const bool bowl = scene.box.has_plates() && scene.box.bottom == BottomShape::bowl;
   const bool need_gathering = !l.gathering_rate && bowl;
-  const bool need_maps = !l.excitation_energy || !l.relaxation_rate || need_gathering;
+  const bool dephasing = l.dephasing > 0.0;
+  if (dephasing && (light < 0 || heavy < 0))
+    throw InputError(std::string("lattice.dephasing = ") + std::to_string(l.dephasing) +
+                     ": the trapped light grains' kicks follow the light-to-heavy mass ratio, but the scene has no " +
+                     (heavy < 0 ? "heavy" : "light") + " species; set lattice.dephasing = 0");
+  const bool need_maps = !l.excitation_energy || !l.relaxation_rate || need_gathering || dephasing;
   std::optional<maps::PeriodicOrbit> fixed_point;
   if (need_maps) {
     if (heavy < 0 || !scene.box.has_plates())
@@ -85,7 +90,8 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     fixed_point = maps::stable_fixed_point(scene, heavy, scene.drive.gravity);
     if (!fixed_point)
       throw InputError(
-          std::string(need_gathering && l.excitation_energy && l.relaxation_rate
+          std::string(dephasing ? "lattice.dephasing"
+                      : need_gathering && l.excitation_energy && l.relaxation_rate
                           ? "lattice.gathering_rate"
                           : "lattice.excitation_energy and lattice.relaxation_rate") +
           ": the heavy grains have no stable period-1 fixed point here to derive it from; set it in [lattice]");
@@ -120,6 +126,35 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     const double lambda = std::max(std::abs(fixed_point->transverse.multipliers[0]), std::abs(fixed_point->transverse.multipliers[1]));
     p.relaxation_rate = std::clamp(1.0 - lambda, 0.0, 1.0);
     d.relaxation_source = "1 - |transverse multiplier| of the heavy fixed point (maps tier)";
+  }
+  if (dephasing) {
+    // A kicked grain's vertical velocity deviation after n periods is (M^n e_v)_v, M the
+    // fixed point's monodromy in (phase, velocity): the sum of its squares is the stationary
+    // velocity variance that independent unit kicks, one per period, leave on the grain.
+    Eigen::Vector2d x(0.0, 1.0);
+    double response = 0.0;
+    for (int n = 0; n < 100000 && x.squaredNorm() > 1e-30; ++n) {
+      response += x[1] * x[1];
+      x = fixed_point->monodromy * x;
+    }
+    d.kick_response = response;
+    const double m_L = scene.species[light].mass, m_H = scene.species[heavy].mass, q = m_L / (m_L + m_H);
+    p.front_noise = l.dephasing * response * q * q;
+    // The light gas kicks the edge grains: each edge site gets n_L sigma^2 light grains' kicks.
+    const double area = scene.box.length_x * scene.box.length_y,
+                 cluster = static_cast<double>(scene.species[heavy].count) * std::sqrt(3.0) / 2.0;
+    const double n_L = area > cluster ? static_cast<double>(scene.species[light].count) / (area - cluster) : 0.0;
+    p.gas_exposure = n_L * static_cast<double>(ChainReaction(p).edge_sites());
+    // An excited heavy grain kicks a quiescent neighbour with velocity changes ~ 1/2 of
+    // sqrt(2 eps / m_H), a trapped light grain with m_L/(m_L+m_H) of sqrt(2 E_L / m_L), E_L the
+    // light fixed point's vertical energy: the ratio of the two variances.
+    const auto light_point = maps::stable_fixed_point(scene, light, scene.drive.gravity);
+    if (!light_point)
+      throw InputError("lattice.dephasing: the light grains have no stable period-1 fixed point here to weigh an excited "
+                       "grain's kicks against theirs; set lattice.dephasing = 0");
+    d.light_energy = light_point->vertical_energy;
+    p.excited_weight = 0.25 * (2.0 * p.excitation_energy / m_H) / (q * q * 2.0 * d.light_energy / m_L);
+    d.dephasing_source = "dephasing x R_v (heavy fixed point's kick response, maps tier) x (m_L/(m_L+m_H))^2";
   }
   p.quiescent_energy = l.quiescent_energy ? *l.quiescent_energy : l.quiescent_share * p.excitation_energy;
   return d;

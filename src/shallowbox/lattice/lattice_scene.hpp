@@ -20,6 +20,9 @@ struct DerivedParameters {
   double single_grain_drift = 0;  // the maps tier's bowl drift rate K of a lone heavy grain, 1/T (0: none)
   double light_density = 0;       // n_L: light grains per unit area the close-packed cluster leaves free, 1/sigma^2
   double kick_share = 0;          // m_L / (m_L + m_H) when the expansion follows the mass ratio (0: it does not)
+  double kick_response = 0;       // R_v: sum over n of (M^n e_v)_v^2, the heavy fixed point's (0: not needed)
+  double light_energy = 0;        // the light fixed point's vertical energy, m_L (sigma omega)^2 (dephasing only)
+  std::string dephasing_source;
 };
 
 // Throws InputError with the key to set when a value can be neither read nor
