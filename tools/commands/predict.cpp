@@ -204,7 +204,9 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         b["expansion"] = pr.expansion;
         if (pr.front_noise > 0)
           b["dephasing"] = {{"front_noise", pr.front_noise}, {"gas_exposure", pr.gas_exposure}, {"kick_response", pr.kick_response},
-                            {"note", "fronts pass times 1 - 1/sqrt(1 + 2 front_noise (trapped + gas_exposure) / heavy grains)"}};
+                            {"excited_weight", pr.excited_weight},
+                            {"note", "fronts pass times 1 - 1/sqrt(1 + 2 V), V = front_noise (gas_exposure + excited_weight x "
+                                     "excited heavy grains) / heavy grains (docs/lattice.md, Dephasing)"}};
         b["rates_unit"] = "per period T";
         b["wall_seconds"] = pr.wall_seconds;
       }
