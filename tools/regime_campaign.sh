@@ -5,7 +5,7 @@
 # kill and finished runs are kept, interrupted ones resume bitwise).  Both cores by default.
 #   tools/regime_campaign.sh STAGE...     stages: beta_both beta_split focus ship_amplitude ship_flat
 #                                         ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution
-#                                         heavy_restitution s1 (see below), or all
+#                                         heavy_restitution lid_amplitude s1 (see below), or all
 # Results: runs/regime/STAGE/sweep.csv, sweep.json, sweep.png; each run's directory holds its
 # observables.h5 (with the cluster diagnostics) and analysis.json.
 # Environment: SB (default build/release/tools/shallowbox).
@@ -104,12 +104,19 @@ for s in "$@"; do
       # from frozen (0.92) past the validated range (0.97, 0.98); with stage heavy_pairs, which
       # tells the plates' restitution from the grain-grain one (docs/lattice.md, "Expansion").
       ship heavy_restitution --param species.heavy.restitution=0.92,0.94,0.96,0.97,0.98 --seeds 1:2 --periods 100000 ;;&
+    lid_amplitude|all)
+      # Does the lid act through the heavy fixed point's multipliers' angle (126.8 deg bundled,
+      # 130.0 at L_z = 1.74; the modulus stays 0.884) or through its energy?  The amplitude
+      # moves them apart: at L_z = 1.74, A = 0.055 turns the angle back to 122.8 deg (below the
+      # bundled scene's) with a lower energy (0.285 against 0.294 and the bundled 0.322
+      # m_L (sigma omega)^2); A = 0.07 turns it to 136-138 deg with more energy (issue 16).
+      ship lid_amplitude --param box.height=1.74,1.76 --param drive.amplitude=0.055,0.07 --seeds 1:2 --periods 100000 ;;&
     s1|all)
       # The paper's S1 (dense, periodic, flat): 10^5 T, one seed (about an hour on one core).
       echo "== s1"
       "$sb" sweep models/S1.toml $levels --param drive.amplitude=0.15 --seeds 1:1 --periods 100000 \
         --out "$out/s1" | tee -a "$out/s1.log" ;;
-    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset|heavy_pairs|lid_restitution|heavy_restitution) ;;
-    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution heavy_restitution s1 all)" >&2; exit 2 ;;
+    beta_both|beta_split|focus|ship_amplitude|ship_flat|ship_box|frozen_edge|frozen_spells|heavy_only|phase_offset|heavy_pairs|lid_restitution|heavy_restitution|lid_amplitude) ;;
+    *) echo "unknown stage $s (stages: beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs lid_restitution heavy_restitution lid_amplitude s1 all)" >&2; exit 2 ;;
   esac
 done

@@ -9,7 +9,7 @@ sb=${SB:-build/release/tools/shallowbox}
 py=/usr/bin/python3
 in=runs/regime
 mkdir -p docs/figures docs/regime
-for stage in beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs_092 heavy_pairs_096 lid_restitution heavy_restitution s1; do
+for stage in beta_both beta_split focus ship_amplitude ship_flat ship_box frozen_edge frozen_spells heavy_only phase_offset heavy_pairs_092 heavy_pairs_096 lid_restitution heavy_restitution lid_amplitude s1; do
   [ -f "$in/$stage/sweep.csv" ] || { echo "$stage: not run (tools/regime_campaign.sh $stage)"; continue; }
   cp "$in/$stage/sweep.png" "docs/figures/regime_$stage.png"
   { echo "# Regime campaign, stage $stage"; echo
