@@ -310,8 +310,48 @@ ChainReactionParameters compact_no_triggers() {
 }
 }  // namespace
 
+TEST(ChainReaction, ACompactClusterLetsItsTrappedLightGrainsGoAtTheReleaseRate) {
+  ChainReactionParameters p = compact_no_triggers();
+  p.sites = 2000;
+  p.trap_intake = 0.1;
+  p.trap_release = 0.01;
+  ChainReaction m(p);
+  m.step();
+  const double start = static_cast<double>(m.last().trapped_light);
+  // The compact start holds what a burst would leave: binomial(2000, 0.1), within 4 sigma.
+  EXPECT_NEAR(start, 200.0, 4.0 * std::sqrt(2000 * 0.1 * 0.9));
+  m.run(100);
+  // Each leaves with probability 0.01 per period: (1 - 0.01)^100 of them stay (within 4 sigma).
+  const double kept = std::pow(0.99, 100), expected = start * kept;
+  EXPECT_NEAR(static_cast<double>(m.last().trapped_light), expected, 4.0 * std::sqrt(start * kept * (1 - kept)));
+  // A cluster that is not compact keeps them: with the threshold at 1 even a full compaction
+  // has its gate at 1/2, not above.
+  p.compaction_threshold = 1.0;
+  ChainReaction loose(p);
+  loose.step();
+  const long before = loose.last().trapped_light;
+  loose.run(100);
+  EXPECT_EQ(loose.last().trapped_light, before);
+  // A front that crosses the cluster leaves trap_intake of its sites holding one, whatever
+  // they held: with intake 0.5 and every site reached, about half.
+  p = compact_no_triggers();
+  p.sites = 2000;
+  p.trap_intake = 0.5;
+  ChainReaction burst(p);
+  burst.seed_front_at_left();
+  burst.run(250);
+  ASSERT_TRUE(burst.front_spanned());
+  EXPECT_NEAR(static_cast<double>(burst.last().trapped_light), 1000.0, 4.0 * std::sqrt(2000 * 0.25));
+  // Without intake there are none.
+  p.trap_intake = 0.0;
+  p.trap_release = 0.5;
+  ChainReaction none(p);
+  none.run(10);
+  EXPECT_EQ(none.last().trapped_light, 0);
+}
+
 TEST(ChainReaction, AFrontSpansAClusterOutOfPhaseAndDiesInASynchronisedOne) {
-  // V = front_noise x (gas_exposure + excited_weight x excited) / heavy grains; the
+  // V = front_noise x (trapped + gas_exposure + excited_weight x excited) / heavy grains; the
   // front passes times 1 - 1/sqrt(1 + 2V).  On a triangular lattice a one-shot front spans
   // when its passing probability is well above bond percolation's 2 sin(pi/18) = 0.347.
   auto spans = [](double noise, double gas, double weight, int seeds) {
@@ -330,7 +370,7 @@ TEST(ChainReaction, AFrontSpansAClusterOutOfPhaseAndDiesInASynchronisedOne) {
     }
     return n;
   };
-  // No gas, no weight: V = 0, nothing passes.
+  // No trapped grains, no gas, no weight: V = 0, nothing passes.
   EXPECT_EQ(spans(1.0, 0.0, 0.0, 5), 0);
   // gas_exposure 2000 and front_noise 20: V = 20, passing 1 - 1/sqrt(41) = 0.84: spans.
   EXPECT_EQ(spans(20.0, 2000.0, 0.0, 10), 10);
@@ -344,15 +384,33 @@ TEST(ChainReaction, AFrontSpansAClusterOutOfPhaseAndDiesInASynchronisedOne) {
   const int weak = spans(0.2, 2000.0, 1000.0, 10);
   EXPECT_LT(weak, 10);
   EXPECT_GT(weak, spans(0.2, 2000.0, 0.0, 10));
+  // Trapped light grains dephase as the gas does: 2000 of them (one at every site) with
+  // front_noise 20 are V = 20, and the front spans as with the gas's 2000 above.
+  {
+    int n = 0;
+    for (int seed = 1; seed <= 10; ++seed) {
+      ChainReactionParameters p = compact_no_triggers();
+      p.sites = 2000;
+      p.front_noise = 20.0;
+      p.trap_intake = 1.0;  // every site holds one: 2000 trapped
+      p.seed = static_cast<std::uint64_t>(seed);
+      ChainReaction m(p);
+      m.seed_front_at_left();
+      m.run(250);
+      n += m.front_spanned() ? 1 : 0;
+    }
+    EXPECT_EQ(n, 10);
+  }
   // Dephasing off (front_noise 0): fronts do not see the phase, whatever the rest.
   EXPECT_EQ(spans(0.0, 0.0, 0.0, 5), 5);
 }
 
 TEST(ChainReaction, DephasingOffIsThePlainModelDrawForDraw) {
-  // front_noise 0 (the default) draws nothing more: gas_exposure and excited_weight alone change nothing.
+  // front_noise 0 (the default) draws nothing more: gas_exposure, excited_weight and a release
+  // rate without intake change nothing.
   ChainReactionParameters p = quasi_periodic();
   ChainReaction plain(p);
-  p.gas_exposure = 10.0, p.excited_weight = 5.0;
+  p.gas_exposure = 10.0, p.excited_weight = 5.0, p.trap_release = 0.01;
   ChainReaction off(p);
   std::vector<LatticeObservables> a, b;
   plain.run(5000, &a);

@@ -41,9 +41,10 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       "impurities; with lattice.dephasing > 0 also failing where the light grains' kicks leave the\n"
       "cluster in phase. Parameters from the [lattice] section; unset ones derived from the scene\n"
       "(cluster size = count of heavy grains, excitation energy and relaxation rate from the heavy\n"
-      "fixed point of the maps tier, the dephasing's kick response and weights too). Writes DIR/scene.toml, DIR/observables.h5 (one row per period T, the\n"
-      "simulator's names E_Hh, E_Hv, delta, sigma_Hz, plus excited_fraction, mean_compaction,\n"
-      "newly_excited; units as attributes) and DIR/summary.json with bursts, mean period and CV.\n"
+      "fixed point of the maps tier, the dephasing's kick response and weights too). Writes\n"
+      "DIR/scene.toml, DIR/observables.h5 (one row per period T, the simulator's names E_Hh, E_Hv,\n"
+      "delta, sigma_Hz, plus excited_fraction, mean_compaction, newly_excited, trapped_light; units\n"
+      "as attributes) and DIR/summary.json with bursts, mean period and CV.\n"
       "'shallowbox analyze DIR' analyses it like a simulator run.");
   struct Args {
     SceneArguments scene;
@@ -103,7 +104,8 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
             {"recompression_rate", p.recompression_rate}, {"compaction_threshold", p.compaction_threshold},
             {"expansion", p.expansion}, {"expansion_source", d.expansion_source},
             {"front_noise", p.front_noise}, {"gas_exposure", p.gas_exposure}, {"kick_response", d.kick_response},
-            {"excited_weight", p.excited_weight}}},
+            {"excited_weight", p.excited_weight}, {"trap_intake", p.trap_intake},
+            {"trap_release", p.trap_release}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
       write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
       if (a->json) {

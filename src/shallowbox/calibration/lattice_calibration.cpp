@@ -37,7 +37,7 @@ const std::vector<std::string>& fittable_keys() {
       "edge_trigger",     "impurity_trigger", "propagation",        "compaction_threshold", "compaction_width",
       "impurity_damping", "expansion",        "recompression_rate", "impurity_fraction",    "hole_fraction",
       "relaxation_rate",  "excitation_share", "trigger_gating",     "gathering_rate",       "gathering_share",
-      "light_trigger",    "light_kick_expansion", "dephasing"};
+      "light_trigger",    "light_kick_expansion", "dephasing",        "trap_intake",          "trap_release"};
   return keys;
 }
 

@@ -133,10 +133,12 @@ struct LatticeSettings {
   double light_kick_expansion = 0.0;
   double trigger_gating = 0.0;  // triggers gated by compaction like fronts (0: not, 1: fully)
   // Dephasing by the light grains' kicks (docs/lattice.md, "Dephasing"): when > 0, a front
-  // passes times 1 - 1/sqrt(1 + 2 V), V = dephasing x R_v x (m_L/(m_L+m_H))^2 x (n_L sigma^2
-  // edge sites + w excited grains) / heavy grains, R_v the heavy fixed point's velocity
-  // response to kicks and w an excited grain's kicks in light grains' (maps tier).  0: off.
-  double dephasing = 0.0;
+  // passes times 1 - 1/sqrt(1 + 2 V), V = dephasing x R_v x (m_L/(m_L+m_H))^2 x (trapped light
+  // grains + n_L sigma^2 edge sites + w excited grains) / heavy grains, R_v the heavy fixed
+  // point's velocity response to kicks and w an excited grain's kicks in light grains' (maps
+  // tier).  A burst's excited site traps a light grain with probability trap_intake, a compact
+  // one lets it go with probability trap_release per period.  0: off.
+  double dephasing = 0.0, trap_intake = 0.0, trap_release = 0.0;
   // The bowl's inward drift K per period (dr/dt = -K r); unset: gathering_share x the heavy
   // fixed point's single-grain bowl drift (maps tier), 0 on a flat bottom.
   std::optional<double> gathering_rate;

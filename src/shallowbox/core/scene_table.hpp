@@ -298,6 +298,10 @@ void lattice_keys(V& v, LatticeSettings& l) {
   v.number("dephasing", l.dephasing, d.dephasing, closed_interval(0.0, 1e9),
            "the light grains' dephasing of the fronts, per kick response and (m_L/(m_L+m_H))^2 (0: fronts ignore phase)",
            {"phase variance per light grain's kicks per heavy grain, in units of the front's"});
+  v.number("trap_intake", l.trap_intake, d.trap_intake, fraction,
+           "probability that a site a burst excites holds a trapped light grain afterwards");
+  v.number("trap_release", l.trap_release, d.trap_release, fraction,
+           "probability per period that a compact site lets its trapped light grain go", {"per period"});
   v.optional_number("gathering_rate", l.gathering_rate, fraction, "the bowl's inward drift K per period, dr/dt = -K r",
                     {"per period", true,
                      "gathering_rate: derived, gathering_share x the heavy fixed point's bowl drift (maps tier; 0 if flat)"});

@@ -40,7 +40,8 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
                          {"expansion", p.expansion}, {"recompression_rate", p.recompression_rate},
                          {"relaxation_rate", p.relaxation_rate}, {"compaction_threshold", p.compaction_threshold},
                          {"gathering_rate", p.gathering_rate},
-                         {"trigger_gating", p.trigger_gating}})
+                         {"trigger_gating", p.trigger_gating}, {"trap_intake", p.trap_intake},
+                         {"trap_release", p.trap_release}})
     require(v >= 0 && v <= 1, name, v, "a probability or fraction in [0, 1]");
   require(p.compaction_width > 0, "compaction_width", p.compaction_width, "> 0");
   require(p.front_noise >= 0 && std::isfinite(p.front_noise), "front_noise", p.front_noise, ">= 0");
@@ -113,6 +114,11 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
   compaction_.assign(static_cast<std::size_t>(n), 1.0);
   excited_.assign(static_cast<std::size_t>(n), 0);
   reached_.assign(static_cast<std::size_t>(n), 0);
+  // The compact start holds what a burst leaves trapped (drawn like a burst's intake).
+  trapped_.assign(static_cast<std::size_t>(n), 0);
+  if (p.trap_intake > 0)
+    for (long k = 0; k < n; ++k)
+      if (kind_[k] == heavy && uniform() < p.trap_intake) trapped_[k] = 1, ++trapped_count_;
 }
 
 long ChainReaction::edge_sites() const {
@@ -137,6 +143,12 @@ void ChainReaction::step() {
     reached_[k] = 1;
     next_active_.push_back(k);
     ++fresh;
+    // The expanded site exchanges its light grain with the gas: trapped afresh, or not.
+    if (p_.trap_intake > 0) {
+      const std::uint8_t now = uniform() < p_.trap_intake ? 1 : 0;
+      trapped_count_ += static_cast<long>(now) - static_cast<long>(trapped_[k]);
+      trapped_[k] = now;
+    }
   };
   // 4. relaxation of the grains excited before this step (the newly excited wait a step)
   std::size_t kept = 0;
@@ -159,7 +171,8 @@ void ChainReaction::step() {
   const double phase =
       p_.front_noise > 0
           ? 1.0 - 1.0 / std::sqrt(1.0 + 2.0 * p_.front_noise *
-                                            (p_.gas_exposure + p_.excited_weight * static_cast<double>(excited_list_.size())) /
+                                            (static_cast<double>(trapped_count_) + p_.gas_exposure +
+                                             p_.excited_weight * static_cast<double>(excited_list_.size())) /
                                             static_cast<double>(std::max(1L, heavy_)))
           : 1.0;
   for (int k : active_) {
@@ -172,6 +185,11 @@ void ChainReaction::step() {
     }
   }
   excited_list_.insert(excited_list_.end(), next_active_.begin(), next_active_.end());
+  // A compact site lets its trapped light grain go (the closing cluster expels them).
+  if (p_.trap_release > 0 && trapped_count_ > 0)
+    for (std::size_t k = 0; k < trapped_.size(); ++k)
+      if (trapped_[k] && !excited_[k] && gate(static_cast<int>(k)) > 0.5 && uniform() < p_.trap_release)
+        trapped_[k] = 0, --trapped_count_;
   // 5. recompression and the bowl's gathering of every site not excited (vectorisable: one
   //    FMA per site, and a multiply and a min where the bowl gathers)
   const std::size_t n = compaction_.size();
@@ -203,6 +221,7 @@ void ChainReaction::step() {
   last_.delta = delta0_ / std::sqrt(std::max(last_.mean_compaction, 1e-6));
   last_.sigma_Hz = last_.excited_fraction * 0.5 * p_.gap;
   last_.newly_excited = fresh;
+  last_.trapped_light = trapped_count_;
 }
 
 void ChainReaction::run(long periods, std::vector<LatticeObservables>* rows) {

@@ -55,11 +55,16 @@ struct ChainReactionParameters {
   double gap = 0.78;                // L_z - sigma, for the sigma_Hz proxy
   // Dephasing (docs/lattice.md, "Dephasing"): with front_noise > 0 a front passes only to the
   // extent the cluster is out of phase, times 1 - 1/sqrt(1 + 2V), V = front_noise x
-  // (gas_exposure + excited_weight x excited heavy grains) / heavy grains: the phase variance
-  // the light grains' kicks (gas_exposure of them, in units of one light grain's) and the
-  // excited grains' (excited_weight light grains' worth each) leave on a heavy grain, in units
-  // of the variance a front needs.  0 (default): fronts do not see the phase.
+  // (trapped light grains + gas_exposure + excited_weight x excited heavy grains) / heavy
+  // grains: the phase variance the light grains' kicks (trapped ones, and gas_exposure light
+  // grains' worth from the gas at the edge) and the excited grains' (excited_weight light
+  // grains' worth each) leave on a heavy grain, in units of the variance a front needs.  A site
+  // excited by a burst holds a trapped light grain afterwards with probability trap_intake
+  // (whether it held one before or not: the expanded site exchanges light grains with the gas);
+  // a compact site (gate > 1/2) lets its own go with probability trap_release per period (a
+  // closing cluster expels them).  front_noise 0 (default): fronts do not see the phase.
   double front_noise = 0.0, gas_exposure = 0.0, excited_weight = 0.0;
+  double trap_intake = 0.0, trap_release = 0.0;
   std::uint64_t seed = LatticeSettings{}.seed;
 };
 
@@ -67,6 +72,7 @@ struct LatticeObservables {
   double E_Hh = 0, E_Hv = 0, delta = 0, sigma_Hz = 0;
   double excited_fraction = 0, mean_compaction = 0;
   std::int64_t newly_excited = 0;
+  std::int64_t trapped_light = 0;  // light grains trapped in the cluster (0 without trap_intake)
 };
 
 class ChainReaction {
@@ -95,12 +101,12 @@ class ChainReaction {
   ChainReactionParameters p_;
   std::vector<Site> kind_;
   std::vector<std::int32_t> neighbour_;  // 6 per site, -1 outside the cluster
-  std::vector<std::uint8_t> impurity_neighbours_, excited_, reached_;
+  std::vector<std::uint8_t> impurity_neighbours_, excited_, reached_, trapped_;
   std::vector<double> compaction_, x_, y_;
   // Excited at the last step (they pass it on now), all excited, trigger candidates.
   std::vector<std::int32_t> active_, next_active_, excited_list_, edge_or_impurity_;
   std::vector<double> trigger_probability_;
-  long heavy_ = 0, periods_ = 0;
+  long heavy_ = 0, periods_ = 0, trapped_count_ = 0;
   std::int64_t site_updates_ = 0;
   double delta0_ = 0;
   std::uint64_t rng_[4];

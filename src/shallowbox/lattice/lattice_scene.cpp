@@ -27,6 +27,8 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   p.expansion = l.expansion;
   p.recompression_rate = l.recompression_rate;
   p.trigger_gating = l.trigger_gating;
+  p.trap_intake = l.trap_intake;
+  p.trap_release = l.trap_release;
   p.gap = scene.box.has_plates() ? scene.box.gap() : 0.0;
   const int heavy = scene.heavy_species();
   if (l.sites) {

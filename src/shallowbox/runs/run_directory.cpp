@@ -211,6 +211,8 @@ std::vector<Column> observables_columns(const std::vector<lattice::LatticeObserv
   real("excited_fraction", "1", "heavy grains excited at the end of the period", &R::excited_fraction);
   real("mean_compaction", "1", "mean compaction of the heavy sites", &R::mean_compaction);
   c.push_back(column(rows, "newly_excited", "heavy grains excited in the period", &R::newly_excited));
+  c.push_back(column(rows, "trapped_light", "light grains trapped in the cluster (0 without lattice.trap_intake)",
+                     &R::trapped_light));
   return c;
 }
 
