@@ -21,8 +21,9 @@ ChainReactionParameters defaults(long sites) {
   return p;
 }
 
-void BM_SiteUpdates(benchmark::State& state) {
-  ChainReaction m(defaults(state.range(0)));
+// Site updates per second of a model warmed up for 2000 periods, 1000 periods per iteration.
+void measure_site_updates(benchmark::State& state, const ChainReactionParameters& p) {
+  ChainReaction m(p);
   m.run(2000);
   const std::int64_t u0 = m.site_updates();
   for (auto _ : state) m.run(1000);
@@ -30,18 +31,27 @@ void BM_SiteUpdates(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(m.site_updates() - u0), benchmark::Counter::kIsRate);
 }
 
+void BM_SiteUpdates(benchmark::State& state) { measure_site_updates(state, defaults(state.range(0))); }
+
 // The same with the bowl gathering the cluster (the bundled S2's derived rate, 1/1561 per
 // period), the recompression law of the derived model.
-void BM_SiteUpdatesGathering(benchmark::State& state) {
-  ChainReactionParameters p = defaults(state.range(0));
+ChainReactionParameters gathering(long sites) {
+  ChainReactionParameters p = defaults(sites);
   p.gathering_rate = 1.0 / 1561.0;
   p.recompression_rate = 0.0;
-  ChainReaction m(p);
-  m.run(2000);
-  const std::int64_t u0 = m.site_updates();
-  for (auto _ : state) m.run(1000);
-  state.counters["site_updates_per_second"] =
-      benchmark::Counter(static_cast<double>(m.site_updates() - u0), benchmark::Counter::kIsRate);
+  return p;
+}
+void BM_SiteUpdatesGathering(benchmark::State& state) { measure_site_updates(state, gathering(state.range(0))); }
+
+// The same with the fronts' dephasing (docs/lattice.md, "Dephasing") at the values the fit of
+// tools/validation_dephasing.sh gives the bundled S2 (front_noise 9.0, the gas's 14.8 light
+// grains' worth per 170 sites, an excited grain 6 of them, the trapped grains' measured intake
+// and release): one more pass over the trapped sites per period.
+void BM_SiteUpdatesDephasing(benchmark::State& state) {
+  ChainReactionParameters p = gathering(state.range(0));
+  p.front_noise = 9.0, p.gas_exposure = 14.8 * static_cast<double>(state.range(0)) / 170.0, p.excited_weight = 6.0;
+  p.trap_intake = 0.106, p.trap_release = 7.8e-4;
+  measure_site_updates(state, p);
 }
 
 // Run in chunks until the CV's standard error (from 10 batches of bursts) is below 0.05.
@@ -82,6 +92,7 @@ void BM_TimeToCvEstimate(benchmark::State& state) {
 
 BENCHMARK(BM_SiteUpdates)->Arg(10000)->Arg(170)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SiteUpdatesGathering)->Arg(10000)->Arg(170)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SiteUpdatesDephasing)->Arg(10000)->Arg(170)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeToCvEstimate)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
