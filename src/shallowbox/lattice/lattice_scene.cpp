@@ -11,6 +11,18 @@
 
 namespace shallowbox::lattice {
 
+namespace {
+// The light-grain gas's density in the area the heavy cluster, close-packed, leaves free.
+double light_density(const Scene& scene, int heavy, int light, const std::string& key) {
+  const double area = scene.box.length_x * scene.box.length_y,
+               cluster = static_cast<double>(scene.species[heavy].count) * std::sqrt(3.0) / 2.0;
+  if (!(area > cluster))
+    throw InputError(key + ": the heavy grains close-packed (" + std::to_string(cluster) + " sigma^2) fill the box (" +
+                     std::to_string(area) + " sigma^2): no room for a light gas");
+  return static_cast<double>(scene.species[light].count) / (area - cluster);
+}
+}  // namespace
+
 DerivedParameters lattice_parameters(const Scene& scene) {
   const LatticeSettings l = scene.lattice.value_or(LatticeSettings{});
   DerivedParameters d;
@@ -48,12 +60,7 @@ DerivedParameters lattice_parameters(const Scene& scene) {
                        ": derives the edge trigger from the light-grain density, but the scene has no " +
                        (heavy < 0 ? "heavy" : light < 0 ? "light" : "shallow box with a") + " species" +
                        (scene.box.has_plates() ? "" : " (a periodic_3d gas)"));
-    const double area = scene.box.length_x * scene.box.length_y,
-                 cluster = static_cast<double>(scene.species[heavy].count) * std::sqrt(3.0) / 2.0;
-    if (!(area > cluster))
-      throw InputError("lattice.light_trigger: the heavy grains close-packed (" + std::to_string(cluster) +
-                       " sigma^2) fill the box (" + std::to_string(area) + " sigma^2): no room for a light gas");
-    d.light_density = static_cast<double>(scene.species[light].count) / (area - cluster);
+    d.light_density = light_density(scene, heavy, light, "lattice.light_trigger");
   }
   // The burst's expansion: the heavy grains' own part, and the light grains' kicks, each of
   // which changes a heavy grain's velocity by ~ (1 + alpha) m_L / (m_L + m_H) of the relative one.
@@ -143,10 +150,7 @@ DerivedParameters lattice_parameters(const Scene& scene) {
     const double m_L = scene.species[light].mass, m_H = scene.species[heavy].mass, q = m_L / (m_L + m_H);
     p.front_noise = l.dephasing * response * q * q;
     // The light gas kicks the edge grains: each edge site gets n_L sigma^2 light grains' kicks.
-    const double area = scene.box.length_x * scene.box.length_y,
-                 cluster = static_cast<double>(scene.species[heavy].count) * std::sqrt(3.0) / 2.0;
-    const double n_L = area > cluster ? static_cast<double>(scene.species[light].count) / (area - cluster) : 0.0;
-    p.gas_exposure = n_L * static_cast<double>(ChainReaction(p).edge_sites());
+    p.gas_exposure = light_density(scene, heavy, light, "lattice.dephasing") * static_cast<double>(ChainReaction(p).edge_sites());
     // An excited heavy grain kicks a quiescent neighbour with velocity changes ~ 1/2 of
     // sqrt(2 eps / m_H), a trapped light grain with m_L/(m_L+m_H) of sqrt(2 E_L / m_L), E_L the
     // light fixed point's vertical energy: the ratio of the two variances.
@@ -156,7 +160,6 @@ DerivedParameters lattice_parameters(const Scene& scene) {
                        "grain's kicks against theirs; set lattice.dephasing = 0");
     d.light_energy = light_point->vertical_energy;
     p.excited_weight = 0.25 * (2.0 * p.excitation_energy / m_H) / (q * q * 2.0 * d.light_energy / m_L);
-    d.dephasing_source = "dephasing x R_v (heavy fixed point's kick response, maps tier) x (m_L/(m_L+m_H))^2";
   }
   p.quiescent_energy = l.quiescent_energy ? *l.quiescent_energy : l.quiescent_share * p.excitation_energy;
   return d;

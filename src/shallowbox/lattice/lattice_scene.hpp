@@ -4,7 +4,9 @@
 // heavy species' count, the energy of an excited grain and the relaxation rate from the
 // heavy grains' fixed point in the maps tier, the bowl's gathering from that fixed point's
 // bowl drift (maps::bowl_drift), the edge trigger from the light-grain density when
-// [lattice] gives it per density (docs/lattice.md, "Derived rates").
+// [lattice] gives it per density (docs/lattice.md, "Derived rates"), and with
+// lattice.dephasing the fronts' dephasing from the heavy fixed point's kick response, the mass
+// ratio, the light gas at the edge and the light fixed point's energy ("Dephasing").
 
 #include <string>
 
@@ -22,7 +24,6 @@ struct DerivedParameters {
   double kick_share = 0;          // m_L / (m_L + m_H) when the expansion follows the mass ratio (0: it does not)
   double kick_response = 0;       // R_v: sum over n of (M^n e_v)_v^2, the heavy fixed point's (0: not needed)
   double light_energy = 0;        // the light fixed point's vertical energy, m_L (sigma omega)^2 (dephasing only)
-  std::string dephasing_source;
 };
 
 // Throws InputError with the key to set when a value can be neither read nor
