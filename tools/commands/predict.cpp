@@ -205,8 +205,10 @@ void register_predict(CLI::App& app, CommandRunner& run) {
         if (pr.front_noise > 0)
           b["dephasing"] = {{"front_noise", pr.front_noise}, {"gas_exposure", pr.gas_exposure}, {"kick_response", pr.kick_response},
                             {"excited_weight", pr.excited_weight},
-                            {"note", "fronts pass times 1 - 1/sqrt(1 + 2 V), V = front_noise (gas_exposure + excited_weight x "
-                                     "excited heavy grains) / heavy grains (docs/lattice.md, Dephasing)"}};
+                            {"trap_intake", pr.trap_intake}, {"trap_release", pr.trap_release},
+                            {"note", "fronts pass times 1 - 1/sqrt(1 + 2 V), V = front_noise (trapped light grains + "
+                                     "gas_exposure + excited_weight x excited heavy grains) / heavy grains (docs/lattice.md, "
+                                     "Dephasing); trap_release per period"}};
         b["rates_unit"] = "per period T";
         b["wall_seconds"] = pr.wall_seconds;
       }

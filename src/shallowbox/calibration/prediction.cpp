@@ -129,6 +129,7 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
   out.expansion = d.parameters.expansion;
   out.front_noise = d.parameters.front_noise, out.gas_exposure = d.parameters.gas_exposure, out.kick_response = d.kick_response;
   out.excited_weight = d.parameters.excited_weight;
+  out.trap_intake = d.parameters.trap_intake, out.trap_release = d.parameters.trap_release;
   out.site_updates = updates;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -29,9 +29,9 @@ struct BurstPrediction {
   double gathering_rate = 0, recompression_rate = 0, edge_trigger = 0;  // per period
   double expansion = 0;  // compaction a burst takes off a site (set, or with the mass ratio)
   // The fronts' dephasing (docs/lattice.md, "Dephasing"; 0 when lattice.dephasing is 0): V per
-  // light grain's kicks per heavy grain, the gas's kicks in light grains', R_v, and an excited
-  // grain's kicks in light grains'.
-  double front_noise = 0, gas_exposure = 0, kick_response = 0, excited_weight = 0;
+  // light grain's kicks per heavy grain, the gas's kicks in light grains', R_v, an excited
+  // grain's kicks in light grains', and the trapped light grains' intake and release.
+  double front_noise = 0, gas_exposure = 0, kick_response = 0, excited_weight = 0, trap_intake = 0, trap_release = 0;
   long long site_updates = 0;
   double wall_seconds = 0;
   double attempt_rate = std::nan(""), attempt_growth = std::nan("");  // chain-reaction attempts, pooled (BurstSamples)
