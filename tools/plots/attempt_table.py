@@ -96,6 +96,8 @@ if plot:
         def centre(b):
             lo, hi = b[key]
             half = {"light_inside": 2.5, "area_fraction": 0.05, "time_since_burst": 50}[key]
+            if hi is None and key == "time_since_burst":
+                return 1.4 * lo  # drawn on a log axis
             if hi is None or (key == "area_fraction" and hi >= 1):
                 return lo + (1.2 if key == "area_fraction" else 1) * half
             if lo == 0:
@@ -113,6 +115,8 @@ if plot:
                    "after_burst": "time since the last burst's end [T]"}[by])
     ax.set_ylabel("share of chain-reaction attempts that grew into a burst")
     ax.set_yscale("log")
+    if key == "time_since_burst":
+        ax.set_xscale("log")
     ax.set_ylim(3e-3, 1.5)
     ax.legend(fontsize=8, loc="best")
     ax.set_title("Attempts that fizzle (shallowbox analyze)")
