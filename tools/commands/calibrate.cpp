@@ -94,9 +94,10 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       "RUN_DIR (from 'shallowbox simulate') gives its bursts in E_Hh after --skip periods and seven\n"
       "statistics with bootstrap errors: mean period [T], CV, mean size [m_L (sigma omega)^2 T],\n"
       "size CV, mean peak E_Hh [m_L (sigma omega)^2], delta jump, and the share of the chain-reaction\n"
-      "attempts that grew into a burst (binomial error; matched only when --statistics names it). For every trial parameter set the\n"
-      "lattice model runs --replicates times on each run's own scene (fixed point energies from\n"
-      "the maps tier follow the scene) with the same seeds every time (common random numbers),\n"
+      "attempts that grew into a burst (binomial error; matched only when --statistics names it).\n"
+      "For every trial parameter set the lattice model runs --replicates times on each run's own\n"
+      "scene (fixed point energies from the maps tier follow the scene) with the same seeds every\n"
+      "time (common random numbers),\n"
       "and chi2 = sum ((model - run) / error)^2 is minimised with NLopt: bobyqa or neldermead\n"
       "(local, restarted from the best point), crs2 or direct (global, then polished by\n"
       "neldermead), within the --free bounds. Uncertainty: Gauss-Newton standard errors and\n"
@@ -132,9 +133,11 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--seed", a->seed, "First seed of the common random numbers (default 1)");
   cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap refits for the uncertainty (default 0: Gauss-Newton only)")
       ->check(CLI::Range(0, 10000));
-  cmd->add_option("--statistics", a->statistics,
-                  "Statistics to match (default the first six): mean_period cv mean_size size_cv mean_peak delta_jump attempt_growth")
-      ->check(CLI::IsMember({"mean_period", "cv", "mean_size", "size_cv", "mean_peak", "delta_jump", "attempt_growth"}));
+  const std::vector<std::string> names(statistic_names.begin(), statistic_names.end());
+  std::string listed;
+  for (const auto& n : names) listed += " " + n;
+  cmd->add_option("--statistics", a->statistics, "Statistics to match (default the first six):" + listed)
+      ->check(CLI::IsMember(names));
   cmd->add_option("--skip", a->skip, "Periods of each run left out (mixing transient; default 1000, or a tenth of a run shorter than 10000 periods)")->check(period_offset());
   cmd->add_option("--threshold", a->threshold, "Burst start, x the scene's burst reference: the run's median E_Hh or the heavy fixed point's E_v (default: the scene's burst_threshold)")
       ->check(positive_real());

@@ -116,7 +116,8 @@ StatisticVector bootstrap_errors(const BurstSamples& samples, int resamples, std
   for (int k = 0; k < statistic_count; ++k)
     se[k] = count[k] >= 2 ? std::sqrt(std::max(0.0, (sum2[k] - sum[k] * sum[k] / count[k]) / (count[k] - 1)))
                           : std::nan("");
-  // The attempts are not resampled: the share that grew has a binomial error.
+  // The attempts are not resampled: the share that grew has a binomial error, sqrt(g (1 - g) / n),
+  // with g (1 - g) kept at least 1/n so that a share of 0 or 1 is not given an error of 0.
   const double g = samples.attempt_growth();
   se[6] = std::isfinite(g) ? std::sqrt(std::max(g * (1.0 - g), 1.0 / static_cast<double>(samples.attempts)) /
                                        static_cast<double>(samples.attempts))

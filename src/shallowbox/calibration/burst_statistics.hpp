@@ -12,7 +12,7 @@
 //                periods before its start - 1
 //   attempt_growth  share of the chain-reaction attempts that grew into a burst
 //                (analysis::count_attempts; its standard error binomial, since the bootstrap
-//                resamples bursts, not attempts)
+//                resamples bursts, not attempts, and not below 1/attempts)
 // Standard errors by a bootstrap over the pooled bursts (fixed seed, reproducible).
 
 #include <array>
