@@ -16,6 +16,7 @@ add_executable(shallowbox
   commands/predict.cpp
   commands/validate.cpp
   commands/sweep.cpp
+  commands/probe.cpp
   mpi_ranks.cpp)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)

@@ -100,5 +100,6 @@ void register_predict(CLI::App& app, CommandRunner& run);
 void register_validate(CLI::App& app, CommandRunner& run);
 void register_sweep(CLI::App& app, CommandRunner& run);
 void register_plot(CLI::App& app, CommandRunner& run);
+void register_probe(CLI::App& app, CommandRunner& run);
 
 }  // namespace shallowbox::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   register_predict(app, run);
   register_validate(app, run);
   register_sweep(app, run);
+  register_probe(app, run);
   register_plot(app, run);
   if (argc > 1 && argv[1][0] != '-') {  // name an unknown command instead of "subcommand required"
     const std::string name = argv[1];

@@ -11,3 +11,6 @@ shallowbox_test(edmd_gas_simulation_test SOURCES gas_simulation_test.cpp LIBS sh
 target_compile_definitions(edmd_gas_simulation_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 shallowbox_test(edmd_collision_candidates_test SOURCES collision_candidates_test.cpp LIBS shallowbox::edmd)
 shallowbox_test(edmd_heavy_cluster_test SOURCES heavy_cluster_test.cpp LIBS shallowbox::edmd)
+# Cross-tier: the probe's reference energy against the maps tier's heavy fixed point.
+shallowbox_test(edmd_cluster_probe_test SOURCES cluster_probe_test.cpp LIBS shallowbox::edmd shallowbox::maps)
+target_compile_definitions(edmd_cluster_probe_test PRIVATE SHALLOWBOX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

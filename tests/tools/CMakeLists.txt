@@ -363,6 +363,18 @@ set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEP
 shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
   --against ${m} --out ${sim}/cal_bad4 STDERR "models: no observables.h5 and scene.toml")
 
+# The cluster probe: the simulator on a prepared cluster, its answer and its refusals.
+shallowbox_cli_test(probe_prints_share_onset_and_hazard 0 ARGS probe ${m}/S2_A0.062.toml --trapped 20 --trials 3 --periods 200
+  STDOUT "cluster probe: 170 heavy \\+ 20 trapped light grains, spacing 1.05 sigma.*3 trials of 200 T, burst at E_Hh > 0.01 x 0.322.*burst within the window: [0-3]/3 = .*median onset: .*hazard: .* bursts per 10\\^3 T at risk")
+shallowbox_cli_test(probe_help_says_what_it_prepares 0 ARGS probe --help
+  STDOUT "prepared cluster.*--trapped.*vertical fixed point.*no light gas.*bursts per 10\\^3 T at risk.*--seed")
+shallowbox_cli_test(probe_bad_spacing_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --spacing 0.9
+  STDERR "cluster probe: spacing = 0.9: expected 1 < spacing <= 2")
+shallowbox_cli_test(probe_without_a_light_species_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --set species.light.role=none --set species.heavy.role=heavy
+  STDERR "trapped light grains = 15, but the scene has no light species")
+shallowbox_cli_test(probe_refuses_a_run_file_as_out 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --out observables.csv.h5
+  STDERR "--out")
+
 # Predictions: fixed points of both species (maps tier) and bursts (lattice tier), with tiers named.
 shallowbox_cli_test(predict_answers_in_seconds 0 ARGS predict ${m}/S2_A0.062.toml
   STDOUT "Fixed points \\(impact map with gravity\\):\n  light +E_v = 0.041.*stable.*\n  heavy +E_v = 0.322018 m_L \\(sigma omega\\)\\^2, bottom impact at phase -1.39.*stable, stable_focus.*Bursts \\(lattice chain reaction, .*\\):\n  yes: mean period [0-9]+ T, CV 0\\.[0-9]+, almost periodic\n  expected error \\(held-out scenes, docs/VALIDATION.md\\): period \\+- 14%, CV \\+- 40% where the\n  simulator's bursts are regular \\(11 scenes\\); \\+- 50%, \\+- 66% over all, frozen spells included.*Answered in [0-9.]+ s")

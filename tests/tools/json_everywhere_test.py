@@ -33,6 +33,7 @@ commands = [
     ["sweep", s2, *small, "--param", "box.bowl_drop=0.03,0.04", "--seeds", "1:1", "--periods", "40", "--skip", "0",
      "--out", W("sweep"), "--no-plot", "--json"],
     ["predict", s2, "--json"],
+    ["probe", s2, *small, "--trapped", "5", "--trials", "2", "--periods", "40", "--out", W("probe.csv"), "--json"],
     ["ladder", s2, "--out", W("ladder.csv"), "--json"],
     ["calibrate", s2, "--against", W("lattice"), "--skip", "0", "--free", "expansion=0.2:0.8", "--evaluations", "4",
      "--replicates", "1", "--out", W("cal"), "--json"],

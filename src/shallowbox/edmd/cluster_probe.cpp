@@ -1,0 +1,165 @@
+#include "shallowbox/edmd/cluster_probe.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "shallowbox/core/errors.hpp"
+#include "shallowbox/core/output.hpp"
+#include "shallowbox/edmd/shallow_box.hpp"
+#include "shallowbox/edmd/simulation.hpp"
+
+namespace shallowbox::edmd {
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw InputError("cluster probe: " + message);
+}
+
+// A lone grain of `species` at the box centre after `settle` periods, at a period start.
+template <class Drive>
+Grain lone_grain_state(const Scene& scene, int species, std::int64_t settle) {
+  Scene one = scene;
+  for (auto& s : one.species) s.count = 0;
+  one.species[static_cast<std::size_t>(species)].count = 1;
+  Grain g;
+  g.species = species;
+  g.position = Vec3(0.5 * scene.box.length_x, 0.5 * scene.box.length_y, 0.5 * scene.box.height);
+  ShallowBox<Drive> box(one, {g});
+  box.run_periods(settle);
+  Grain out = box.grains()[0];
+  out.velocity.x() = out.velocity.y() = 0.0;
+  out.spin = Vec3::Zero();
+  return out;
+}
+
+template <class Drive>
+ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, const std::function<void(int, int)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const int heavy = scene.heavy_species(), light = scene.light_species();
+  ClusterProbeResult r;
+  r.heavy = scene.species[static_cast<std::size_t>(heavy)].count;
+  r.light = o.trapped_light;
+  const long sites = r.heavy + r.light;
+
+  // The sites: the `sites` points of the triangular lattice nearest the centre (ties by angle,
+  // so the set does not depend on the sort's order).
+  std::vector<Vec3> lattice;
+  const int reach = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(sites)))) + 2;
+  for (int i = -reach; i <= reach; ++i)
+    for (int j = -reach; j <= reach; ++j)
+      lattice.emplace_back(o.spacing * (i + 0.5 * j), o.spacing * (std::sqrt(3.0) / 2.0 * j), 0.0);
+  auto before = [](const Vec3& a, const Vec3& b) {
+    const double ra = a.squaredNorm(), rb = b.squaredNorm();
+    if (std::abs(ra - rb) > 1e-9) return ra < rb;
+    return std::atan2(a.y(), a.x()) < std::atan2(b.y(), b.x());
+  };
+  std::sort(lattice.begin(), lattice.end(), before);
+  lattice.resize(static_cast<std::size_t>(sites));
+  r.cluster_radius = std::sqrt(lattice.back().squaredNorm());
+
+  const double cx = 0.5 * scene.box.length_x, cy = 0.5 * scene.box.length_y;
+  const bool walls = scene.box.boundaries == HorizontalBoundary::walls;
+  const double room = 0.5 * std::min(scene.box.length_x, scene.box.length_y) - (walls ? 0.5 : 0.0);
+  require(r.cluster_radius + 0.5 < room,
+          "a cluster of " + std::to_string(sites) + " grains at spacing " + number_text(o.spacing) + " sigma has radius " +
+              number_text(r.cluster_radius + 0.5) + " sigma, which does not fit the box (box.length_x, box.length_y = " +
+              number_text(scene.box.length_x) + ", " + number_text(scene.box.length_y) + ": at most " + number_text(room) +
+              " sigma from the centre); lower the spacing or the counts");
+
+  const Grain heavy_state = lone_grain_state<Drive>(scene, heavy, o.settle);
+  const Grain light_state = r.light > 0 ? lone_grain_state<Drive>(scene, light, o.settle) : heavy_state;
+  r.fixed_point_energy = lone_grain_vertical_energy(scene, heavy, static_cast<int>(std::min<std::int64_t>(o.settle, 1000000)), 100);
+  require(r.fixed_point_energy > 0, "the heavy lone grain has no vertical energy in this scene (it rests on the bottom)");
+
+  Scene cluster = scene;
+  for (auto& s : cluster.species) s.count = 0;
+  cluster.species[static_cast<std::size_t>(heavy)].count = r.heavy;
+  if (r.light > 0) cluster.species[static_cast<std::size_t>(light)].count = r.light;
+  const BowlShape bowl = scene.box.bowl();
+  const double ceiling = scene.box.height - 0.5;
+  const double level = o.burst_level * r.fixed_point_energy;
+  std::vector<std::int64_t> onsets;
+  double at_risk = 0.0;  // periods
+  for (int trial = 0; trial < o.trials; ++trial) {
+    std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(trial));
+    std::vector<long> order(static_cast<std::size_t>(sites));
+    for (long k = 0; k < sites; ++k) order[static_cast<std::size_t>(k)] = k;
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<char> is_light(static_cast<std::size_t>(sites), 0);
+    for (long k = 0; k < r.light; ++k) is_light[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1;
+    std::vector<Grain> grains;
+    grains.reserve(static_cast<std::size_t>(sites));
+    for (long k = 0; k < sites; ++k) {
+      Grain g = is_light[static_cast<std::size_t>(k)] ? light_state : heavy_state;
+      const Vec3& s = lattice[static_cast<std::size_t>(k)];
+      g.position.x() = cx + s.x();
+      g.position.y() = cy + s.y();
+      g.position.z() += bowl.curvature * s.squaredNorm();  // the bottom is higher off the centre
+      require(g.position.z() < ceiling, "the bowl lifts a grain " + number_text(std::sqrt(s.squaredNorm())) +
+                                            " sigma from the centre into the lid (box.bowl_drop = " +
+                                            number_text(scene.box.bowl_drop) + "); lower the spacing or the counts");
+      grains.push_back(g);
+    }
+    ShallowBox<Drive> box(cluster, std::move(grains));
+    ClusterProbeTrial t;
+    std::int64_t p = 0;
+    while (p < o.periods) {
+      box.reset_energy_integrals();
+      box.run_periods(1);
+      box.grains();  // brings every grain's integrals to the period's end
+      ++p;
+      const double e = box.energy_integrals()[static_cast<std::size_t>(heavy)].horizontal / (drive_period * static_cast<double>(r.heavy));
+      t.peak_energy = std::max(t.peak_energy, e / r.fixed_point_energy);
+      if (e > level) {
+        t.burst_period = p;
+        onsets.push_back(p);
+        break;
+      }
+    }
+    at_risk += static_cast<double>(p);
+    r.trials.push_back(t);
+    if (progress) progress(trial + 1, o.trials);
+  }
+  r.bursts = static_cast<int>(onsets.size());
+  const double n = o.trials, share = r.bursts / n;
+  r.burst_share = share;
+  r.burst_share_error = std::sqrt(std::max(share * (1.0 - share), 1.0 / n) / n);
+  if (!onsets.empty()) {
+    std::sort(onsets.begin(), onsets.end());
+    const std::size_t m = onsets.size();
+    r.median_onset = m % 2 ? static_cast<double>(onsets[m / 2]) : 0.5 * static_cast<double>(onsets[m / 2 - 1] + onsets[m / 2]);
+  }
+  r.hazard = 1e3 * r.bursts / at_risk;
+  r.hazard_error = 1e3 * std::sqrt(std::max(r.bursts, 1)) / at_risk;
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace
+
+ClusterProbeResult probe_cluster(const Scene& scene, const ClusterProbeOptions& o, const std::function<void(int, int)>& progress) {
+  require(scene.box.has_plates(), "box.kind = \"periodic_3d\" has no plates: the probe needs the shallow box");
+  const int heavy = scene.heavy_species(), light = scene.light_species();
+  require(heavy >= 0, "the scene has no heavy species (species.NAME.role = \"heavy\", or a unique heaviest species)");
+  require(scene.species[static_cast<std::size_t>(heavy)].count >= 1,
+          "species." + scene.species[static_cast<std::size_t>(heavy)].name + ".count = 0: the probe needs heavy grains");
+  require(o.trapped_light == 0 || light >= 0,
+          "trapped light grains = " + std::to_string(o.trapped_light) +
+              ", but the scene has no light species (species.NAME.role = \"light\", or a unique lightest species)");
+  require(o.trapped_light >= 0 && o.trapped_light <= scene.species[static_cast<std::size_t>(heavy)].count,
+          "trapped light grains = " + std::to_string(o.trapped_light) + ": expected 0 .. the heavy count, " +
+              std::to_string(scene.species[static_cast<std::size_t>(heavy)].count));
+  require(std::isfinite(o.spacing) && o.spacing > 1.0 && o.spacing <= 2.0,
+          "spacing = " + number_text(o.spacing) + ": expected 1 < spacing <= 2 (sigma; grains touch at 1)");
+  require(o.trials >= 1 && o.trials <= 1000000, "trials = " + std::to_string(o.trials) + ": expected 1 .. 10^6");
+  require(o.periods >= 1 && o.periods <= 1000000000, "periods = " + std::to_string(o.periods) + ": expected 1 .. 10^9");
+  require(o.settle >= 1 && o.settle <= 1000000, "settle = " + std::to_string(o.settle) + ": expected 1 .. 10^6 periods");
+  require(std::isfinite(o.burst_level) && o.burst_level > 0 && o.burst_level <= 1,
+          "burst level = " + number_text(o.burst_level) + ": expected 0 < level <= 1 (E_Hh over the heavy fixed point's energy)");
+  if (scene.drive.waveform == WaveformKind::sine) return run_probe<SineDrive>(scene, o, progress);
+  return run_probe<BiparabolicDrive>(scene, o, progress);
+}
+
+}  // namespace shallowbox::edmd

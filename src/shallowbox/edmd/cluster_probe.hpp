@@ -1,0 +1,66 @@
+#pragma once
+// The cluster probe: does a gathered heavy cluster with light grains trapped in it burst by
+// itself, and how soon?  The simulator on a prepared state, nothing else in the box: the
+// scene's heavy grains and `trapped_light` light grains on the sites nearest the box centre
+// (where the bowl gathers a cluster) of a triangular lattice of pitch `spacing`, the light
+// grains' sites drawn at random, every grain at rest horizontally on its own species'
+// vertical fixed point (the state a lone grain of the species reaches in the
+// simulator from the box's mid-height after `settle` periods), no light gas.  Each trial
+// runs until the heavy grains' horizontal energy E_Hh (mean per heavy grain, averaged over a
+// period) first exceeds `burst_level` times the heavy fixed point's vertical energy (the
+// scene's burst threshold with burst_reference = "fixed_point", docs/REGIME.md), or for
+// `periods` periods.  Without light grains the cluster never bursts (it is a stable crystal:
+// docs/VALIDATION.md, stage heavy_only); what the trapped grains do to it depends on the lid,
+// the amplitude and the restitutions, which the lone grain's multipliers do not show.
+//
+// Randomness: trial k draws its trapped sites from seed and k alone (std::mt19937_64), so a
+// trial's result does not depend on how many trials run or in which order.
+//
+// Units: lengths sigma, energies m_L (sigma omega)^2, times T (periods).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "shallowbox/core/scene.hpp"
+
+namespace shallowbox::edmd {
+
+struct ClusterProbeOptions {
+  double spacing = 1.05;          // sigma: lattice pitch, > 1 (touching grains overlap at 1)
+  long trapped_light = 15;        // light grains among the cluster's sites, 0 .. the heavy count
+  int trials = 40;                // independent draws of the trapped sites, >= 1
+  std::int64_t periods = 300;     // T: each trial's window, >= 1
+  double burst_level = 0.01;      // E_Hh over the heavy fixed point's vertical energy, in (0, 1]
+  std::int64_t settle = 300;      // T: the lone grains' run onto their fixed points, >= 1
+  std::uint64_t seed = 1;
+};
+
+struct ClusterProbeTrial {
+  std::int64_t burst_period = -1;  // the first period whose E_Hh exceeds the level (1-based); -1: none
+  double peak_energy = 0;          // largest period-mean E_Hh over the heavy fixed point's energy
+};
+
+struct ClusterProbeResult {
+  std::vector<ClusterProbeTrial> trials;
+  long heavy = 0, light = 0;             // grains in the prepared cluster
+  double fixed_point_energy = 0;         // the heavy lone grain's vertical energy, m_L (sigma omega)^2
+  double cluster_radius = 0;             // sigma: the outermost site's distance from the centre
+  int bursts = 0;                        // trials that burst within the window
+  double burst_share = 0, burst_share_error = 0;  // bursts / trials, binomial error (floored at 1/trials)
+  double median_onset = -1;              // T: median burst period of the trials that burst; -1 if none
+  // Bursts per 10^3 T at risk (each trial at risk until it bursts or its window ends: the
+  // exponential hazard's maximum-likelihood estimate) and its Poisson error (hazard / sqrt(bursts);
+  // with no burst, the 1-burst bound).
+  double hazard = 0, hazard_error = 0;
+  double wall_seconds = 0;
+};
+
+// Throws InputError naming the option or the scene's key when the probe cannot be set up: no
+// heavy species, trapped light grains without a light species, an option out of its range,
+// or a cluster that does not fit the box.  `progress(done, total)` is called after each trial.
+ClusterProbeResult probe_cluster(const Scene& scene, const ClusterProbeOptions& options,
+                                 const std::function<void(int, int)>& progress = {});
+
+}  // namespace shallowbox::edmd
