@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# The cluster probe (docs/simulator.md, "Cluster probe"; `shallowbox probe`) over the scenes
+# whose readiness docs/VALIDATION.md measures in the full simulator: the lid x amplitude grid
+# (L_z 1.74, 1.76, 1.78 x A/sigma 0.055, 0.062, 0.07), the heavy restitution (0.92, 0.96; and
+# 0.96 at L_z 1.74, 0.98 at 1.70, where the full simulator bursts again), the mass ratio (5, 10),
+# the bowl (6 %) and the heavy grains' beta0 (0.6), each with 5, 15 and 25 trapped light grains at
+# spacing 1.05 sigma, and the bundled scene and L_z 1.74 at spacings 1.02 and 1.1.  Every run is
+# the bundled S2_A0.062 scene with --set changes, 200 trials of 300 T, seed 1.  Writes
+# docs/validation/cluster_probe.csv (one row per case; units in the header) and prints it.
+# ~10 min on 2 cores.
+#   tools/cluster_probe.sh [-jN]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+sb=${SB:-build/release/tools/shallowbox}
+jobs=2
+[ "${1:-}" != "" ] && jobs=${1#-j}
+out=docs/validation/cluster_probe.csv
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+scene=models/S2_A0.062.toml
+cases=()  # label|spacing|trapped|--set ...
+for t in 5 15 25; do
+  for h in 1.74 1.76 1.78; do
+    for a in 0.055 0.062 0.07; do cases+=("lid_amplitude|1.05|$t|box.height=$h drive.amplitude=$a"); done
+  done
+  cases+=("heavy_restitution|1.05|$t|species.heavy.restitution=0.92")
+  cases+=("heavy_restitution|1.05|$t|species.heavy.restitution=0.96")
+  cases+=("lid_restitution|1.05|$t|box.height=1.74 species.heavy.restitution=0.96")
+  cases+=("lid_restitution|1.05|$t|box.height=1.70 species.heavy.restitution=0.98")
+  cases+=("mass|1.05|$t|species.heavy.mass=5")
+  cases+=("mass|1.05|$t|species.heavy.mass=10")
+  cases+=("bowl|1.05|$t|box.bowl_drop=0.06")
+  cases+=("beta_heavy|1.05|$t|species.heavy.tangential_restitution=0.6")
+done
+for s in 1.02 1.1; do
+  cases+=("spacing|$s|15|box.height=1.78")
+  cases+=("spacing|$s|15|box.height=1.74")
+done
+i=0
+for c in "${cases[@]}"; do
+  printf '%s\n' "$i|$c"
+  i=$((i + 1))
+done > "$tmp/cases"
+export sb scene tmp
+xargs -P "$jobs" -I{} bash -c '
+  IFS="|" read -r i label spacing trapped sets <<< "{}"
+  args=()
+  for s in $sets; do args+=(--set "$s"); done
+  "$sb" probe "$scene" "${args[@]}" --spacing "$spacing" --trapped "$trapped" --trials 200 --periods 300 --seed 1 --json \
+    > "$tmp/$i.json"
+  /usr/bin/python3 - "$tmp/$i.json" "$label" "$sets" > "$tmp/$i.csv" <<PY
+import json, sys
+r = json.load(open(sys.argv[1]))
+sets = dict(kv.split("=") for kv in sys.argv[3].split())
+get = lambda k, d: sets.get(k, d)
+m = r["median_onset"]
+print(",".join(str(x) for x in [sys.argv[2], get("box.height", "1.78"), get("drive.amplitude", "0.062"),
+      get("species.heavy.restitution", "0.94"), get("species.heavy.mass", "7.8"), get("box.bowl_drop", "0.04"),
+      get("species.heavy.tangential_restitution", "0.45"), r["spacing"], r["trapped_light"], r["trials"], r["bursts"],
+      "%.4f" % r["burst_share"], "%.4f" % r["burst_share_error"], "" if m is None else m,
+      "%.4g" % r["hazard"], "%.4g" % r["hazard_error"], "%.4g" % r["fixed_point_energy"], "%.3g" % r["wall_seconds"]]))
+PY
+' < "$tmp/cases"
+{
+  echo "case,box.height[sigma],drive.amplitude[sigma],species.heavy.restitution,species.heavy.mass[m_L],box.bowl_drop,species.heavy.tangential_restitution,spacing[sigma],trapped_light,trials,bursts,burst_share,burst_share_error,median_onset[T],hazard[per 1e3 T],hazard_error[per 1e3 T],fixed_point_energy[m_L*(sigma*omega)^2],wall_seconds[s]"
+  for ((k = 0; k < i; k++)); do cat "$tmp/$k.csv"; done
+} > "$tmp/all.csv"
+mv "$tmp/all.csv" "$out"
+column -s, -t < "$out"
