@@ -1,41 +1,77 @@
 #!/usr/bin/env bash
 # The cluster probe (docs/simulator.md, "Cluster probe"; `shallowbox probe`) over the scenes
-# whose readiness docs/VALIDATION.md measures in the full simulator: the lid x amplitude grid
-# (L_z 1.74, 1.76, 1.78 x A/sigma 0.055, 0.062, 0.07), the heavy restitution (0.92, 0.96; and
-# 0.96 at L_z 1.74, 0.98 at 1.70, where the full simulator bursts again), the mass ratio (5, 10),
-# the bowl (6 %) and the heavy grains' beta0 (0.6), each with 5, 15 and 25 trapped light grains at
-# spacing 1.05 sigma, and the bundled scene and L_z 1.74 at spacings 1.02 and 1.1.  Every run is
-# the bundled S2_A0.062 scene with --set changes, 200 trials of 300 T, seed 1.  Writes
-# docs/validation/cluster_probe.csv (one row per case; units in the header) and prints it.
-# ~10 min on 2 cores.
-#   tools/cluster_probe.sh [-jN]
+# whose readiness docs/VALIDATION.md measures in the full simulator.  Every run is the bundled
+# S2_A0.062 scene with --set changes, 200 trials of 300 T, seed 1.  Two stages:
+#   scenes   the lid x amplitude grid (L_z 1.74, 1.76, 1.78 x A/sigma 0.055, 0.062, 0.07), the
+#            heavy restitution (0.92, 0.96; and 0.96 at L_z 1.74, 0.98 at 1.70, where the full
+#            simulator bursts again), the mass ratio (5, 10), the bowl (6 %) and the heavy
+#            grains' beta0 (0.6), each with 5, 15 and 25 trapped light grains at spacing
+#            1.05 sigma, and the bundled scene and L_z 1.74 at spacings 1.02 and 1.1
+#            -> docs/validation/cluster_probe.csv (~15 min on 2 cores)
+#   matched  each validation run's scene (docs/VALIDATION.md) with the light grains its
+#            gathered cluster held 400-600 T after a burst in the full simulator (`analyze`:
+#            cluster_after_burst of runs/validation/*, rounded; written out below so that the
+#            stage reruns without the runs) -> docs/validation/cluster_probe_matched.csv (~5 min)
+# Each writes its CSV (one row per case; units in the header) and prints it.
+#   tools/cluster_probe.sh [scenes|matched] [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 sb=${SB:-build/release/tools/shallowbox}
+stage=scenes
 jobs=2
-[ "${1:-}" != "" ] && jobs=${1#-j}
+for arg in "$@"; do
+  case "$arg" in
+    scenes|matched) stage=$arg ;;
+    -j*) jobs=${arg#-j} ;;
+    *) echo "usage: tools/cluster_probe.sh [scenes|matched] [-jN]" >&2; exit 2 ;;
+  esac
+done
 out=docs/validation/cluster_probe.csv
+[ "$stage" = matched ] && out=docs/validation/cluster_probe_matched.csv
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scene=models/S2_A0.062.toml
 cases=()  # label|spacing|trapped|--set ...
-for t in 5 15 25; do
-  for h in 1.74 1.76 1.78; do
-    for a in 0.055 0.062 0.07; do cases+=("lid_amplitude|1.05|$t|box.height=$h drive.amplitude=$a"); done
+if [ "$stage" = scenes ]; then
+  for t in 5 15 25; do
+    for h in 1.74 1.76 1.78; do
+      for a in 0.055 0.062 0.07; do cases+=("lid_amplitude|1.05|$t|box.height=$h drive.amplitude=$a"); done
+    done
+    cases+=("heavy_restitution|1.05|$t|species.heavy.restitution=0.92")
+    cases+=("heavy_restitution|1.05|$t|species.heavy.restitution=0.96")
+    cases+=("lid_restitution|1.05|$t|box.height=1.74 species.heavy.restitution=0.96")
+    cases+=("lid_restitution|1.05|$t|box.height=1.70 species.heavy.restitution=0.98")
+    cases+=("mass|1.05|$t|species.heavy.mass=5")
+    cases+=("mass|1.05|$t|species.heavy.mass=10")
+    cases+=("bowl|1.05|$t|box.bowl_drop=0.06")
+    cases+=("beta_heavy|1.05|$t|species.heavy.tangential_restitution=0.6")
   done
-  cases+=("heavy_restitution|1.05|$t|species.heavy.restitution=0.92")
-  cases+=("heavy_restitution|1.05|$t|species.heavy.restitution=0.96")
-  cases+=("lid_restitution|1.05|$t|box.height=1.74 species.heavy.restitution=0.96")
-  cases+=("lid_restitution|1.05|$t|box.height=1.70 species.heavy.restitution=0.98")
-  cases+=("mass|1.05|$t|species.heavy.mass=5")
-  cases+=("mass|1.05|$t|species.heavy.mass=10")
-  cases+=("bowl|1.05|$t|box.bowl_drop=0.06")
-  cases+=("beta_heavy|1.05|$t|species.heavy.tangential_restitution=0.6")
-done
-for s in 1.02 1.1; do
-  cases+=("spacing|$s|15|box.height=1.78")
-  cases+=("spacing|$s|15|box.height=1.74")
-done
+  for s in 1.02 1.1; do
+    cases+=("spacing|$s|15|box.height=1.78")
+    cases+=("spacing|$s|15|box.height=1.74")
+  done
+else
+  # run|trapped light grains 400-600 T after a burst (full simulator)|the run's changes.
+  # Left out: light200 (the probe has no gas: it is train_062's scene with 18), m_H = 4 and 5
+  # (they burst before the cluster gathers: no count).
+  cases+=("train_062|1.05|18|box.height=1.78")
+  cases+=("held_055|1.05|16|drive.amplitude=0.055")
+  cases+=("held_058|1.05|18|drive.amplitude=0.058")
+  cases+=("held_066|1.05|19|drive.amplitude=0.066")
+  cases+=("held_062_mass6|1.05|20|species.heavy.mass=6")
+  cases+=("held_062_mass10|1.05|9|species.heavy.mass=10")
+  cases+=("held_062_eH092|1.05|12|species.heavy.restitution=0.92")
+  cases+=("held_062_eH096|1.05|20|species.heavy.restitution=0.96")
+  cases+=("held_062_h176_10seeds|1.05|16|box.height=1.76")
+  cases+=("held_062_h174_10seeds|1.05|14|box.height=1.74")
+  cases+=("held_062_h172|1.05|13|box.height=1.72")
+  cases+=("held_062_h170|1.05|15|box.height=1.70")
+  cases+=("held_062_h170_seed2|1.05|17|box.height=1.70")
+  cases+=("held_062_betaH06|1.05|13|species.heavy.tangential_restitution=0.6")
+  cases+=("held_062_bowl006|1.05|14|box.bowl_drop=0.06")
+  cases+=("held_062_betaL01|1.05|21|species.light.tangential_restitution=-0.1")
+  cases+=("held_062_box40|1.05|25|box.length_x=40 box.length_y=40 species.heavy.count=250 species.light.count=427")
+fi
 i=0
 for c in "${cases[@]}"; do
   printf '%s\n' "$i|$c"
