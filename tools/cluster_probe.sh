@@ -12,8 +12,12 @@
 #            gathered cluster held 400-600 T after a burst in the full simulator (`analyze`:
 #            cluster_after_burst of runs/validation/*, rounded; written out below so that the
 #            stage reruns without the runs) -> docs/validation/cluster_probe_matched.csv (~5 min)
+#   pairs    where the heavy restitution acts: at the plates (the species' own restitution) or
+#            in the heavy-heavy or light-heavy collisions ([[pairs.override]] holding those at
+#            the bundled mixing values, or raised alone), 15 trapped grains
+#            -> docs/validation/cluster_probe_pairs.csv (~2 min)
 # Each writes its CSV (one row per case; units in the header) and prints it.
-#   tools/cluster_probe.sh [scenes|matched] [-jN]
+#   tools/cluster_probe.sh [scenes|matched|pairs] [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 sb=${SB:-build/release/tools/shallowbox}
@@ -21,13 +25,14 @@ stage=scenes
 jobs=2
 for arg in "$@"; do
   case "$arg" in
-    scenes|matched) stage=$arg ;;
+    scenes|matched|pairs) stage=$arg ;;
     -j*) jobs=${arg#-j} ;;
-    *) echo "usage: tools/cluster_probe.sh [scenes|matched] [-jN]" >&2; exit 2 ;;
+    *) echo "usage: tools/cluster_probe.sh [scenes|matched|pairs] [-jN]" >&2; exit 2 ;;
   esac
 done
 out=docs/validation/cluster_probe.csv
 [ "$stage" = matched ] && out=docs/validation/cluster_probe_matched.csv
+[ "$stage" = pairs ] && out=docs/validation/cluster_probe_pairs.csv
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scene=models/S2_A0.062.toml
@@ -50,6 +55,25 @@ if [ "$stage" = scenes ]; then
     cases+=("spacing|$s|15|box.height=1.78")
     cases+=("spacing|$s|15|box.height=1.74")
   done
+elif [ "$stage" = pairs ]; then
+  # The bundled scene with its heavy-heavy (alpha 0.94) and light-heavy (0.955, the arithmetic
+  # mixing) collisions pinned by overrides, or one of them raised; a scene=FILE entry names it.
+  pinned() {  # FILE alpha_HH alpha_LH
+    { cat "$scene"
+      printf '\n[[pairs.override]]\nspecies = ["heavy", "heavy"]\nrestitution = %s\n' "$2"
+      printf 'tangential_restitution = 0.45\nstatic_friction = 0.1\ndynamic_friction = 0.05\n'
+      printf '\n[[pairs.override]]\nspecies = ["light", "heavy"]\nrestitution = %s\n' "$3"
+      printf 'tangential_restitution = 0.075\nstatic_friction = 0.1\ndynamic_friction = 0.05\n'
+    } > "$1"
+  }
+  pinned "$tmp/pairs_bundled.toml" 0.94 0.955
+  pinned "$tmp/pairs_hh096.toml" 0.96 0.955
+  pinned "$tmp/pairs_lh0965.toml" 0.94 0.965
+  cases+=("pairs_pinned|1.05|15|scene=$tmp/pairs_bundled.toml")
+  cases+=("plates_092|1.05|15|scene=$tmp/pairs_bundled.toml species.heavy.restitution=0.92")
+  cases+=("plates_096|1.05|15|scene=$tmp/pairs_bundled.toml species.heavy.restitution=0.96")
+  cases+=("heavy_heavy_096|1.05|15|scene=$tmp/pairs_hh096.toml")
+  cases+=("light_heavy_0965|1.05|15|scene=$tmp/pairs_lh0965.toml")
 else
   # run|trapped light grains 400-600 T after a burst (full simulator)|the run's changes.
   # Left out: light200 (the probe has no gas: it is train_062's scene with 18), m_H = 4 and 5
@@ -81,13 +105,15 @@ export sb scene tmp
 xargs -P "$jobs" -I{} bash -c '
   IFS="|" read -r i label spacing trapped sets <<< "{}"
   args=()
-  for s in $sets; do args+=(--set "$s"); done
+  for s in $sets; do
+    case "$s" in scene=*) scene=${s#scene=} ;; *) args+=(--set "$s") ;; esac
+  done
   "$sb" probe "$scene" "${args[@]}" --spacing "$spacing" --trapped "$trapped" --trials 200 --periods 300 --seed 1 --json \
     > "$tmp/$i.json"
   /usr/bin/python3 - "$tmp/$i.json" "$label" "$sets" > "$tmp/$i.csv" <<PY
 import json, sys
 r = json.load(open(sys.argv[1]))
-sets = dict(kv.split("=") for kv in sys.argv[3].split())
+sets = dict(kv.split("=", 1) for kv in sys.argv[3].split())
 get = lambda k, d: sets.get(k, d)
 m = r["median_onset"]
 print(",".join(str(x) for x in [sys.argv[2], get("box.height", "1.78"), get("drive.amplitude", "0.062"),
