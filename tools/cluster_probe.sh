@@ -16,7 +16,9 @@
 #            in the heavy-heavy or light-heavy collisions ([[pairs.override]] holding those at
 #            the bundled mixing values, or raised alone), 15 trapped grains
 #            -> docs/validation/cluster_probe_pairs.csv (~2 min)
-# Each writes its CSV (one row per case; units in the header) and prints it.
+# Each writes its CSV (one row per case; units in the header) and prints it; where a case is a
+# validation run present under runs/validation, its readiness in the full simulator (attempts
+# 400-600 T after a burst, how many grew, the share) fills the last three columns.
 #   tools/cluster_probe.sh [scenes|matched|pairs] [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -116,15 +118,25 @@ r = json.load(open(sys.argv[1]))
 sets = dict(kv.split("=", 1) for kv in sys.argv[3].split())
 get = lambda k, d: sets.get(k, d)
 m = r["median_onset"]
+# The readiness of the full run beside the probe (matched stage): the attempts 400-600 T after
+# a burst and the share that grew (analysis.json of runs/validation/RUN; pooled for an ensemble).
+sim = ["", "", ""]
+try:
+    a = json.load(open("runs/validation/%s/analysis.json" % sys.argv[2]))
+    for b in a["attempts_after_burst"]:
+        if b["time_since_burst"] == [400.0, 600.0] and b["attempts"] > 0:
+            sim = [b["attempts"], b["grown"], "%.4f" % (b["grown"] / b["attempts"])]
+except (OSError, KeyError, ValueError):
+    pass
 print(",".join(str(x) for x in [sys.argv[2], get("box.height", "1.78"), get("drive.amplitude", "0.062"),
       get("species.heavy.restitution", "0.94"), get("species.heavy.mass", "7.8"), get("box.bowl_drop", "0.04"),
       get("species.heavy.tangential_restitution", "0.45"), r["spacing"], r["trapped_light"], r["trials"], r["bursts"],
       "%.4f" % r["burst_share"], "%.4f" % r["burst_share_error"], "" if m is None else m,
-      "%.4g" % r["hazard"], "%.4g" % r["hazard_error"], "%.4g" % r["fixed_point_energy"], "%.3g" % r["wall_seconds"]]))
+      "%.4g" % r["hazard"], "%.4g" % r["hazard_error"], "%.4g" % r["fixed_point_energy"], "%.3g" % r["wall_seconds"], *sim]))
 PY
 ' < "$tmp/cases"
 {
-  echo "case,box.height[sigma],drive.amplitude[sigma],species.heavy.restitution,species.heavy.mass[m_L],box.bowl_drop,species.heavy.tangential_restitution,spacing[sigma],trapped_light,trials,bursts,burst_share,burst_share_error,median_onset[T],hazard[per 1e3 T],hazard_error[per 1e3 T],fixed_point_energy[m_L*(sigma*omega)^2],wall_seconds[s]"
+  echo "case,box.height[sigma],drive.amplitude[sigma],species.heavy.restitution,species.heavy.mass[m_L],box.bowl_drop,species.heavy.tangential_restitution,spacing[sigma],trapped_light,trials,bursts,burst_share,burst_share_error,median_onset[T],hazard[per 1e3 T],hazard_error[per 1e3 T],fixed_point_energy[m_L*(sigma*omega)^2],wall_seconds[s],sim_attempts_400_600,sim_grown_400_600,sim_readiness"
   for ((k = 0; k < i; k++)); do cat "$tmp/$k.csv"; done
 } > "$tmp/all.csv"
 mv "$tmp/all.csv" "$out"
