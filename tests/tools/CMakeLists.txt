@@ -372,6 +372,11 @@ shallowbox_cli_test(probe_bad_spacing_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.
   STDERR "cluster probe: spacing = 0.9: expected 1 < spacing <= 2")
 shallowbox_cli_test(probe_without_a_light_species_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --set species.light.role=none --set species.heavy.role=heavy
   STDERR "trapped light grains = 15, but the scene has no light species")
+shallowbox_cli_test(probe_negative_burst_level_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --burst-level -0.5
+  STDERR "cluster probe: burst level = -0.5: expected 0 < level <= 1")
+shallowbox_cli_test(probe_negative_seed_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --seed -3 STDERR "--seed: -3: expected a number from 0 to 1e\\+15")
+shallowbox_cli_test(calibrate_negative_seed_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml --against ${m} --seed -3
+  --out ${CMAKE_CURRENT_BINARY_DIR}/cal_negative_seed STDERR "--seed: -3: expected a number from 0 to 1e\\+15")
 shallowbox_cli_test(probe_refuses_a_run_file_as_out 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --out observables.csv.h5
   STDERR "--out")
 

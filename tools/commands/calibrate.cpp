@@ -130,7 +130,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--evaluations", a->evaluations, "Objective evaluations (default 150)")->check(CLI::Range(4, 1000000));
   cmd->add_option("--replicates", a->replicates, "Lattice runs per target and evaluation (default 4)")->check(CLI::Range(1, 10000));
   cmd->add_option("--periods", a->periods, "Periods T per lattice run (default: as long as the run)")->check(period_count());
-  cmd->add_option("--seed", a->seed, "First seed of the common random numbers (default 1)");
+  cmd->add_option("--seed", a->seed, "First seed of the common random numbers, 0 .. 10^15 (default 1)")->check(real_range(0, 1e15));
   cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap refits for the uncertainty (default 0: Gauss-Newton only)")
       ->check(CLI::Range(0, 10000));
   const std::vector<std::string> names(statistic_names.begin(), statistic_names.end());

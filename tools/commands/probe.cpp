@@ -27,8 +27,8 @@ void register_probe(CLI::App& app, CommandRunner& run) {
   struct Args {
     SceneArguments scene;
     edmd::ClusterProbeOptions probe;
-    double burst_level = -1;
-    long long seed = -1;
+    double burst_level = 0.01;
+    std::uint64_t seed = 1;
     std::string out;
     bool json = false, force = false, quiet = false;
   };
@@ -38,24 +38,26 @@ void register_probe(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--trapped", a->probe.trapped_light, "Light grains trapped among the heavy ones (default 15; 0 .. the heavy count)");
   cmd->add_option("--trials", a->probe.trials, "Independent draws of the trapped grains' sites (default 40)");
   cmd->add_option("--periods", a->probe.periods, "Each trial's window, T (default 300)")->check(period_count());
-  cmd->add_option("--burst-level", a->burst_level,
+  CLI::Option* level_option = cmd->add_option("--burst-level", a->burst_level,
                   "E_Hh over the heavy fixed point's vertical energy that counts as a burst (default: the scene's "
                   "analysis.burst_threshold when analysis.burst_reference = \"fixed_point\", else 0.01)")
       ->check(finite_real());
   cmd->add_option("--settle", a->probe.settle, "Periods a lone grain runs onto its fixed point (default 300)")->check(period_count());
-  cmd->add_option("--seed", a->seed, "Seed of the trapped grains' sites (default: the scene's simulation.seed)");
+  CLI::Option* seed_option =
+      cmd->add_option("--seed", a->seed, "Seed of the trapped grains' sites, 0 .. 10^15 (default: the scene's simulation.seed)")
+          ->check(real_range(0, 1e15));
   cmd->add_option("--out", a->out, "CSV file, one row per trial");
   add_force_flag(*cmd, a->force);
   cmd->add_flag("--json", a->json, "Print the result as JSON");
   cmd->add_flag("--quiet", a->quiet, "No progress line");
-  cmd->callback([&run, a] {
-    run = [a] {
+  cmd->callback([&run, a, level_option, seed_option] {
+    const bool level_given = level_option->count() > 0, seed_given = seed_option->count() > 0;
+    run = [a, level_given, seed_given] {
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       const Scene scene = a->scene.load();
       edmd::ClusterProbeOptions o = a->probe;
-      if (a->seed >= 0) o.seed = static_cast<std::uint64_t>(a->seed);
-      else o.seed = scene.simulation ? scene.simulation->seed : 1;
-      if (a->burst_level > 0 || a->burst_level == 0) o.burst_level = a->burst_level;
+      o.seed = seed_given ? a->seed : scene.simulation ? scene.simulation->seed : 1;
+      if (level_given) o.burst_level = a->burst_level;
       else if (scene.analysis && scene.analysis->burst_reference == BurstReference::fixed_point) o.burst_level = scene.analysis->burst_threshold;
       Progress progress("probe", 30, 0, a->quiet || a->json, 1.0);
       const edmd::ClusterProbeResult r = edmd::probe_cluster(scene, o, [&](int done, int total) { progress(done, total); });
