@@ -103,6 +103,8 @@ for c in "${cases[@]}"; do
   printf '%s\n' "$i|$c"
   i=$((i + 1))
 done > "$tmp/cases"
+# Each case on one core (the probe runs its trials on every core otherwise): -jN cases at a time.
+export OMP_NUM_THREADS=1
 export sb scene tmp
 xargs -P "$jobs" -I{} bash -c '
   IFS="|" read -r i label spacing trapped sets <<< "{}"

@@ -46,6 +46,8 @@ held_062_mass10|species.heavy.mass=10
 held_062_eH092|species.heavy.restitution=0.92
 held_062_eH096|species.heavy.restitution=0.96
 CASES
+# Each case on one core (the probe runs its trials on every core otherwise): -jN cases at a time.
+export OMP_NUM_THREADS=1
 export sb tmp
 # 1. The probe on every scene (15 trapped light grains; the light-grain count does not enter it).
 xargs -P "$jobs" -I{} bash -c '

@@ -1,6 +1,8 @@
 #include "shallowbox/edmd/cluster_probe.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <stdexcept>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -80,9 +82,8 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
   const BowlShape bowl = scene.box.bowl();
   const double ceiling = scene.box.height - 0.5;
   const double level = o.burst_level * r.fixed_point_energy;
-  std::vector<std::int64_t> onsets;
-  double at_risk = 0.0;  // periods
-  for (int trial = 0; trial < o.trials; ++trial) {
+  // One trial: its own sites, its own engine; nothing shared but what is read.
+  auto run_trial = [&](int trial) {
     std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(trial));
     std::vector<long> order(static_cast<std::size_t>(sites));
     for (long k = 0; k < sites; ++k) order[static_cast<std::size_t>(k)] = k;
@@ -97,9 +98,6 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
       g.position.x() = cx + s.x();
       g.position.y() = cy + s.y();
       g.position.z() += bowl.curvature * s.squaredNorm();  // the bottom is higher off the centre
-      require(g.position.z() < ceiling, "the bowl lifts a grain " + number_text(std::sqrt(s.squaredNorm())) +
-                                            " sigma from the centre into the lid (box.bowl_drop = " +
-                                            number_text(scene.box.bowl_drop) + "); lower the spacing or the counts");
       grains.push_back(g);
     }
     ShallowBox<Drive> box(cluster, std::move(grains));
@@ -114,13 +112,41 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
       t.peak_energy = std::max(t.peak_energy, e / r.fixed_point_energy);
       if (e > level) {
         t.burst_period = p;
-        onsets.push_back(p);
         break;
       }
     }
-    at_risk += static_cast<double>(p);
-    r.trials.push_back(t);
-    if (progress) progress(trial + 1, o.trials);
+    return t;
+  };
+  // The bowl must not lift the outermost grains into the lid (the same for every trial).
+  for (const Vec3& s : lattice)
+    require(heavy_state.position.z() + bowl.curvature * s.squaredNorm() < ceiling &&
+                light_state.position.z() + bowl.curvature * s.squaredNorm() < ceiling,
+            "the bowl lifts a grain " + number_text(std::sqrt(s.squaredNorm())) + " sigma from the centre into the lid (box.bowl_drop = " +
+                number_text(scene.box.bowl_drop) + "); lower the spacing or the counts");
+  // Trials in parallel (OpenMP), each from its own seed: the same results for any thread count.
+  r.trials.assign(static_cast<std::size_t>(o.trials), {});
+  std::vector<std::string> failure(static_cast<std::size_t>(o.trials));
+  std::atomic<int> done{0};
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int trial = 0; trial < o.trials; ++trial) {
+    try {
+      r.trials[static_cast<std::size_t>(trial)] = run_trial(trial);
+    } catch (const std::exception& e) {  // an exception may not leave the parallel region
+      failure[static_cast<std::size_t>(trial)] = e.what();
+    }
+    const int d = ++done;
+    if (progress) {
+#pragma omp critical(shallowbox_probe_progress)
+      progress(d, o.trials);
+    }
+  }
+  for (std::size_t k = 0; k < failure.size(); ++k)
+    if (!failure[k].empty()) throw std::runtime_error("cluster probe, trial " + std::to_string(k) + ": " + failure[k]);
+  std::vector<std::int64_t> onsets;
+  double at_risk = 0.0;  // periods
+  for (const ClusterProbeTrial& t : r.trials) {
+    at_risk += static_cast<double>(t.burst_period >= 0 ? t.burst_period : o.periods);
+    if (t.burst_period >= 0) onsets.push_back(t.burst_period);
   }
   r.bursts = static_cast<int>(onsets.size());
   const double n = o.trials, share = r.bursts / n;

@@ -14,7 +14,8 @@
 // the amplitude and the restitutions, which the lone grain's multipliers do not show.
 //
 // Randomness: trial k draws its trapped sites from seed and k alone (std::mt19937_64), so a
-// trial's result does not depend on how many trials run or in which order.
+// trial's result does not depend on how many trials run, in which order, or on how many
+// threads run them (the trials run in parallel, OpenMP).
 //
 // Units: lengths sigma, energies m_L (sigma omega)^2, times T (periods).
 
@@ -59,7 +60,8 @@ struct ClusterProbeResult {
 
 // Throws InputError naming the option or the scene's key when the probe cannot be set up: no
 // heavy species, trapped light grains without a light species, an option out of its range,
-// or a cluster that does not fit the box.  `progress(done, total)` is called after each trial.
+// or a cluster that does not fit the box; std::runtime_error naming the trial if the engine
+// fails in one.  `progress(done, total)` is called after each trial (serialised).
 ClusterProbeResult probe_cluster(const Scene& scene, const ClusterProbeOptions& options,
                                  const std::function<void(int, int)>& progress = {});
 
