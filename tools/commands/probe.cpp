@@ -59,7 +59,7 @@ void register_probe(CLI::App& app, CommandRunner& run) {
       o.seed = seed_given ? a->seed : scene.simulation ? scene.simulation->seed : 1;
       if (level_given) o.burst_level = a->burst_level;
       else if (scene.analysis && scene.analysis->burst_reference == BurstReference::fixed_point) o.burst_level = scene.analysis->burst_threshold;
-      Progress progress("probe", 30, 0, a->quiet || a->json, 1.0);
+      Progress progress("probe", 30, 0, a->quiet, 1.0);  // on standard error, so --json keeps it (docs/cli.md)
       const edmd::ClusterProbeResult r = edmd::probe_cluster(scene, o, [&](int done, int total) { progress(done, total); });
       if (!a->out.empty()) {
         std::ostringstream csv;
