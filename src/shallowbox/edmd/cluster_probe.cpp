@@ -19,21 +19,11 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw InputError("cluster probe: " + message);
 }
 
-// A lone grain of `species` at the box centre after `settle` periods, at a period start.
-template <class Drive>
-Grain lone_grain_state(const Scene& scene, int species, std::int64_t settle) {
-  Scene one = scene;
-  for (auto& s : one.species) s.count = 0;
-  one.species[static_cast<std::size_t>(species)].count = 1;
-  Grain g;
-  g.species = species;
-  g.position = Vec3(0.5 * scene.box.length_x, 0.5 * scene.box.length_y, 0.5 * scene.box.height);
-  ShallowBox<Drive> box(one, {g});
-  box.run_periods(settle);
-  Grain out = box.grains()[0];
-  out.velocity.x() = out.velocity.y() = 0.0;
-  out.spin = Vec3::Zero();
-  return out;
+// A grain's start: the lone grain's state (at rest horizontally, without spin).
+Grain at_rest_horizontally(Grain g) {
+  g.velocity.x() = g.velocity.y() = 0.0;
+  g.spin = Vec3::Zero();
+  return g;
 }
 
 template <class Drive>
@@ -70,9 +60,12 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
               number_text(scene.box.length_x) + ", " + number_text(scene.box.length_y) + ": at most " + number_text(room) +
               " sigma from the centre); lower the spacing or the counts");
 
-  const Grain heavy_state = lone_grain_state<Drive>(scene, heavy, o.settle);
-  const Grain light_state = r.light > 0 ? lone_grain_state<Drive>(scene, light, o.settle) : heavy_state;
-  r.fixed_point_energy = lone_grain_vertical_energy(scene, heavy, static_cast<int>(std::min<std::int64_t>(o.settle, 1000000)), 100);
+  const int settle = static_cast<int>(o.settle);  // <= 10^6, checked
+  const LoneGrain lone_heavy = lone_grain_on_fixed_point(scene, heavy, settle, 100);
+  const Grain heavy_state = at_rest_horizontally(lone_heavy.state);
+  const Grain light_state = r.light > 0 ? at_rest_horizontally(lone_grain_on_fixed_point(scene, light, settle, 1).state)  // its energy unused
+                                         : heavy_state;
+  r.fixed_point_energy = lone_heavy.vertical_energy;
   require(r.fixed_point_energy > 0, "the heavy lone grain has no vertical energy in this scene (it rests on the bottom)");
 
   Scene cluster = scene;

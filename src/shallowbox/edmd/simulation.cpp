@@ -71,26 +71,32 @@ Simulation::Engine Simulation::make_engine(const Scene& scene, std::vector<Grain
 
 namespace {
 template <class Drive>
-double lone_grain(const Scene& one, int species, int transient, int average) {
+LoneGrain lone_grain(const Scene& one, int species, int transient, int average) {
   Grain g;
   g.species = species;
   g.position = Vec3(0.5 * one.box.length_x, 0.5 * one.box.length_y, 0.5 * one.box.height);
   ShallowBox<Drive> box(one, {g});
   box.run_periods(transient);
-  box.grains();
+  LoneGrain out;
+  out.state = box.grains()[0];
   box.reset_energy_integrals();
   box.run_periods(average);
   box.grains();
-  return box.energy_integrals()[species].vertical / (drive_period * average);
+  out.vertical_energy = box.energy_integrals()[species].vertical / (drive_period * average);
+  return out;
 }
 }  // namespace
 
-double lone_grain_vertical_energy(const Scene& scene, int species, int transient, int average) {
+LoneGrain lone_grain_on_fixed_point(const Scene& scene, int species, int transient, int average) {
   Scene one = scene;
   for (auto& s : one.species) s.count = 0;
   one.species.at(species).count = 1;
   if (scene.drive.waveform == WaveformKind::sine) return lone_grain<SineDrive>(one, species, transient, average);
   return lone_grain<BiparabolicDrive>(one, species, transient, average);
+}
+
+double lone_grain_vertical_energy(const Scene& scene, int species, int transient, int average) {
+  return lone_grain_on_fixed_point(scene, species, transient, average).vertical_energy;
 }
 
 std::string Simulation::engine_variant() const {

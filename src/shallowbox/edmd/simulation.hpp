@@ -95,6 +95,13 @@ class Simulation {
 // dropped from mid-gap at rest: its exact period-averaged vertical energy over `average`
 // periods after `transient` (m_L (sigma omega)^2).  The simulator's rung of the ladder.
 double lone_grain_vertical_energy(const Scene& scene, int species, int transient, int average);
+// The same run, also keeping the grain's state at the period start after `transient` (where a
+// prepared cluster starts its grains: cluster_probe.hpp).
+struct LoneGrain {
+  Grain state;                 // after `transient` periods
+  double vertical_energy = 0;  // over the `average` periods after it
+};
+LoneGrain lone_grain_on_fixed_point(const Scene& scene, int species, int transient, int average);
 
 // Random mixing: grains on a jittered square lattice of pitch >= 1.01 sigma in the
 // horizontal plane, at random heights between the plates, species shuffled, velocities
