@@ -12,6 +12,10 @@
 #            gathered cluster held 400-600 T after a burst in the full simulator (`analyze`:
 #            cluster_after_burst of runs/validation/*, rounded; written out below so that the
 #            stage reruns without the runs) -> docs/validation/cluster_probe_matched.csv (~5 min)
+#   table    every validation run's scene (tools/validation.sh; light200 and h170_seed2 share
+#            train_062's and h170's) at 5, 10, 15, 20, 25 and 30 trapped light grains: the
+#            readiness table the lattice's trigger gate reads (docs/lattice.md, "Readiness gate")
+#            -> docs/validation/cluster_probe_table.csv (~35 min on 2 cores)
 #   pairs    where the heavy restitution acts: at the plates (the species' own restitution) or
 #            in the heavy-heavy or light-heavy collisions ([[pairs.override]] holding those at
 #            the bundled mixing values, or raised alone), 15 trapped grains
@@ -27,14 +31,15 @@ stage=scenes
 jobs=2
 for arg in "$@"; do
   case "$arg" in
-    scenes|matched|pairs) stage=$arg ;;
+    scenes|matched|table|pairs) stage=$arg ;;
     -j*) jobs=${arg#-j} ;;
-    *) echo "usage: tools/cluster_probe.sh [scenes|matched|pairs] [-jN]" >&2; exit 2 ;;
+    *) echo "usage: tools/cluster_probe.sh [scenes|matched|table|pairs] [-jN]" >&2; exit 2 ;;
   esac
 done
 out=docs/validation/cluster_probe.csv
 [ "$stage" = matched ] && out=docs/validation/cluster_probe_matched.csv
 [ "$stage" = pairs ] && out=docs/validation/cluster_probe_pairs.csv
+[ "$stage" = table ] && out=docs/validation/cluster_probe_table.csv
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scene=models/S2_A0.062.toml
@@ -56,6 +61,28 @@ if [ "$stage" = scenes ]; then
   for s in 1.02 1.1; do
     cases+=("spacing|$s|15|box.height=1.78")
     cases+=("spacing|$s|15|box.height=1.74")
+  done
+elif [ "$stage" = table ]; then
+  for t in 5 10 15 20 25 30; do
+    cases+=("train_062|1.05|$t|box.height=1.78")
+    cases+=("train_mass5|1.05|$t|species.heavy.mass=5")
+    cases+=("held_055|1.05|$t|scene=models/S2_A0.055.toml")
+    cases+=("held_058|1.05|$t|drive.amplitude=0.058")
+    cases+=("held_066|1.05|$t|drive.amplitude=0.066")
+    cases+=("held_062_flat|1.05|$t|box.bottom=flat")
+    cases+=("held_062_betaH06|1.05|$t|species.heavy.tangential_restitution=0.6")
+    cases+=("held_062_bowl006|1.05|$t|box.bowl_drop=0.06")
+    cases+=("held_062_h170|1.05|$t|box.height=1.70")
+    cases+=("held_062_box40|1.05|$t|box.length_x=40 box.length_y=40 species.heavy.count=250 species.light.count=427")
+    cases+=("held_062_betaL01|1.05|$t|species.light.tangential_restitution=-0.1")
+    cases+=("held_062_h176_10seeds|1.05|$t|box.height=1.76")
+    cases+=("held_062_h174_10seeds|1.05|$t|box.height=1.74")
+    cases+=("held_062_h172|1.05|$t|box.height=1.72")
+    cases+=("held_062_mass4|1.05|$t|species.heavy.mass=4")
+    cases+=("held_062_mass6|1.05|$t|species.heavy.mass=6")
+    cases+=("held_062_mass10|1.05|$t|species.heavy.mass=10")
+    cases+=("held_062_eH092|1.05|$t|species.heavy.restitution=0.92")
+    cases+=("held_062_eH096|1.05|$t|species.heavy.restitution=0.96")
   done
 elif [ "$stage" = pairs ]; then
   # The bundled scene with its heavy-heavy (alpha 0.94) and light-heavy (0.955, the arithmetic
