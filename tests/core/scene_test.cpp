@@ -229,6 +229,32 @@ TEST(Scene, DerivedLatticeKeysAndTheValidatedDomainAreValidated) {
   EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
 }
 
+TEST(Scene, TheReadinessTableIsReadCheckedAndWrittenBack) {
+  auto message = [](const std::string& lines) { return rejection(minimal + "[lattice]\n" + lines + "\n"); };
+  EXPECT_NE(message("readiness_trapped = [5, 15]\nreadiness_share = [0.2]")
+                .find("lattice.readiness_trapped has 2 entries and lattice.readiness_share 1: expected one share per trapped count"),
+            std::string::npos);
+  EXPECT_NE(message("readiness_trapped = [5, 5]\nreadiness_share = [0.2, 0.3]").find("lattice.readiness_trapped[1] = 5: expected"),
+            std::string::npos);
+  EXPECT_NE(message("readiness_trapped = [5, 15]\nreadiness_share = [0.2, 1.3]").find("lattice.readiness_share[1] = 1.3: expected"),
+            std::string::npos);
+  EXPECT_NE(message("readiness_trapped = [0, 15]\nreadiness_share = [0.2, 0.3]").find("lattice.readiness_trapped[0] = 0"),
+            std::string::npos);
+  EXPECT_NE(message("readiness_share = 0.5").find("lattice.readiness_share = 0.5: expected an array of numbers"), std::string::npos);
+  EXPECT_NE(message("readiness_share = []").find("lattice.readiness_share = [...]: expected an array of numbers"), std::string::npos);
+  EXPECT_NE(message("readiness_trapped = [5, 15]\nreadiness_share = [0.2, 0.3]\nreadiness_hazard = [1e-3]")
+                .find("lattice.readiness_hazard has 1 entries and lattice.readiness_trapped 2: expected one hazard per trapped count"),
+            std::string::npos);
+  const Scene s = parse_scene(minimal + "[lattice]\nreadiness_trapped = [5, 15, 25]\nreadiness_share = [0.165, 0.54, 0.84]\n"
+                                        "readiness_hazard = [5.9e-4, 2.5e-3, 6.1e-3]\nedge_keeps_trapped = true\n", "r.toml");
+  EXPECT_TRUE(s.lattice->edge_keeps_trapped);
+  EXPECT_EQ(s.lattice->readiness_hazard.size(), 3u);
+  EXPECT_EQ(s.lattice->readiness_trapped, (std::vector<double>{5, 15, 25}));
+  EXPECT_EQ(s.lattice->readiness_share, (std::vector<double>{0.165, 0.54, 0.84}));
+  EXPECT_EQ(parse_scene(to_toml(s), "again.toml"), s);
+  EXPECT_EQ(to_toml(parse_scene(minimal + "[lattice]\n", "none.toml")).find("readiness"), std::string::npos);
+}
+
 TEST(Scene, ValidationRecordsAreReadCheckedAndWrittenBack) {
   auto message = [](const std::string& lines) { return rejection(minimal + "[lattice]\n" + lines + "\n"); };
   EXPECT_NE(message("[[lattice.validation]]\nrun = \"r\"\nchanged = { \"box.height\" = 1.7 }")

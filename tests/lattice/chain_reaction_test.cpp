@@ -342,12 +342,94 @@ TEST(ChainReaction, ACompactClusterLetsItsTrappedLightGrainsGoAtTheReleaseRate) 
   burst.run(250);
   ASSERT_TRUE(burst.front_spanned());
   EXPECT_NEAR(static_cast<double>(burst.last().trapped_light), 1000.0, 4.0 * std::sqrt(2000 * 0.25));
+  // With edge_keeps_trapped only the interior lets its grains go: after 2000 periods at release
+  // 0.01 (e^-20 of the interior's stay) what is left sits on the edge, about trap_intake of it.
+  p = compact_no_triggers();
+  p.sites = 2000;
+  p.trap_intake = 0.1;
+  p.trap_release = 0.01;
+  p.edge_keeps_trapped = true;
+  ChainReaction edge(p);
+  edge.run(2000);
+  const double rim = static_cast<double>(edge.edge_sites());
+  EXPECT_NEAR(static_cast<double>(edge.last().trapped_light), 0.1 * rim, 4.0 * std::sqrt(rim * 0.1 * 0.9));
+  p.edge_keeps_trapped = false;
+  ChainReaction all(p);
+  all.run(2000);
+  EXPECT_LE(all.last().trapped_light, 2);
   // Without intake there are none.
   p.trap_intake = 0.0;
   p.trap_release = 0.5;
   ChainReaction none(p);
   none.run(10);
   EXPECT_EQ(none.last().trapped_light, 0);
+}
+
+// The readiness gate (docs/lattice.md, "Readiness gate"): every trigger times G(N_t), the probe's
+// burst share at the trapped count, linear from (0, 0) through the table and held beyond it.
+TEST(ChainReaction, TheReadinessGateScalesTheTriggersByTheShareAtTheTrappedCount) {
+  ChainReactionParameters p = compact_no_triggers();
+  p.sites = 2000;
+  p.propagation = 0.0;      // no fronts: every excitation is a trigger
+  p.relaxation_rate = 1.0;  // an excited grain is back the step after
+  p.edge_trigger = 0.2;
+  p.trap_intake = 1.0;  // every site holds a trapped light grain, before and after its trigger: N_t = 2000
+  auto triggers = [](const ChainReactionParameters& q) {
+    ChainReaction m(q);
+    std::int64_t n = 0;
+    for (int t = 0; t < 400; ++t) m.step(), n += m.last().newly_excited;
+    EXPECT_EQ(m.last().trapped_light, 2000);
+    return static_cast<double>(n);
+  };
+  const double plain = triggers(p);
+  ASSERT_GT(plain, 5000.0);  // ~ 0.2 x the edge sites x 400 / (1 + 0.2): enough for a 5 % check
+  // N_t = 2000 between table points (0, 0) and (10000, 0.5): G = 0.1.
+  p.readiness_trapped = {10000.0};
+  p.readiness_share = {0.5};
+  EXPECT_NEAR(triggers(p) / plain, 0.1, 0.1 * 4.0 / std::sqrt(0.1 * plain));
+  // Between two points, (1000, 0.2) and (3000, 0.6): G = 0.4.
+  p.readiness_trapped = {1000.0, 3000.0};
+  p.readiness_share = {0.2, 0.6};
+  EXPECT_NEAR(triggers(p) / plain, 0.4, 0.4 * 4.0 / std::sqrt(0.4 * plain));
+  // Beyond the table the last share holds; a share of 1 is the plain model, draw for draw.
+  p.readiness_trapped = {5.0, 15.0};
+  p.readiness_share = {0.3, 1.0};
+  EXPECT_EQ(triggers(p), plain);
+  p.readiness_share = {0.3, 0.0};
+  EXPECT_EQ(triggers(p), 0.0);
+  // The gate reads the trapped count, which needs an intake; tables must match and rise.
+  p.trap_intake = 0.0;
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.trap_intake = 1.0;
+  p.readiness_share = {0.3};
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.readiness_trapped = {15.0, 5.0};
+  p.readiness_share = {0.3, 0.4};
+  EXPECT_THROW(ChainReaction{p}, InputError);
+}
+
+// The closed cluster's own bursts: with readiness_hazard a compact cluster is excited at one
+// random heavy site with probability h(N_t) per period, and not at all where it is loose.
+TEST(ChainReaction, TheReadinessHazardExcitesACompactClusterAtTheProbesRate) {
+  ChainReactionParameters p = compact_no_triggers();  // no edge or impurity triggers
+  p.sites = 500;
+  p.propagation = 0.0;
+  p.relaxation_rate = 1.0;
+  p.trap_intake = 1.0;  // N_t = 500
+  p.readiness_trapped = {1000.0};
+  p.readiness_share = {1.0};
+  p.readiness_hazard = {0.2};  // h(500) = 0.1 per period
+  ChainReaction m(p);
+  std::int64_t n = 0;
+  const int periods = 20000;
+  for (int t = 0; t < periods; ++t) m.step(), n += m.last().newly_excited;
+  EXPECT_NEAR(static_cast<double>(n), 0.1 * periods, 4.0 * std::sqrt(0.1 * periods));
+  p.compaction_threshold = 1.0;  // full compaction has its gate at 1/2: loose everywhere
+  ChainReaction loose(p);
+  loose.run(2000);
+  EXPECT_EQ(loose.last().excited_fraction, 0.0);
+  p.readiness_hazard = {0.2, 0.3};  // one per trapped count
+  EXPECT_THROW(ChainReaction{p}, InputError);
 }
 
 TEST(ChainReaction, AFrontSpansAClusterOutOfPhaseAndDiesInASynchronisedOne) {

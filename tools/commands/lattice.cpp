@@ -105,7 +105,9 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
             {"expansion", p.expansion}, {"expansion_source", d.expansion_source},
             {"front_noise", p.front_noise}, {"gas_exposure", p.gas_exposure}, {"kick_response", d.kick_response},
             {"excited_weight", p.excited_weight}, {"trap_intake", p.trap_intake},
-            {"trap_release", p.trap_release}}},
+            {"trap_release", p.trap_release}, {"edge_keeps_trapped", p.edge_keeps_trapped},
+            {"readiness_trapped", p.readiness_trapped}, {"readiness_share", p.readiness_share},
+            {"readiness_hazard", p.readiness_hazard}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
       write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
       if (a->json) {

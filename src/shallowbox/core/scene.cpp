@@ -159,6 +159,12 @@ class KeyWriter : public NotReading {
   void optional_integer(std::string_view key, std::optional<long>& x, long, std::string_view, long, const Note& note = {}) {
     put(key, x ? std::to_string(*x) : std::string(), note, x.has_value());
   }
+  void number_list(std::string_view key, std::vector<double>& x, const detail::Bound&, bool, std::string_view,
+                   const Note& note = {}) {
+    std::string text;
+    for (double v : x) text.append(text.empty() ? "[" : ", ").append(num(v));
+    put(key, text.append("]"), note, !x.empty());
+  }
   void string(std::string_view key, std::string& x, std::string_view, bool required = false) {
     if (required || !x.empty()) w_.key(key, toml_string(x));
   }
@@ -246,6 +252,7 @@ class KeyFinder : public NotReading {
   template <class E>
   void role(std::string_view, E&, detail::Choices, std::string_view, const Note& = {}) {}
   void optional_integer(std::string_view, std::optional<long>&, long, std::string_view, long, const Note& = {}) {}
+  void number_list(std::string_view, std::vector<double>&, const detail::Bound&, bool, std::string_view, const Note& = {}) {}
   void string(std::string_view, std::string&, std::string_view, bool = false) {}
   void label(std::string_view, std::string&) {}
   bool label_pair(std::string_view, std::string&, std::string&) { return true; }

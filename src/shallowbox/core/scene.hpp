@@ -139,6 +139,20 @@ struct LatticeSettings {
   // tier).  A burst's excited site traps a light grain with probability trap_intake, a compact
   // one lets it go with probability trap_release per period.  0: off.
   double dephasing = 0.0, trap_intake = 0.0, trap_release = 0.0;
+  // true: only interior sites release their trapped light grain; the edge's, in exchange with
+  // the gas, stay as the last burst left them (a closed cluster keeps ~ trap_intake x its edge).
+  bool edge_keeps_trapped = false;
+  // The readiness gate (docs/lattice.md, "Readiness gate"): when given, every trigger is
+  // multiplied by G(N_t), the share of the cluster probe's trials (`shallowbox probe`) that burst
+  // with N_t trapped light grains, interpolated linearly in the table (readiness_trapped[k],
+  // readiness_share[k]) from G(0) = 0 and held at the last share beyond the table; N_t is the
+  // lattice's trapped count (trap_intake, trap_release).  Empty: no gate.
+  std::vector<double> readiness_trapped, readiness_share;
+  // The closed cluster's own bursts (docs/lattice.md, "Readiness gate"): when given (one per
+  // readiness_trapped), a compact cluster is also excited at one random heavy site with
+  // probability h(N_t) per period, h the probe's burst hazard at N_t trapped light grains
+  // (interpolated as the share is).  Empty: none.
+  std::vector<double> readiness_hazard;
   // The bowl's inward drift K per period (dr/dt = -K r); unset: gathering_share x the heavy
   // fixed point's single-grain bowl drift (maps tier), 0 on a flat bottom.
   std::optional<double> gathering_rate;

@@ -353,6 +353,27 @@ class KeyReader {
                         long max_value, const Note& = {}) {
     x = r_.optional_integer(key, min_value, meaning, max_value);
   }
+  // An array of numbers, each in `bound`, strictly increasing when `increasing`; empty when
+  // absent (the feature it feeds is then off or derived).
+  void number_list(std::string_view key, std::vector<double>& x, const Bound& bound, bool increasing,
+                   std::string_view meaning, const Note& = {}) {
+    Errors& errors = r_.errors();
+    const std::string path = r_.key_path(key);
+    const std::string expected = "an array of numbers, each " + bound.describe("x") + (increasing ? ", increasing" : "") +
+                                 (meaning.empty() ? "" : " (" + std::string(meaning) + ")");
+    errors.record(path, "array", expected, "unset");
+    const toml::node* node = r_.find(key);
+    if (!node) return;
+    const toml::array* a = node->as_array();
+    x.clear();
+    if (!a || a->empty()) return errors.bad_value(*node, path, expected);
+    for (std::size_t k = 0; k < a->size(); ++k) {  // every entry kept (a bad one is reported, once)
+      const std::optional<double> v = finite_number((*a)[k]);
+      if (!v || !bound.contains(*v) || (increasing && !x.empty() && *v <= x.back()))
+        errors.bad_value((*a)[k], path + "[" + std::to_string(k) + "]", expected);
+      x.push_back(v.value_or(0.0));
+    }
+  }
   void string(std::string_view key, std::string& x, std::string_view meaning, bool required = false) {
     if (auto s = r_.string(key, meaning)) x = *s;
     else if (required && !r_.has(key))

@@ -302,6 +302,26 @@ void lattice_keys(V& v, LatticeSettings& l) {
            "probability that a site a burst excites holds a trapped light grain afterwards");
   v.number("trap_release", l.trap_release, d.trap_release, fraction,
            "probability per period that a compact site lets its trapped light grain go", {"per period"});
+  v.boolean("edge_keeps_trapped", l.edge_keeps_trapped, d.edge_keeps_trapped,
+            {"true: only interior sites release trapped light grains; the edge keeps what a burst left"});
+  v.number_list("readiness_trapped", l.readiness_trapped, Bound{0.0, 1e6, true, false}, true,
+                "trapped light grains of the readiness gate's table (with readiness_share)", {"light grains"});
+  v.number_list("readiness_share", l.readiness_share, fraction, false,
+                "the cluster probe's burst share at each readiness_trapped (shallowbox probe)",
+                {"share of probe trials that burst"});
+  v.number_list("readiness_hazard", l.readiness_hazard, fraction, false,
+                "the cluster probe's burst hazard at each readiness_trapped, per period (shallowbox probe)",
+                {"per period"});
+  v.rule([&l](auto& r) {
+    if (!l.readiness_hazard.empty() && l.readiness_hazard.size() != l.readiness_trapped.size())
+      r.errors().add(r.errors().where(r.table().source()) + ": lattice.readiness_hazard has " +
+                     std::to_string(l.readiness_hazard.size()) + " entries and lattice.readiness_trapped " +
+                     std::to_string(l.readiness_trapped.size()) + ": expected one hazard per trapped count");
+    if (l.readiness_trapped.size() == l.readiness_share.size()) return;
+    r.errors().add(r.errors().where(r.table().source()) + ": lattice.readiness_trapped has " +
+                   std::to_string(l.readiness_trapped.size()) + " entries and lattice.readiness_share " +
+                   std::to_string(l.readiness_share.size()) + ": expected one share per trapped count");
+  });
   v.optional_number("gathering_rate", l.gathering_rate, fraction, "the bowl's inward drift K per period, dr/dt = -K r",
                     {"per period", true,
                      "gathering_rate: derived, gathering_share x the heavy fixed point's bowl drift (maps tier; 0 if flat)"});

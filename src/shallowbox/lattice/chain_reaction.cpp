@@ -48,6 +48,19 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
   require(p.gas_exposure >= 0 && std::isfinite(p.gas_exposure), "gas_exposure", p.gas_exposure, ">= 0");
   require(p.excited_weight >= 0 && std::isfinite(p.excited_weight), "excited_weight", p.excited_weight, ">= 0");
   require(p.excitation_energy > 0, "excitation_energy", p.excitation_energy, "> 0");
+  require(p.readiness_hazard.empty() || p.readiness_hazard.size() == p.readiness_trapped.size(), "readiness_hazard",
+          static_cast<double>(p.readiness_hazard.size()), "one hazard per readiness_trapped entry");
+  for (double h : p.readiness_hazard) require(h >= 0 && h <= 1, "readiness_hazard", h, "[0, 1] per period");
+  require(p.readiness_trapped.size() == p.readiness_share.size(), "readiness_share",
+          static_cast<double>(p.readiness_share.size()), "one share per readiness_trapped entry");
+  for (std::size_t k = 0; k < p.readiness_trapped.size(); ++k) {
+    require(p.readiness_trapped[k] > (k ? p.readiness_trapped[k - 1] : 0.0) && std::isfinite(p.readiness_trapped[k]),
+            "readiness_trapped", p.readiness_trapped[k], "finite, > 0 and increasing");
+    require(p.readiness_share[k] >= 0 && p.readiness_share[k] <= 1, "readiness_share", p.readiness_share[k], "[0, 1]");
+  }
+  if (!p.readiness_trapped.empty() && p.trap_intake <= 0)
+    throw InputError("lattice.readiness_trapped: the readiness gate reads the trapped light grains, which need "
+                     "lattice.trap_intake > 0 (it is " + std::to_string(p.trap_intake) + ")");
   require(p.quiescent_energy >= 0, "quiescent_energy", p.quiescent_energy, ">= 0");
   std::uint64_t s = p.seed;
   for (auto& r : rng_) r = splitmix(s);
@@ -91,6 +104,7 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
   heavy_ = static_cast<long>(std::count(kind_.begin(), kind_.end(), heavy));
   impurity_neighbours_.assign(static_cast<std::size_t>(n), 0);
   trigger_probability_.assign(static_cast<std::size_t>(n), 0.0);
+  edge_.assign(static_cast<std::size_t>(n), 0);
   double cx = 0, cy = 0;
   for (long k = 0; k < n; ++k)
     if (kind_[k] == heavy) cx += x_[k], cy += y_[k];
@@ -105,6 +119,8 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
       if (m < 0) edge = true;
       else if (kind_[m] == impurity) ++impurity_neighbours_[k];
     }
+    edge_[k] = edge ? 1 : 0;
+    heavy_list_.push_back(static_cast<std::int32_t>(k));
     double quiet = edge ? 1.0 - p.edge_trigger : 1.0;
     quiet *= std::pow(1.0 - p.impurity_trigger, impurity_neighbours_[k]);
     trigger_probability_[k] = 1.0 - quiet;
@@ -119,6 +135,16 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
   if (p.trap_intake > 0)
     for (long k = 0; k < n; ++k)
       if (kind_[k] == heavy && uniform() < p.trap_intake) trapped_[k] = 1, ++trapped_count_;
+}
+
+double ChainReaction::readiness(const std::vector<double>& values) const {
+  const std::vector<double>& n = p_.readiness_trapped;
+  if (n.empty()) return 1.0;
+  const double x = static_cast<double>(trapped_count_);
+  if (x >= n.back()) return values.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(n.begin(), n.end(), x) - n.begin());
+  const double x0 = k ? n[k - 1] : 0.0, y0 = k ? values[k - 1] : 0.0;
+  return y0 + (values[k] - y0) * (x - x0) / (n[k] - x0);
 }
 
 long ChainReaction::edge_sites() const {
@@ -160,10 +186,18 @@ void ChainReaction::step() {
   // 1. triggers
   auto gate = [this](int k) { return 1.0 / (1.0 + std::exp(-(compaction_[k] - p_.compaction_threshold) / p_.compaction_width)); };
   const double g = p_.trigger_gating;
+  // The readiness gate: a trigger counts as far as the closed cluster, with its trapped light
+  // grains, would grow it (the cluster probe's share; 1 without a table).
+  const double ready = readiness(p_.readiness_share);
   for (int k : edge_or_impurity_) {
     if (excited_[k]) continue;
-    const double u = uniform();
-    if (u < trigger_probability_[k] && (g == 0.0 || u < trigger_probability_[k] * (1.0 - g + g * gate(k)))) excite(k);
+    const double u = uniform(), q = trigger_probability_[k] * ready;
+    if (u < q && (g == 0.0 || u < q * (1.0 - g + g * gate(k)))) excite(k);
+  }
+  // The closed cluster's own bursts: one random heavy site, if compact, at the probe's hazard.
+  if (!p_.readiness_hazard.empty() && !heavy_list_.empty() && uniform() < readiness(p_.readiness_hazard)) {
+    const int k = heavy_list_[std::min(heavy_list_.size() - 1, static_cast<std::size_t>(uniform() * static_cast<double>(heavy_list_.size())))];
+    if (!excited_[k] && gate(k) > 0.5) excite(k);
   }
   // 2.-3. fronts: a grain passes its excitation on once, in the step after its own
   const double damping = 1.0 - p_.impurity_damping;
@@ -188,7 +222,7 @@ void ChainReaction::step() {
   // A compact site lets its trapped light grain go (the closing cluster expels them).
   if (p_.trap_release > 0 && trapped_count_ > 0)
     for (std::size_t k = 0; k < trapped_.size(); ++k)
-      if (trapped_[k] && !excited_[k] && gate(static_cast<int>(k)) > 0.5 && uniform() < p_.trap_release)
+      if (trapped_[k] && !excited_[k] && !(p_.edge_keeps_trapped && edge_[k]) && gate(static_cast<int>(k)) > 0.5 && uniform() < p_.trap_release)
         trapped_[k] = 0, --trapped_count_;
   // 5. recompression and the bowl's gathering of every site not excited (vectorisable: one
   //    FMA per site, and a multiply and a min where the bowl gathers)

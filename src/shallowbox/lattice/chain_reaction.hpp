@@ -65,6 +65,19 @@ struct ChainReactionParameters {
   // closing cluster expels them).  front_noise 0 (default): fronts do not see the phase.
   double front_noise = 0.0, gas_exposure = 0.0, excited_weight = 0.0;
   double trap_intake = 0.0, trap_release = 0.0;
+  // true: only interior sites let their trapped light grain go; an edge site, in exchange with
+  // the gas, keeps what the last burst left (so a closed cluster keeps ~ trap_intake x its edge
+  // sites).  false: every compact site releases.
+  bool edge_keeps_trapped = false;
+  // The readiness gate (docs/lattice.md, "Readiness gate"): with a table, every trigger's
+  // probability is multiplied by G(N_t), the cluster probe's burst share with N_t trapped light
+  // grains (the trapped count above), linear between (0, 0) and the table's points
+  // (readiness_trapped increasing, readiness_share in [0, 1]) and the last share beyond them.
+  std::vector<double> readiness_trapped, readiness_share;
+  // With readiness_hazard (one per readiness_trapped, per period): a compact cluster is also
+  // excited at one random heavy site with probability h(N_t) per period, interpolated as G is:
+  // the closed cluster's own bursts, which the probe measures.
+  std::vector<double> readiness_hazard;
   std::uint64_t seed = LatticeSettings{}.seed;
 };
 
@@ -98,6 +111,9 @@ class ChainReaction {
 
  private:
   double uniform();
+  // G(N_t) of the readiness gate from `values` (readiness_share or readiness_hazard), linear
+  // from (0, 0) through the table and held beyond it; 1 without a table.
+  double readiness(const std::vector<double>& values) const;
   ChainReactionParameters p_;
   std::vector<Site> kind_;
   std::vector<std::int32_t> neighbour_;  // 6 per site, -1 outside the cluster
@@ -106,6 +122,9 @@ class ChainReaction {
   // Excited at the last step (they pass it on now), all excited, trigger candidates.
   std::vector<std::int32_t> active_, next_active_, excited_list_, edge_or_impurity_;
   std::vector<double> trigger_probability_;
+  std::vector<std::uint8_t> edge_;
+  std::vector<std::int32_t> heavy_list_;
+  bool edge_hold_ = false;
   long heavy_ = 0, periods_ = 0, trapped_count_ = 0;
   std::int64_t site_updates_ = 0;
   double delta0_ = 0;

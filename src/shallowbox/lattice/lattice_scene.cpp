@@ -41,6 +41,10 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   p.trigger_gating = l.trigger_gating;
   p.trap_intake = l.trap_intake;
   p.trap_release = l.trap_release;
+  p.readiness_trapped = l.readiness_trapped;
+  p.readiness_share = l.readiness_share;
+  p.readiness_hazard = l.readiness_hazard;
+  p.edge_keeps_trapped = l.edge_keeps_trapped;
   p.gap = scene.box.has_plates() ? scene.box.gap() : 0.0;
   const int heavy = scene.heavy_species();
   if (l.sites) {

@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""The closing table of docs/VALIDATION.md ("The readiness gate"): for each simulator run, by the
+time since its last burst, the chain-reaction attempts and the share that grew (`analyze`:
+attempts_after_burst), the light grains trapped in the cluster and its area fraction
+(cluster_after_burst), and the cluster probe's burst share at that trapped count, interpolated
+linearly in the probe table (docs/validation/cluster_probe_table.csv, from (0, 0); the last
+share beyond it).
+
+  tools/plots/closing_table.py [--table CSV] [--min-attempts N] RUN[=PROBE_CASE] ...
+
+RUN is a run directory holding analysis.json; PROBE_CASE the table's `case` (default: the run
+directory's name).  Prints a Markdown table; bins with fewer than --min-attempts (default 5)
+attempts or before 400 T are left out.
+"""
+import argparse
+import bisect
+import collections
+import csv
+import json
+import os
+import sys
+
+
+def share_at(points, n):
+    xs = [0.0] + [p[0] for p in points]
+    ys = [0.0] + [p[1] for p in points]
+    if n >= xs[-1]:
+        return ys[-1]
+    k = bisect.bisect(xs, n)
+    return ys[k - 1] + (ys[k] - ys[k - 1]) * (n - xs[k - 1]) / (xs[k] - xs[k - 1])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--table", default="docs/validation/cluster_probe_table.csv")
+    ap.add_argument("--min-attempts", type=int, default=5)
+    a = ap.parse_args()
+    table = collections.defaultdict(list)
+    try:
+        for r in csv.DictReader(open(a.table)):
+            table[r["case"]].append((float(r["trapped_light"]), float(r["burst_share"])))
+    except (OSError, KeyError, ValueError) as e:
+        sys.exit("closing_table.py: %s: %s (expected tools/cluster_probe.sh table's CSV)" % (a.table, e))
+    for v in table.values():
+        v.sort()
+    print("| run | since burst [T] | attempts | growth | trapped | area fraction | probe G(trapped) |")
+    print("|---|---|---|---|---|---|---|")
+    for spec in a.runs:
+        run, _, case = spec.partition("=")
+        case = case or os.path.basename(os.path.normpath(run))
+        if case not in table:
+            sys.exit("closing_table.py: %s: no case %r in %s" % (spec, case, a.table))
+        try:
+            s = json.load(open(os.path.join(run, "analysis.json")))
+            attempts, cluster = s["attempts_after_burst"], s["cluster_after_burst"]
+        except (OSError, KeyError, ValueError) as e:
+            sys.exit("closing_table.py: %s: %s (run `shallowbox analyze %s` first)" % (run, e, run))
+        first = True
+        for b, c in zip(attempts, cluster):
+            lo, hi = b["time_since_burst"]
+            if lo < 400 or b["attempts"] < a.min_attempts or not c["light_inside"]:
+                continue
+            since = "%g–%s" % (lo, "%g" % hi if hi is not None else "")
+            print("| %s | %s | %d | %.3g | %.1f | %.2f | %.2f |" % (
+                os.path.basename(os.path.normpath(run)) if first else "", since, b["attempts"], b["grown"] / b["attempts"],
+                c["light_inside"], c["area_fraction"], share_at(table[case], c["light_inside"])))
+            first = False
+
+
+if __name__ == "__main__":
+    main()
