@@ -7,10 +7,14 @@ linearly in the probe table (docs/validation/cluster_probe_table.csv, from (0, 0
 share beyond it).
 
   tools/plots/closing_table.py [--table CSV] [--min-attempts N] RUN[=PROBE_CASE] ...
+  tools/plots/closing_table.py --state RUN ...
 
 RUN is a run directory holding analysis.json; PROBE_CASE the table's `case` (default: the run
 directory's name).  Prints a Markdown table; bins with fewer than --min-attempts (default 5)
-attempts or before 400 T are left out.
+attempts or before 400 T are left out.  With --state, one row per run instead: the CV of its
+burst intervals, its cluster's area fraction and trapped light grains 0-100 T and 400-600 T
+after a burst, and its bursts' expansion ln(delta_max^2 / delta_before^2) (`analyze`:
+burst_expansion; blank where the run has none, e.g. a pooled ensemble).
 """
 import argparse
 import bisect
@@ -30,12 +34,35 @@ def share_at(points, n):
     return ys[k - 1] + (ys[k] - ys[k - 1]) * (n - xs[k - 1]) / (xs[k] - xs[k - 1])
 
 
+def load(run):
+    try:
+        return json.load(open(os.path.join(run, "analysis.json")))
+    except (OSError, ValueError) as e:
+        sys.exit("closing_table.py: %s: %s (run `shallowbox analyze %s` first)" % (run, e, run))
+
+
+def state_table(runs):
+    print("| run | CV | area fraction 0–100 T | 400–600 T | trapped 400–600 T | burst expansion |")
+    print("|---|---|---|---|---|---|")
+    fmt = lambda x, f: f % x if x else ""
+    for run in runs:
+        s = load(run)
+        bins = {tuple(b["time_since_burst"]): b for b in s.get("cluster_after_burst") or []}
+        early, late = bins.get((0.0, 100.0), {}), bins.get((400.0, 600.0), {})
+        print("| %s | %s | %s | %s | %s | %s |" % (
+            os.path.basename(os.path.normpath(run)), fmt(s.get("cv"), "%.2f"), fmt(early.get("area_fraction"), "%.3f"),
+            fmt(late.get("area_fraction"), "%.3f"), fmt(late.get("light_inside"), "%.1f"), fmt(s.get("burst_expansion"), "%.2f")))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--table", default="docs/validation/cluster_probe_table.csv")
     ap.add_argument("--min-attempts", type=int, default=5)
+    ap.add_argument("--state", action="store_true", help="one row per run: the cluster's state after a burst")
     a = ap.parse_args()
+    if a.state:
+        return state_table(a.runs)
     table = collections.defaultdict(list)
     try:
         for r in csv.DictReader(open(a.table)):
@@ -51,11 +78,11 @@ def main():
         case = case or os.path.basename(os.path.normpath(run))
         if case not in table:
             sys.exit("closing_table.py: %s: no case %r in %s" % (spec, case, a.table))
+        s = load(run)
         try:
-            s = json.load(open(os.path.join(run, "analysis.json")))
             attempts, cluster = s["attempts_after_burst"], s["cluster_after_burst"]
-        except (OSError, KeyError, ValueError) as e:
-            sys.exit("closing_table.py: %s: %s (run `shallowbox analyze %s` first)" % (run, e, run))
+        except KeyError as e:
+            sys.exit("closing_table.py: %s: no %s in analysis.json (analyze it again with this build)" % (run, e))
         first = True
         for b, c in zip(attempts, cluster):
             lo, hi = b["time_since_burst"]
