@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -39,6 +40,23 @@ std::vector<std::string> split_fields(const std::string& text, char sep) {
   for (std::size_t at; (at = text.find(sep, begin)) != std::string::npos; begin = at + 1) parts.push_back(text.substr(begin, at - begin));
   parts.push_back(text.substr(begin));
   return parts;
+}
+
+SeedRange parse_seed_range(const std::string& text, const std::string& example, long max_seeds) {
+  constexpr long max_seed = 1000000000000000L;
+  const std::string expected = "expected FIRST:LAST, integers with 0 <= FIRST <= LAST <= 10^15 and at most " +
+                               std::to_string(max_seeds) + " seeds, e.g. " + example;
+  const auto colon = text.find(':');
+  SeedRange r;
+  auto integer = [&](std::string_view part, long& out) {
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
+    return ec == std::errc() && end == part.data() + part.size() && !part.empty();
+  };
+  const std::string_view whole(text);
+  if (colon == std::string::npos || !integer(whole.substr(0, colon), r.first) || !integer(whole.substr(colon + 1), r.last) ||
+      r.first < 0 || r.last < r.first || r.last > max_seed || r.count() > max_seeds)
+    throw BadInput("--seeds " + text + ": " + expected);
+  return r;
 }
 
 maps::ScanAxis parse_scan_axis(const std::string& text) {

@@ -65,6 +65,15 @@ std::string comma_list(const std::vector<std::string>& items);
 // The fields of `text` between `sep`s ("a,,b," -> a, "", b, ""): a CSV line, a list of names.
 std::vector<std::string> split_fields(const std::string& text, char sep);
 
+// --seeds FIRST:LAST: two integers 0 <= FIRST <= LAST <= 10^15 with at most `max_seeds` seeds
+// between them (an ensemble or sweep that size is already days of simulation), or BadInput
+// naming the option, the value and the range (`example`, e.g. "1:32", in the message).
+struct SeedRange {
+  long first = 0, last = 0;
+  long count() const { return last - first + 1; }
+};
+SeedRange parse_seed_range(const std::string& text, const std::string& example, long max_seeds = 100000);
+
 // A scan axis KEY=FROM:TO:COUNT (1 <= COUNT <= 100000), or BadInput saying so.
 maps::ScanAxis parse_scan_axis(const std::string& text);
 

@@ -495,7 +495,13 @@ shallowbox_cli_test(simulate_an_ensemble_of_another_scene_is_refused 2 NO_STDOUT
 set_tests_properties(cli.simulate_an_ensemble_of_another_scene_is_refused PROPERTIES DEPENDS cli.simulate_an_ensemble_again_extends_it)
 set_tests_properties(cli.simulate_ensemble_merges_the_summaries PROPERTIES DEPENDS cli.simulate_an_ensemble_of_another_scene_is_refused)
 shallowbox_cli_test(simulate_bad_seeds_exit_2 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --seeds 5:4 --out ${sim}/ens_bad
-  STDERR "--seeds 5:4: expected FIRST:LAST with 0 <= FIRST <= LAST")
+  STDERR "--seeds 5:4: expected FIRST:LAST, integers with 0 <= FIRST <= LAST <= 10\\^15 and at most 100000 seeds")
+# A LAST past the integers (it was read as the largest long: an ensemble of ~10^19 runs that
+# hung), or an ensemble larger than 100000 seeds, is refused before anything is written.
+shallowbox_cli_test(simulate_overflowing_seeds_exit_2 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --seeds 1:99999999999999999999
+  --periods 2 --out ${sim}/ens_overflow STDERR "--seeds 1:99999999999999999999: expected FIRST:LAST, integers")
+shallowbox_cli_test(sweep_too_many_seeds_exit_2 2 NO_STDOUT ARGS sweep ${m}/S2_A0.062.toml --param drive.amplitude=0.05:0.06:2
+  --seeds 1:100001 --periods 20 --out ${sim}/sweep_overflow STDERR "--seeds 1:100001: .*at most 100000 seeds, e.g. 1:4")
 
 # sweep: a 2 x 2 grid x 2 seeds of short runs; every run a resumable simulate run; the CSV has a
 # row per run and per cell; a rerun keeps what is done; a directory of another sweep, a bad

@@ -166,10 +166,7 @@ struct SimulateArguments {
 
 int run_ensemble(const SimulateArguments& a) {
   if (a.scene.path.empty() || !a.resume.empty()) throw BadInput("--seeds: give SCENE --out DIR (rerun the same command to resume)");
-  long first = 0, last = 0;
-  char tail = 0;
-  if (std::sscanf(a.seeds.c_str(), "%ld:%ld%c", &first, &last, &tail) != 2 || first < 0 || last < first)
-    throw BadInput("--seeds " + a.seeds + ": expected FIRST:LAST with 0 <= FIRST <= LAST, e.g. 1:32");
+  const auto [first, last] = parse_seed_range(a.seeds, "1:32");
   Scene scene = a.scene.load();
   if (!a.force) check_feasible(scene);
   if (!scene.simulation) scene.simulation = SimulationSettings{};

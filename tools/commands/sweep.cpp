@@ -158,10 +158,7 @@ int run_sweep(const Args& a) {
   std::vector<SweepAxis> axes;
   for (const auto& p : a.params) axes.push_back(parse_sweep_axis(p));
   if (axes.size() == 2 && axes[0].key == axes[1].key) throw BadInput("--param " + axes[1].key + ": the same key on both axes");
-  long first_seed = 0, last_seed = 0;
-  char tail = 0;
-  if (std::sscanf(a.seeds.c_str(), "%ld:%ld%c", &first_seed, &last_seed, &tail) != 2 || first_seed < 0 || last_seed < first_seed)
-    throw BadInput("--seeds " + a.seeds + ": expected FIRST:LAST with 0 <= FIRST <= LAST, e.g. 1:4");
+  const auto [first_seed, last_seed] = parse_seed_range(a.seeds, "1:4");
   const long skip = a.skip >= 0 ? a.skip : runs::default_skip(a.periods);  // as every command reading bursts
   // With --json, standard output is the JSON: the progress lines go to standard error.
   std::FILE* progress_out = a.json ? stderr : stdout;
