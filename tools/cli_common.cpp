@@ -42,18 +42,20 @@ std::vector<std::string> split_fields(const std::string& text, char sep) {
   return parts;
 }
 
+bool parse_integer(std::string_view text, long& out) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
+}
+
 SeedRange parse_seed_range(const std::string& text, const std::string& example, long max_seeds) {
   constexpr long max_seed = 1000000000000000L;
   const std::string expected = "expected FIRST:LAST, integers with 0 <= FIRST <= LAST <= 10^15 and at most " +
                                std::to_string(max_seeds) + " seeds, e.g. " + example;
   const auto colon = text.find(':');
   SeedRange r;
-  auto integer = [&](std::string_view part, long& out) {
-    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
-    return ec == std::errc() && end == part.data() + part.size() && !part.empty();
-  };
   const std::string_view whole(text);
-  if (colon == std::string::npos || !integer(whole.substr(0, colon), r.first) || !integer(whole.substr(colon + 1), r.last) ||
+  if (colon == std::string::npos || !parse_integer(whole.substr(0, colon), r.first) ||
+      !parse_integer(whole.substr(colon + 1), r.last) ||
       r.first < 0 || r.last < r.first || r.last > max_seed || r.count() > max_seeds)
     throw BadInput("--seeds " + text + ": " + expected);
   return r;
@@ -65,20 +67,23 @@ maps::ScanAxis parse_scan_axis(const std::string& text) {
   if (eq != std::string::npos) {
     a.key = text.substr(0, eq);
     double from = 0, to = 0;
-    int n = 0;
+    long n = 0;
     char tail = 0;
     std::string range = text.substr(eq + 1);
     if (range.size() > 4 && range.compare(range.size() - 4, 4, ":log") == 0) {
       a.log = true;
       range.resize(range.size() - 4);
     }
-    if (std::sscanf(range.c_str(), "%lf:%lf:%d%c", &from, &to, &n, &tail) == 3 && n >= 1 && n <= 100000 &&
+    // The count read whole (sscanf's %d wraps 4294967297 to 1, a silent one-cell scan).
+    const auto last = range.rfind(':');
+    if (last != std::string::npos && parse_integer(std::string_view(range).substr(last + 1), n) &&
+        std::sscanf(range.substr(0, last).c_str(), "%lf:%lf%c", &from, &to, &tail) == 2 && n >= 1 && n <= 100000 &&
         std::isfinite(from) && std::isfinite(to)) {
       if (a.log && !(from > 0 && to > 0))
         throw BadInput("--param " + text + ": a :log axis needs FROM > 0 and TO > 0 (its values are spaced evenly in log)");
       a.from = from;
       a.to = to;
-      a.count = n;
+      a.count = static_cast<int>(n);
       return a;
     }
   }

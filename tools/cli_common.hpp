@@ -65,6 +65,9 @@ std::string comma_list(const std::vector<std::string>& items);
 // The fields of `text` between `sep`s ("a,,b," -> a, "", b, ""): a CSV line, a list of names.
 std::vector<std::string> split_fields(const std::string& text, char sep);
 
+// The whole of `text` as a decimal integer (no sign but '-', no blanks, no overflow: false then).
+bool parse_integer(std::string_view text, long& out);
+
 // --seeds FIRST:LAST: two integers 0 <= FIRST <= LAST <= 10^15 with at most `max_seeds` seeds
 // between them (an ensemble or sweep that size is already days of simulation), or BadInput
 // naming the option, the value and the range (`example`, e.g. "1:32", in the message).

@@ -78,6 +78,14 @@ set_tests_properties(cli.scan_writes_the_resolved_scene_beside_its_output PROPER
                      DEPENDS cli.scan_one_thread PASS_REGULAR_EXPRESSION "\\[maps\\]")
 shallowbox_cli_test(scan_bad_axis_exits_2 2 NO_STDOUT ARGS scan ${m}/S2_A0.062.toml --species heavy
   --param drive.amplitude=0.1:0.2 --out ${scan_out}_bad.csv STDERR "expected KEY=FROM:TO:COUNT")
+# A count past int (4294967297 was read by %d as 1: a silent one-cell scan) is refused, for the
+# axes and for --basins' two counts.
+shallowbox_cli_test(scan_overflowing_count_exits_2 2 NO_STDOUT ARGS scan ${m}/S2_A0.062.toml --species heavy
+  --param drive.amplitude=0.05:0.06:4294967297 --out ${scan_out}_overflow.csv
+  STDERR "--param drive.amplitude=0.05:0.06:4294967297: expected KEY=FROM:TO:COUNT")
+shallowbox_cli_test(scan_overflowing_basins_exit_2 2 NO_STDOUT ARGS scan ${m}/S2_A0.062.toml --species heavy
+  --basins 3:0.1:1:4294967297 --out ${scan_out}_overflow_basins.csv
+  STDERR "--basins 3:0.1:1:4294967297: expected NPHASE:VLO:VHI:NVEL with 0 < VLO <= VHI and 1 <= NPHASE, NVEL <= 100000")
 shallowbox_cli_test(fixed_point_from_a_guess 0
   ARGS fixed-point ${m}/S2_A0.062.toml --species heavy --guess -1.4:0.3 --sequence bt
   STDOUT "bt +-1.3965480")

@@ -79,11 +79,17 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       std::ostringstream csv;
       std::vector<std::string> first, second;
       if (!a->basins.empty()) {
-        int np = 0, nv = 0;
+        long phases = 0, velocities = 0;
         double lo = 0, hi = 0;
         char tail = 0;
-        if (std::sscanf(a->basins.c_str(), "%d:%lf:%lf:%d%c", &np, &lo, &hi, &nv, &tail) != 4 || np < 1 || nv < 1 || lo <= 0 || hi < lo)
-          throw BadInput("--basins " + a->basins + ": expected NPHASE:VLO:VHI:NVEL with 0 < VLO <= VHI, e.g. 200:0.01:1:200");
+        const std::vector<std::string> f = split_fields(a->basins, ':');
+        // The counts read whole (sscanf's %d wraps 4294967297 to 1), each 1 .. 100000.
+        if (f.size() != 4 || !parse_integer(f[0], phases) || !parse_integer(f[3], velocities) ||
+            std::sscanf((f[1] + ":" + f[2]).c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || phases < 1 || velocities < 1 ||
+            phases > 100000 || velocities > 100000 || !(lo > 0) || !(hi >= lo) || !std::isfinite(hi))
+          throw BadInput("--basins " + a->basins +
+                         ": expected NPHASE:VLO:VHI:NVEL with 0 < VLO <= VHI and 1 <= NPHASE, NVEL <= 100000, e.g. 200:0.01:1:200");
+        const int np = static_cast<int>(phases), nv = static_cast<int>(velocities);
         const maps::SingleGrainModel model = maps::single_grain_model(scene, sp, gravity);
         const auto [b, e] = ranks.block(static_cast<long>(np) * nv);
         begin = b;
