@@ -197,6 +197,20 @@ def test_the_lattice_and_its_regularity_are_the_commands(tmp_path):
     assert sb.regularity(np.ones(3000), surrogates=0)["mean_period"] is None
 
 
+def test_the_cluster_probe_is_the_commands():
+    s = sb.Scene.load(S2)
+    js = json.loads(cli("probe", S2, "--trapped", "20", "--trials", "6", "--periods", "200", "--json", "--quiet").stdout)
+    mine = sb.probe_cluster(s, trapped=20, trials=6, periods=200)
+    for k in ("bursts", "burst_share", "burst_share_error", "median_onset", "hazard", "hazard_error", "fixed_point_energy",
+              "cluster_radius", "seed", "burst_level", "heavy", "trapped_light"):
+        assert mine[k] == js[k], k
+    onsets = [t["burst_period"] if t["burst_period"] is not None else -1 for t in js["per_trial"]]
+    assert mine["burst_period"].tolist() == onsets
+    assert mine["units"]["hazard"] == js["units"]["hazard"]
+    with pytest.raises(sb.InputError, match="trials = 0: expected 1"):
+        sb.probe_cluster(s, trials=0)
+
+
 def test_bursts_and_intervals_on_any_array():
     x = np.full(1000, 1.0)
     for start in (100, 400, 700):

@@ -56,9 +56,9 @@ void register_probe(CLI::App& app, CommandRunner& run) {
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       const Scene scene = a->scene.load();
       edmd::ClusterProbeOptions o = a->probe;
-      o.seed = seed_given ? a->seed : scene.simulation ? scene.simulation->seed : 1;
-      if (level_given) o.burst_level = a->burst_level;
-      else if (scene.analysis && scene.analysis->burst_reference == BurstReference::fixed_point) o.burst_level = scene.analysis->burst_threshold;
+      const edmd::ClusterProbeOptions implied = edmd::probe_options_for(scene);
+      o.seed = seed_given ? a->seed : implied.seed;
+      o.burst_level = level_given ? a->burst_level : implied.burst_level;
       Progress progress("probe", 30, 0, a->quiet, 1.0);  // on standard error, so --json keeps it (docs/cli.md)
       const edmd::ClusterProbeResult r = edmd::probe_cluster(scene, o, [&](int done, int total) { progress(done, total); });
       if (!a->out.empty()) {

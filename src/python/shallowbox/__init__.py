@@ -28,6 +28,7 @@ from ._shallowbox import (  # noqa: F401  (the compiled core)
     continue_branch,
     fixed_points,
     interval_statistics,
+    probe_cluster,
     regularity,
     scan,
     welch,
@@ -37,7 +38,7 @@ from . import _shallowbox
 __all__ = [
     "InputError", "SceneError", "Scene", "PeriodicOrbit", "Table", "Run", "__version__",
     "fixed_points", "continue_branch", "scan", "run_lattice", "bursts", "interval_statistics",
-    "regularity", "welch", "open_run", "simulate", "resume", "read_csv",
+    "regularity", "welch", "probe_cluster", "open_run", "simulate", "resume", "read_csv",
 ]
 
 

@@ -158,6 +158,13 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
 
 }  // namespace
 
+ClusterProbeOptions probe_options_for(const Scene& scene) {
+  ClusterProbeOptions o;
+  o.seed = scene.simulation ? scene.simulation->seed : 1;
+  if (scene.analysis && scene.analysis->burst_reference == BurstReference::fixed_point) o.burst_level = scene.analysis->burst_threshold;
+  return o;
+}
+
 ClusterProbeResult probe_cluster(const Scene& scene, const ClusterProbeOptions& o, const std::function<void(int, int)>& progress) {
   require(scene.box.has_plates(), "box.kind = \"periodic_3d\" has no plates: the probe needs the shallow box");
   const int heavy = scene.heavy_species(), light = scene.light_species();

@@ -58,6 +58,11 @@ struct ClusterProbeResult {
   double wall_seconds = 0;
 };
 
+// The options a scene implies: its simulation seed (1 without [simulation]) and, when its
+// [analysis] measures bursts against the fixed point, its burst threshold as the level (the
+// runs' own burst level); the rest as ClusterProbeOptions{}.
+ClusterProbeOptions probe_options_for(const Scene& scene);
+
 // Throws InputError naming the option or the scene's key when the probe cannot be set up: no
 // heavy species, trapped light grains without a light species, an option out of its range,
 // or a cluster that does not fit the box; std::runtime_error naming the trial if the engine
