@@ -16,6 +16,10 @@
 #            train_062's and h170's) at 5, 10, 15, 20, 25 and 30 trapped light grains: the
 #            readiness table the lattice's trigger gate reads (docs/lattice.md, "Readiness gate")
 #            -> docs/validation/cluster_probe_table.csv (~35 min on 2 cores)
+#   expansion  every validation scene (as `table`) at 25 trapped grains, each trial that bursts
+#            followed 300 T more: the burst's expansion ln(delta_max^2/delta_0^2) from the one
+#            prepared state, beside the full run's (`analyze`: burst_expansion)
+#            -> docs/validation/cluster_probe_expansion.csv (~6 min on 2 cores)
 #   pairs    where the heavy restitution acts: at the plates (the species' own restitution) or
 #            in the heavy-heavy or light-heavy collisions ([[pairs.override]] holding those at
 #            the bundled mixing values, or raised alone), 15 trapped grains
@@ -31,15 +35,18 @@ stage=scenes
 jobs=2
 for arg in "$@"; do
   case "$arg" in
-    scenes|matched|table|pairs) stage=$arg ;;
+    scenes|matched|table|expansion|pairs) stage=$arg ;;
     -j*) jobs=${arg#-j} ;;
-    *) echo "usage: tools/cluster_probe.sh [scenes|matched|table|pairs] [-jN]" >&2; exit 2 ;;
+    *) echo "usage: tools/cluster_probe.sh [scenes|matched|table|expansion|pairs] [-jN]" >&2; exit 2 ;;
   esac
 done
 out=docs/validation/cluster_probe.csv
 [ "$stage" = matched ] && out=docs/validation/cluster_probe_matched.csv
 [ "$stage" = pairs ] && out=docs/validation/cluster_probe_pairs.csv
 [ "$stage" = table ] && out=docs/validation/cluster_probe_table.csv
+[ "$stage" = expansion ] && out=docs/validation/cluster_probe_expansion.csv
+follow=0  # periods a trial that burst runs on (the expansion stage's measurement)
+[ "$stage" = expansion ] && follow=300
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scene=models/S2_A0.062.toml
@@ -62,8 +69,10 @@ if [ "$stage" = scenes ]; then
     cases+=("spacing|$s|15|box.height=1.78")
     cases+=("spacing|$s|15|box.height=1.74")
   done
-elif [ "$stage" = table ]; then
-  for t in 5 10 15 20 25 30; do
+elif [ "$stage" = table ] || [ "$stage" = expansion ]; then
+  counts="5 10 15 20 25 30"
+  [ "$stage" = expansion ] && counts=25
+  for t in $counts; do
     cases+=("train_062|1.05|$t|box.height=1.78")
     cases+=("train_mass5|1.05|$t|species.heavy.mass=5")
     cases+=("held_055|1.05|$t|scene=models/S2_A0.055.toml")
@@ -132,13 +141,14 @@ for c in "${cases[@]}"; do
 done > "$tmp/cases"
 # Each case on one core (the probe runs its trials on every core otherwise): -jN cases at a time.
 export OMP_NUM_THREADS=1
-export sb scene tmp
+export sb scene tmp follow
 xargs -P "$jobs" -I{} bash -c '
   IFS="|" read -r i label spacing trapped sets <<< "{}"
   args=()
   for s in $sets; do
     case "$s" in scene=*) scene=${s#scene=} ;; *) args+=(--set "$s") ;; esac
   done
+  [ "$follow" -gt 0 ] && args+=(--follow "$follow")
   "$sb" probe "$scene" "${args[@]}" --spacing "$spacing" --trapped "$trapped" --trials 200 --periods 300 --seed 1 --json \
     > "$tmp/$i.json"
   /usr/bin/python3 - "$tmp/$i.json" "$label" "$sets" > "$tmp/$i.csv" <<PY
@@ -150,8 +160,16 @@ m = r["median_onset"]
 # The readiness of the full run beside the probe (matched stage): the attempts 400-600 T after
 # a burst and the share that grew (analysis.json of runs/validation/RUN; pooled for an ensemble).
 sim = ["", "", ""]
+a_exp = None
 try:
     a = json.load(open("runs/validation/%s/analysis.json" % sys.argv[2]))
+    a_exp = a.get("burst_expansion")
+    if a_exp is None:  # an ensemble: the mean over its seeds, each analysed on its own
+        import glob
+        seeds = [json.load(open(f)).get("burst_expansion") for f in
+                 sorted(glob.glob("runs/validation/%s/seed_*/analysis.json" % sys.argv[2]))]
+        seeds = [x for x in seeds if x is not None]
+        a_exp = sum(seeds) / len(seeds) if seeds else None
     for b in a["attempts_after_burst"]:
         if b["time_since_burst"] == [400.0, 600.0] and b["attempts"] > 0:
             sim = [b["attempts"], b["grown"], "%.4f" % (b["grown"] / b["attempts"])]
@@ -161,11 +179,15 @@ print(",".join(str(x) for x in [sys.argv[2], get("box.height", "1.78"), get("dri
       get("species.heavy.restitution", "0.94"), get("species.heavy.mass", "7.8"), get("box.bowl_drop", "0.04"),
       get("species.heavy.tangential_restitution", "0.45"), r["spacing"], r["trapped_light"], r["trials"], r["bursts"],
       "%.4f" % r["burst_share"], "%.4f" % r["burst_share_error"], "" if m is None else m,
-      "%.4g" % r["hazard"], "%.4g" % r["hazard_error"], "%.4g" % r["fixed_point_energy"], "%.3g" % r["wall_seconds"], *sim]))
+      "%.4g" % r["hazard"], "%.4g" % r["hazard_error"], "%.4g" % r["fixed_point_energy"], "%.3g" % r["wall_seconds"], *sim]
+      # The expansion stage: the burst expansion of the probe and of the full run (blank for a pooled ensemble).
+      + ([] if r["follow"] == 0 else [r["follow"]] + ["" if x is None else "%.4f" % x for x in
+                                                     (r["mean_expansion"], r["mean_expansion_error"], a_exp)])))
 PY
 ' < "$tmp/cases"
 {
-  echo "case,box.height[sigma],drive.amplitude[sigma],species.heavy.restitution,species.heavy.mass[m_L],box.bowl_drop,species.heavy.tangential_restitution,spacing[sigma],trapped_light,trials,bursts,burst_share,burst_share_error,median_onset[T],hazard[per 1e3 T],hazard_error[per 1e3 T],fixed_point_energy[m_L*(sigma*omega)^2],wall_seconds[s],sim_attempts_400_600,sim_grown_400_600,sim_readiness"
+  echo "case,box.height[sigma],drive.amplitude[sigma],species.heavy.restitution,species.heavy.mass[m_L],box.bowl_drop,species.heavy.tangential_restitution,spacing[sigma],trapped_light,trials,bursts,burst_share,burst_share_error,median_onset[T],hazard[per 1e3 T],hazard_error[per 1e3 T],fixed_point_energy[m_L*(sigma*omega)^2],wall_seconds[s],sim_attempts_400_600,sim_grown_400_600,sim_readiness$(
+    [ "$follow" -gt 0 ] && printf ',follow[T],expansion,expansion_error,sim_burst_expansion')"
   for ((k = 0; k < i; k++)); do cat "$tmp/$k.csv"; done
 } > "$tmp/all.csv"
 mv "$tmp/all.csv" "$out"

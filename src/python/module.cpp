@@ -479,9 +479,10 @@ PYBIND11_MODULE(_shallowbox, m) {
   m.def(
       "probe_cluster",
       [](const PyScene& s, long trapped, int trials, long periods, double spacing, std::optional<double> burst_level,
-         std::optional<std::uint64_t> seed, long settle) {
+         std::optional<std::uint64_t> seed, long settle, long follow) {
         edmd::ClusterProbeOptions o = edmd::probe_options_for(s.scene);
         o.trapped_light = trapped, o.trials = trials, o.periods = periods, o.spacing = spacing, o.settle = settle;
+        o.follow = follow;
         if (burst_level) o.burst_level = *burst_level;
         if (seed) o.seed = *seed;
         edmd::ClusterProbeResult r;
@@ -490,8 +491,9 @@ PYBIND11_MODULE(_shallowbox, m) {
           r = edmd::probe_cluster(s.scene, o);
         }
         std::vector<long> onset;
-        std::vector<double> peak;
-        for (const auto& t : r.trials) onset.push_back(static_cast<long>(t.burst_period)), peak.push_back(t.peak_energy);
+        std::vector<double> peak, expansion;
+        for (const auto& t : r.trials)
+          onset.push_back(static_cast<long>(t.burst_period)), peak.push_back(t.peak_energy), expansion.push_back(t.expansion);
         py::dict out;
         out["heavy"] = r.heavy, out["trapped_light"] = r.light, out["trials"] = o.trials, out["periods"] = o.periods;
         out["spacing"] = o.spacing, out["burst_level"] = o.burst_level, out["seed"] = o.seed, out["settle"] = o.settle;
@@ -501,24 +503,33 @@ PYBIND11_MODULE(_shallowbox, m) {
         out["hazard"] = r.hazard, out["hazard_error"] = r.hazard_error, out["wall_seconds"] = r.wall_seconds;
         out["burst_period"] = array(onset);
         out["peak_energy"] = array(peak);
+        out["expansion"] = array(expansion);
+        out["follow"] = o.follow;
+        out["mean_expansion"] = std::isfinite(r.mean_expansion) ? py::object(py::float_(r.mean_expansion)) : py::none();
+        out["mean_expansion_error"] =
+            std::isfinite(r.mean_expansion_error) ? py::object(py::float_(r.mean_expansion_error)) : py::none();
         py::dict units;
         units["spacing"] = "sigma", units["cluster_radius"] = "sigma", units["fixed_point_energy"] = "m_L*(sigma*omega)^2";
         units["periods"] = "T", units["median_onset"] = "T", units["hazard"] = "bursts per 10^3 T at risk";
         units["burst_period"] = "T (-1: no burst in the window)", units["peak_energy"] = "period-mean E_Hh over fixed_point_energy";
-        units["wall_seconds"] = "s";
+        units["wall_seconds"] = "s", units["follow"] = "T";
+        units["expansion"] = "ln(delta_max^2 / delta_0^2) (NaN: no burst, or no follow)";
+        units["mean_expansion"] = "ln(delta_max^2 / delta_0^2)";
         out["units"] = units;
         return out;
       },
       py::arg("scene"), py::arg("trapped") = edmd::ClusterProbeOptions{}.trapped_light,
       py::arg("trials") = edmd::ClusterProbeOptions{}.trials, py::arg("periods") = edmd::ClusterProbeOptions{}.periods,
       py::arg("spacing") = edmd::ClusterProbeOptions{}.spacing, py::arg("burst_level") = py::none(),
-      py::arg("seed") = py::none(), py::arg("settle") = edmd::ClusterProbeOptions{}.settle,
+      py::arg("seed") = py::none(), py::arg("settle") = edmd::ClusterProbeOptions{}.settle, py::arg("follow") = 0L,
       "The cluster probe (as `shallowbox probe --json`): the scene's heavy grains closed on a triangular lattice of "
       "pitch `spacing` [sigma] with `trapped` light grains among them, every grain on its fixed point, no gas; "
       "`trials` draws of the trapped sites, each run until E_Hh passes burst_level x the heavy fixed point's energy "
       "or for `periods` [T]. burst_level None: the scene's fixed-point burst threshold (else 0.01); seed None: the "
       "scene's simulation.seed. A dict: burst_share and its error, median_onset [T], hazard [per 10^3 T at risk], "
-      "burst_period and peak_energy per trial (numpy), units. The trials run on every core, the GIL released.");
+      "burst_period and peak_energy per trial (numpy), units; with follow > 0 [T] each trial that burst runs on and "
+      "expansion (per trial) and mean_expansion give ln(delta_max^2/delta_0^2). The trials run on every core, the GIL "
+      "released.");
 
   // ---- analysis on any series -------------------------------------------------------------------
   m.def(

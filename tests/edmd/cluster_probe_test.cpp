@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/maps/periodic_orbit.hpp"
 
@@ -86,6 +88,38 @@ TEST(ClusterProbe, ATrialDependsOnItsSeedAndIndexOnly) {
   EXPECT_NE(one.trials[0].peak_energy, other.trials[0].peak_energy);
 }
 
+// Following a trial on after its burst measures how far the burst spreads the cluster
+// (ln(delta_max^2/delta_0^2), as analyze's burst_expansion) and changes nothing before it;
+// a trial that did not burst has none, nor does a probe without a follow.
+TEST(ClusterProbe, AFollowedBurstMeasuresItsExpansionAndChangesNothingBefore) {
+  ClusterProbeOptions o;
+  o.trapped_light = 25;
+  o.trials = 6;
+  const ClusterProbeResult plain = probe_cluster(s2(), o);
+  o.follow = 150;
+  const ClusterProbeResult followed = probe_cluster(s2(), o);
+  ASSERT_GE(followed.bursts, 2);  // 25 trapped grains: most trials burst within 300 T (0.84)
+  int measured = 0;
+  for (std::size_t k = 0; k < plain.trials.size(); ++k) {
+    EXPECT_EQ(plain.trials[k].burst_period, followed.trials[k].burst_period);
+    EXPECT_EQ(plain.trials[k].peak_energy, followed.trials[k].peak_energy);
+    EXPECT_TRUE(std::isnan(plain.trials[k].expansion));
+    if (followed.trials[k].burst_period < 0) {
+      EXPECT_TRUE(std::isnan(followed.trials[k].expansion));
+      continue;
+    }
+    // A burst turns the fixed points' vertical energy horizontal: the cluster spreads, by a
+    // factor of order 1 in area (analyze measures 0.26-0.71 in the full runs), not by 100.
+    EXPECT_GT(followed.trials[k].expansion, 0.1);
+    EXPECT_LT(followed.trials[k].expansion, std::log(100.0));
+    ++measured;
+  }
+  EXPECT_EQ(measured, followed.bursts);
+  EXPECT_TRUE(std::isnan(plain.mean_expansion));
+  EXPECT_GT(followed.mean_expansion, 0.1);
+  EXPECT_GT(followed.mean_expansion_error, 0.0);
+}
+
 TEST(ClusterProbe, OptionsAndScenesItCannotUseAreNamed) {
   ClusterProbeOptions o;
   o.spacing = 1.0;
@@ -96,6 +130,9 @@ TEST(ClusterProbe, OptionsAndScenesItCannotUseAreNamed) {
   o = {};
   o.burst_level = 0;
   EXPECT_NE(message_of(s2(), o).find("burst level = 0: expected 0 < level <= 1"), std::string::npos);
+  o = {};
+  o.follow = -1;
+  EXPECT_NE(message_of(s2(), o).find("follow = -1: expected 0 .. 10^6 periods"), std::string::npos);
   o = {};
   o.trials = 0;
   EXPECT_NE(message_of(s2(), o).find("trials = 0"), std::string::npos);

@@ -93,6 +93,18 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
       g.position.z() += bowl.curvature * s.squaredNorm();  // the bottom is higher off the centre
       grains.push_back(g);
     }
+    // The heavy grains' squared quadratic radius about their centre (the runs' delta^2).
+    auto spread = [heavy](const std::vector<Grain>& gs) {
+      double mx = 0, my = 0, n = 0;
+      for (const Grain& g : gs)
+        if (g.species == heavy) mx += g.position.x(), my += g.position.y(), n += 1;
+      mx /= n, my /= n;
+      double r2 = 0;
+      for (const Grain& g : gs)
+        if (g.species == heavy) r2 += (g.position.x() - mx) * (g.position.x() - mx) + (g.position.y() - my) * (g.position.y() - my);
+      return r2 / n;
+    };
+    const double spread0 = spread(grains);
     ShallowBox<Drive> box(cluster, std::move(grains));
     ClusterProbeTrial t;
     std::int64_t p = 0;
@@ -107,6 +119,14 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
         t.burst_period = p;
         break;
       }
+    }
+    if (t.burst_period >= 0 && o.follow > 0) {  // how far the burst spreads the cluster
+      double widest = spread(box.grains());
+      for (std::int64_t f = 0; f < o.follow; ++f) {
+        box.run_periods(1);
+        widest = std::max(widest, spread(box.grains()));
+      }
+      t.expansion = std::log(widest / spread0);
     }
     return t;
   };
@@ -150,6 +170,16 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
     const std::size_t m = onsets.size();
     r.median_onset = m % 2 ? static_cast<double>(onsets[m / 2]) : 0.5 * static_cast<double>(onsets[m / 2 - 1] + onsets[m / 2]);
   }
+  std::vector<double> expansions;
+  for (const ClusterProbeTrial& t : r.trials)
+    if (std::isfinite(t.expansion)) expansions.push_back(t.expansion);
+  if (!expansions.empty()) {
+    const double m = static_cast<double>(expansions.size());
+    double sum = 0, sum2 = 0;
+    for (double x : expansions) sum += x, sum2 += x * x;
+    r.mean_expansion = sum / m;
+    if (expansions.size() >= 2) r.mean_expansion_error = std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1)) / m);
+  }
   r.hazard = 1e3 * r.bursts / at_risk;
   r.hazard_error = 1e3 * std::sqrt(std::max(r.bursts, 1)) / at_risk;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -182,6 +212,7 @@ ClusterProbeResult probe_cluster(const Scene& scene, const ClusterProbeOptions& 
   require(o.trials >= 1 && o.trials <= 1000000, "trials = " + std::to_string(o.trials) + ": expected 1 .. 10^6");
   require(o.periods >= 1 && o.periods <= 1000000000, "periods = " + std::to_string(o.periods) + ": expected 1 .. 10^9");
   require(o.settle >= 1 && o.settle <= 1000000, "settle = " + std::to_string(o.settle) + ": expected 1 .. 10^6 periods");
+  require(o.follow >= 0 && o.follow <= 1000000, "follow = " + std::to_string(o.follow) + ": expected 0 .. 10^6 periods");
   require(std::isfinite(o.burst_level) && o.burst_level > 0 && o.burst_level <= 1,
           "burst level = " + number_text(o.burst_level) + ": expected 0 < level <= 1 (E_Hh over the heavy fixed point's energy)");
   if (scene.drive.waveform == WaveformKind::sine) return run_probe<SineDrive>(scene, o, progress);

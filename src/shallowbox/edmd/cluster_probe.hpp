@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,12 +36,19 @@ struct ClusterProbeOptions {
   std::int64_t periods = 300;     // T: each trial's window, >= 1
   double burst_level = 0.01;      // E_Hh over the heavy fixed point's vertical energy, in (0, 1]
   std::int64_t settle = 300;      // T: the lone grains' run onto their fixed points, >= 1
+  // T: how long a trial that burst is followed on, to measure how far the burst expands the
+  // cluster (0: it stops at the burst)
+  std::int64_t follow = 0;
   std::uint64_t seed = 1;
 };
 
 struct ClusterProbeTrial {
   std::int64_t burst_period = -1;  // the first period whose E_Hh exceeds the level (1-based); -1: none
   double peak_energy = 0;          // largest period-mean E_Hh over the heavy fixed point's energy
+  // ln(delta_max^2 / delta_0^2): the heavy grains' quadratic radius about their centre at its
+  // largest over the `follow` periods after the burst, against the prepared cluster's (as
+  // `analyze`'s burst_expansion); NaN without a burst or a follow.
+  double expansion = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ClusterProbeResult {
@@ -55,6 +63,9 @@ struct ClusterProbeResult {
   // exponential hazard's maximum-likelihood estimate) and its Poisson error (hazard / sqrt(bursts);
   // with no burst, the 1-burst bound).
   double hazard = 0, hazard_error = 0;
+  // The mean of the trials' expansions and its standard error (NaN when none was measured; the
+  // error NaN below two).
+  double mean_expansion = std::numeric_limits<double>::quiet_NaN(), mean_expansion_error = std::numeric_limits<double>::quiet_NaN();
   double wall_seconds = 0;
 };
 

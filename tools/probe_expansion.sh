@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# What-if (docs/VALIDATION.md, "The burst's expansion from the prepared cluster"): the bundled
+# lattice fit with its burst expansion taken from the cluster probe instead of its mass-ratio
+# form.  The probe (`tools/cluster_probe.sh expansion`, docs/validation/cluster_probe_expansion.csv:
+# 25 trapped light grains, 200 trials, each burst followed 300 T) gives each scene's expansion
+# x = ln(delta_max^2/delta_0^2) from one prepared state; the lattice's log expansion
+# ln(1/(1 - e)) is set to L_b x / x_b, L_b = 0.552 the bundled fit's at the bundled mass
+# (-ln(1 - 0.213) + 2.75 m_L/(m_L + m_H)) and x_b the probe's bundled value, so that the bundled
+# scene is the fit's (light_kick_expansion = 0: the mass ratio enters through the probe).
+# Nothing is refitted.  For each scene of docs/VALIDATION.md (but the flat bottom):
+# `shallowbox lattice` for 8 x 10^5 T (runs/probe_expansion/NAME), `analyze --skip 2000`,
+# against runs/validation/NAME/analysis.json.  Writes docs/validation/probe_expansion.csv and
+# probe_expansion.txt (the RMS errors and slopes), ~3 min on 2 cores.
+#   tools/probe_expansion.sh [-jN]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+sb=${SB:-build/release/tools/shallowbox}
+jobs=2
+[ -n "${1:-}" ] && jobs=${1#-j}
+table=docs/validation/cluster_probe_expansion.csv
+[ -f "$table" ] || { echo "tools/probe_expansion.sh: $table missing: run tools/cluster_probe.sh expansion first" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+rm -rf runs/probe_expansion
+mkdir -p runs/probe_expansion
+# run|the probe case (light200 and h170_seed2 share their scene's)|the run's changes
+cat > "$tmp/scenes" <<'CASES'
+train_062|train_062|box.height=1.78
+train_mass5|train_mass5|species.heavy.mass=5
+held_055|held_055|drive.amplitude=0.055
+held_058|held_058|drive.amplitude=0.058
+held_066|held_066|drive.amplitude=0.066
+held_062_betaH06|held_062_betaH06|species.heavy.tangential_restitution=0.6
+held_062_bowl006|held_062_bowl006|box.bowl_drop=0.06
+held_062_light200|train_062|species.light.count=200
+held_062_h170|held_062_h170|box.height=1.70
+held_062_h170_seed2|held_062_h170|box.height=1.70
+held_062_box40|held_062_box40|box.length_x=40 box.length_y=40 species.heavy.count=250 species.light.count=427
+held_062_betaL01|held_062_betaL01|species.light.tangential_restitution=-0.1
+held_062_h176_10seeds|held_062_h176_10seeds|box.height=1.76
+held_062_h174_10seeds|held_062_h174_10seeds|box.height=1.74
+held_062_h172|held_062_h172|box.height=1.72
+held_062_mass4|held_062_mass4|species.heavy.mass=4
+held_062_mass6|held_062_mass6|species.heavy.mass=6
+held_062_mass10|held_062_mass10|species.heavy.mass=10
+held_062_eH092|held_062_eH092|species.heavy.restitution=0.92
+held_062_eH096|held_062_eH096|species.heavy.restitution=0.96
+CASES
+# Each scene's lattice expansion e, 1 - exp(-L_b x / x_b).
+/usr/bin/python3 - "$table" "$tmp" <<'PY'
+import csv, math, sys
+x = {r["case"]: float(r["expansion"]) for r in csv.DictReader(open(sys.argv[1])) if r["expansion"]}
+L_b = -math.log(1 - 0.213) + 2.75 / (1 + 7.8)
+for line in open(sys.argv[2] + "/scenes"):
+    name, case, _ = line.rstrip("\n").split("|")
+    open("%s/%s.e" % (sys.argv[2], name), "w").write("%.6f %.4f\n" % (1 - math.exp(-L_b * x[case] / x["train_062"]), x[case]))
+PY
+export sb tmp
+xargs -P "$jobs" -I{} bash -c '
+  IFS="|" read -r name probe sets <<< "{}"
+  read -r e x < "$tmp/$name.e"
+  args=(); for s in $sets; do args+=(--set "$s"); done
+  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --set lattice.light_kick_expansion=0 --set lattice.expansion="$e" \
+    --periods 800000 --out "runs/probe_expansion/$name" > /dev/null
+  "$sb" analyze "runs/probe_expansion/$name" --skip 2000 --no-plots --json > "$tmp/$name.json"
+' < "$tmp/scenes"
+/usr/bin/python3 - "$tmp" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
+import json, math, os, sys
+tmp = sys.argv[1]
+print("run,probe_expansion,lattice_expansion,lattice_bursts,lattice_mean_period[T],lattice_cv,sim_mean_period[T],sim_cv,"
+      "period_error,cv_error")
+fmt = lambda x: "" if x is None else "%.4g" % x
+rms = lambda v: math.sqrt(sum(a * a for a in v) / len(v)) if v else float("nan")
+def slope(x, y):
+    mx, my = sum(x) / len(x), sum(y) / len(y)
+    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+held, regular = [], []
+for line in open(os.path.join(tmp, "scenes")):
+    name = line.split("|")[0]
+    e, x = open(os.path.join(tmp, name + ".e")).read().split()
+    l = json.load(open(os.path.join(tmp, name + ".json")))
+    s = json.load(open(os.path.join("runs/validation", name, "analysis.json")))
+    lp, lc, sp, sc = l.get("mean_period"), l.get("cv"), s.get("mean_period"), s.get("cv")
+    e1 = e2 = None
+    if lp is not None and sp is not None:
+        e1, e2 = (lp - sp) / sp, (lc - sc) / sc
+        if name.startswith("held"):
+            held.append((e1, e2, sp, lp))
+            if sc < 1: regular.append((e1, e2, sp, lp))
+    print(",".join([name, x, e, str(l.get("bursts", 0)), fmt(lp), fmt(lc), fmt(sp), fmt(sc),
+                    "" if e1 is None else "%.3f" % e1, "" if e2 is None else "%.3f" % e2]))
+for label, v in (("held-out that burst", held), ("regular (sim CV < 1)", regular)):
+    print("%s %d: period %.3f, CV %.3f, slope %.2f" % (label, len(v), rms([a[0] for a in v]), rms([a[1] for a in v]),
+                                                       slope([a[2] for a in v], [a[3] for a in v])), file=sys.stderr)
+PY
+mv "$tmp/all.csv" docs/validation/probe_expansion.csv
+mv "$tmp/summary.txt" docs/validation/probe_expansion.txt
+column -s, -t < docs/validation/probe_expansion.csv
+cat docs/validation/probe_expansion.txt
