@@ -23,29 +23,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 rm -rf runs/probe_expansion
 mkdir -p runs/probe_expansion
-# run|the probe case (light200 and h170_seed2 share their scene's)|the run's changes
-cat > "$tmp/scenes" <<'CASES'
-train_062|train_062|box.height=1.78
-train_mass5|train_mass5|species.heavy.mass=5
-held_055|held_055|drive.amplitude=0.055
-held_058|held_058|drive.amplitude=0.058
-held_066|held_066|drive.amplitude=0.066
-held_062_betaH06|held_062_betaH06|species.heavy.tangential_restitution=0.6
-held_062_bowl006|held_062_bowl006|box.bowl_drop=0.06
-held_062_light200|train_062|species.light.count=200
-held_062_h170|held_062_h170|box.height=1.70
-held_062_h170_seed2|held_062_h170|box.height=1.70
-held_062_box40|held_062_box40|box.length_x=40 box.length_y=40 species.heavy.count=250 species.light.count=427
-held_062_betaL01|held_062_betaL01|species.light.tangential_restitution=-0.1
-held_062_h176_10seeds|held_062_h176_10seeds|box.height=1.76
-held_062_h174_10seeds|held_062_h174_10seeds|box.height=1.74
-held_062_h172|held_062_h172|box.height=1.72
-held_062_mass4|held_062_mass4|species.heavy.mass=4
-held_062_mass6|held_062_mass6|species.heavy.mass=6
-held_062_mass10|held_062_mass10|species.heavy.mass=10
-held_062_eH092|held_062_eH092|species.heavy.restitution=0.92
-held_062_eH096|held_062_eH096|species.heavy.restitution=0.96
-CASES
+# The scenes: tools/validation_scenes.txt (run|probe case|changes).
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
 # Each scene's lattice expansion e, 1 - exp(-L_b x / x_b).
 /usr/bin/python3 - "$table" "$tmp" <<'PY'
 import csv, math, sys
