@@ -8,13 +8,17 @@ share beyond it).
 
   tools/plots/closing_table.py [--table CSV] [--min-attempts N] RUN[=PROBE_CASE] ...
   tools/plots/closing_table.py --state RUN ...
+  tools/plots/closing_table.py --plot OUT.png RUN ...
 
 RUN is a run directory holding analysis.json; PROBE_CASE the table's `case` (default: the run
 directory's name).  Prints a Markdown table; bins with fewer than --min-attempts (default 5)
 attempts or before 400 T are left out.  With --state, one row per run instead: the CV of its
 burst intervals, its cluster's area fraction and trapped light grains 0-100 T and 400-600 T
 after a burst, and its bursts' expansion ln(delta_max^2 / delta_before^2) (`analyze`:
-burst_expansion; blank where the run has none, e.g. a pooled ensemble).
+burst_expansion; blank where the run has none, e.g. a pooled ensemble).  With --plot, a figure
+instead: each run's attempts' growth against its cluster's area fraction, one point per bin of
+the time since a burst (400 T on, bins with at least --min-attempts attempts; binomial error
+bars), the frozen runs (CV > 1) in red.  Only reads and draws.
 """
 import argparse
 import bisect
@@ -54,15 +58,49 @@ def state_table(runs):
             fmt(late.get("area_fraction"), "%.3f"), fmt(late.get("light_inside"), "%.1f"), fmt(s.get("burst_expansion"), "%.2f")))
 
 
+def growth_plot(runs, out, min_attempts):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    colours = plt.get_cmap("tab20").colors
+    for k, run in enumerate(runs):
+        s = load(run)
+        frozen = (s.get("cv") or 0) > 1
+        xs, ys, es = [], [], []
+        for b, c in zip(s.get("attempts_after_burst") or [], s.get("cluster_after_burst") or []):
+            if b["time_since_burst"][0] < 400 or b["attempts"] < min_attempts or not c["area_fraction"]:
+                continue
+            g = b["grown"] / b["attempts"]
+            xs.append(c["area_fraction"]), ys.append(max(g, 1e-3))
+            es.append((max(g * (1 - g), 1 / b["attempts"]) / b["attempts"]) ** 0.5)
+        if not xs:
+            continue
+        name = os.path.basename(os.path.normpath(run)).replace("held_062_", "").replace("_10seeds", "")
+        ax.errorbar(xs, ys, yerr=[[min(e, y - 1e-3) for e, y in zip(es, ys)], es], marker="s" if frozen else "o", ms=4,
+                    lw=1, capsize=2, color=colours[(2 * k) % 20 if k < 10 else (2 * k + 1) % 20], label=name + (" (frozen)" if frozen else ""))
+    ax.set_yscale("log")
+    ax.set_xlabel("cluster area fraction, by time since the last burst (400 T on)")
+    ax.set_ylabel("share of chain-reaction attempts that grew")
+    ax.set_title("Attempts stop growing as the cluster closes")
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    print("written:", out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--table", default="docs/validation/cluster_probe_table.csv")
     ap.add_argument("--min-attempts", type=int, default=5)
     ap.add_argument("--state", action="store_true", help="one row per run: the cluster's state after a burst")
+    ap.add_argument("--plot", metavar="OUT.png", help="a figure of growth against area fraction instead of a table")
     a = ap.parse_args()
     if a.state:
         return state_table(a.runs)
+    if a.plot:
+        return growth_plot(a.runs, a.plot, a.min_attempts)
     table = collections.defaultdict(list)
     try:
         for r in csv.DictReader(open(a.table)):
