@@ -24,28 +24,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 rm -rf runs/probe_trigger
 mkdir -p runs/probe_trigger
-cat > "$tmp/cases" <<'CASES'
-train_062|box.height=1.78
-train_mass5|species.heavy.mass=5
-held_055|drive.amplitude=0.055
-held_058|drive.amplitude=0.058
-held_066|drive.amplitude=0.066
-held_062_betaH06|species.heavy.tangential_restitution=0.6
-held_062_bowl006|box.bowl_drop=0.06
-held_062_light200|species.light.count=200
-held_062_h170|box.height=1.70
-held_062_h170_seed2|box.height=1.70
-held_062_box40|box.length_x=40 box.length_y=40 species.heavy.count=250 species.light.count=427
-held_062_betaL01|species.light.tangential_restitution=-0.1
-held_062_h176_10seeds|box.height=1.76
-held_062_h174_10seeds|box.height=1.74
-held_062_h172|box.height=1.72
-held_062_mass4|species.heavy.mass=4
-held_062_mass6|species.heavy.mass=6
-held_062_mass10|species.heavy.mass=10
-held_062_eH092|species.heavy.restitution=0.92
-held_062_eH096|species.heavy.restitution=0.96
-CASES
+# The scenes of tools/validation_scenes.txt but the flat bottom, as run|changes.
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt | cut -d'|' -f1,3 > "$tmp/cases"
 # Each case on one core (the probe runs its trials on every core otherwise): -jN cases at a time.
 export OMP_NUM_THREADS=1
 export sb tmp

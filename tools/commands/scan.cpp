@@ -1,4 +1,5 @@
 // shallowbox scan SCENE --species NAME --param KEY=a:b:n [--param KEY=a:b:n] --out FILE
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <omp.h>
@@ -6,6 +7,7 @@
 
 #include <iostream>
 #include <nlohmann/json.hpp>
+
 #include "../cli_common.hpp"
 #include "../mpi_ranks.hpp"
 #include "../progress.hpp"
@@ -81,11 +83,14 @@ void register_scan(CLI::App& app, CommandRunner& run) {
       if (!a->basins.empty()) {
         long phases = 0, velocities = 0;
         double lo = 0, hi = 0;
-        char tail = 0;
         const std::vector<std::string> f = split_fields(a->basins, ':');
-        // The counts read whole (sscanf's %d wraps 4294967297 to 1), each 1 .. 100000.
-        if (f.size() != 4 || !parse_integer(f[0], phases) || !parse_integer(f[3], velocities) ||
-            std::sscanf((f[1] + ":" + f[2]).c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || phases < 1 || velocities < 1 ||
+        // Every field read whole (sscanf's %d wraps 4294967297 to 1), the counts 1 .. 100000.
+        auto real = [](const std::string& t, double& x) {
+          const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
+          return !t.empty() && ec == std::errc() && end == t.data() + t.size();
+        };
+        if (f.size() != 4 || !parse_integer(f[0], phases) || !parse_integer(f[3], velocities) || !real(f[1], lo) ||
+            !real(f[2], hi) || phases < 1 || velocities < 1 ||
             phases > 100000 || velocities > 100000 || !(lo > 0) || !(hi >= lo) || !std::isfinite(hi))
           throw BadInput("--basins " + a->basins +
                          ": expected NPHASE:VLO:VHI:NVEL with 0 < VLO <= VHI and 1 <= NPHASE, NVEL <= 100000, e.g. 200:0.01:1:200");

@@ -148,16 +148,7 @@ double ChainReaction::readiness(const std::vector<double>& values) const {
 }
 
 long ChainReaction::edge_sites() const {
-  long e = 0;
-  for (std::size_t k = 0; k < kind_.size(); ++k) {
-    if (kind_[k] != heavy) continue;
-    for (int d = 0; d < 6; ++d)
-      if (neighbour_[6 * k + d] < 0) {
-        ++e;
-        break;
-      }
-  }
-  return e;
+  return static_cast<long>(std::count(edge_.begin(), edge_.end(), std::uint8_t{1}));  // heavy sites only
 }
 
 void ChainReaction::step() {
