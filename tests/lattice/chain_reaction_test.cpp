@@ -560,3 +560,34 @@ TEST(LatticeScene, TheDephasingFollowsTheKickResponseTheMassRatioAndTheLightGas)
     EXPECT_NE(std::string(e.what()).find("no light species"), std::string::npos) << e.what();
   }
 }
+
+// The cluster's area fraction as the simulator measures its own (core/cluster_area.hpp): at
+// full compaction that of the close-packed sites, and then the mean compaction times it (the
+// area grows as delta^2, i.e. as 1 / c).  Light grains inside: impurities plus trapped ones.
+TEST(ChainReaction, TheAreaFractionIsTheClosePackedSitesTimesTheMeanCompaction) {
+  ChainReactionParameters p;
+  p.sites = 7;  // a centre and its six neighbours: a unit hexagon dilated by 1/2
+  p.impurity_fraction = 0.0;
+  const double disc = std::acos(-1.0) / 4;
+  EXPECT_NEAR(ChainReaction(p).closed_area_fraction(), 7 * disc / (1.5 * std::sqrt(3.0) + 3.0 + disc), 1e-12);
+  p.impurity_fraction = 1.0 / 7;  // one light grain on a site: six heavy grains in the same hull
+  EXPECT_NEAR(ChainReaction(p).closed_area_fraction(), 6 * disc / (1.5 * std::sqrt(3.0) + 3.0 + disc), 1e-12);
+  // A bundled-size cluster bursting: every period, the identity and the counts.
+  p = ChainReactionParameters{};
+  p.trap_intake = 0.2;
+  p.edge_trigger = 5e-3;
+  ChainReaction m(p);
+  const long impurities = p.sites - m.heavy_sites();  // no holes
+  EXPECT_GT(m.closed_area_fraction(), 0.75);
+  EXPECT_LT(m.closed_area_fraction(), 0.85);
+  std::vector<LatticeObservables> rows;
+  m.run(3000, &rows);
+  double lowest = 1;
+  for (const auto& r : rows) {
+    EXPECT_DOUBLE_EQ(r.area_fraction, m.closed_area_fraction() * r.mean_compaction);
+    EXPECT_EQ(r.light_inside, r.trapped_light + impurities);
+    EXPECT_EQ(r.cluster_size, m.heavy_sites());
+    lowest = std::min(lowest, r.area_fraction);
+  }
+  EXPECT_LT(lowest, 0.9 * m.closed_area_fraction());  // it did burst and expand
+}

@@ -54,7 +54,7 @@ TEST(RunDirectory, EveryObservableColumnStatesItsUnitsAndMeaning) {
   }
 }
 
-TEST(RunDirectory, ALatticeRunIsReadByTheSameReaderWithoutTheLightGrainColumns) {
+TEST(RunDirectory, ALatticeRunIsReadByTheSameReaderWithTheClusterColumnsButNoLightGrainEnergy) {
   Scene scene = small_s2();
   scene.lattice = LatticeSettings{};
   const test_runs::LatticeRun l = test_runs::lattice_run("lattice_run", scene, 100);
@@ -63,7 +63,14 @@ TEST(RunDirectory, ALatticeRunIsReadByTheSameReaderWithoutTheLightGrainColumns) 
   ASSERT_EQ(s.E_Hh.size(), 100u);
   for (std::size_t t = 0; t < rows.size(); ++t) EXPECT_EQ(s.E_Hh[t], rows[t].E_Hh);
   EXPECT_TRUE(s.E_Lh.empty());
-  EXPECT_TRUE(s.cluster_size.empty());
+  // The simulator's cluster columns, so that the analysis bins the lattice's density too.
+  ASSERT_EQ(s.cluster_area_fraction.size(), 100u);
+  for (std::size_t t = 0; t < rows.size(); ++t) {
+    EXPECT_EQ(s.cluster_area_fraction[t], rows[t].area_fraction);
+    EXPECT_EQ(s.cluster_size[t], static_cast<double>(rows[t].cluster_size));
+    EXPECT_EQ(s.cluster_light_inside[t], static_cast<double>(rows[t].light_inside));
+    EXPECT_EQ(s.cluster_offset[t], 0.0);
+  }
 }
 
 TEST(RunDirectory, ASkipThatLeavesTooFewPeriodsIsBadInputSayingSo) {

@@ -45,9 +45,12 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       "(cluster size = count of heavy grains, excitation energy and relaxation rate from the heavy\n"
       "fixed point of the maps tier, the dephasing's kick response and weights too). Writes\n"
       "DIR/scene.toml, DIR/observables.h5 (one row per period T, the simulator's names E_Hh, E_Hv,\n"
-      "delta, sigma_Hz, plus excited_fraction, mean_compaction, newly_excited, trapped_light; units\n"
-      "as attributes) and DIR/summary.json with bursts, mean period and CV.\n"
-      "'shallowbox analyze DIR' analyses it like a simulator run.");
+      "delta, sigma_Hz, plus excited_fraction, mean_compaction, newly_excited, trapped_light, and\n"
+      "the simulator's cluster columns cluster_size, cluster_area_fraction (measured as the\n"
+      "simulator measures its cluster's), cluster_offset, cluster_light_inside; units as\n"
+      "attributes) and DIR/summary.json with bursts, mean period and CV.\n"
+      "'shallowbox analyze DIR' analyses it like a simulator run, the cluster's density and its\n"
+      "attempts' growth by the time since a burst included.");
   struct Args {
     SceneArguments scene;
     std::string out;

@@ -4,7 +4,8 @@ add_library(shallowbox_core
   collision.cpp
   scene.cpp
   scene_schema.cpp
-  output.cpp)
+  output.cpp
+  cluster_area.cpp)
 add_library(shallowbox::core ALIAS shallowbox_core)
 target_include_directories(shallowbox_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(shallowbox_core

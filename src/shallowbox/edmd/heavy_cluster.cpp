@@ -1,19 +1,13 @@
 #include "shallowbox/edmd/heavy_cluster.hpp"
+#include "shallowbox/core/cluster_area.hpp"
 
 #include <algorithm>
-#include <boost/geometry.hpp>
-#include <boost/geometry/geometries/multi_point.hpp>
-#include <boost/geometry/geometries/point_xy.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
 #include <cmath>
 #include <limits>
 
 namespace shallowbox::edmd {
 
 namespace {
-
-namespace bg = boost::geometry;
-using Point = bg::model::d2::point_xy<double>;
 
 // A grid of cells no smaller than the bond distance: bonded grains are in neighbouring cells.
 class Grid {
@@ -101,23 +95,19 @@ HeavyCluster largest_heavy_cluster(const std::vector<Eigen::Vector3d>& position,
   if (best_label < 0) return c;
   c.size = static_cast<std::int64_t>(best_size);
 
-  bg::model::multi_point<Point> centres;
+  std::vector<Eigen::Vector2d> centres;
+  centres.reserve(best_members.size());
   Eigen::Vector2d lo = unwrapped[best_members[0]], hi = lo, sum = Eigen::Vector2d::Zero();
   for (int k : best_members) {
-    bg::append(centres, Point(unwrapped[k].x(), unwrapped[k].y()));
+    centres.push_back(unwrapped[k]);
     lo = lo.cwiseMin(unwrapped[k]), hi = hi.cwiseMax(unwrapped[k]);
     sum += unwrapped[k];
   }
-  const double r = 0.5, disc = std::acos(-1.0) * r * r;
   const bool wraps = periodic && (hi.x() - lo.x() > length_x - options.bond_distance ||
                                   hi.y() - lo.y() > length_y - options.bond_distance);
-  double area = length_x * length_y;
-  if (!wraps) {
-    bg::model::polygon<Point> hull;
-    bg::convex_hull(centres, hull);
-    area = std::abs(static_cast<double>(bg::area(hull))) + static_cast<double>(bg::perimeter(hull)) * r + disc;
-  }
-  c.area_fraction = static_cast<double>(best_size) * disc / area;
+  // A cluster round the periodic box fills it: its area is the box's.
+  c.area_fraction = wraps ? static_cast<double>(best_size) * std::acos(-1.0) * 0.25 / (length_x * length_y)
+                          : dilated_hull_area_fraction(centres, best_size);
   const Eigen::Vector2d centre = sum / static_cast<double>(best_size);
   c.centre_offset = wraps ? std::numeric_limits<double>::quiet_NaN()
                           : [&] {

@@ -1,4 +1,5 @@
 #include "shallowbox/lattice/chain_reaction.hpp"
+#include "shallowbox/core/cluster_area.hpp"
 #include "shallowbox/core/errors.hpp"
 
 #include <algorithm>
@@ -127,6 +128,12 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
     if (trigger_probability_[k] > 0) edge_or_impurity_.push_back(static_cast<std::int32_t>(k));
   }
   delta0_ = std::sqrt(r2 / static_cast<double>(std::max(1L, heavy_)));
+  {
+    std::vector<Eigen::Vector2d> centres;
+    for (long k = 0; k < n; ++k) centres.emplace_back(x_[k], y_[k]);
+    closed_area_fraction_ = dilated_hull_area_fraction(centres, static_cast<std::size_t>(heavy_));
+  }
+  impurities_ = static_cast<long>(std::count(kind_.begin(), kind_.end(), impurity));
   compaction_.assign(static_cast<std::size_t>(n), 1.0);
   excited_.assign(static_cast<std::size_t>(n), 0);
   reached_.assign(static_cast<std::size_t>(n), 0);
@@ -247,6 +254,9 @@ void ChainReaction::step() {
   last_.sigma_Hz = last_.excited_fraction * 0.5 * p_.gap;
   last_.newly_excited = fresh;
   last_.trapped_light = trapped_count_;
+  last_.area_fraction = closed_area_fraction_ * last_.mean_compaction;
+  last_.light_inside = trapped_count_ + impurities_;
+  last_.cluster_size = heavy_;
 }
 
 void ChainReaction::run(long periods, std::vector<LatticeObservables>* rows) {

@@ -86,6 +86,11 @@ struct LatticeObservables {
   double excited_fraction = 0, mean_compaction = 0;
   std::int64_t newly_excited = 0;
   std::int64_t trapped_light = 0;  // light grains trapped in the cluster (0 without trap_intake)
+  // The cluster's area fraction as the simulator measures it (core/cluster_area.hpp): the
+  // close-packed lattice's, closed_area_fraction(), times the mean compaction (delta^2 ~ 1/c);
+  // and the light grains inside it, impurities plus trapped.
+  double area_fraction = 0, cluster_offset = 0;  // the lattice's cluster stays at the centre
+  std::int64_t light_inside = 0, cluster_size = 0;  // cluster_size: the heavy sites, all of them one cluster
 };
 
 class ChainReaction {
@@ -99,6 +104,10 @@ class ChainReaction {
   const LatticeObservables& last() const { return last_; }
   long heavy_sites() const { return heavy_; }
   long edge_sites() const;
+  // The heavy sites' area fraction at full compaction: heavy grains x pi/4 over the dilated
+  // convex hull of every site (impurities and holes inside it), as the simulator measures its
+  // cluster's (about 0.8 for the bundled 170 sites).
+  double closed_area_fraction() const { return closed_area_fraction_; }
   // Whether the sites excited since `reset_reached()` touch opposite sides (a spanning front).
   bool front_spanned() const;
   void reset_reached();
@@ -127,7 +136,8 @@ class ChainReaction {
   bool edge_hold_ = false;
   long heavy_ = 0, periods_ = 0, trapped_count_ = 0;
   std::int64_t site_updates_ = 0;
-  double delta0_ = 0;
+  double delta0_ = 0, closed_area_fraction_ = 0;
+  long impurities_ = 0;
   std::uint64_t rng_[4];
   LatticeObservables last_;
 };

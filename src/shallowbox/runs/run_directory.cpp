@@ -213,6 +213,14 @@ std::vector<Column> observables_columns(const std::vector<lattice::LatticeObserv
   c.push_back(column(rows, "newly_excited", "heavy grains excited in the period", &R::newly_excited));
   c.push_back(column(rows, "trapped_light", "light grains trapped in the cluster (0 without lattice.trap_intake)",
                      &R::trapped_light));
+  // The simulator's cluster columns, so that `analyze` bins the lattice's density and trapped
+  // light grains by the time since a burst as it does the simulator's.
+  c.push_back(column(rows, "cluster_size", "lattice model: heavy sites (one cluster, all of them)", &R::cluster_size));
+  real("cluster_area_fraction", "1",
+       "lattice model: the close-packed sites' area fraction (dilated convex hull, as the simulator's) x mean compaction",
+       &R::area_fraction);
+  real("cluster_offset", "sigma", "lattice model: 0, the cluster stays at the box centre", &R::cluster_offset);
+  c.push_back(column(rows, "cluster_light_inside", "lattice model: impurity sites plus trapped light grains", &R::light_inside));
   return c;
 }
 
