@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The lattice's cluster density after a burst against the simulator's (docs/VALIDATION.md, "The
+# lattice's density after a burst"): the bundled lattice fit, unchanged, on each scene of
+# docs/VALIDATION.md but the flat bottom (tools/validation_scenes.txt), 8 x 10^5 T
+# (runs/lattice_density/NAME), `analyze --skip 2000`; the lattice writes the simulator's cluster
+# columns (its area fraction by the simulator's own formula), so both analyses bin the cluster's
+# area fraction and the attempts' growth by the time since a burst.  Writes
+# docs/validation/lattice_density.md (tools/plots/density_table.py, every scene) and
+# docs/figures/lattice_density.png (four scenes: the two regular training/held-out runs at the
+# bundled lid, L_z 1.74 and alpha_H 0.92), against runs/validation/NAME (tools/validation.sh).
+# ~2 min on 2 cores.
+#   tools/lattice_density.sh [-jN]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+sb=${SB:-build/release/tools/shallowbox}
+jobs=2
+[ -n "${1:-}" ] && jobs=${1#-j}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
+while IFS="|" read -r name _ _; do
+  [ -f "runs/validation/$name/analysis.json" ] ||
+    { echo "tools/lattice_density.sh: runs/validation/$name/analysis.json missing: run tools/validation.sh first" >&2; exit 2; }
+done < "$tmp/scenes"
+rm -rf runs/lattice_density
+mkdir -p runs/lattice_density
+export sb
+xargs -P "$jobs" -I{} bash -c '
+  IFS="|" read -r name probe sets <<< "{}"
+  args=(); for s in $sets; do args+=(--set "$s"); done
+  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --periods 800000 --out "runs/lattice_density/$name" > /dev/null
+  "$sb" analyze "runs/lattice_density/$name" --skip 2000 --no-plots > /dev/null
+' < "$tmp/scenes"
+pairs=()
+while IFS="|" read -r name _ _; do pairs+=("runs/validation/$name=runs/lattice_density/$name"); done < "$tmp/scenes"
+/usr/bin/python3 tools/plots/density_table.py "${pairs[@]}" > "$tmp/table.md"
+/usr/bin/python3 tools/plots/density_table.py --plot "$tmp/figure.png" \
+  runs/validation/train_062=runs/lattice_density/train_062 runs/validation/held_055=runs/lattice_density/held_055 \
+  runs/validation/held_062_h174_10seeds=runs/lattice_density/held_062_h174_10seeds \
+  runs/validation/held_062_eH092=runs/lattice_density/held_062_eH092 > /dev/null
+mv "$tmp/table.md" docs/validation/lattice_density.md
+mv "$tmp/figure.png" docs/figures/lattice_density.png
+cat docs/validation/lattice_density.md
