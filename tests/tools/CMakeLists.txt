@@ -632,6 +632,11 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
   add_test(NAME cli.plot_draws_every_kind_and_refuses_bad_input
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py $<TARGET_FILE:shallowbox> ${m} ${sim}/plot)
   set_tests_properties(cli.plot_draws_every_kind_and_refuses_bad_input PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+  # tools/plots/density_table.py reads an analysed lattice run's cluster bins as analysis.json has them.
+  add_test(NAME cli.density_table_reads_the_lattice_runs_cluster_bins
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/density_table_test.py $<TARGET_FILE:shallowbox> ${m}
+                   ${PROJECT_SOURCE_DIR}/tools/plots/density_table.py ${sim}/density_table)
+  set_tests_properties(cli.density_table_reads_the_lattice_runs_cluster_bins PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 endif()
 
 # The documentation stands alone: every relative link and every repository path it names exists.
