@@ -4,11 +4,13 @@
 # docs/VALIDATION.md but the flat bottom (tools/validation_scenes.txt), 8 x 10^5 T
 # (runs/lattice_density/NAME), `analyze --skip 2000`; the lattice writes the simulator's cluster
 # columns (its area fraction by the simulator's own formula), so both analyses bin the cluster's
-# area fraction and the attempts' growth by the time since a burst.  Writes
+# area fraction and the attempts' growth by the time since a burst, and (gas_after_burst) the
+# attempt rate and the simulator's light-gas energy E_Lh.  The simulator's runs are re-analysed
+# with the same --skip 2000 first (their other statistics do not change).  Writes
 # docs/validation/lattice_density.md (tools/plots/density_table.py, every scene) and
 # docs/figures/lattice_density.png (four scenes: the two regular training/held-out runs at the
 # bundled lid, L_z 1.74 and alpha_H 0.92), against runs/validation/NAME (tools/validation.sh).
-# ~2 min on 2 cores.
+# ~3 min on 2 cores.
 #   tools/lattice_density.sh [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -31,6 +33,8 @@ xargs -P "$jobs" -I{} bash -c '
   "$sb" lattice models/S2_A0.062.toml "${args[@]}" --periods 800000 --out "runs/lattice_density/$name" > /dev/null
   "$sb" analyze "runs/lattice_density/$name" --skip 2000 --no-plots > /dev/null
 ' < "$tmp/scenes"
+# The simulator's runs analysed afresh (the same --skip), so that their analysis.json has gas_after_burst.
+cut -d"|" -f1 "$tmp/scenes" | xargs -P "$jobs" -I{} "$sb" analyze "runs/validation/{}" --skip 2000 --no-plots > /dev/null
 pairs=()
 while IFS="|" read -r name _ _; do pairs+=("runs/validation/$name=runs/lattice_density/$name"); done < "$tmp/scenes"
 /usr/bin/python3 tools/plots/density_table.py "${pairs[@]}" > "$tmp/table.md"

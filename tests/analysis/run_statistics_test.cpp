@@ -139,6 +139,37 @@ TEST(RunStatistics, TheHazardsCountQuietPeriodsAndBurstsByAreaFractionAndByTimeS
   EXPECT_THROW(run_statistics(s, o), InputError);
 }
 
+// The gas after a burst: the sawtooth's light grains cold (1e-5) for 100 T after each burst's end
+// (270 T into a cycle), warm (4e-5) after; E_Hh 1e-5 throughout the quiet phase.  The bins are
+// the hazard's quiet periods; without attempts (no excursions) the rate is 0, without the light
+// column E_Lh is undefined.
+TEST(RunStatistics, TheGasAfterABurstAveragesTheQuietPeriodsByTheTimeSinceIt) {
+  RunSeries s = sawtooth();
+  for (std::size_t t = 0; t < s.E_Lh.size(); ++t) {
+    const long k = static_cast<long>(t % 500);
+    if (k >= 270 && k < 370) s.E_Lh[t] = 1e-5;
+    else if (!(k >= 250 && k < 270)) s.E_Lh[t] = 4e-5;
+  }
+  const RunStatistics r = run_statistics(s, levels());
+  const auto& gas = r.gas_after_burst;
+  ASSERT_EQ(gas.size(), 12u);
+  for (std::size_t k = 0; k < gas.size(); ++k) EXPECT_EQ(gas[k].periods, r.hazard_after_burst[k].periods) << k;
+  EXPECT_NEAR(gas[0].mean_E_Lh(), 1e-5, 1e-15);
+  EXPECT_NEAR(gas[1].mean_E_Lh(), 4e-5, 1e-15);
+  EXPECT_NEAR(gas[4].mean_E_Lh(), 4e-5, 1e-15);
+  EXPECT_NEAR(gas[0].mean_E_Hh(), 1e-5, 1e-15);
+  EXPECT_EQ(gas[0].attempt_rate(), 0.0);
+  EXPECT_TRUE(std::isnan(gas[5].mean_E_Lh()));  // 600-800 T: no quiet period there
+  EXPECT_TRUE(std::isnan(gas[5].attempt_rate()));
+  s.E_Lh.clear();  // a run without light grains (the lattice's)
+  const RunStatistics bare = run_statistics(s, levels());
+  ASSERT_EQ(bare.gas_after_burst.size(), 12u);
+  EXPECT_TRUE(std::isnan(bare.gas_after_burst[0].mean_E_Lh()));
+  EXPECT_NEAR(bare.gas_after_burst[0].mean_E_Hh(), 1e-5, 1e-15);
+  s.E_Hh.assign(s.E_Hh.size(), 1e-5);  // no bursts, no bins
+  EXPECT_TRUE(run_statistics(s, levels()).gas_after_burst.empty());
+}
+
 TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrownOnesReachTheBurstLevel) {
   // Each 500 T cycle of the sawtooth gets a failed attempt (E_Hh 1e-4 for 5 T at 100 T, above
   // the attempt level and below the burst's), a second one 15 T after it (too soon: fewer than 20
@@ -194,6 +225,12 @@ TEST(RunStatistics, ChainReactionAttemptsAreTheQuietStartedExcursionsAndTheGrown
     EXPECT_EQ(x->attempts_after_burst[4].attempts, 11);
     EXPECT_EQ(x->attempts_after_burst[4].grown, 11);
     EXPECT_EQ(x->attempts_after_burst[0].attempts, 0);
+    // The gas bins count the same attempts over their quiet periods: 11 in the 11 x 100 T of
+    // 300-400 T (a stretch is 480 T long, the last one 230 T).
+    ASSERT_EQ(x->gas_after_burst.size(), 12u);
+    for (std::size_t k = 0; k < 12; ++k) EXPECT_EQ(x->gas_after_burst[k].attempts, x->attempts_after_burst[k].attempts);
+    EXPECT_EQ(x->gas_after_burst[3].periods, 11 * 100);
+    EXPECT_NEAR(x->gas_after_burst[3].attempt_rate(), 11.0 / 1100.0, 1e-15);
   }
   EXPECT_TRUE(r.attempts_by_light_inside_settled.empty());  // no cluster columns
   // Settled (300-600 T after a burst): both kinds, by their trapped light grains.

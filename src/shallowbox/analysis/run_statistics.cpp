@@ -94,6 +94,13 @@ double ClusterBin::mean_light_inside() const {
 double ClusterBin::mean_area_fraction() const {
   return periods > 0 ? area_fraction / static_cast<double>(periods) : RunStatistics::undefined;
 }
+double GasBin::mean_E_Lh() const {
+  return periods > 0 && light ? E_Lh / static_cast<double>(periods) : RunStatistics::undefined;
+}
+double GasBin::mean_E_Hh() const { return periods > 0 ? E_Hh / static_cast<double>(periods) : RunStatistics::undefined; }
+double GasBin::attempt_rate() const {
+  return periods > 0 ? static_cast<double>(attempts) / static_cast<double>(periods) : RunStatistics::undefined;
+}
 
 double AttemptBin::growth() const {
   return attempts > 0 ? static_cast<double>(grown) / static_cast<double>(attempts) : RunStatistics::undefined;
@@ -222,6 +229,22 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
     }
   }
 
+  if (!bursts.empty()) {
+    const auto& e = o.after_burst_edges;
+    for (const HazardBin& b : hazard_bins(e, std::numeric_limits<double>::infinity()))
+      r.gas_after_burst.push_back({b.lo, b.hi, 0, 0, 0, 0, light});
+    for (std::size_t k = 0; k < bursts.size(); ++k) {
+      const long to = k + 1 < bursts.size() ? bursts[k + 1].start : n;
+      for (long t = bursts[k].end; t < to; ++t) {
+        GasBin& b = r.gas_after_burst[static_cast<std::size_t>(
+            std::upper_bound(e.begin(), e.end(), static_cast<double>(t - bursts[k].end)) - e.begin())];
+        ++b.periods;
+        b.E_Hh += x.E_Hh[t];
+        if (light) b.E_Lh += x.E_Lh[t];
+      }
+    }
+  }
+
   const AttemptCount attempts = count_attempts(x.E_Hh, o.bursts.threshold * r.detection.baseline, o.attempt_share, o.attempt_quiet,
                                                 r.detection.median);
   if (attempts.defined) r.attempt_level = attempts.level, r.attempts = attempts.attempts, r.grown_attempts = attempts.grown;
@@ -246,6 +269,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
       since[k] = static_cast<double>(attempts.starts[k] - bursts[j - 1].end);
       add(r.attempts_after_burst, o.after_burst_edges, since[k], k);
     }
+    for (std::size_t k = 0; k < r.gas_after_burst.size(); ++k) r.gas_after_burst[k].attempts = r.attempts_after_burst[k].attempts;
   }
   if (attempts.defined && clusters && o.heavy_count > 0) {
     // Each attempt that started from a gathered cluster (the period before it), by that

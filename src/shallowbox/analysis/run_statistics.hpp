@@ -108,6 +108,19 @@ struct ClusterBin {
   double mean_area_fraction() const;   // NaN without periods
 };
 
+// The gas and the cluster's horizontal energy in the quiet periods of one bin [lo, hi) of the
+// time since the last burst's end, with the attempts that started there (any run with bursts;
+// E_Lh only where the run has the light grains' column).
+struct GasBin {
+  double lo = 0, hi = 0;
+  long periods = 0, attempts = 0;
+  double E_Lh = 0, E_Hh = 0;  // sums over the periods
+  double mean_E_Lh() const;   // NaN without periods or without the light column
+  double mean_E_Hh() const;   // NaN without periods
+  double attempt_rate() const;  // attempts / periods, 1/T; NaN without periods
+  bool light = false;
+};
+
 // Chain-reaction attempts that started from one bin [lo, hi) of the gathered cluster's area
 // fraction (or of the light grains trapped in it), and those that grew into bursts.
 struct AttemptBin {
@@ -155,6 +168,10 @@ struct RunStatistics {
   // trapped light grains and its closure evolve between bursts.  Empty without cluster columns,
   // heavy_count or bursts.
   std::vector<ClusterBin> cluster_after_burst;
+  // The light gas's and the heavy grains' horizontal energy and the attempt rate by the time
+  // since the last burst's end (after_burst_edges; T): how fast the gas recovers from a burst.
+  // Empty without bursts; attempts 0 where the attempts are not defined.
+  std::vector<GasBin> gas_after_burst;
   bool attempts_defined() const { return !std::isnan(attempt_level); }
   bool cv_defined() const { return intervals.events >= 3; }
   bool psd_delta_significant() const { return peak_delta.found && peak_delta.surrogate_p < 0.05; }

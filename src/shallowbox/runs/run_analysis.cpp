@@ -87,6 +87,19 @@ nlohmann::json cluster_after_burst_json(const std::vector<analysis::ClusterBin>&
                    {"area_fraction", number_or_null(b.mean_area_fraction())}});
   return out;
 }
+nlohmann::json gas_after_burst_json(const std::vector<analysis::GasBin>& bins) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& b : bins)
+    out.push_back({{"time_since_burst", {number_or_null(b.lo), number_or_null(b.hi)}}, {"periods", b.periods},
+                   {"E_Lh", number_or_null(b.mean_E_Lh())}, {"E_Hh", number_or_null(b.mean_E_Hh())},
+                   {"attempts", b.attempts}, {"attempt_rate", number_or_null(b.attempt_rate())}});
+  return out;
+}
+const char* const gas_after_burst_note =
+    "the quiet periods by the time since the last burst's end [lo, hi) in T (null: no upper edge), the stretch after the "
+    "last burst included: periods spent there, the mean E_Lh (light grains' horizontal energy; null in a run without "
+    "light grains, e.g. the lattice's) and E_Hh there, in m_L (sigma omega)^2, and the chain-reaction attempts that "
+    "started there, attempt_rate = attempts / periods (1/T): how the gas recovers from a burst";
 const char* const cluster_after_burst_note =
     "the gathered cluster (largest cluster holding the trigger hazard's share of the heavy grains) in the quiet periods "
     "by the time since the last burst's end [lo, hi) in T (null: no upper edge): periods spent there, its mean trapped "
@@ -123,6 +136,11 @@ void add_attempt_bins(std::vector<analysis::AttemptBin>& sum, const std::vector<
 void add_cluster_bins(std::vector<analysis::ClusterBin>& sum, const std::vector<analysis::ClusterBin>& run) {
   add_bins(sum, run, [](auto& s, const auto& r) {
     s.periods += r.periods, s.light_inside += r.light_inside, s.area_fraction += r.area_fraction;
+  });
+}
+void add_gas_bins(std::vector<analysis::GasBin>& sum, const std::vector<analysis::GasBin>& run) {
+  add_bins(sum, run, [](auto& s, const auto& r) {
+    s.periods += r.periods, s.attempts += r.attempts, s.E_Lh += r.E_Lh, s.E_Hh += r.E_Hh, s.light = s.light && r.light;
   });
 }
 }  // namespace
@@ -217,6 +235,8 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
   out["attempts_by_light_inside_settled"] = attempt_bins_json(s.attempts_by_light_inside_settled, "light_inside");
   out["cluster_after_burst"] = cluster_after_burst_json(s.cluster_after_burst);
   out["cluster_after_burst_note"] = cluster_after_burst_note;
+  out["gas_after_burst"] = gas_after_burst_json(s.gas_after_burst);
+  out["gas_after_burst_note"] = gas_after_burst_note;
   return out;
 }
 
@@ -280,6 +300,7 @@ EnsembleReport analyze_ensemble(const fs::path& dir, long skip, const BurstLevel
     add_attempt_bins(e.attempts_after_burst, st.attempts_after_burst);
     add_attempt_bins(e.attempts_by_light_inside_settled, st.attempts_by_light_inside_settled);
     add_cluster_bins(e.cluster_after_burst, st.cluster_after_burst);
+    add_gas_bins(e.gas_after_burst, st.gas_after_burst);
   }
   auto mean_sd = [](const std::vector<double>& x) {
     double m = 0, v = 0;
@@ -342,6 +363,8 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
   out["attempts_by_light_inside_settled"] = attempt_bins_json(e.attempts_by_light_inside_settled, "light_inside");
   out["cluster_after_burst"] = cluster_after_burst_json(e.cluster_after_burst);
   out["cluster_after_burst_note"] = cluster_after_burst_note;
+  out["gas_after_burst"] = gas_after_burst_json(e.gas_after_burst);
+  out["gas_after_burst_note"] = gas_after_burst_note;
   const analysis::RunStatisticsOptions used = e.runs.empty() ? analysis::RunStatisticsOptions{} : e.runs.front().setup.options;
   out["attempt_note"] = attempt_note(used);
   return out;

@@ -75,6 +75,7 @@ struct EnsembleReport {
   std::vector<analysis::AttemptBin> attempts_by_area_fraction, attempts_by_light_inside;  // the runs' counts per bin, summed
   std::vector<analysis::AttemptBin> attempts_after_burst, attempts_by_light_inside_settled;  // the same
   std::vector<analysis::ClusterBin> cluster_after_burst;  // the runs' periods and sums per bin, summed
+  std::vector<analysis::GasBin> gas_after_burst;          // the same
 };
 EnsembleReport analyze_ensemble(const std::filesystem::path& dir, long skip, const BurstLevels& levels = {},
                                 int surrogates = 200);
