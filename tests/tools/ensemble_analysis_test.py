@@ -62,6 +62,23 @@ mm = sum(means) / 3
 check(math.isclose(out["seed_mean_period_sd"], math.sqrt(sum((x - mm) ** 2 for x in means) / 2), rel_tol=1e-9),
       "spread of the mean period over seeds")
 check(min(means) <= out["mean_period"] <= max(means), "pooled mean outside the runs' means")
+# The binned records after a burst pool by summing the runs' counts: the gas bins' periods and
+# attempts, and their mean E_Hh weighted by the periods (the lattice's runs have no E_Lh: null).
+alones = [json.loads(run("analyze", os.path.join(ens, f"seed_{s}"), "--json", "--no-plots", "--surrogates", "20").stdout)
+          for s in seeds]
+for k, pooled in enumerate(out["gas_after_burst"]):
+    bins = [a["gas_after_burst"][k] for a in alones]
+    periods = sum(b["periods"] for b in bins)
+    check(pooled["periods"] == periods and pooled["attempts"] == sum(b["attempts"] for b in bins),
+          f"gas bin {k}: {pooled} against the runs' {bins}")
+    check(pooled["E_Lh"] is None, f"gas bin {k}: E_Lh {pooled['E_Lh']} in a lattice ensemble")
+    if periods:
+        e = sum(b["E_Hh"] * b["periods"] for b in bins if b["periods"]) / periods
+        check(math.isclose(pooled["E_Hh"], e, rel_tol=1e-9), f"gas bin {k}: E_Hh {pooled['E_Hh']} != {e}")
+        check(math.isclose(pooled["attempt_rate"], pooled["attempts"] / periods, rel_tol=1e-12), f"gas bin {k}: rate")
+check(sum(b["periods"] for b in out["gas_after_burst"]) > 0, "no quiet periods after the bursts")
+for k, pooled in enumerate(out["cluster_after_burst"]):
+    check(pooled["periods"] == sum(a["cluster_after_burst"][k]["periods"] for a in alones), f"cluster bin {k}")
 console = run("analyze", ens, "--no-plots", "--surrogates", "20").stdout
 check(f"pooled ({n} intervals): mean period" in console and "seed_5" in console, f"console: {console}")
 
