@@ -73,6 +73,23 @@ TEST(RunDirectory, ALatticeRunIsReadByTheSameReaderWithTheClusterColumnsButNoLig
   }
 }
 
+// A long table is stored deflated (chunked, shuffled) and reads back value for value; the
+// lattice's constant columns then cost almost nothing, so the file is far below plain storage.
+TEST(RunDirectory, ALongTableIsStoredDeflatedAndReadsBackExactly) {
+  Scene scene = small_s2();
+  scene.lattice = LatticeSettings{};
+  const test_runs::LatticeRun l = test_runs::lattice_run("lattice_long_run", scene, 20000);
+  const analysis::RunSeries s = runs::read_series(l.run, 0);
+  ASSERT_EQ(s.delta.size(), 20000u);
+  for (std::size_t t = 0; t < l.rows.size(); ++t) {
+    ASSERT_EQ(s.delta[t], l.rows[t].delta) << t;
+    ASSERT_EQ(s.cluster_area_fraction[t], l.rows[t].area_fraction) << t;
+    ASSERT_EQ(s.cluster_size[t], static_cast<double>(l.rows[t].cluster_size)) << t;
+  }
+  const std::size_t plain = runs::observables_columns(l.rows).size() * 20000 * 8;
+  EXPECT_LT(fs::file_size(l.run.observables()), plain / 2);
+}
+
 TEST(RunDirectory, ASkipThatLeavesTooFewPeriodsIsBadInputSayingSo) {
   edmd::Simulation sim(small_s2(), 1);
   for (int k = 0; k < 20; ++k) sim.run_period();

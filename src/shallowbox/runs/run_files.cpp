@@ -43,6 +43,16 @@ void dataset(hid_t file, const std::string& name, hid_t type, const void* data, 
   // No modification times in the object headers: the same run gives the same bytes, whenever.
   const hid_t create = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_obj_track_times(create, false);
+  // A long table (a row per period) is stored in chunks, byte-shuffled and deflated: a column
+  // that barely changes (a lattice run's cluster size, a locked cluster's energies) then costs
+  // almost nothing.  Readers see the same values; without the zlib filter, plain storage.
+  constexpr hsize_t chunk_rows = 65536;
+  if (rows * cols >= 4096 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0 && H5Zfilter_avail(H5Z_FILTER_SHUFFLE) > 0) {
+    const hsize_t chunk[2] = {std::min(rows, chunk_rows), cols};
+    H5Pset_chunk(create, cols > 1 ? 2 : 1, chunk);
+    H5Pset_shuffle(create);
+    H5Pset_deflate(create, 4);
+  }
   const hid_t d = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, create, H5P_DEFAULT);
   H5Pclose(create);
   if (rows > 0) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
@@ -126,7 +136,18 @@ std::vector<double> read_doubles(hid_t file, const fs::path& path, const std::st
   H5Sget_simple_extent_dims(space, dims, nullptr);
   if (cols) *cols = dims[1];
   const double claimed = static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(H5Tget_size(type));
-  if (claimed > static_cast<double>(H5Dget_storage_size(d)) + 0.5)
+  // A deflated dataset stores at least 1/1032 of its bytes (deflate's largest ratio): a header
+  // that claims more than that is damaged, and nothing is allocated for it.
+  const hid_t plist = H5Dget_create_plist(d);
+  bool deflated = false;
+  for (int f = 0, filters = H5Pget_nfilters(plist); f < filters; ++f) {
+    unsigned flags = 0;
+    std::size_t nvalues = 0;
+    if (H5Pget_filter2(plist, static_cast<unsigned>(f), &flags, &nvalues, nullptr, 0, nullptr, nullptr) == H5Z_FILTER_DEFLATE)
+      deflated = true;
+  }
+  H5Pclose(plist);
+  if (claimed > (deflated ? 1100.0 : 1.0) * static_cast<double>(H5Dget_storage_size(d)) + 0.5)
     bad("claims " + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " values but the file stores only " +
         std::to_string(H5Dget_storage_size(d)) + " bytes of them");
   std::vector<double> v(dims[0] * dims[1]);
