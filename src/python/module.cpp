@@ -491,9 +491,10 @@ PYBIND11_MODULE(_shallowbox, m) {
           r = edmd::probe_cluster(s.scene, o);
         }
         std::vector<long> onset;
-        std::vector<double> peak, expansion;
+        std::vector<double> peak, expansion, closed;
         for (const auto& t : r.trials)
-          onset.push_back(static_cast<long>(t.burst_period)), peak.push_back(t.peak_energy), expansion.push_back(t.expansion);
+          onset.push_back(static_cast<long>(t.burst_period)), peak.push_back(t.peak_energy), expansion.push_back(t.expansion),
+              closed.push_back(t.area_fraction_after);
         py::dict out;
         out["heavy"] = r.heavy, out["trapped_light"] = r.light, out["trials"] = o.trials, out["periods"] = o.periods;
         out["spacing"] = o.spacing, out["burst_level"] = o.burst_level, out["seed"] = o.seed, out["settle"] = o.settle;
@@ -508,6 +509,12 @@ PYBIND11_MODULE(_shallowbox, m) {
         out["mean_expansion"] = std::isfinite(r.mean_expansion) ? py::object(py::float_(r.mean_expansion)) : py::none();
         out["mean_expansion_error"] =
             std::isfinite(r.mean_expansion_error) ? py::object(py::float_(r.mean_expansion_error)) : py::none();
+        out["area_fraction_after"] = array(closed);
+        out["mean_area_fraction_after"] =
+            std::isfinite(r.mean_area_fraction_after) ? py::object(py::float_(r.mean_area_fraction_after)) : py::none();
+        out["mean_area_fraction_after_error"] = std::isfinite(r.mean_area_fraction_after_error)
+                                                    ? py::object(py::float_(r.mean_area_fraction_after_error))
+                                                    : py::none();
         py::dict units;
         units["spacing"] = "sigma", units["cluster_radius"] = "sigma", units["fixed_point_energy"] = "m_L*(sigma*omega)^2";
         units["periods"] = "T", units["median_onset"] = "T", units["hazard"] = "bursts per 10^3 T at risk";
@@ -515,6 +522,8 @@ PYBIND11_MODULE(_shallowbox, m) {
         units["wall_seconds"] = "s", units["follow"] = "T";
         units["expansion"] = "ln(delta_max^2 / delta_0^2) (NaN: no burst, or no follow)";
         units["mean_expansion"] = "ln(delta_max^2 / delta_0^2)";
+        units["area_fraction_after"] = "the largest heavy cluster's area fraction, follow T after the burst (NaN: none)";
+        units["mean_area_fraction_after"] = "area fraction";
         out["units"] = units;
         return out;
       },

@@ -89,8 +89,9 @@ TEST(ClusterProbe, ATrialDependsOnItsSeedAndIndexOnly) {
 }
 
 // Following a trial on after its burst measures how far the burst spreads the cluster
-// (ln(delta_max^2/delta_0^2), as analyze's burst_expansion) and changes nothing before it;
-// a trial that did not burst has none, nor does a probe without a follow.
+// (ln(delta_max^2/delta_0^2), as analyze's burst_expansion) and how dense its largest cluster
+// is at the end (as the runs' cluster_area_fraction), and changes nothing before it; a trial
+// that did not burst has neither, nor does a probe without a follow.
 TEST(ClusterProbe, AFollowedBurstMeasuresItsExpansionAndChangesNothingBefore) {
   ClusterProbeOptions o;
   o.trapped_light = 25;
@@ -112,12 +113,20 @@ TEST(ClusterProbe, AFollowedBurstMeasuresItsExpansionAndChangesNothingBefore) {
     // factor of order 1 in area (analyze measures 0.26-0.71 in the full runs), not by 100.
     EXPECT_GT(followed.trials[k].expansion, 0.1);
     EXPECT_LT(followed.trials[k].expansion, std::log(100.0));
+    // At the follow's end the largest cluster is looser than the prepared one (spacing 1.05:
+    // close to the closed lattice's ~0.8) and not dissolved (a gas of 170 grains in the box
+    // would be below 0.15).
+    EXPECT_GT(followed.trials[k].area_fraction_after, 0.3);
+    EXPECT_LT(followed.trials[k].area_fraction_after, 0.75);
+    EXPECT_TRUE(std::isnan(plain.trials[k].area_fraction_after));
     ++measured;
   }
   EXPECT_EQ(measured, followed.bursts);
   EXPECT_TRUE(std::isnan(plain.mean_expansion));
+  EXPECT_TRUE(std::isnan(plain.mean_area_fraction_after));
   EXPECT_GT(followed.mean_expansion, 0.1);
   EXPECT_GT(followed.mean_expansion_error, 0.0);
+  EXPECT_GT(followed.mean_area_fraction_after_error, 0.0);
 }
 
 TEST(ClusterProbe, OptionsAndScenesItCannotUseAreNamed) {

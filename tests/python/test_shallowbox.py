@@ -203,11 +203,14 @@ def test_the_cluster_probe_is_the_commands():
                         "--quiet").stdout)
     mine = sb.probe_cluster(s, trapped=20, trials=6, periods=200, follow=50)
     for k in ("bursts", "burst_share", "burst_share_error", "median_onset", "hazard", "hazard_error", "fixed_point_energy",
-              "cluster_radius", "seed", "burst_level", "heavy", "trapped_light", "follow", "mean_expansion"):
+              "cluster_radius", "seed", "burst_level", "heavy", "trapped_light", "follow", "mean_expansion",
+              "mean_area_fraction_after"):
         assert mine[k] == js[k], k
     onsets = [t["burst_period"] if t["burst_period"] is not None else -1 for t in js["per_trial"]]
     assert mine["burst_period"].tolist() == onsets
     assert [None if math.isnan(x) else x for x in mine["expansion"].tolist()] == [t["expansion"] for t in js["per_trial"]]
+    assert [None if math.isnan(x) else x for x in mine["area_fraction_after"].tolist()] == \
+        [t["area_fraction_after"] for t in js["per_trial"]]
     assert mine["units"]["hazard"] == js["units"]["hazard"]
     with pytest.raises(sb.InputError, match="trials = 0: expected 1"):
         sb.probe_cluster(s, trials=0)

@@ -44,7 +44,8 @@ void register_probe(CLI::App& app, CommandRunner& run) {
       ->check(finite_real());
   cmd->add_option("--settle", a->probe.settle, "Periods a lone grain runs onto its fixed point (default 300)")->check(period_count());
   cmd->add_option("--follow", a->probe.follow,
-                  "Periods a trial that burst runs on, to measure the burst's expansion ln(delta_max^2/delta_0^2) (default 0: none)")
+                  "Periods a trial that burst runs on, to measure the burst's expansion ln(delta_max^2/delta_0^2) and the "
+                  "largest cluster's area fraction at the end (default 0: none)")
       ->check(period_offset());
   CLI::Option* seed_option =
       cmd->add_option("--seed", a->seed, "Seed of the trapped grains' sites, 0 .. 10^15 (default: the scene's simulation.seed)")
@@ -66,24 +67,28 @@ void register_probe(CLI::App& app, CommandRunner& run) {
       const edmd::ClusterProbeResult r = edmd::probe_cluster(scene, o, [&](int done, int total) { progress(done, total); });
       if (!a->out.empty()) {
         std::ostringstream csv;
-        csv << "trial,burst_period[T],peak_E_Hh_over_fixed_point_energy,expansion\n";
+        csv << "trial,burst_period[T],peak_E_Hh_over_fixed_point_energy,expansion,area_fraction_after\n";
+        auto cell = [](double x) { return std::isfinite(x) ? number_text(x) : std::string(); };
         for (std::size_t k = 0; k < r.trials.size(); ++k)
           csv << k << "," << (r.trials[k].burst_period >= 0 ? std::to_string(r.trials[k].burst_period) : "") << ","
-              << number_text(r.trials[k].peak_energy) << ","
-              << (std::isfinite(r.trials[k].expansion) ? number_text(r.trials[k].expansion) : std::string()) << "\n";
+              << number_text(r.trials[k].peak_energy) << "," << cell(r.trials[k].expansion) << ","
+              << cell(r.trials[k].area_fraction_after) << "\n";
         write_file_atomically(a->out, csv.str());
       }
       if (a->json) {
         nlohmann::json trials = nlohmann::json::array();
         for (const auto& t : r.trials)
           trials.push_back({{"burst_period", t.burst_period >= 0 ? nlohmann::json(t.burst_period) : nlohmann::json(nullptr)},
-                            {"peak_energy", t.peak_energy}, {"expansion", number_or_null(t.expansion)}});
+                            {"peak_energy", t.peak_energy}, {"expansion", number_or_null(t.expansion)},
+                            {"area_fraction_after", number_or_null(t.area_fraction_after)}});
         nlohmann::json js = {
             {"units", {{"spacing", "sigma"}, {"cluster_radius", "sigma"}, {"fixed_point_energy", "m_L*(sigma*omega)^2"},
                        {"periods", "T"}, {"median_onset", "T"}, {"hazard", "bursts per 10^3 T at risk"},
                        {"peak_energy", "period-mean E_Hh over fixed_point_energy"}, {"follow", "T"},
                        {"expansion", "ln(delta_max^2 / delta_0^2), delta the heavy grains' quadratic radius"},
-                       {"mean_expansion", "ln(delta_max^2 / delta_0^2)"}, {"wall_seconds", "s"}}},
+                       {"mean_expansion", "ln(delta_max^2 / delta_0^2)"},
+                       {"area_fraction_after", "the largest heavy cluster's area fraction, follow T after the burst"},
+                       {"wall_seconds", "s"}}},
             {"spacing", o.spacing}, {"heavy", r.heavy}, {"trapped_light", r.light}, {"trials", o.trials},
             {"periods", o.periods}, {"burst_level", o.burst_level}, {"settle", o.settle}, {"seed", o.seed},
             {"cluster_radius", r.cluster_radius}, {"fixed_point_energy", r.fixed_point_energy},
@@ -91,6 +96,8 @@ void register_probe(CLI::App& app, CommandRunner& run) {
             {"median_onset", r.median_onset >= 0 ? nlohmann::json(r.median_onset) : nlohmann::json(nullptr)},
             {"hazard", r.hazard}, {"hazard_error", r.hazard_error}, {"follow", o.follow},
             {"mean_expansion", number_or_null(r.mean_expansion)}, {"mean_expansion_error", number_or_null(r.mean_expansion_error)},
+            {"mean_area_fraction_after", number_or_null(r.mean_area_fraction_after)},
+            {"mean_area_fraction_after_error", number_or_null(r.mean_area_fraction_after_error)},
             {"wall_seconds", r.wall_seconds},
             {"per_trial", trials}};
         if (!a->out.empty()) js["written"] = nlohmann::json::array({a->out});
@@ -108,6 +115,12 @@ void register_probe(CLI::App& app, CommandRunner& run) {
         if (std::isfinite(r.mean_expansion))
           std::cout << "  burst expansion ln(delta_max^2/delta_0^2) over " << o.follow << " T: " << console_number(r.mean_expansion, 3)
                     << (std::isfinite(r.mean_expansion_error) ? " +- " + console_number(r.mean_expansion_error, 1) : std::string())
+                    << "\n";
+        if (std::isfinite(r.mean_area_fraction_after))
+          std::cout << "  the cluster's area fraction " << o.follow << " T after the burst: "
+                    << console_number(r.mean_area_fraction_after, 3)
+                    << (std::isfinite(r.mean_area_fraction_after_error) ? " +- " + console_number(r.mean_area_fraction_after_error, 1)
+                                                                         : std::string())
                     << "\n";
         std::cout << "  wall time: " << console_number(r.wall_seconds, 2) << " s\n";
         if (!a->out.empty()) std::cout << "written: " << a->out << "\n";

@@ -9,6 +9,7 @@
 
 #include "shallowbox/core/errors.hpp"
 #include "shallowbox/core/output.hpp"
+#include "shallowbox/edmd/heavy_cluster.hpp"
 #include "shallowbox/edmd/shallow_box.hpp"
 #include "shallowbox/edmd/simulation.hpp"
 
@@ -127,6 +128,14 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
         widest = std::max(widest, spread(box.grains()));
       }
       t.expansion = std::log(widest / spread0);
+      const std::vector<Grain>& end = box.grains();
+      std::vector<Eigen::Vector3d> position;
+      std::vector<std::uint8_t> role;
+      for (const Grain& g : end)
+        position.push_back(g.position), role.push_back(g.species == heavy ? 1 : g.species == light ? 2 : 0);
+      t.area_fraction_after = largest_heavy_cluster(position, role, scene.box.length_x, scene.box.length_y,
+                                                    scene.box.boundaries == HorizontalBoundary::periodic)
+                                  .area_fraction;
     }
     return t;
   };
@@ -170,16 +179,20 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
     const std::size_t m = onsets.size();
     r.median_onset = m % 2 ? static_cast<double>(onsets[m / 2]) : 0.5 * static_cast<double>(onsets[m / 2 - 1] + onsets[m / 2]);
   }
-  std::vector<double> expansions;
-  for (const ClusterProbeTrial& t : r.trials)
-    if (std::isfinite(t.expansion)) expansions.push_back(t.expansion);
-  if (!expansions.empty()) {
-    const double m = static_cast<double>(expansions.size());
+  // The mean and standard error of a per-trial measurement over the trials that have it.
+  auto mean_of = [&](double ClusterProbeTrial::*field, double& mean, double& error) {
+    std::vector<double> x;
+    for (const ClusterProbeTrial& t : r.trials)
+      if (std::isfinite(t.*field)) x.push_back(t.*field);
+    if (x.empty()) return;
+    const double m = static_cast<double>(x.size());
     double sum = 0, sum2 = 0;
-    for (double x : expansions) sum += x, sum2 += x * x;
-    r.mean_expansion = sum / m;
-    if (expansions.size() >= 2) r.mean_expansion_error = std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1)) / m);
-  }
+    for (double v : x) sum += v, sum2 += v * v;
+    mean = sum / m;
+    if (x.size() >= 2) error = std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1)) / m);
+  };
+  mean_of(&ClusterProbeTrial::expansion, r.mean_expansion, r.mean_expansion_error);
+  mean_of(&ClusterProbeTrial::area_fraction_after, r.mean_area_fraction_after, r.mean_area_fraction_after_error);
   r.hazard = 1e3 * r.bursts / at_risk;
   r.hazard_error = 1e3 * std::sqrt(std::max(r.bursts, 1)) / at_risk;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -49,6 +49,10 @@ struct ClusterProbeTrial {
   // largest over the `follow` periods after the burst, against the prepared cluster's (as
   // `analyze`'s burst_expansion); NaN without a burst or a follow.
   double expansion = std::numeric_limits<double>::quiet_NaN();
+  // The largest heavy cluster's area fraction at the follow's end (as the runs'
+  // cluster_area_fraction, heavy_cluster.hpp): how far the cluster has closed again `follow`
+  // periods after the burst; NaN without a burst or a follow.
+  double area_fraction_after = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ClusterProbeResult {
@@ -66,6 +70,9 @@ struct ClusterProbeResult {
   // The mean of the trials' expansions and its standard error (NaN when none was measured; the
   // error NaN below two).
   double mean_expansion = std::numeric_limits<double>::quiet_NaN(), mean_expansion_error = std::numeric_limits<double>::quiet_NaN();
+  // The same for the area fraction after the follow.
+  double mean_area_fraction_after = std::numeric_limits<double>::quiet_NaN(),
+         mean_area_fraction_after_error = std::numeric_limits<double>::quiet_NaN();
   double wall_seconds = 0;
 };
 
