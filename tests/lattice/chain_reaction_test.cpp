@@ -408,6 +408,101 @@ TEST(ChainReaction, TheReadinessGateScalesTheTriggersByTheShareAtTheTrappedCount
   EXPECT_THROW(ChainReaction{p}, InputError);
 }
 
+// The closing gate (docs/lattice.md, "Closing gate"): every trigger times G(psi), linear in the
+// growth table and held beyond it, psi = closing_ready + closing_amplitude ln(1 + tau /
+// closing_time) with tau the periods since the cluster became compact; off, the plain model.
+TEST(ChainReaction, TheClosingGateScalesTheTriggersByTheGrowthAtTheClosingAreaFraction) {
+  ChainReactionParameters p = compact_no_triggers();  // compact throughout: tau counts from the start
+  p.sites = 2000;
+  p.propagation = 0.0;      // no fronts: every excitation is a trigger
+  p.relaxation_rate = 1.0;  // an excited grain is back the step after
+  p.edge_trigger = 0.2;
+  auto triggers = [](const ChainReactionParameters& q) {
+    ChainReaction m(q);
+    std::int64_t n = 0;
+    for (int t = 0; t < 400; ++t) m.step(), n += m.last().newly_excited;
+    return static_cast<double>(n);
+  };
+  const double plain = triggers(p);
+  ASSERT_GT(plain, 5000.0);
+  p.growth_area_fraction = {0.4, 0.6};
+  p.growth_share = {0.8, 0.2};
+  p.closing_amplitude = 0.0;  // psi stays at closing_ready
+  EXPECT_EQ(triggers(p), plain);  // closing_ready 0: off, draw for draw
+  p.closing_ready = 0.5;  // halfway: G = 0.5
+  EXPECT_NEAR(triggers(p) / plain, 0.5, 0.5 * 4.0 / std::sqrt(0.5 * plain));
+  p.closing_ready = 0.3;  // below the table: its first share
+  EXPECT_NEAR(triggers(p) / plain, 0.8, 0.8 * 4.0 / std::sqrt(0.8 * plain));
+  p.closing_ready = 0.7;  // above: its last
+  EXPECT_NEAR(triggers(p) / plain, 0.2, 0.2 * 4.0 / std::sqrt(0.2 * plain));
+  // The closing: psi(tau) exactly, and the triggers of a closing cluster fall with it.
+  p.closing_ready = 0.4;
+  p.closing_amplitude = 0.1;
+  p.closing_time = 50.0;
+  ChainReaction m(p);
+  for (int t = 1; t <= 300; ++t) {
+    m.step();
+    ASSERT_DOUBLE_EQ(m.closing_area_fraction(), 0.4 + 0.1 * std::log1p(t / 50.0)) << t;
+  }
+  // Mean G over the 400 periods: psi reaches 0.6 at tau = 50 (e^2 - 1) = 319, beyond which it holds 0.2.
+  double mean = 0;
+  for (int t = 1; t <= 400; ++t) {
+    const double psi = 0.4 + 0.1 * std::log1p(t / 50.0);
+    mean += (psi >= 0.6 ? 0.2 : 0.8 - 3.0 * (psi - 0.4)) / 400.0;
+  }
+  EXPECT_NEAR(triggers(p) / plain, mean, mean * 4.0 / std::sqrt(mean * plain));
+  // The tables must match, rise and lie in (0, 1); psi's start below 1; the time positive.
+  p.growth_share = {0.8};
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.growth_share = {0.8, 0.2};
+  p.growth_area_fraction = {0.6, 0.4};
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.growth_area_fraction = {0.4, 0.6};
+  p.closing_time = 0.0;
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.closing_time = 50.0;
+  p.closing_ready = 1.0;
+  EXPECT_THROW(ChainReaction{p}, InputError);
+  p.closing_ready = 0.5;
+  p.growth_area_fraction.clear(), p.growth_share.clear();
+  EXPECT_THROW(ChainReaction{p}, InputError);  // a gate needs its table
+}
+
+// The closing's clock restarts when the cluster is compact again after a burst has expanded it:
+// psi is closing_ready at that step, and the gate is 1 while the cluster is loose.
+TEST(ChainReaction, TheClosingClockRestartsWhenTheClusterIsCompactAgain) {
+  ChainReactionParameters p = compact_no_triggers();
+  p.sites = 400;
+  p.compaction_threshold = 0.8;
+  p.expansion = 0.5;
+  p.relaxation_rate = 0.5;
+  p.gathering_rate = 0.002;
+  p.closing_ready = 0.45;
+  p.closing_amplitude = 0.05;
+  p.closing_time = 100.0;
+  p.growth_area_fraction = {0.5};
+  p.growth_share = {1.0};
+  ChainReaction m(p);
+  m.run(200);
+  EXPECT_GT(m.closing_area_fraction(), 0.45);  // compact from the start: closing since
+  m.seed_front_at_left();
+  bool loose = false, again = false;
+  for (int t = 0; t < 5000 && !again; ++t) {
+    m.step();
+    if (m.last().mean_compaction <= 0.8) {
+      loose = true;
+      EXPECT_EQ(m.closing_area_fraction(), 0.45);  // no clock while loose
+    } else if (loose) {
+      again = true;
+      EXPECT_EQ(m.closing_area_fraction(), 0.45);  // tau = 0 at the step it is compact again
+    }
+  }
+  EXPECT_TRUE(loose);
+  EXPECT_TRUE(again);
+  m.step();
+  EXPECT_DOUBLE_EQ(m.closing_area_fraction(), 0.45 + 0.05 * std::log1p(1.0 / 100.0));
+}
+
 // The closed cluster's own bursts: with readiness_hazard a compact cluster is excited at one
 // random heavy site with probability h(N_t) per period, and not at all where it is loose.
 TEST(ChainReaction, TheReadinessHazardExcitesACompactClusterAtTheProbesRate) {

@@ -41,7 +41,9 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
       "impurities; with lattice.dephasing > 0 also failing where the light grains' kicks leave the\n"
       "cluster in phase; with lattice.readiness_trapped/_share its triggers scaled by the cluster\n"
       "probe's burst share at its trapped light grains (a what-if: docs/lattice.md, \"Readiness\n"
-      "gate\"). Parameters from the [lattice] section; unset ones derived from the scene\n"
+      "gate\"); with lattice.closing_ready > 0 its triggers also times the simulator's attempt growth\n"
+      "at the closing cluster's area fraction (a what-if: \"Closing gate\"). Parameters from the\n"
+      "[lattice] section; unset ones derived from the scene\n"
       "(cluster size = count of heavy grains, excitation energy and relaxation rate from the heavy\n"
       "fixed point of the maps tier, the dephasing's kick response and weights too). Writes\n"
       "DIR/scene.toml, DIR/observables.h5 (one row per period T, the simulator's names E_Hh, E_Hv,\n"
@@ -112,7 +114,9 @@ void register_lattice(CLI::App& app, CommandRunner& run) {
             {"excited_weight", p.excited_weight}, {"trap_intake", p.trap_intake},
             {"trap_release", p.trap_release}, {"edge_keeps_trapped", p.edge_keeps_trapped},
             {"readiness_trapped", p.readiness_trapped}, {"readiness_share", p.readiness_share},
-            {"readiness_hazard", p.readiness_hazard}}},
+            {"readiness_hazard", p.readiness_hazard}, {"closing_ready", p.closing_ready},
+            {"closing_amplitude", p.closing_amplitude}, {"closing_time", p.closing_time},
+            {"growth_area_fraction", p.growth_area_fraction}, {"growth_share", p.growth_share}}},
           {"units", {{"time", "T"}, {"energy", "m_L (sigma omega)^2"}}}};
       write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
       if (a->json) {

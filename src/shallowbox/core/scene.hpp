@@ -153,6 +153,12 @@ struct LatticeSettings {
   // probability h(N_t) per period, h the probe's burst hazard at N_t trapped light grains
   // (interpolated as the share is).  Empty: none.
   std::vector<double> readiness_hazard;
+  // The closing gate (docs/lattice.md, "Closing gate"): when closing_ready > 0, every trigger is
+  // also multiplied by G(psi), the simulator's attempt growth (growth_share) at the cluster's area
+  // fraction psi (growth_area_fraction), psi = closing_ready + closing_amplitude ln(1 + tau /
+  // closing_time), tau the periods since the cluster became compact.  0: off.
+  double closing_ready = 0.0, closing_amplitude = 0.033, closing_time = 200.0;
+  std::vector<double> growth_area_fraction, growth_share;
   // The bowl's inward drift K per period (dr/dt = -K r); unset: gathering_share x the heavy
   // fixed point's single-grain bowl drift (maps tier), 0 on a flat bottom.
   std::optional<double> gathering_rate;

@@ -322,6 +322,16 @@ void lattice_keys(V& v, LatticeSettings& l) {
                    std::to_string(l.readiness_trapped.size()) + " entries and lattice.readiness_share " +
                    std::to_string(l.readiness_share.size()) + ": expected one share per trapped count");
   });
+  v.number("closing_ready", l.closing_ready, d.closing_ready, Bound{0.0, 1.0, false, true},
+           "the cluster's area fraction when it is compact again after a burst (shallowbox probe --follow 300; 0: no closing gate)");
+  v.number("closing_amplitude", l.closing_amplitude, d.closing_amplitude, Bound{0.0, 1.0, false, true},
+           "the closing's growth of the area fraction per e-fold of 1 + tau / closing_time");
+  v.number("closing_time", l.closing_time, d.closing_time, greater_than(0.0), "the closing's time scale", {"T"});
+  v.number_list("growth_area_fraction", l.growth_area_fraction, Bound{0.0, 1.0, true, true}, true,
+                "area fractions of the closing gate's growth table (with growth_share)");
+  v.number_list("growth_share", l.growth_share, fraction, false,
+                "the simulator's attempt growth at each growth_area_fraction (docs/VALIDATION.md)",
+                {"share of attempts that grew into a burst"});
   v.optional_number("gathering_rate", l.gathering_rate, fraction, "the bowl's inward drift K per period, dr/dt = -K r",
                     {"per period", true,
                      "gathering_rate: derived, gathering_share x the heavy fixed point's bowl drift (maps tier; 0 if flat)"});

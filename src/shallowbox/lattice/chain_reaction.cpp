@@ -63,6 +63,17 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
     throw InputError("lattice.readiness_trapped: the readiness gate reads the trapped light grains, which need "
                      "lattice.trap_intake > 0 (it is " + std::to_string(p.trap_intake) + ")");
   require(p.quiescent_energy >= 0, "quiescent_energy", p.quiescent_energy, ">= 0");
+  require(p.closing_ready >= 0 && p.closing_ready < 1, "closing_ready", p.closing_ready, "[0, 1) (0: no closing gate)");
+  require(p.closing_amplitude >= 0 && p.closing_amplitude < 1, "closing_amplitude", p.closing_amplitude, "[0, 1)");
+  require(p.closing_time > 0 && std::isfinite(p.closing_time), "closing_time", p.closing_time, "> 0 periods");
+  require(p.growth_area_fraction.size() == p.growth_share.size() && (p.closing_ready == 0 || !p.growth_share.empty()),
+          "growth_share", static_cast<double>(p.growth_share.size()),
+          "one share per growth_area_fraction entry, at least one with closing_ready > 0");
+  for (std::size_t k = 0; k < p.growth_area_fraction.size(); ++k) {
+    require(p.growth_area_fraction[k] > (k ? p.growth_area_fraction[k - 1] : 0.0) && p.growth_area_fraction[k] < 1,
+            "growth_area_fraction", p.growth_area_fraction[k], "increasing, in (0, 1)");
+    require(p.growth_share[k] >= 0 && p.growth_share[k] <= 1, "growth_share", p.growth_share[k], "[0, 1]");
+  }
   std::uint64_t s = p.seed;
   for (auto& r : rng_) r = splitmix(s);
   // The `sites` triangular-lattice points nearest the centre (ties by angle: deterministic).
@@ -154,6 +165,21 @@ double ChainReaction::readiness(const std::vector<double>& values) const {
   return y0 + (values[k] - y0) * (x - x0) / (n[k] - x0);
 }
 
+double ChainReaction::closing_area_fraction() const {
+  const double tau = compact_ ? static_cast<double>(periods_ - compact_since_) : 0.0;
+  return p_.closing_ready + p_.closing_amplitude * std::log1p(tau / p_.closing_time);
+}
+
+double ChainReaction::closing_growth() const {
+  if (!(p_.closing_ready > 0) || !compact_) return 1.0;
+  const std::vector<double>&x = p_.growth_area_fraction, &y = p_.growth_share;
+  const double psi = closing_area_fraction();
+  if (psi <= x.front()) return y.front();
+  if (psi >= x.back()) return y.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), psi) - x.begin());
+  return y[k - 1] + (y[k] - y[k - 1]) * (psi - x[k - 1]) / (x[k] - x[k - 1]);
+}
+
 long ChainReaction::edge_sites() const {
   return static_cast<long>(std::count(edge_.begin(), edge_.end(), std::uint8_t{1}));  // heavy sites only
 }
@@ -186,7 +212,7 @@ void ChainReaction::step() {
   const double g = p_.trigger_gating;
   // The readiness gate: a trigger counts as far as the closed cluster, with its trapped light
   // grains, would grow it (the cluster probe's share; 1 without a table).
-  const double ready = readiness(p_.readiness_share);
+  const double ready = readiness(p_.readiness_share) * closing_growth();
   for (int k : edge_or_impurity_) {
     if (excited_[k]) continue;
     const double u = uniform(), q = trigger_probability_[k] * ready;
@@ -248,6 +274,10 @@ void ChainReaction::step() {
   const double h = static_cast<double>(std::max(1L, heavy_));
   last_.excited_fraction = static_cast<double>(excited_list_.size()) / h;
   last_.mean_compaction = c / h;
+  // The closing gate's clock: the periods since the cluster last became compact.
+  const bool compact = last_.mean_compaction > p_.compaction_threshold;
+  if (compact && !compact_) compact_since_ = periods_;
+  compact_ = compact;
   last_.E_Hh = last_.excited_fraction * p_.excitation_energy + p_.quiescent_energy;
   last_.E_Hv = (1.0 - last_.excited_fraction) * p_.excitation_energy;
   last_.delta = delta0_ / std::sqrt(std::max(last_.mean_compaction, 1e-6));

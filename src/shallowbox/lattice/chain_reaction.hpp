@@ -78,6 +78,15 @@ struct ChainReactionParameters {
   // excited at one random heavy site with probability h(N_t) per period, interpolated as G is:
   // the closed cluster's own bursts, which the probe measures.
   std::vector<double> readiness_hazard;
+  // The closing gate (docs/lattice.md, "Closing gate"): with closing_ready > 0 every trigger is
+  // also multiplied by G(psi), the simulator's attempt growth at the cluster's area fraction psi,
+  // linear in the table (growth_area_fraction increasing, growth_share), held beyond its ends.
+  // psi = closing_ready + closing_amplitude ln(1 + tau / closing_time), tau the periods since the
+  // cluster last became compact (mean compaction above compaction_threshold): the probe's area
+  // fraction when the cluster is ready again after a burst, then its slow closing.
+  double closing_ready = LatticeSettings{}.closing_ready, closing_amplitude = LatticeSettings{}.closing_amplitude,
+         closing_time = LatticeSettings{}.closing_time;
+  std::vector<double> growth_area_fraction, growth_share;
   std::uint64_t seed = LatticeSettings{}.seed;
 };
 
@@ -123,6 +132,8 @@ class ChainReaction {
   // G(N_t) of the readiness gate from `values` (readiness_share or readiness_hazard), linear
   // from (0, 0) through the table and held beyond it; 1 without a table.
   double readiness(const std::vector<double>& values) const;
+  // G(psi) of the closing gate; 1 when it is off.
+  double closing_growth() const;
   ChainReactionParameters p_;
   std::vector<Site> kind_;
   std::vector<std::int32_t> neighbour_;  // 6 per site, -1 outside the cluster
@@ -131,10 +142,15 @@ class ChainReaction {
   // Excited at the last step (they pass it on now), all excited, trigger candidates.
   std::vector<std::int32_t> active_, next_active_, excited_list_, edge_or_impurity_;
   std::vector<double> trigger_probability_;
+ public:
+  // The closing gate's area fraction psi now (closing_ready without the gate's state).
+  double closing_area_fraction() const;
+ private:
   std::vector<std::uint8_t> edge_;
   std::vector<std::int32_t> heavy_list_;
   bool edge_hold_ = false;
-  long heavy_ = 0, periods_ = 0, trapped_count_ = 0;
+  long heavy_ = 0, periods_ = 0, trapped_count_ = 0, compact_since_ = 0;
+  bool compact_ = true;  // the cluster starts compact
   std::int64_t site_updates_ = 0;
   double delta0_ = 0, closed_area_fraction_ = 0;
   long impurities_ = 0;

@@ -45,6 +45,11 @@ DerivedParameters lattice_parameters(const Scene& scene) {
   p.readiness_share = l.readiness_share;
   p.readiness_hazard = l.readiness_hazard;
   p.edge_keeps_trapped = l.edge_keeps_trapped;
+  p.closing_ready = l.closing_ready;
+  p.closing_amplitude = l.closing_amplitude;
+  p.closing_time = l.closing_time;
+  p.growth_area_fraction = l.growth_area_fraction;
+  p.growth_share = l.growth_share;
   p.gap = scene.box.has_plates() ? scene.box.gap() : 0.0;
   const int heavy = scene.heavy_species();
   if (l.sites) {

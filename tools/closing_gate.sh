@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# What-if (docs/VALIDATION.md, "The closing gate"; docs/lattice.md, "Closing gate"): the bundled
+# lattice fit with every trigger also multiplied by G(psi), the simulator's attempt growth at the
+# cluster's area fraction psi.  psi starts, when the lattice's cluster is compact again after a
+# burst, at the cluster probe's area fraction 300 T after its burst (`shallowbox probe --follow
+# 300`, docs/validation/cluster_probe_expansion.csv: area_fraction_after, scene by scene), and
+# closes as psi_ready + 0.033 ln(1 + tau / 200 T).  The growth table and the closing law are
+# measured on the two training runs only, train_062 and held_062_h174_10seeds (which becomes the
+# second training run here): their attempts' growth 400 T and more after a burst, pooled by the
+# cluster's area fraction (0.516: 0.686, 0.565: 0.364, 0.632: 0.104, 0.673: 0.040, 0.735: 0.010),
+# and L_z 1.74's closing from 300-400 T to 5000+ T after a burst.  Both triggers are divided by
+# G(0.498) = 0.686, the bundled scene's at its probe value, so that the bundled scene's trigger
+# rate is the fit's.  Nothing else is refitted.  For each scene of docs/VALIDATION.md but the
+# flat bottom: `shallowbox lattice` 8 x 10^5 T (runs/closing_gate/NAME), `analyze --skip 2000`,
+# against runs/validation/NAME/analysis.json.  Writes docs/validation/closing_gate.csv and
+# closing_gate.txt (the RMS errors and slopes over the held-out scenes), ~3 min on 2 cores.
+#   tools/closing_gate.sh [-jN]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+sb=${SB:-build/release/tools/shallowbox}
+jobs=2
+[ -n "${1:-}" ] && jobs=${1#-j}
+table=docs/validation/cluster_probe_expansion.csv
+[ -f "$table" ] || { echo "tools/closing_gate.sh: $table missing: run tools/cluster_probe.sh expansion first" >&2; exit 2; }
+light_trigger=9.58e-04  # the bundled fit's (models/S2_A0.062.toml)
+impurity_trigger=1e-04  # the default, which the bundled scene keeps
+g_bundled=${SB_CLOSING_NORM:-1}  # the triggers are attempts, G their growth (below)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+rm -rf runs/closing_gate
+mkdir -p runs/closing_gate
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
+/usr/bin/python3 - "$table" "$tmp" <<'PY'
+import csv, sys
+psi = {r["case"]: r["area_fraction_after"] for r in csv.DictReader(open(sys.argv[1])) if r.get("area_fraction_after")}
+for line in open(sys.argv[2] + "/scenes"):
+    name, case, _ = line.rstrip("\n").split("|")
+    if case not in psi:
+        sys.exit("tools/closing_gate.sh: %s has no area_fraction_after for %s: rerun tools/cluster_probe.sh expansion" % (sys.argv[1], case))
+    open("%s/%s.psi" % (sys.argv[2], name), "w").write(psi[case] + "\n")
+PY
+lt=$(/usr/bin/python3 -c "print('%.6g' % ($light_trigger / $g_bundled))")
+it=$(/usr/bin/python3 -c "print('%.6g' % ($impurity_trigger / $g_bundled))")
+export sb tmp lt it
+xargs -P "$jobs" -I{} bash -c '
+  IFS="|" read -r name probe sets <<< "{}"
+  read -r psi < "$tmp/$name.psi"
+  args=(); for s in $sets; do args+=(--set "$s"); done
+  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --set lattice.closing_ready="$psi" \
+    --set "lattice.growth_area_fraction=[0.516, 0.565, 0.632, 0.673, 0.735]" \
+    --set "lattice.growth_share=[0.686, 0.364, 0.104, 0.040, 0.010]" \
+    --set lattice.closing_amplitude=0.033 --set lattice.closing_time=200 \
+    --set lattice.light_trigger="$lt" --set lattice.impurity_trigger="$it" \
+    --periods 800000 --out "runs/closing_gate/$name" > /dev/null
+  "$sb" analyze "runs/closing_gate/$name" --skip 2000 --no-plots --json > "$tmp/$name.json"
+' < "$tmp/scenes"
+/usr/bin/python3 - "$tmp" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
+import json, math, os, sys
+tmp = sys.argv[1]
+training = ("train_062", "held_062_h174_10seeds")
+print("run,role,probe_area_fraction_after,lattice_bursts,lattice_mean_period[T],lattice_cv,sim_mean_period[T],sim_cv,"
+      "period_error,cv_error")
+fmt = lambda x: "" if x is None else "%.4g" % x
+rms = lambda v: math.sqrt(sum(a * a for a in v) / len(v)) if v else float("nan")
+def slope(x, y):
+    mx, my = sum(x) / len(x), sum(y) / len(y)
+    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+held, regular, occurrence = [], [], [0, 0]
+for line in open(os.path.join(tmp, "scenes")):
+    name = line.split("|")[0]
+    psi = open(os.path.join(tmp, name + ".psi")).read().strip()
+    l = json.load(open(os.path.join(tmp, name + ".json")))
+    s = json.load(open(os.path.join("runs/validation", name, "analysis.json")))
+    lp, lc, sp, sc = l.get("mean_period"), l.get("cv"), s.get("mean_period"), s.get("cv")
+    role = "training" if name in training else "held-out"
+    e1 = e2 = None
+    if role == "held-out":
+        occurrence[0] += (lp is not None) == (sp is not None)
+        occurrence[1] += 1
+    if lp is not None and sp is not None:
+        e1, e2 = (lp - sp) / sp, (lc - sc) / sc
+        if role == "held-out":
+            held.append((e1, e2, sp, lp))
+            if sc < 1: regular.append((e1, e2, sp, lp))
+    print(",".join([name, role, psi, str(l.get("bursts", 0)), fmt(lp), fmt(lc), fmt(sp), fmt(sc),
+                    "" if e1 is None else "%.3f" % e1, "" if e2 is None else "%.3f" % e2]))
+print("occurrence right in %d of %d held-out runs" % tuple(occurrence), file=sys.stderr)
+for label, v in (("held-out that burst", held), ("regular (sim CV < 1)", regular)):
+    print("%s %d: period RMS %.3f, CV RMS %.3f, slope %.2f" % (label, len(v), rms([a[0] for a in v]), rms([a[1] for a in v]),
+                                                               slope([a[2] for a in v], [a[3] for a in v])), file=sys.stderr)
+PY
+mv "$tmp/all.csv" docs/validation/closing_gate.csv
+mv "$tmp/summary.txt" docs/validation/closing_gate.txt
+column -s, -t < docs/validation/closing_gate.csv
+cat docs/validation/closing_gate.txt
