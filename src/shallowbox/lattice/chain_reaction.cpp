@@ -155,14 +155,21 @@ ChainReaction::ChainReaction(const ChainReactionParameters& p) : p_(p) {
       if (kind_[k] == heavy && uniform() < p.trap_intake) trapped_[k] = 1, ++trapped_count_;
 }
 
+namespace {
+// y(v), linear between the table's points (x increasing), the last y beyond them; below the
+// first point linear from `origin`'s (0, 0) or, without it, the first y held.
+double table_value(const std::vector<double>& x, const std::vector<double>& y, double v, bool origin) {
+  if (v >= x.back()) return y.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), v) - x.begin());
+  if (k == 0 && !origin) return y.front();
+  const double x0 = k ? x[k - 1] : 0.0, y0 = k ? y[k - 1] : 0.0;
+  return y0 + (y[k] - y0) * (v - x0) / (x[k] - x0);
+}
+}  // namespace
+
 double ChainReaction::readiness(const std::vector<double>& values) const {
-  const std::vector<double>& n = p_.readiness_trapped;
-  if (n.empty()) return 1.0;
-  const double x = static_cast<double>(trapped_count_);
-  if (x >= n.back()) return values.back();
-  const auto k = static_cast<std::size_t>(std::upper_bound(n.begin(), n.end(), x) - n.begin());
-  const double x0 = k ? n[k - 1] : 0.0, y0 = k ? values[k - 1] : 0.0;
-  return y0 + (values[k] - y0) * (x - x0) / (n[k] - x0);
+  if (p_.readiness_trapped.empty()) return 1.0;
+  return table_value(p_.readiness_trapped, values, static_cast<double>(trapped_count_), true);
 }
 
 double ChainReaction::closing_area_fraction() const {
@@ -172,12 +179,7 @@ double ChainReaction::closing_area_fraction() const {
 
 double ChainReaction::closing_growth() const {
   if (!(p_.closing_ready > 0) || !compact_) return 1.0;
-  const std::vector<double>&x = p_.growth_area_fraction, &y = p_.growth_share;
-  const double psi = closing_area_fraction();
-  if (psi <= x.front()) return y.front();
-  if (psi >= x.back()) return y.back();
-  const auto k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), psi) - x.begin());
-  return y[k - 1] + (y[k] - y[k - 1]) * (psi - x[k - 1]) / (x[k] - x[k - 1]);
+  return table_value(p_.growth_area_fraction, p_.growth_share, closing_area_fraction(), false);
 }
 
 long ChainReaction::edge_sites() const {

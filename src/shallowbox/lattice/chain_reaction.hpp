@@ -117,6 +117,8 @@ class ChainReaction {
   // convex hull of every site (impurities and holes inside it), as the simulator measures its
   // cluster's (about 0.8 for the bundled 170 sites).
   double closed_area_fraction() const { return closed_area_fraction_; }
+  // The closing gate's area fraction psi now (closing_ready while the cluster is loose).
+  double closing_area_fraction() const;
   // Whether the sites excited since `reset_reached()` touch opposite sides (a spanning front).
   bool front_spanned() const;
   void reset_reached();
@@ -142,10 +144,6 @@ class ChainReaction {
   // Excited at the last step (they pass it on now), all excited, trigger candidates.
   std::vector<std::int32_t> active_, next_active_, excited_list_, edge_or_impurity_;
   std::vector<double> trigger_probability_;
- public:
-  // The closing gate's area fraction psi now (closing_ready without the gate's state).
-  double closing_area_fraction() const;
- private:
   std::vector<std::uint8_t> edge_;
   std::vector<std::int32_t> heavy_list_;
   bool edge_hold_ = false;
