@@ -160,10 +160,9 @@ Evaluation LatticeObjective::evaluate_unit(const std::vector<double>& u) const {
     lattice::ChainReactionParameters p = parameters[t];
     p.seed = options_.seed + static_cast<std::uint64_t>(j % options_.replicates);
     lattice::ChainReaction model(p);
-    std::vector<lattice::LatticeObservables> rows;
-    model.run(periods[t], &rows);
-    std::vector<double> e(rows.size()), d(rows.size());
-    for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, d[k] = rows[k].delta;
+    // Only the two series the statistics read, period by period (not every observable's row).
+    std::vector<double> e(static_cast<std::size_t>(periods[t])), d(e.size());
+    for (std::size_t k = 0; k < e.size(); ++k) model.step(), e[k] = model.last().E_Hh, d[k] = model.last().delta;
     BurstStatisticsOptions so = options_.statistics;
     // Judged against what the run was: its quiet level, or its scene's fixed point.
     so.bursts.baseline = targets_[t].detection_baseline > 0 ? targets_[t].detection_baseline : targets_[t].baseline;

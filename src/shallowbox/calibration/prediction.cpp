@@ -85,10 +85,9 @@ BurstPrediction predict_bursts(const Scene& scene, const PredictionOptions& opti
     lattice::ChainReactionParameters p = d.parameters;
     p.seed = ls.seed + static_cast<std::uint64_t>(r);
     lattice::ChainReaction m(p);
-    std::vector<lattice::LatticeObservables> rows;
-    m.run(options.periods, &rows);
-    std::vector<double> e(rows.size()), dl(rows.size());
-    for (std::size_t k = 0; k < rows.size(); ++k) e[k] = rows[k].E_Hh, dl[k] = rows[k].delta;
+    // Only the two series the statistics read, period by period (not every observable's row).
+    std::vector<double> e(static_cast<std::size_t>(options.periods)), dl(e.size());
+    for (std::size_t k = 0; k < e.size(); ++k) m.step(), e[k] = m.last().E_Hh, dl[k] = m.last().delta;
     samples[static_cast<std::size_t>(r)] = burst_samples(e, dl, so);
     spectra[static_cast<std::size_t>(r)] = analysis::welch_psd(e, 1.0, w);
     if (r == 0) first = std::move(e);
