@@ -200,9 +200,9 @@ void register_lattice_scan(CLI::App& app, CommandRunner& run) {
 #pragma omp parallel for schedule(dynamic, 1)
       for (long c = begin; c < end; ++c) {
         lattice::ChainReaction model(params[c]);
-        std::vector<lattice::LatticeObservables> rows;
-        model.run(scenes[c].lattice->periods, &rows);
-        result[c] = calibration::regularity(heavy_horizontal_energy(rows), scenes[c], 0);
+        std::vector<double> e(static_cast<std::size_t>(scenes[c].lattice->periods));  // E_Hh alone, period by period
+        for (double& x : e) model.step(), x = model.last().E_Hh;
+        result[c] = calibration::regularity(e, scenes[c], 0);
 #pragma omp critical
         if (ranks.root()) progress(++done, end - begin);
       }
