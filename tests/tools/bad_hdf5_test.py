@@ -50,6 +50,17 @@ cases = [
     ("rank3", lambda f: replace(f, "E_Hh", np.zeros((n, 1, 1))), "dataset 'E_Hh' has rank 3"),
     ("missing", lambda f: f.__delitem__("E_Hv"), "dataset 'E_Hv' is missing"),
 ]
+
+
+def sparse_deflated(f):
+    # A deflated, chunked column that claims 10^9 rows but stores almost none of them (HDF5 reads
+    # unwritten chunks as fill): more than deflate's largest ratio, so refused, not allocated.
+    del f["E_Hh"]
+    d = f.create_dataset("E_Hh", shape=(10 ** 9,), dtype="f8", chunks=(65536,), compression="gzip", shuffle=True)
+    d[:n] = 1e-5
+
+
+cases.append(("sparse_deflated", sparse_deflated, "dataset 'E_Hh' claims 1000000000 x 1 values but the file stores only"))
 for name, change, message in cases:
     d = mutated_run(name, change)
     expect(["analyze", d, "--skip", "0", "--no-plots"], message)
