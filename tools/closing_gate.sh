@@ -55,39 +55,29 @@ xargs -P "$jobs" -I{} bash -c '
   "$sb" analyze "runs/closing_gate/$name" --skip 2000 --no-plots --json > "$tmp/$name.json"
 ' < "$tmp/scenes"
 /usr/bin/python3 - "$tmp" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
-import json, math, os, sys
+import json, os, sys
+sys.path.insert(0, "tools/plots")
+from whatif_errors import HeldOut, errors
 tmp = sys.argv[1]
 training = ("train_062", "held_062_h174_10seeds")
 print("run,role,probe_area_fraction_after,lattice_bursts,lattice_mean_period[T],lattice_cv,sim_mean_period[T],sim_cv,"
       "period_error,cv_error")
 fmt = lambda x: "" if x is None else "%.4g" % x
-rms = lambda v: math.sqrt(sum(a * a for a in v) / len(v)) if v else float("nan")
-def slope(x, y):
-    mx, my = sum(x) / len(x), sum(y) / len(y)
-    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
-held, regular, occurrence = [], [], [0, 0]
+summary = HeldOut()
 for line in open(os.path.join(tmp, "scenes")):
     name = line.split("|")[0]
     psi = open(os.path.join(tmp, name + ".psi")).read().strip()
     l = json.load(open(os.path.join(tmp, name + ".json")))
     s = json.load(open(os.path.join("runs/validation", name, "analysis.json")))
-    lp, lc, sp, sc = l.get("mean_period"), l.get("cv"), s.get("mean_period"), s.get("cv")
+    lp, lc, sp, sc, e1, e2 = errors(l, s)
     role = "training" if name in training else "held-out"
-    e1 = e2 = None
     if role == "held-out":
-        occurrence[0] += (lp is not None) == (sp is not None)
-        occurrence[1] += 1
-    if lp is not None and sp is not None:
-        e1, e2 = (lp - sp) / sp, (lc - sc) / sc
-        if role == "held-out":
-            held.append((e1, e2, sp, lp))
-            if sc < 1: regular.append((e1, e2, sp, lp))
+        summary.add(lp, lc, sp, sc, e1, e2)
     print(",".join([name, role, psi, str(l.get("bursts", 0)), fmt(lp), fmt(lc), fmt(sp), fmt(sc),
                     "" if e1 is None else "%.3f" % e1, "" if e2 is None else "%.3f" % e2]))
-print("occurrence right in %d of %d held-out runs" % tuple(occurrence), file=sys.stderr)
-for label, v in (("held-out that burst", held), ("regular (sim CV < 1)", regular)):
-    print("%s %d: period RMS %.3f, CV RMS %.3f, slope %.2f" % (label, len(v), rms([a[0] for a in v]), rms([a[1] for a in v]),
-                                                               slope([a[2] for a in v], [a[3] for a in v])), file=sys.stderr)
+print("occurrence right in %d of %d held-out runs" % (summary.occurrence, summary.total), file=sys.stderr)
+for label, (n, p, c, k) in zip(("held-out that burst", "regular (sim CV < 1)"), summary.stats()):
+    print("%s %d: period RMS %.3f, CV RMS %.3f, slope %.2f" % (label, n, p, c, k), file=sys.stderr)
 PY
 mv "$tmp/all.csv" docs/validation/closing_gate.csv
 mv "$tmp/summary.txt" docs/validation/closing_gate.txt

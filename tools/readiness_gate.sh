@@ -68,37 +68,27 @@ xargs -P "$jobs" -I{} bash -c '
   "$sb" analyze "runs/readiness_gate/$variant/$name" --skip 2000 --no-plots --json > "$tmp/$variant.$name.json"
 ' < "$tmp/cases"
 /usr/bin/python3 - "$tmp" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
-import json, math, os, sys
+import json, os, sys
+sys.path.insert(0, "tools/plots")
+from whatif_errors import HeldOut, errors
 tmp = sys.argv[1]
 print("variant,run,lattice_bursts,lattice_mean_period[T],lattice_cv,sim_bursts,sim_mean_period[T],sim_cv,period_error,cv_error")
 fmt = lambda x: "" if x is None else "%.4g" % x
-rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")
-def slope(x, y):
-    mx, my = sum(x) / len(x), sum(y) / len(y)
-    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
 for variant in ("no_edge", "gate", "gate_hazard"):
-    held, regular, occurrence, total = [], [], 0, 0
+    summary = HeldOut()
     for line in open(os.path.join(tmp, "scenes")):
         name = line.split("|")[0]
         l = json.load(open(os.path.join(tmp, "%s.%s.json" % (variant, name))))
         s = json.load(open(os.path.join("runs/validation", name, "analysis.json")))
-        lp, lc, sp, sc = l.get("mean_period"), l.get("cv"), s.get("mean_period"), s.get("cv")
         # Bursting: at least 3 bursts, i.e. a mean period exists (the analysis' own rule).
-        e1 = e2 = None
-        if lp is not None and sp is not None:
-            e1, e2 = (lp - sp) / sp, (lc - sc) / sc
+        lp, lc, sp, sc, e1, e2 = errors(l, s)
         print(",".join([variant, name, str(l.get("bursts", 0)), fmt(lp), fmt(lc), str(s.get("bursts", "")), fmt(sp), fmt(sc),
                         "" if e1 is None else "%.3f" % e1, "" if e2 is None else "%.3f" % e2]))
         if name.startswith("held"):
-            total += 1
-            occurrence += (lp is None) == (sp is None)
-            if e1 is not None:
-                held.append((e1, e2, sp, lp))
-                if sc < 1: regular.append((e1, e2, sp, lp))
-    line = "%-12s occurrence %d of %d;" % (variant, occurrence, total)
-    for label, v in (("held-out", held), ("regular (sim CV < 1)", regular)):
-        line += " %s %d: period %.3f, CV %.3f, slope %.2f;" % (label, len(v), rms([x[0] for x in v]), rms([x[1] for x in v]),
-                                                             slope([x[2] for x in v], [x[3] for x in v]))
+            summary.add(lp, lc, sp, sc, e1, e2)
+    line = "%-12s occurrence %d of %d;" % (variant, summary.occurrence, summary.total)
+    for label, (n, p, c, k) in zip(("held-out", "regular (sim CV < 1)"), summary.stats()):
+        line += " %s %d: period %.3f, CV %.3f, slope %.2f;" % (label, n, p, c, k)
     print(line.rstrip(";"), file=sys.stderr)
 PY
 mv "$tmp/all.csv" docs/validation/readiness_gate.csv
