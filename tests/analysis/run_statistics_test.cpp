@@ -56,6 +56,18 @@ TEST(RunStatistics, RecompactionAndWaitOfAHandDrawnRelaxationOscillation) {
   EXPECT_NEAR(r.sigma_Hz_jump, 20.0, 1e-9);
   EXPECT_NEAR(r.E_Lh_before / r.E_Hh_before, 2.0, 1e-9);
   EXPECT_NEAR(r.E_Hv_between, 0.32, 1e-12);
+  // Eleven quiet stretches between the twelve bursts, each the period less the burst, each after
+  // a burst that expanded the cluster alike.
+  ASSERT_EQ(r.quiet.quiet.size(), 11u);
+  for (std::size_t k = 0; k < r.quiet.quiet.size(); ++k) {
+    const Burst& b = r.detection.bursts[k];
+    EXPECT_EQ(r.quiet.duration[k], static_cast<double>(b.end - b.start));
+    EXPECT_EQ(r.quiet.quiet[k] + r.quiet.duration[k], 500.0);
+    EXPECT_NEAR(r.quiet.expansion[k], 2.0 * std::log(9.0 / 6.5), 1e-12);
+    EXPECT_EQ(r.quiet.size[k], b.size);
+  }
+  EXPECT_GT(r.quiet.duration[0], 15.0);
+  EXPECT_LT(r.quiet.duration[0], 25.0);
 }
 
 TEST(RunStatistics, RecompactionIsNeverNegativeWhenDeltaSettlesBeforeTheEnergyPeaks) {

@@ -79,8 +79,26 @@ for k, pooled in enumerate(out["gas_after_burst"]):
 check(sum(b["periods"] for b in out["gas_after_burst"]) > 0, "no quiet periods after the bursts")
 for k, pooled in enumerate(out["cluster_after_burst"]):
     check(pooled["periods"] == sum(a["cluster_after_burst"][k]["periods"] for a in alones), f"cluster bin {k}")
+# The quiet stretches pool the runs' (from each burst's end to the next one's start), and their
+# successive pairs stay within a run.
+quiet = []
+pairs = []
+for a in alones:
+    q = [b["start"] - p["end"] for p, b in zip(a["burst_list"], a["burst_list"][1:])]
+    check(a["quiet_stretches"]["stretches"] == len(q), f"a run's stretches {a['quiet_stretches']['stretches']} != {len(q)}")
+    quiet += q
+    pairs += list(zip(q, q[1:]))
+qs = out["quiet_stretches"]
+check(qs["stretches"] == len(quiet) and qs["serial_pairs"] == len(pairs), f"pooled stretches {qs}")
+qm = sum(quiet) / len(quiet)
+check(math.isclose(qs["mean"], qm, rel_tol=1e-12), f"pooled quiet mean {qs['mean']} != {qm}")
+x, y = [p[0] for p in pairs], [p[1] for p in pairs]
+mx, my = sum(x) / len(x), sum(y) / len(y)
+r = sum((a - mx) * (b - my) for a, b in zip(x, y)) / math.sqrt(sum((a - mx) ** 2 for a in x) * sum((b - my) ** 2 for b in y))
+check(math.isclose(qs["serial_correlation"], r, rel_tol=1e-9), f"serial correlation {qs['serial_correlation']} != {r}")
 console = run("analyze", ens, "--no-plots", "--surrogates", "20").stdout
 check(f"pooled ({n} intervals): mean period" in console and "seed_5" in console, f"console: {console}")
+check(f"{len(quiet)} quiet stretches: median" in console, f"console without the quiet stretches: {console}")
 
 # A run of the ensemble missing: refused, naming it.
 shutil.rmtree(os.path.join(ens, "seed_4"))

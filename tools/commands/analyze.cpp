@@ -67,6 +67,24 @@ void print_hazards(const std::vector<analysis::HazardBin>& by_area, const std::v
 }
 // The gathered cluster between bursts (analysis.json's cluster_after_burst): trapped light grains
 // and area fraction by the time since the last burst's end.
+// The quiet stretches' shape (runs pooled): what a renewal process would not show.
+void print_quiet_stretches(const std::vector<analysis::QuietSeries>& runs) {
+  const analysis::QuietStatistics q = analysis::quiet_statistics(runs);
+  if (q.stretches < 3) return;
+  std::printf("  %ld quiet stretches: median %s T, 5-95 %% %s-%s T, skewness %s; successive ones correlate r = %s +- %s\n",
+              q.stretches, console_number(q.quantiles[2], 3).c_str(),
+              console_number(q.quantiles[0], 3).c_str(), console_number(q.quantiles[4], 3).c_str(),
+              console_number(q.skewness, 2).c_str(), console_number(q.serial_correlation, 2).c_str(),
+              console_number(q.serial_correlation_se, 1).c_str());
+  std::printf("  bursts last %s +- %s T, their sizes' CV %s; their expansion %s +- %s (sd), r = %s +- %s with their size and "
+              "%s +- %s with the stretch after\n",
+              console_number(q.duration_mean, 3).c_str(), console_number(q.duration_sd, 2).c_str(),
+              console_number(q.size_cv, 2).c_str(), console_number(q.expansion_mean, 3).c_str(),
+              console_number(q.expansion_sd, 2).c_str(), console_number(q.expansion_size_correlation, 2).c_str(),
+              console_number(q.expansion_size_correlation_se, 1).c_str(), console_number(q.expansion_correlation, 2).c_str(),
+              console_number(q.expansion_correlation_se, 1).c_str());
+}
+
 void print_cluster_after_burst(const std::vector<analysis::ClusterBin>& bins) {
   std::string line;
   for (const auto& b : bins) {
@@ -138,6 +156,9 @@ int analyze_ensemble(const AnalyzeArgs& a, const fs::path& dir, const runs::Burs
   print_attempts(e.attempt_periods > 0, e.attempts, e.grown_attempts, e.attempt_periods, e.attempts_by_area_fraction,
                  e.attempts_by_light_inside);
   print_cluster_after_burst(e.cluster_after_burst);
+  std::vector<analysis::QuietSeries> quiet;
+  for (const runs::RunReport& r : e.runs) quiet.push_back(r.statistics.quiet);
+  print_quiet_stretches(quiet);
   std::printf("  written: %s\n", comma_list(written).c_str());
   return exit_ok;
 }
@@ -163,10 +184,11 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       "fraction, by the light grains trapped in it, and by the time since a burst), the gathered\n"
       "cluster's trapped light grains and area fraction by the time since a burst, the light\n"
       "grains' and heavy grains' horizontal energy and the attempt rate by the time since a burst\n"
-      "(gas_after_burst), a power-law fit of burst sizes, and the segregation index of every\n"
-      "snapshot (docs/analysis.md).\n"
-      "Times in periods T, energies in\n"
-      "m_L (sigma omega)^2. Writes DIR/analysis.json, DIR/spectrum.csv and, with Debian's\n"
+      "(gas_after_burst), the shape of the quiet stretches between bursts (quantiles, skewness,\n"
+      "the correlation of successive ones and with the expansion of the burst before, the bursts'\n"
+      "duration, their sizes' spread and the expansion against the size: quiet_stretches), a\n"
+      "power-law fit of burst sizes, and the segregation index of every snapshot\n"
+      "(docs/analysis.md). Times in periods T, energies in m_L (sigma omega)^2. Writes DIR/analysis.json, DIR/spectrum.csv and, with Debian's\n"
       "python3-matplotlib, DIR/timeseries.png (as the paper's Figure 2) and DIR/spectrum.png\n"
       "(Figure 3). --json prints the JSON; otherwise a short table.\n"
       "An ensemble directory (simulate --seeds: ensemble.json, seed_K/) is analysed as one: each\n"
@@ -241,6 +263,7 @@ void register_analyze(CLI::App& app, CommandRunner& run) {
       print_attempts(st.attempts_defined(), st.attempts, st.grown_attempts, st.periods, st.attempts_by_area_fraction,
                      st.attempts_by_light_inside);
       print_cluster_after_burst(st.cluster_after_burst);
+      print_quiet_stretches({st.quiet});
       std::printf("  written: %s\n", comma_list(written).c_str());
       return exit_ok;
     };

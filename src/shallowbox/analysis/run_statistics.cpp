@@ -160,6 +160,7 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
 
   // Before each burst, and its sigma_Hz jump.
   std::vector<double> jumps, lh, hh, area, inside, recompaction, wait, expansion;
+  std::vector<double> expansion_of(bursts.size(), RunStatistics::undefined);  // burst k's, where measured
   for (std::size_t k = 0; k < bursts.size(); ++k) {
     const Burst& b = bursts[k];
     const long from = std::max(b.start - o.before_window, k > 0 ? bursts[k - 1].end : 0L);
@@ -181,7 +182,10 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
     long top = b.start;
     for (long t = b.start; t < next; ++t)
       if (x.delta[t] > x.delta[top]) top = t;
-    if (before > 0 && x.delta[top] > 0) expansion.push_back(2.0 * std::log(x.delta[top] / before));
+    if (before > 0 && x.delta[top] > 0) {
+      expansion_of[k] = 2.0 * std::log(x.delta[top] / before);
+      expansion.push_back(expansion_of[k]);
+    }
     const double level = before + o.recompaction_level * (x.delta[top] - before);
     // Sought from the energy's peak on (delta may settle before E_Hh peaks: then it is 0).
     long back = -1;
@@ -208,6 +212,12 @@ RunStatistics run_statistics(const RunSeries& x, const RunStatisticsOptions& o) 
   r.recompaction_time = mean_of(recompaction);
   r.wait_after_recompaction = mean_of(wait);
   r.burst_expansion = mean_of(expansion);
+  for (std::size_t k = 0; k + 1 < bursts.size(); ++k) {
+    r.quiet.quiet.push_back(static_cast<double>(bursts[k + 1].start - bursts[k].end));
+    r.quiet.expansion.push_back(expansion_of[k]);
+    r.quiet.duration.push_back(static_cast<double>(bursts[k].end - bursts[k].start));
+    r.quiet.size.push_back(bursts[k].size);
+  }
   r.trigger_hazard = trigger_hazard(x, bursts, o);
   r.hazard_after_burst = hazard_after_burst(bursts, n, o.after_burst_edges);
   if (clusters && o.heavy_count > 0 && !bursts.empty()) {

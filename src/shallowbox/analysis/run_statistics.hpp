@@ -149,6 +149,9 @@ struct RunStatistics {
   // A burst's expansion of the cluster: ln(delta_max^2 / delta_before^2), the log of its area's
   // growth (delta_max: the largest delta before the next burst), mean over bursts.
   double burst_expansion = undefined;
+  // The quiet stretches between bursts, with the expansion and duration of the burst each
+  // follows (quiet_statistics gives their shape; an ensemble pools its runs').
+  QuietSeries quiet;
   long bursts_before_recompaction = 0, recompactions = 0;
   std::vector<HazardBin> trigger_hazard;  // empty without cluster columns or heavy_count
   std::vector<HazardBin> hazard_after_burst;  // lo, hi in T (the last bin's hi is infinite); empty without bursts

@@ -1,9 +1,13 @@
 #include "shallowbox/analysis/statistics.hpp"
 
+#include <gsl/gsl_statistics_double.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <stdexcept>
+#include <tuple>
 
 namespace shallowbox::analysis {
 
@@ -40,6 +44,58 @@ IntervalStatistics interval_statistics(const std::vector<double>& t, double wind
     v /= static_cast<double>(windows - 1);
     s.fano = m > 0 ? v / m : 0.0;
   }
+  return s;
+}
+
+namespace {
+// Pearson's r of (x, y) with its large-sample standard error; NaN with fewer than 4 pairs or
+// without spread.
+std::pair<double, double> correlation(const std::vector<double>& x, const std::vector<double>& y) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (x.size() < 4) return {nan, nan};
+  if (gsl_stats_variance(x.data(), 1, x.size()) <= 0 || gsl_stats_variance(y.data(), 1, y.size()) <= 0) return {nan, nan};
+  const double r = gsl_stats_correlation(x.data(), 1, y.data(), 1, x.size());
+  return {r, (1.0 - r * r) / std::sqrt(static_cast<double>(x.size()) - 1.0)};
+}
+}  // namespace
+
+QuietStatistics quiet_statistics(const std::vector<QuietSeries>& runs) {
+  QuietStatistics s;
+  std::vector<double> all, first, second, expansion, after, duration, size, expanded_size;
+  for (const QuietSeries& r : runs) {
+    const std::size_t n = r.quiet.size();
+    if (r.expansion.size() != n || r.duration.size() != n || r.size.size() != n)
+      throw std::invalid_argument("quiet_statistics: quiet, expansion, duration and size of unequal lengths");
+    all.insert(all.end(), r.quiet.begin(), r.quiet.end());
+    duration.insert(duration.end(), r.duration.begin(), r.duration.end());
+    size.insert(size.end(), r.size.begin(), r.size.end());
+    for (std::size_t k = 0; k + 1 < n; ++k) first.push_back(r.quiet[k]), second.push_back(r.quiet[k + 1]);
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::isfinite(r.expansion[k]))
+        expansion.push_back(r.expansion[k]), after.push_back(r.quiet[k]), expanded_size.push_back(r.size[k]);
+  }
+  s.stretches = static_cast<long>(all.size());
+  if (all.size() >= 3) {
+    s.mean = gsl_stats_mean(all.data(), 1, all.size());
+    s.sd = gsl_stats_sd_m(all.data(), 1, all.size(), s.mean);
+    s.skewness = s.sd > 0 ? gsl_stats_skew_m_sd(all.data(), 1, all.size(), s.mean, s.sd) : 0.0;
+    std::sort(all.begin(), all.end());
+    for (std::size_t k = 0; k < s.quantiles.size(); ++k)
+      s.quantiles[k] = gsl_stats_quantile_from_sorted_data(all.data(), 1, all.size(), QuietStatistics::quantile_levels[k]);
+    s.duration_mean = gsl_stats_mean(duration.data(), 1, duration.size());
+    s.duration_sd = gsl_stats_sd_m(duration.data(), 1, duration.size(), s.duration_mean);
+    const double m = gsl_stats_mean(size.data(), 1, size.size());
+    if (m > 0) s.size_cv = gsl_stats_sd_m(size.data(), 1, size.size(), m) / m;
+  }
+  s.serial_pairs = static_cast<long>(first.size());
+  std::tie(s.serial_correlation, s.serial_correlation_se) = correlation(first, second);
+  s.expansion_pairs = static_cast<long>(expansion.size());
+  if (expansion.size() >= 3) {
+    s.expansion_mean = gsl_stats_mean(expansion.data(), 1, expansion.size());
+    s.expansion_sd = gsl_stats_sd_m(expansion.data(), 1, expansion.size(), s.expansion_mean);
+  }
+  std::tie(s.expansion_correlation, s.expansion_correlation_se) = correlation(expansion, after);
+  std::tie(s.expansion_size_correlation, s.expansion_size_correlation_se) = correlation(expansion, expanded_size);
   return s;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -120,6 +121,41 @@ std::string attempt_note(const analysis::RunStatisticsOptions& o) {
          " T after a burst's end (recompacted, not yet closed), by its trapped light grains: the trapped count rises while "
          "the cluster recompacts, so attempts_by_light_inside mixes the two";
 }
+// The shape of the quiet stretches between bursts (runs pooled), as analysis.json's "quiet_stretches".
+nlohmann::json quiet_stretches_json(const std::vector<analysis::QuietSeries>& runs) {
+  const analysis::QuietStatistics q = analysis::quiet_statistics(runs);
+  nlohmann::json quantiles = nlohmann::json::object();
+  for (std::size_t k = 0; k < q.quantiles.size(); ++k) {
+    char level[8];
+    std::snprintf(level, sizeof level, "q%02.0f", 100 * analysis::QuietStatistics::quantile_levels[k]);
+    quantiles[level] = number_or_null(q.quantiles[k]);
+  }
+  return {{"stretches", q.stretches},
+          {"mean", number_or_null(q.mean)},
+          {"sd", number_or_null(q.sd)},
+          {"skewness", number_or_null(q.skewness)},
+          {"quantiles", quantiles},
+          {"serial_pairs", q.serial_pairs},
+          {"serial_correlation", number_or_null(q.serial_correlation)},
+          {"serial_correlation_se", number_or_null(q.serial_correlation_se)},
+          {"expansion_pairs", q.expansion_pairs},
+          {"expansion_mean", number_or_null(q.expansion_mean)},
+          {"expansion_sd", number_or_null(q.expansion_sd)},
+          {"expansion_correlation", number_or_null(q.expansion_correlation)},
+          {"expansion_correlation_se", number_or_null(q.expansion_correlation_se)},
+          {"burst_duration_mean", number_or_null(q.duration_mean)},
+          {"burst_duration_sd", number_or_null(q.duration_sd)},
+          {"burst_size_cv", number_or_null(q.size_cv)},
+          {"expansion_size_correlation", number_or_null(q.expansion_size_correlation)},
+          {"expansion_size_correlation_se", number_or_null(q.expansion_size_correlation_se)},
+          {"note", "quiet stretch k: from the end of burst k to the start of burst k + 1 (T); quantiles q05..q95 of the "
+                   "stretches; serial_correlation: Pearson r of stretch k with stretch k + 1 (pairs within a run; 0 for a "
+                   "renewal process, < 0 when a long wait is made up by a short one, > 0 when a slow variable carries over), "
+                   "se (1 - r^2)/sqrt(n - 1); expansion_*: burst k's ln(delta_max^2 / delta_before^2), its spread, and its "
+                   "correlation with the stretch after it and with its size; burst_duration, burst_size_cv: end - start (T) and the "
+                   "sizes' sd / mean of the bursts that start a stretch"}};
+}
+
 // The runs' binned counts pooled: `add` sums one bin into another; runs with no bins add nothing.
 template <class Bin, class Add>
 void add_bins(std::vector<Bin>& sum, const std::vector<Bin>& run, Add add) {
@@ -237,6 +273,7 @@ nlohmann::json run_statistics_json(const analysis::RunStatistics& s, const RunAn
   out["cluster_after_burst_note"] = cluster_after_burst_note;
   out["gas_after_burst"] = gas_after_burst_json(s.gas_after_burst);
   out["gas_after_burst_note"] = gas_after_burst_note;
+  out["quiet_stretches"] = quiet_stretches_json({s.quiet});
   return out;
 }
 
@@ -365,6 +402,9 @@ nlohmann::json ensemble_report_json(const EnsembleReport& e) {
   out["cluster_after_burst_note"] = cluster_after_burst_note;
   out["gas_after_burst"] = gas_after_burst_json(e.gas_after_burst);
   out["gas_after_burst_note"] = gas_after_burst_note;
+  std::vector<analysis::QuietSeries> quiet;
+  for (const RunReport& r : e.runs) quiet.push_back(r.statistics.quiet);
+  out["quiet_stretches"] = quiet_stretches_json(quiet);
   const analysis::RunStatisticsOptions used = e.runs.empty() ? analysis::RunStatisticsOptions{} : e.runs.front().setup.options;
   out["attempt_note"] = attempt_note(used);
   return out;
