@@ -637,6 +637,11 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/density_table_test.py $<TARGET_FILE:shallowbox> ${m}
                    ${PROJECT_SOURCE_DIR}/tools/plots/density_table.py ${sim}/density_table)
   set_tests_properties(cli.density_table_reads_the_lattice_runs_cluster_bins PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+  # tools/plots/wait_table.py reads two analysed runs' quiet stretches as analysis.json has them.
+  add_test(NAME cli.wait_table_reads_the_runs_quiet_stretches
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/wait_table_test.py $<TARGET_FILE:shallowbox> ${m}
+                   ${PROJECT_SOURCE_DIR}/tools/plots/wait_table.py ${sim}/wait_table)
+  set_tests_properties(cli.wait_table_reads_the_runs_quiet_stretches PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 endif()
 
 # The documentation stands alone: every relative link and every repository path it names exists.
