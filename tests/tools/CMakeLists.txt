@@ -370,6 +370,38 @@ shallowbox_cli_test(calibrate_names_bounds_outside_the_range 2 NO_STDOUT ARGS ca
 set_tests_properties(cli.calibrate_names_bounds_outside_the_range PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 shallowbox_cli_test(calibrate_against_a_directory_without_a_run_exits_2 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
   --against ${m} --out ${sim}/cal_bad4 STDERR "models: no observables.h5 and scene.toml")
+# Per-run [lattice] values (--run-keys): set on each run's scene, not fitted, named in the
+# provenance; a key that is also --free, a run without a row and --write-scene with them are refused.
+set(run_keys ${CMAKE_CURRENT_BINARY_DIR}/run_keys.csv)
+file(WRITE ${run_keys} "run,light_trigger\nlattice_long,5e-4\n")
+set(other_keys ${CMAKE_CURRENT_BINARY_DIR}/other_run_keys.csv)
+file(WRITE ${other_keys} "run,light_trigger\nsome_other_run,5e-4\n")
+shallowbox_cli_test(calibrate_with_per_run_values 0 ARGS calibrate ${m}/S2_A0.062.toml --against ${sim}/lattice_long --skip 0
+  --run-keys ${run_keys} --free gathering_share=0.2:5:log --statistics mean_period --replicates 1 --periods 20000
+  --evaluations 6 --out ${sim}/cal_run_keys STDOUT "lattice.gathering_share")
+set_tests_properties(cli.calibrate_with_per_run_values PROPERTIES FIXTURES_REQUIRED sim_clean DEPENDS cli.lattice_run_for_calibration)
+shallowbox_file_test(calibrate_names_the_per_run_values_in_the_provenance ${sim}/cal_run_keys/scene.toml
+  cli.calibrate_with_per_run_values "-DREGEX=calibration = \"shallowbox calibrate .*lattice_long with the per-run values of [^\"]*run_keys.csv, ")
+shallowbox_file_test(calibrate_reports_the_per_run_values ${sim}/cal_run_keys/calibration.json
+  cli.calibrate_with_per_run_values "-DREGEX=\"run_keys\": {\n *\"file\": \"[^\"]*run_keys.csv\",\n *\"values\": {\n *\"[^\"]*lattice_long\": {\n *\"lattice.light_trigger\": 0.0005")
+shallowbox_cli_test(calibrate_refuses_a_per_run_value_that_is_also_free 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
+  --against ${sim}/lattice_long --skip 0 --run-keys ${run_keys} --free light_trigger=1e-5:1e-2:log --out ${sim}/cal_bad5
+  STDERR "--run-keys [^ ]*run_keys.csv: lattice.light_trigger is also --free; a per-run value is not fitted")
+shallowbox_cli_test(calibrate_refuses_a_run_without_per_run_values 2 NO_STDOUT ARGS calibrate ${m}/S2_A0.062.toml
+  --against ${sim}/lattice_long --skip 0 --run-keys ${other_keys} --free gathering_share=0.2:5:log --out ${sim}/cal_bad6
+  STDERR "--run-keys [^ ]*other_run_keys.csv: no row for run [^ ]*lattice_long")
+shallowbox_cli_test(validate_with_per_run_values_records_them 0 ARGS validate ${m}/S2_A0.062.toml --against ${sim}/lattice_long
+  --skip 0 --replicates 1 --periods 20000 --run-keys ${run_keys} --json
+  STDOUT "\"run_keys\": \"[^\"]*run_keys.csv\".*\"run\": \"[^\"]*lattice_long\",\n *\"run_keys\": {\n *\"lattice.light_trigger\": 0.0005")
+set_tests_properties(cli.validate_with_per_run_values_records_them PROPERTIES DEPENDS cli.lattice_run_for_calibration)
+shallowbox_cli_test(validate_refuses_per_run_values_with_write_scene 2 NO_STDOUT ARGS validate ${m}/S2_A0.062.toml
+  --against ${sim}/lattice_long --run-keys ${run_keys} --write-scene ${sim}/never.toml
+  STDERR "--write-scene with --run-keys [^ ]*: the errors would be measured with per-run values that a scene given to predict does not have")
+shallowbox_cli_test(validate_refuses_a_run_without_per_run_values 2 NO_STDOUT ARGS validate ${m}/S2_A0.062.toml
+  --against ${sim}/lattice_long --run-keys ${other_keys} STDERR "no row for run [^ ]*lattice_long")
+set_tests_properties(cli.calibrate_refuses_a_per_run_value_that_is_also_free cli.calibrate_refuses_a_run_without_per_run_values
+  cli.validate_refuses_per_run_values_with_write_scene cli.validate_refuses_a_run_without_per_run_values
+  PROPERTIES DEPENDS cli.lattice_run_for_calibration)
 
 # The cluster probe: the simulator on a prepared cluster, its answer and its refusals.
 shallowbox_cli_test(probe_prints_share_onset_and_hazard 0 ARGS probe ${m}/S2_A0.062.toml --trapped 20 --trials 3 --periods 200

@@ -16,6 +16,7 @@
 #include "shallowbox/calibration/calibration_report.hpp"
 #include "shallowbox/calibration/lattice_calibration.hpp"
 #include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/calibration/run_keys.hpp"
 #include "shallowbox/calibration/run_targets.hpp"
 #include "shallowbox/core/output.hpp"
 #include "shallowbox/lattice/lattice_scene.hpp"
@@ -104,12 +105,16 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       "correlations, and with --bootstrap B a bootstrap (bursts resampled, fresh seeds, refit).\n"
       "Writes DIR/scene.toml (SCENE with the fitted [lattice] values; its quiescent_share set to\n"
       "the runs' median E_Hh) and DIR/calibration.json (the fit report); prints a table.\n"
+      "--run-keys FILE: per-run [lattice] values (CSV `run,KEY,...`, docs/calibration.md), set on\n"
+      "each run's scene after SCENE's, for a value the lattice takes from a measurement of that\n"
+      "scene (closing_ready from the cluster probe); they are not fitted and not written to\n"
+      "DIR/scene.toml, whose provenance names the file.\n"
       "Under 'mpirun -np K' the lattice runs of every evaluation are split across the ranks (the\n"
       "result is the single-process one; rank 0 writes it).");
   struct Args {
     SceneArguments scene;
     std::vector<std::string> against, free, statistics;
-    std::string out, method = "bobyqa";
+    std::string out, method = "bobyqa", run_keys;
     int evaluations = 150, replicates = 4, bootstrap = 0, threads = 0;
     long periods = 0, skip = -1, min_gap = -1, jump_window = 50;
     double threshold = 0, hysteresis = 0, floor = 0.05;
@@ -147,6 +152,7 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--jump-window", a->jump_window, "Periods before/after a burst for the delta jump (default 50)")
       ->check(period_count());
   cmd->add_option("--error-floor", a->floor, "Relative error floor of every statistic (default 0.05)")->check(real_range(0.0, 10.0));
+  cmd->add_option("--run-keys", a->run_keys, "CSV of per-run [lattice] values (header run,KEY,...; one row per run)");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   cmd->callback([&run, a] {
@@ -183,8 +189,18 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
         for (const auto& f : default_free_parameters())
           if (f.key != "excitation_share" || !scene.lattice->excitation_energy) free.push_back(f);
       }
+      const RunKeys run_keys = a->run_keys.empty() ? RunKeys{} : read_run_keys(a->run_keys);
+      for (const auto& key : run_keys.keys)
+        for (const auto& f : free)
+          if (key == "lattice." + f.key)
+            throw BadInput("--run-keys " + a->run_keys + ": " + key + " is also --free; a per-run value is not fitted");
+      for (const auto& r : a->against)
+        if (!run_keys.empty() && !run_keys.has(r)) throw BadInput("--run-keys " + a->run_keys + ": no row for run " + r);
       std::vector<CalibrationTarget> targets;
-      for (const auto& r : a->against) targets.push_back(load_calibration_target(r, scene.lattice, a->skip, oo.statistics));
+      for (const auto& r : a->against) {
+        targets.push_back(load_calibration_target(r, scene.lattice, a->skip, oo.statistics));
+        targets.back().scene = with_run_keys(run_keys, r, targets.back().scene);
+      }
       if (a->threads > 0) omp_set_num_threads(a->threads);
       std::optional<LatticeObjective> objective;
       objective.emplace(targets, free, oo);
@@ -211,10 +227,21 @@ void register_calibrate(CLI::App& app, CommandRunner& run) {
       const Scene calibrated =
           calibrated_scene(scene, *objective, result,
                            "shallowbox calibrate (" + a->method + ", chi2 " + number_text(result.best.chi2) + " for " +
-                               std::to_string(result.degrees_of_freedom) + " dof) against " + runs + ", " + date);
+                               std::to_string(result.degrees_of_freedom) + " dof) against " + runs +
+                               (a->run_keys.empty() ? "" : " with the per-run values of " + a->run_keys) + ", " + date);
       const std::string text = to_toml(calibrated);
 
-      const nlohmann::json report = calibration_report_json(*objective, result, {a->scene.path, a->method, a->skip});
+      nlohmann::json report = calibration_report_json(*objective, result, {a->scene.path, a->method, a->skip});
+      if (!run_keys.empty()) {  // what each target's scene was given besides the shared [lattice]
+        nlohmann::json given = nlohmann::json::object();
+        for (const auto& r : a->against) {
+          const RunKeys::Row* row = run_keys.find(r);
+          nlohmann::json values = nlohmann::json::object();
+          for (std::size_t c = 0; c < run_keys.keys.size(); ++c) values[run_keys.keys[c]] = row->values[c];
+          given[r] = values;
+        }
+        report["run_keys"] = {{"file", a->run_keys}, {"values", given}};
+      }
       if (!ranks.root()) return exit_ok;  // every rank has the same result; rank 0 writes it
       fs::create_directories(dir);
       write_file_atomically(dir / "calibration.json", report.dump(2) + "\n");

@@ -35,9 +35,13 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       "expected_cv_error, [lattice.domain] (every physics number's range over the runs'\n"
       "scenes) and one [[lattice.validation]] record per run (what its scene changed from\n"
       "CALIBRATED and the errors found there): the file 'shallowbox predict' reads to say where\n"
-      "its error bars hold and what the validation found nearest a scene.");
+      "its error bars hold and what the validation found nearest a scene.\n"
+      "--run-keys FILE: per-run [lattice] values (CSV `run,KEY,...`, docs/calibration.md), set on\n"
+      "each run's scene after CALIBRATED's, for a value the lattice takes from a measurement of\n"
+      "that scene (closing_ready from the cluster probe); not with --write-scene, since a scene\n"
+      "given to predict would not have them.");
   struct Args {
-    std::string calibrated, out, write_scene;
+    std::string calibrated, out, write_scene, run_keys;
     std::vector<std::string> against;
     long skip = -1, periods = 0;
     int replicates = 8;
@@ -54,10 +58,14 @@ void register_validate(CLI::App& app, CommandRunner& run) {
   cmd->add_option("--periods", a->periods, "Periods per lattice replicate (default: the run's analysed length, >= 10^5)")
       ->check(period_count());
   cmd->add_option("--replicates", a->replicates, "Lattice replicates (default 8)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--run-keys", a->run_keys, "CSV of per-run [lattice] values (header run,KEY,...; one row per run)");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&run, a] {
     run = [a] {
       namespace fs = std::filesystem;
+      if (!a->run_keys.empty() && !a->write_scene.empty())
+        throw BadInput("--write-scene with --run-keys " + a->run_keys +
+                       ": the errors would be measured with per-run values that a scene given to predict does not have");
       if (!a->out.empty()) check_output_file(a->out, ".csv", a->force);
       if (!a->write_scene.empty()) check_output_file(a->write_scene, ".toml", a->force);
       const Scene calibrated = load_scene(a->calibrated);
@@ -66,6 +74,11 @@ void register_validate(CLI::App& app, CommandRunner& run) {
       vo.skip = a->skip;
       vo.periods = a->periods;
       vo.replicates = a->replicates;
+      if (!a->run_keys.empty()) {
+        vo.run_keys = calibration::read_run_keys(a->run_keys);
+        for (const auto& r : a->against)
+          if (!vo.run_keys.has(r)) throw BadInput("--run-keys " + a->run_keys + ": no row for run " + r);
+      }
       Progress progress("validate");
       const calibration::ValidationReport report = calibration::validate(calibrated, a->against, vo, std::ref(progress));
       // Written: the CSV table, the validated scene (when asked), the JSON record.
@@ -106,6 +119,11 @@ void register_validate(CLI::App& app, CommandRunner& run) {
                         {"period_error", number_or_null(r.period_error)},
                         {"cv_error", number_or_null(r.cv_error)},
                         {"speedup", number_or_null(r.speedup)}});
+        if (const calibration::RunKeys::Row* given = vo.run_keys.find(r.run)) {  // its per-run values
+          nlohmann::json values = nlohmann::json::object();
+          for (std::size_t c = 0; c < vo.run_keys.keys.size(); ++c) values[vo.run_keys.keys[c]] = given->values[c];
+          rows.back()["run_keys"] = values;
+        }
       }
       const double rms_p = report.rms_period_error, rms_c = report.rms_cv_error;
       const int n_both = report.held_out_compared, agree = report.occurrence_agrees;
@@ -116,6 +134,7 @@ void register_validate(CLI::App& app, CommandRunner& run) {
                                                   to_toml(calibration::validated_scene(calibrated, report)));
       }
       const nlohmann::json out = {{"calibrated_scene", a->calibrated},
+                                  {"run_keys", a->run_keys.empty() ? nlohmann::json(nullptr) : nlohmann::json(a->run_keys)},
                                   {"runs", rows},
                                   {"held_out_compared", n_both},
                                   {"rms_period_error", number_or_null(rms_p)},

@@ -1,4 +1,4 @@
-add_library(shallowbox_calibration burst_statistics.cpp calibration_report.cpp ladder.cpp lattice_calibration.cpp prediction.cpp run_targets.cpp scene_answer.cpp validation.cpp)
+add_library(shallowbox_calibration burst_statistics.cpp calibration_report.cpp ladder.cpp lattice_calibration.cpp prediction.cpp run_keys.cpp run_targets.cpp scene_answer.cpp validation.cpp)
 add_library(shallowbox::calibration ALIAS shallowbox_calibration)
 find_package(NLopt REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)

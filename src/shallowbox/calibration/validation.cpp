@@ -27,7 +27,7 @@ ValidationReport validate(const Scene& calibrated, const std::vector<std::string
     po.replicates = options.replicates;
     po.periods = options.periods > 0 ? options.periods : std::max(100000L, r.samples.periods);
     try {
-      row.model = predict_bursts(with_calibration(r.scene, calibrated), po);
+      row.model = predict_bursts(with_run_keys(options.run_keys, runs[k], with_calibration(r.scene, calibrated)), po);
     } catch (const InputError& e) {
       throw InputError(runs[k] + ": " + e.what());  // which run's scene it was
     }

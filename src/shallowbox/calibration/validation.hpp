@@ -12,6 +12,7 @@
 
 #include "shallowbox/calibration/burst_statistics.hpp"
 #include "shallowbox/calibration/prediction.hpp"
+#include "shallowbox/calibration/run_keys.hpp"
 #include "shallowbox/core/scene.hpp"
 
 namespace shallowbox::calibration {
@@ -20,6 +21,7 @@ struct ValidationOptions {
   long skip = 1000;    // periods of each run left out (the transient)
   long periods = 0;    // per lattice replicate; 0: the run's analysed length, at least 10^5
   int replicates = 8;  // lattice replicates per run
+  RunKeys run_keys;    // per-run [lattice] values, set on each run's scene after the calibrated ones
 };
 
 struct ValidationRow {
