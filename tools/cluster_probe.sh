@@ -18,9 +18,10 @@
 #            -> docs/validation/cluster_probe_table.csv (~35 min on 2 cores)
 #   expansion  every validation scene (as `table`) at 25 trapped grains, each trial that bursts
 #            followed 300 T more: the burst's expansion ln(delta_max^2/delta_0^2) from the one
-#            prepared state, beside the full run's (`analyze`: burst_expansion), and the largest
+#            prepared state, beside the full run's (`analyze`: burst_expansion), the largest
 #            cluster's area fraction at the follow's end, beside the full run's 200-400 T after a
-#            burst (`analyze`: cluster_after_burst)
+#            burst (`analyze`: cluster_after_burst), and the expansion's spread over the trials,
+#            beside the full run's expansion sd and burst-size CV (`analyze`: quiet_stretches)
 #            -> docs/validation/cluster_probe_expansion.csv (~6 min on 2 cores)
 #   pairs    where the heavy restitution acts: at the plates (the species' own restitution) or
 #            in the heavy-heavy or light-heavy collisions ([[pairs.override]] holding those at
@@ -178,8 +179,12 @@ try:
     # The full run: its cluster area fraction 200-300 and 300-400 T after a burst.
     closing = {tuple(b["time_since_burst"]): b["area_fraction"] for b in a.get("cluster_after_burst", [])}
     sim_phi = [closing.get((200.0, 300.0)), closing.get((300.0, 400.0))]
+    # The spread of its bursts: the sd of the expansion and the CV of the sizes (quiet_stretches; pooled for an ensemble).
+    q = a.get("quiet_stretches") or dict()
+    sim_spread = [q.get("expansion_sd"), q.get("burst_size_cv")]
 except (OSError, KeyError, ValueError):
     sim_phi = [None, None]
+    sim_spread = [None, None]
 print(",".join(str(x) for x in [sys.argv[2], get("box.height", "1.78"), get("drive.amplitude", "0.062"),
       get("species.heavy.restitution", "0.94"), get("species.heavy.mass", "7.8"), get("box.bowl_drop", "0.04"),
       get("species.heavy.tangential_restitution", "0.45"), r["spacing"], r["trapped_light"], r["trials"], r["bursts"],
@@ -189,12 +194,12 @@ print(",".join(str(x) for x in [sys.argv[2], get("box.height", "1.78"), get("dri
       + ([] if r["follow"] == 0 else [r["follow"]] + ["" if x is None else "%.4f" % x for x in
                                                      (r["mean_expansion"], r["mean_expansion_error"], a_exp,
                                                       r["mean_area_fraction_after"], r["mean_area_fraction_after_error"],
-                                                      *sim_phi)])))
+                                                      *sim_phi, r["expansion_sd"], *sim_spread)])))
 PY
 ' < "$tmp/cases"
 {
   echo "case,box.height[sigma],drive.amplitude[sigma],species.heavy.restitution,species.heavy.mass[m_L],box.bowl_drop,species.heavy.tangential_restitution,spacing[sigma],trapped_light,trials,bursts,burst_share,burst_share_error,median_onset[T],hazard[per 1e3 T],hazard_error[per 1e3 T],fixed_point_energy[m_L*(sigma*omega)^2],wall_seconds[s],sim_attempts_400_600,sim_grown_400_600,sim_readiness$(
-    [ "$follow" -gt 0 ] && printf ',follow[T],expansion,expansion_error,sim_burst_expansion,area_fraction_after,area_fraction_after_error,sim_area_fraction_200_300,sim_area_fraction_300_400')"
+    [ "$follow" -gt 0 ] && printf ',follow[T],expansion,expansion_error,sim_burst_expansion,area_fraction_after,area_fraction_after_error,sim_area_fraction_200_300,sim_area_fraction_300_400,expansion_sd,sim_expansion_sd,sim_burst_size_cv')"
   for ((k = 0; k < i; k++)); do cat "$tmp/$k.csv"; done
 } > "$tmp/all.csv"
 mv "$tmp/all.csv" "$out"

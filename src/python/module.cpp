@@ -509,6 +509,7 @@ PYBIND11_MODULE(_shallowbox, m) {
         out["mean_expansion"] = std::isfinite(r.mean_expansion) ? py::object(py::float_(r.mean_expansion)) : py::none();
         out["mean_expansion_error"] =
             std::isfinite(r.mean_expansion_error) ? py::object(py::float_(r.mean_expansion_error)) : py::none();
+        out["expansion_sd"] = std::isfinite(r.expansion_sd) ? py::object(py::float_(r.expansion_sd)) : py::none();
         out["area_fraction_after"] = array(closed);
         out["mean_area_fraction_after"] =
             std::isfinite(r.mean_area_fraction_after) ? py::object(py::float_(r.mean_area_fraction_after)) : py::none();

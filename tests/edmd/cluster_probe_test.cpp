@@ -126,6 +126,17 @@ TEST(ClusterProbe, AFollowedBurstMeasuresItsExpansionAndChangesNothingBefore) {
   EXPECT_TRUE(std::isnan(plain.mean_area_fraction_after));
   EXPECT_GT(followed.mean_expansion, 0.1);
   EXPECT_GT(followed.mean_expansion_error, 0.0);
+  // The spread is the trials' sd about the mean, and the error the spread over sqrt(trials).
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (const auto& t : followed.trials)
+    if (std::isfinite(t.expansion)) sum += t.expansion, sum2 += t.expansion * t.expansion, ++n;
+  if (n >= 2) {
+    const double sd = std::sqrt((sum2 - sum * sum / n) / (n - 1));
+    EXPECT_NEAR(followed.expansion_sd, sd, 1e-9 * (1 + sd));
+    EXPECT_NEAR(followed.mean_expansion_error, sd / std::sqrt(static_cast<double>(n)), 1e-9 * (1 + sd));
+  }
+  EXPECT_TRUE(std::isnan(plain.expansion_sd));
   EXPECT_GT(followed.mean_area_fraction_after_error, 0.0);
 }
 

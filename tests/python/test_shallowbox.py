@@ -203,7 +203,7 @@ def test_the_cluster_probe_is_the_commands():
                         "--quiet").stdout)
     mine = sb.probe_cluster(s, trapped=20, trials=6, periods=200, follow=50)
     for k in ("bursts", "burst_share", "burst_share_error", "median_onset", "hazard", "hazard_error", "fixed_point_energy",
-              "cluster_radius", "seed", "burst_level", "heavy", "trapped_light", "follow", "mean_expansion",
+              "cluster_radius", "seed", "burst_level", "heavy", "trapped_light", "follow", "mean_expansion", "expansion_sd",
               "mean_area_fraction_after"):
         assert mine[k] == js[k], k
     onsets = [t["burst_period"] if t["burst_period"] is not None else -1 for t in js["per_trial"]]

@@ -407,7 +407,7 @@ set_tests_properties(cli.calibrate_refuses_a_per_run_value_that_is_also_free cli
 shallowbox_cli_test(probe_prints_share_onset_and_hazard 0 ARGS probe ${m}/S2_A0.062.toml --trapped 20 --trials 3 --periods 200
   STDOUT "cluster probe: 170 heavy \\+ 20 trapped light grains, spacing 1.05 sigma.*3 trials of 200 T, burst at E_Hh > 0.01 x 0.322.*burst within the window: [0-3]/3 = .*median onset: .*hazard: .* bursts per 10\\^3 T at risk")
 shallowbox_cli_test(probe_follows_a_burst_to_its_expansion 0 ARGS probe ${m}/S2_A0.062.toml --trapped 25 --trials 6
-  --follow 100 STDOUT "burst within the window: [1-6]/6.*burst expansion ln\\(delta_max\\^2/delta_0\\^2\\) over 100 T: [0-9.]+.*the cluster's area fraction 100 T after the burst: 0\\.[0-9]+")
+  --follow 100 STDOUT "burst within the window: [1-6]/6.*burst expansion ln\\(delta_max\\^2/delta_0\\^2\\) over 100 T: [0-9.]+ \\+- [0-9.]+ \\(burst to burst: sd [0-9.]+\\).*the cluster's area fraction 100 T after the burst: 0\\.[0-9]+")
 shallowbox_cli_test(probe_help_says_what_it_prepares 0 ARGS probe --help
   STDOUT "prepared cluster.*--trapped.*vertical fixed point.*no light gas.*bursts per 10\\^3 T at risk.*--seed")
 shallowbox_cli_test(probe_bad_spacing_exits_2 2 NO_STDOUT ARGS probe ${m}/S2_A0.062.toml --spacing 0.9

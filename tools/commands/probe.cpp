@@ -87,6 +87,7 @@ void register_probe(CLI::App& app, CommandRunner& run) {
                        {"peak_energy", "period-mean E_Hh over fixed_point_energy"}, {"follow", "T"},
                        {"expansion", "ln(delta_max^2 / delta_0^2), delta the heavy grains' quadratic radius"},
                        {"mean_expansion", "ln(delta_max^2 / delta_0^2)"},
+                       {"expansion_sd", "the trials' spread of ln(delta_max^2 / delta_0^2) about its mean"},
                        {"area_fraction_after", "the largest heavy cluster's area fraction, follow T after the burst"},
                        {"wall_seconds", "s"}}},
             {"spacing", o.spacing}, {"heavy", r.heavy}, {"trapped_light", r.light}, {"trials", o.trials},
@@ -96,6 +97,7 @@ void register_probe(CLI::App& app, CommandRunner& run) {
             {"median_onset", r.median_onset >= 0 ? nlohmann::json(r.median_onset) : nlohmann::json(nullptr)},
             {"hazard", r.hazard}, {"hazard_error", r.hazard_error}, {"follow", o.follow},
             {"mean_expansion", number_or_null(r.mean_expansion)}, {"mean_expansion_error", number_or_null(r.mean_expansion_error)},
+            {"expansion_sd", number_or_null(r.expansion_sd)},
             {"mean_area_fraction_after", number_or_null(r.mean_area_fraction_after)},
             {"mean_area_fraction_after_error", number_or_null(r.mean_area_fraction_after_error)},
             {"wall_seconds", r.wall_seconds},
@@ -115,6 +117,7 @@ void register_probe(CLI::App& app, CommandRunner& run) {
         if (std::isfinite(r.mean_expansion))
           std::cout << "  burst expansion ln(delta_max^2/delta_0^2) over " << o.follow << " T: " << console_number(r.mean_expansion, 3)
                     << (std::isfinite(r.mean_expansion_error) ? " +- " + console_number(r.mean_expansion_error, 1) : std::string())
+                    << (std::isfinite(r.expansion_sd) ? " (burst to burst: sd " + console_number(r.expansion_sd, 2) + ")" : std::string())
                     << "\n";
         if (std::isfinite(r.mean_area_fraction_after))
           std::cout << "  the cluster's area fraction " << o.follow << " T after the burst: "

@@ -179,8 +179,8 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
     const std::size_t m = onsets.size();
     r.median_onset = m % 2 ? static_cast<double>(onsets[m / 2]) : 0.5 * static_cast<double>(onsets[m / 2 - 1] + onsets[m / 2]);
   }
-  // The mean and standard error of a per-trial measurement over the trials that have it.
-  auto mean_of = [&](double ClusterProbeTrial::*field, double& mean, double& error) {
+  // The mean, standard error and spread (sd) of a per-trial measurement over the trials that have it.
+  auto mean_of = [&](double ClusterProbeTrial::*field, double& mean, double& error, double* spread) {
     std::vector<double> x;
     for (const ClusterProbeTrial& t : r.trials)
       if (std::isfinite(t.*field)) x.push_back(t.*field);
@@ -189,10 +189,13 @@ ClusterProbeResult run_probe(const Scene& scene, const ClusterProbeOptions& o, c
     double sum = 0, sum2 = 0;
     for (double v : x) sum += v, sum2 += v * v;
     mean = sum / m;
-    if (x.size() >= 2) error = std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1)) / m);
+    if (x.size() < 2) return;
+    const double sd = std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1)));
+    error = sd / std::sqrt(m);
+    if (spread) *spread = sd;
   };
-  mean_of(&ClusterProbeTrial::expansion, r.mean_expansion, r.mean_expansion_error);
-  mean_of(&ClusterProbeTrial::area_fraction_after, r.mean_area_fraction_after, r.mean_area_fraction_after_error);
+  mean_of(&ClusterProbeTrial::expansion, r.mean_expansion, r.mean_expansion_error, &r.expansion_sd);
+  mean_of(&ClusterProbeTrial::area_fraction_after, r.mean_area_fraction_after, r.mean_area_fraction_after_error, nullptr);
   r.hazard = 1e3 * r.bursts / at_risk;
   r.hazard_error = 1e3 * std::sqrt(std::max(r.bursts, 1)) / at_risk;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

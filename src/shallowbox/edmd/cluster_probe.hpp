@@ -67,9 +67,11 @@ struct ClusterProbeResult {
   // exponential hazard's maximum-likelihood estimate) and its Poisson error (hazard / sqrt(bursts);
   // with no burst, the 1-burst bound).
   double hazard = 0, hazard_error = 0;
-  // The mean of the trials' expansions and its standard error (NaN when none was measured; the
-  // error NaN below two).
+  // The mean of the trials' expansions, its standard error and the trials' spread about it, the
+  // burst-to-burst spread of the expansion from one prepared state (NaN when none was measured;
+  // the error and the spread NaN below two).
   double mean_expansion = std::numeric_limits<double>::quiet_NaN(), mean_expansion_error = std::numeric_limits<double>::quiet_NaN();
+  double expansion_sd = std::numeric_limits<double>::quiet_NaN();
   // The same for the area fraction after the follow.
   double mean_area_fraction_after = std::numeric_limits<double>::quiet_NaN(),
          mean_area_fraction_after_error = std::numeric_limits<double>::quiet_NaN();
