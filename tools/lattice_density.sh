@@ -14,27 +14,12 @@
 #   tools/lattice_density.sh [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-sb=${SB:-build/release/tools/shallowbox}
 jobs=2
 [ -n "${1:-}" ] && jobs=${1#-j}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
-while IFS="|" read -r name _ _; do
-  [ -f "runs/validation/$name/analysis.json" ] ||
-    { echo "tools/lattice_density.sh: runs/validation/$name/analysis.json missing: run tools/validation.sh first" >&2; exit 2; }
-done < "$tmp/scenes"
-rm -rf runs/lattice_density
-mkdir -p runs/lattice_density
-export sb
-xargs -P "$jobs" -I{} bash -c '
-  IFS="|" read -r name probe sets <<< "{}"
-  args=(); for s in $sets; do args+=(--set "$s"); done
-  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --periods 800000 --out "runs/lattice_density/$name" > /dev/null
-  "$sb" analyze "runs/lattice_density/$name" --skip 2000 --no-plots > /dev/null
-' < "$tmp/scenes"
-# The simulator's runs analysed afresh (the same --skip), so that their analysis.json has gas_after_burst.
-cut -d"|" -f1 "$tmp/scenes" | xargs -P "$jobs" -I{} "$sb" analyze "runs/validation/{}" --skip 2000 --no-plots > /dev/null
+tools/lattice_on_scenes.sh runs/lattice_density "$jobs"
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"
 pairs=()
 while IFS="|" read -r name _ _; do pairs+=("runs/validation/$name=runs/lattice_density/$name"); done < "$tmp/scenes"
 /usr/bin/python3 tools/plots/density_table.py "${pairs[@]}" > "$tmp/table.md"

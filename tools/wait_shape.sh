@@ -13,7 +13,6 @@
 #   tools/wait_shape.sh [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-sb=${SB:-build/release/tools/shallowbox}
 jobs=2
 [ -n "${1:-}" ] && jobs=${1#-j}
 extra=${SB_WAIT_SET:-}
@@ -21,23 +20,9 @@ tag=${SB_WAIT_TAG:-}
 [ -n "$extra" ] && [ -z "$tag" ] && { echo "tools/wait_shape.sh: SB_WAIT_SET needs SB_WAIT_TAG (the what-if's name)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
-while IFS="|" read -r name _ _; do
-  [ -f "runs/validation/$name/scene.toml" ] || [ -f "runs/validation/$name/ensemble.json" ] ||
-    { echo "tools/wait_shape.sh: runs/validation/$name missing: run tools/validation.sh first" >&2; exit 2; }
-done < "$tmp/scenes"
 out=runs/wait_shape${tag:+_$tag}
-rm -rf "$out"
-mkdir -p "$out"
-export sb extra out
-xargs -P "$jobs" -I{} bash -c '
-  IFS="|" read -r name probe sets <<< "{}"
-  args=(); for s in $sets $extra; do args+=(--set "$s"); done
-  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --periods 800000 --out "$out/$name" > /dev/null
-  "$sb" analyze "$out/$name" --skip 2000 --no-plots > /dev/null
-' < "$tmp/scenes"
-# The simulator's runs analysed afresh (the same --skip), so that their analysis.json has quiet_stretches.
-cut -d"|" -f1 "$tmp/scenes" | xargs -P "$jobs" -I{} "$sb" analyze "runs/validation/{}" --skip 2000 --no-plots > /dev/null
+tools/lattice_on_scenes.sh "$out" "$jobs" $extra
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"
 pairs=()
 while IFS="|" read -r name _ _; do pairs+=("runs/validation/$name=$out/$name"); done < "$tmp/scenes"
 csv=docs/validation/wait_shape${tag:+_$tag}.csv
