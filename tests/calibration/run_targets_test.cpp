@@ -158,6 +158,19 @@ TEST(Validation, TheSlopeOfTheModelsPeriodOnTheSimulatorsIsTheLeastSquaresOne) {
   EXPECT_DOUBLE_EQ(report.rms_cv_error_regular, report.rms_cv_error);
 }
 
+// A training run is one the provenance names as a whole entry, not one whose path begins another's.
+TEST(Validation, ATrainingRunIsNamedAsAWholeEntryOfTheProvenance) {
+  const std::string c = "shallowbox calibrate (bobyqa, chi2 10 for 4 dof) against runs/validation/train_062, "
+                        "runs/validation/held_062_h170_seed2 with the per-run values of keys.csv, 2026-12-22";
+  EXPECT_TRUE(calibration::calibration_names_run(c, "runs/validation/train_062"));
+  EXPECT_TRUE(calibration::calibration_names_run(c, "runs/validation/held_062_h170_seed2"));
+  EXPECT_FALSE(calibration::calibration_names_run(c, "runs/validation/held_062_h170"));  // a prefix of a training run
+  EXPECT_FALSE(calibration::calibration_names_run(c, "validation/train_062"));            // a suffix of one
+  EXPECT_FALSE(calibration::calibration_names_run(c, "runs/validation/train_06"));
+  EXPECT_FALSE(calibration::calibration_names_run(c, ""));
+  EXPECT_TRUE(calibration::calibration_names_run("fitted against a", "a"));
+}
+
 // The validation workflow on two real run directories (lattice runs of the bundled scene and of
 // a lower lid): one row per run, errors where both tiers burst, RMS over the held-out rows, and
 // the validated scene carrying the errors, the domain and one record per run.

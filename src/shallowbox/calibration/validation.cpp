@@ -7,6 +7,18 @@
 
 namespace shallowbox::calibration {
 
+bool calibration_names_run(const std::string& calibration, const std::string& run) {
+  if (run.empty()) return false;
+  // An entry ends at a comma, a blank or the end, and starts after a blank or at the start.
+  for (std::size_t at = calibration.find(run); at != std::string::npos; at = calibration.find(run, at + 1)) {
+    const std::size_t end = at + run.size();
+    const bool starts = at == 0 || calibration[at - 1] == ' ';
+    const bool ends = end == calibration.size() || calibration[end] == ',' || calibration[end] == ' ';
+    if (starts && ends) return true;
+  }
+  return false;
+}
+
 ValidationReport validate(const Scene& calibrated, const std::vector<std::string>& runs, const ValidationOptions& options,
                           const std::function<void(long, long)>& progress) {
   if (!calibrated.lattice) throw InputError("the calibrated scene has no [lattice] section: not a calibrated scene");
@@ -16,7 +28,7 @@ ValidationReport validate(const Scene& calibrated, const std::vector<std::string
     const RunBursts r = load_run_bursts(runs[k], options.skip, so);
     ValidationRow row;
     row.run = runs[k];
-    row.training = calibrated.lattice->calibration.find(runs[k]) != std::string::npos;
+    row.training = calibration_names_run(calibrated.lattice->calibration, runs[k]);
     row.scene = r.scene;
     row.simulator = r.samples;
     row.simulator_value = summarize(r.samples);

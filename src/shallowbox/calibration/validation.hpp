@@ -17,6 +17,11 @@
 
 namespace shallowbox::calibration {
 
+// Whether a calibration's provenance (`calibration = "... against RUN, RUN, ..."`) names `run`:
+// as a whole entry, so that a run whose path begins another's (held_062_h170 and
+// held_062_h170_seed2) is not taken for it.
+bool calibration_names_run(const std::string& calibration, const std::string& run);
+
 struct ValidationOptions {
   long skip = 1000;    // periods of each run left out (the transient)
   long periods = 0;    // per lattice replicate; 0: the run's analysed length, at least 10^5
