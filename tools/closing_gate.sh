@@ -17,7 +17,6 @@
 #   tools/closing_gate.sh [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-sb=${SB:-build/release/tools/shallowbox}
 jobs=2
 [ -n "${1:-}" ] && jobs=${1#-j}
 table=docs/validation/cluster_probe_expansion.csv
@@ -27,38 +26,22 @@ impurity_trigger=1e-04  # the default, which the bundled scene keeps
 g_bundled=${SB_CLOSING_NORM:-1}  # the triggers are attempts, G their growth (below)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-rm -rf runs/closing_gate
-mkdir -p runs/closing_gate
-grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
-/usr/bin/python3 - "$table" "$tmp" <<'PY'
-import csv, sys
-psi = {r["case"]: r["area_fraction_after"] for r in csv.DictReader(open(sys.argv[1])) if r.get("area_fraction_after")}
-for line in open(sys.argv[2] + "/scenes"):
-    name, case, _ = line.rstrip("\n").split("|")
-    if case not in psi:
-        sys.exit("tools/closing_gate.sh: %s has no area_fraction_after for %s: rerun tools/cluster_probe.sh expansion" % (sys.argv[1], case))
-    open("%s/%s.psi" % (sys.argv[2], name), "w").write(psi[case] + "\n")
-PY
+# Each scene's closing_ready (the probe's area fraction after its burst) as per-run values; then
+# the lattice on every scene with the gate.
+/usr/bin/python3 tools/plots/probe_run_keys.py "$table" area_fraction_after closing_ready > "$tmp/run_keys.csv"
 lt=$(/usr/bin/python3 -c "print('%.6g' % ($light_trigger / $g_bundled))")
 it=$(/usr/bin/python3 -c "print('%.6g' % ($impurity_trigger / $g_bundled))")
-export sb tmp lt it
-xargs -P "$jobs" -I{} bash -c '
-  IFS="|" read -r name probe sets <<< "{}"
-  read -r psi < "$tmp/$name.psi"
-  args=(); for s in $sets; do args+=(--set "$s"); done
-  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --set lattice.closing_ready="$psi" \
-    --set "lattice.growth_area_fraction=[0.516, 0.565, 0.632, 0.673, 0.735]" \
-    --set "lattice.growth_share=[0.686, 0.364, 0.104, 0.040, 0.010]" \
-    --set lattice.closing_amplitude=0.033 --set lattice.closing_time=200 \
-    --set lattice.light_trigger="$lt" --set lattice.impurity_trigger="$it" \
-    --periods 800000 --out "runs/closing_gate/$name" > /dev/null
-  "$sb" analyze "runs/closing_gate/$name" --skip 2000 --no-plots --json > "$tmp/$name.json"
-' < "$tmp/scenes"
+tools/lattice_on_scenes.sh runs/closing_gate "$jobs" --run-keys "$tmp/run_keys.csv" \
+  "lattice.growth_area_fraction=[0.516,0.565,0.632,0.673,0.735]" "lattice.growth_share=[0.686,0.364,0.104,0.040,0.010]" \
+  lattice.closing_amplitude=0.033 lattice.closing_time=200 lattice.light_trigger="$lt" lattice.impurity_trigger="$it"
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"
 /usr/bin/python3 - "$tmp" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
 import json, os, sys
 sys.path.insert(0, "tools/plots")
 from whatif_errors import HeldOut, errors
 tmp = sys.argv[1]
+psi_of = {l.split(",")[0]: l.strip().split(",")[1] for l in open(os.path.join(tmp, "run_keys.csv"))
+          if not l.startswith("#") and not l.startswith("run,")}
 training = ("train_062", "held_062_h174_10seeds")
 print("run,role,probe_area_fraction_after,lattice_bursts,lattice_mean_period[T],lattice_cv,sim_mean_period[T],sim_cv,"
       "period_error,cv_error")
@@ -66,8 +49,8 @@ fmt = lambda x: "" if x is None else "%.4g" % x
 summary = HeldOut()
 for line in open(os.path.join(tmp, "scenes")):
     name = line.split("|")[0]
-    psi = open(os.path.join(tmp, name + ".psi")).read().strip()
-    l = json.load(open(os.path.join(tmp, name + ".json")))
+    psi = psi_of[name]
+    l = json.load(open(os.path.join("runs/closing_gate", name, "analysis.json")))
     s = json.load(open(os.path.join("runs/validation", name, "analysis.json")))
     lp, lc, sp, sc, e1, e2 = errors(l, s)
     role = "training" if name in training else "held-out"

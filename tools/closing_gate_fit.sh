@@ -26,19 +26,7 @@ while IFS="|" read -r name _ _; do
   against+=("runs/validation/$name")
 done < <(grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt)
 # The per-run values: each run's probe case's area fraction after the burst.
-/usr/bin/python3 - "$table" tools/validation_scenes.txt > "$out/run_keys.csv" <<'PY'
-import csv, sys
-psi = {r["case"]: r["area_fraction_after"] for r in csv.DictReader(open(sys.argv[1])) if r.get("area_fraction_after")}
-print("# closing_ready: the cluster probe's area fraction 300 T after its burst, by the run's probe case (%s)" % sys.argv[1])
-print("run,closing_ready")
-for line in open(sys.argv[2]):
-    if line.startswith("#") or line.startswith("held_062_flat|"):
-        continue
-    name, case, _ = line.rstrip("\n").split("|")
-    if case not in psi:
-        sys.exit("tools/closing_gate_fit.sh: %s has no area_fraction_after for %s: rerun tools/cluster_probe.sh expansion" % (sys.argv[1], case))
-    print("%s,%s" % (name, psi[case]))
-PY
+/usr/bin/python3 tools/plots/probe_run_keys.py "$table" area_fraction_after closing_ready > "$out/run_keys.csv"
 gate=(--set lattice.closing_amplitude=0.033 --set lattice.closing_time=200
       --set "lattice.growth_area_fraction=[0.516, 0.565, 0.632, 0.673, 0.735]"
       --set "lattice.growth_share=[0.686, 0.364, 0.104, 0.040, 0.010]")

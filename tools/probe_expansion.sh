@@ -14,48 +14,34 @@
 #   tools/probe_expansion.sh [-jN]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-sb=${SB:-build/release/tools/shallowbox}
 jobs=2
 [ -n "${1:-}" ] && jobs=${1#-j}
 table=docs/validation/cluster_probe_expansion.csv
 [ -f "$table" ] || { echo "tools/probe_expansion.sh: $table missing: run tools/cluster_probe.sh expansion first" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-rm -rf runs/probe_expansion
-mkdir -p runs/probe_expansion
-# The scenes: tools/validation_scenes.txt (run|probe case|changes).
-grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"  # the flat bottom never bursts
-# Each scene's lattice expansion e, 1 - exp(-L_b x / x_b).
-/usr/bin/python3 - "$table" "$tmp" <<'PY'
-import csv, math, sys
-x = {r["case"]: float(r["expansion"]) for r in csv.DictReader(open(sys.argv[1])) if r["expansion"]}
-L_b = -math.log(1 - 0.213) + 2.75 / (1 + 7.8)
-for line in open(sys.argv[2] + "/scenes"):
-    name, case, _ = line.rstrip("\n").split("|")
-    open("%s/%s.e" % (sys.argv[2], name), "w").write("%.6f %.4f\n" % (1 - math.exp(-L_b * x[case] / x["train_062"]), x[case]))
-PY
-export sb tmp
-xargs -P "$jobs" -I{} bash -c '
-  IFS="|" read -r name probe sets <<< "{}"
-  read -r e x < "$tmp/$name.e"
-  args=(); for s in $sets; do args+=(--set "$s"); done
-  "$sb" lattice models/S2_A0.062.toml "${args[@]}" --set lattice.light_kick_expansion=0 --set lattice.expansion="$e" \
-    --periods 800000 --out "runs/probe_expansion/$name" > /dev/null
-  "$sb" analyze "runs/probe_expansion/$name" --skip 2000 --no-plots --json > "$tmp/$name.json"
-' < "$tmp/scenes"
-/usr/bin/python3 - "$tmp" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
-import json, os, sys
+# Each scene's lattice expansion e = 1 - exp(-L_b x / x_b), as per-run values; then the lattice
+# on every scene with it (light_kick_expansion = 0: the mass ratio enters through the probe).
+/usr/bin/python3 tools/plots/probe_run_keys.py "$table" expansion expansion --scaled-expansion > "$tmp/run_keys.csv"
+tools/lattice_on_scenes.sh runs/probe_expansion "$jobs" --run-keys "$tmp/run_keys.csv" lattice.light_kick_expansion=0
+grep -v -e '^#' -e '^held_062_flat|' tools/validation_scenes.txt > "$tmp/scenes"
+/usr/bin/python3 - "$tmp" "$table" > "$tmp/all.csv" 2> "$tmp/summary.txt" <<'PY'
+import csv, json, os, sys
 sys.path.insert(0, "tools/plots")
 from whatif_errors import HeldOut, errors
 tmp = sys.argv[1]
+probe = {r["case"]: r["expansion"] for r in csv.DictReader(open(sys.argv[2])) if r["expansion"]}
+case = {l.split("|")[0]: l.split("|")[1] for l in open("tools/validation_scenes.txt") if not l.startswith("#")}
+e_of = {l.split(",")[0]: l.strip().split(",")[1] for l in open(os.path.join(tmp, "run_keys.csv"))
+        if not l.startswith("#") and not l.startswith("run,")}
 print("run,probe_expansion,lattice_expansion,lattice_bursts,lattice_mean_period[T],lattice_cv,sim_mean_period[T],sim_cv,"
       "period_error,cv_error")
 fmt = lambda x: "" if x is None else "%.4g" % x
 summary = HeldOut()
 for line in open(os.path.join(tmp, "scenes")):
     name = line.split("|")[0]
-    e, x = open(os.path.join(tmp, name + ".e")).read().split()
-    l = json.load(open(os.path.join(tmp, name + ".json")))
+    e, x = e_of[name], "%.4f" % float(probe[case[name]])
+    l = json.load(open(os.path.join("runs/probe_expansion", name, "analysis.json")))
     s = json.load(open(os.path.join("runs/validation", name, "analysis.json")))
     lp, lc, sp, sc, e1, e2 = errors(l, s)
     if name.startswith("held"):

@@ -5,7 +5,9 @@
 # (runs/validation/NAME, tools/validation.sh), both analysed with `analyze --skip 2000`; their
 # quiet_stretches (quantiles, skewness, the correlation of successive stretches, the expansion's
 # spread and its correlation with the stretch after, the bursts' duration) side by side in
-# docs/validation/wait_shape.csv (tools/plots/wait_table.py) and docs/figures/wait_shape.png (four
+# docs/validation/wait_shape.csv (tools/plots/wait_table.py), the correlations across the scenes
+# (each tier's CV with its burst-size CV, the probe's spread with the simulator's;
+# docs/validation/wait_shape.txt) and docs/figures/wait_shape.png (four
 # scenes' distributions: train_062, A 0.055, A 0.066, the 40 x 40 box; every scene's serial
 # correlations).  SB_WAIT_SET="KEY=VALUE ..." adds
 # --set options to every lattice run (a what-if; then SB_WAIT_TAG=NAME writes
@@ -28,10 +30,12 @@ while IFS="|" read -r name _ _; do pairs+=("runs/validation/$name=$out/$name"); 
 csv=docs/validation/wait_shape${tag:+_$tag}.csv
 if [ -z "$tag" ]; then
   /usr/bin/python3 tools/plots/wait_table.py --plot "$tmp/figure.png" --show train_062,held_055,held_066,held_062_box40 \
-    "${pairs[@]}" > "$tmp/table.csv"
+    --probe docs/validation/cluster_probe_expansion.csv "${pairs[@]}" > "$tmp/table.csv" 2> "$tmp/summary.txt"
   mv "$tmp/figure.png" docs/figures/wait_shape.png
+  mv "$tmp/summary.txt" docs/validation/wait_shape.txt
 else
   /usr/bin/python3 tools/plots/wait_table.py "${pairs[@]}" > "$tmp/table.csv"
 fi
 mv "$tmp/table.csv" "$csv"
 column -s, -t < "$csv"
+if [ -z "$tag" ]; then cat docs/validation/wait_shape.txt; fi

@@ -96,6 +96,7 @@ TEST(QuietStatistics, ARenewalProcessForgetsItsLastWaitAndAnExponentialOneIsSkew
   // Every burst expands alike: no spread, no correlation defined.
   EXPECT_NEAR(s.expansion_sd, 0.0, 1e-12);
   EXPECT_TRUE(std::isnan(s.expansion_correlation));
+  EXPECT_TRUE(std::isnan(s.expansion_slope));
   EXPECT_NEAR(s.duration_mean, 20.0, 1e-12);
   EXPECT_NEAR(s.size_cv, 0.0, 1e-12);
   EXPECT_TRUE(std::isnan(s.expansion_size_correlation));
@@ -141,6 +142,8 @@ TEST(QuietStatistics, AWaitMadeUpByTheNextIsAntiCorrelatedAndAnExpansionThatSets
   EXPECT_EQ(s.expansion_pairs, 20000);
   EXPECT_NEAR(s.expansion_correlation, expected, 3.0 * s.expansion_correlation_se + 0.01);
   EXPECT_NEAR(s.expansion_sd, 0.1, 0.003);
+  // The stretch's slope on the expansion is the 500 T per unit it was drawn with (se 30/(0.1 sqrt(n))).
+  EXPECT_NEAR(s.expansion_slope, 500.0, 3.0 * 30.0 / (0.1 * std::sqrt(20000.0)));
   EXPECT_NEAR(s.expansion_size_correlation, 1.0 / std::sqrt(1.25), 3.0 * s.expansion_size_correlation_se + 0.01);
   EXPECT_NEAR(s.size_cv, std::sqrt(1.25) / 5.0, 0.01);
   EXPECT_LT(std::abs(s.serial_correlation), 3.0 * s.serial_correlation_se);  // independent x: no memory

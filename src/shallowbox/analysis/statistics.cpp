@@ -95,6 +95,9 @@ QuietStatistics quiet_statistics(const std::vector<QuietSeries>& runs) {
     s.expansion_sd = gsl_stats_sd_m(expansion.data(), 1, expansion.size(), s.expansion_mean);
   }
   std::tie(s.expansion_correlation, s.expansion_correlation_se) = correlation(expansion, after);
+  if (std::isfinite(s.expansion_correlation))
+    s.expansion_slope = gsl_stats_covariance(expansion.data(), 1, after.data(), 1, expansion.size()) /
+                        gsl_stats_variance(expansion.data(), 1, expansion.size());
   std::tie(s.expansion_size_correlation, s.expansion_size_correlation_se) = correlation(expansion, expanded_size);
   return s;
 }

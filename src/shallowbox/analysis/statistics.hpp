@@ -66,6 +66,9 @@ struct QuietStatistics {
   long expansion_pairs = 0;
   double expansion_mean = undefined, expansion_sd = undefined;
   double expansion_correlation = undefined, expansion_correlation_se = undefined;
+  // The least-squares slope of the stretch on the expansion before it: T per unit of ln(area)
+  // (the lattice's bowl law regathers an expansion in 1/(2K) per unit; NaN as the correlation).
+  double expansion_slope = undefined;
   double duration_mean = undefined, duration_sd = undefined;  // of the bursts that start a stretch, T
   // Their sizes' coefficient of variation, and the expansion against the size (the pairs above).
   double size_cv = undefined;

@@ -143,6 +143,7 @@ nlohmann::json quiet_stretches_json(const std::vector<analysis::QuietSeries>& ru
           {"expansion_sd", number_or_null(q.expansion_sd)},
           {"expansion_correlation", number_or_null(q.expansion_correlation)},
           {"expansion_correlation_se", number_or_null(q.expansion_correlation_se)},
+          {"expansion_slope", number_or_null(q.expansion_slope)},
           {"burst_duration_mean", number_or_null(q.duration_mean)},
           {"burst_duration_sd", number_or_null(q.duration_sd)},
           {"burst_size_cv", number_or_null(q.size_cv)},
@@ -152,7 +153,8 @@ nlohmann::json quiet_stretches_json(const std::vector<analysis::QuietSeries>& ru
                    "stretches; serial_correlation: Pearson r of stretch k with stretch k + 1 (pairs within a run; 0 for a "
                    "renewal process, < 0 when a long wait is made up by a short one, > 0 when a slow variable carries over), "
                    "se (1 - r^2)/sqrt(n - 1); expansion_*: burst k's ln(delta_max^2 / delta_before^2), its spread, and its "
-                   "correlation with the stretch after it and with its size; burst_duration, burst_size_cv: end - start (T) and the "
+                   "correlation with the stretch after it and with its size, expansion_slope the stretch's least-squares slope on "
+                   "it (T per unit of ln area); burst_duration, burst_size_cv: end - start (T) and the "
                    "sizes' sd / mean of the bursts that start a stretch"}};
 }
 
