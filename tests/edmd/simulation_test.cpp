@@ -215,3 +215,61 @@ TEST(SimulationVariants, SmoothFlatEngineRunsTheSamePhysicsAsTheGeneralOne) {
   EXPECT_EQ(a.E_rot, 0.0);
   EXPECT_EQ(b.E_rot, 0.0);
 }
+
+// A run started from another run's grains at a period boundary continues that run: the engine
+// re-predicts every event from the positions and velocities alone, so the next period agrees
+// to round-off (and the two then drift apart as a chaotic system does, which is what makes
+// branching several runs off one slightly perturbed state useful).
+TEST(Simulation, StartedFromAnotherRunsGrainsItContinuesThatRun) {
+  const Scene s = s2();
+  Simulation parent(s, 4);
+  for (int k = 0; k < 12; ++k) parent.run_period();
+  Simulation branch(s, parent.grains(), 9, "the parent at period 12");
+  EXPECT_EQ(branch.periods(), 0);
+  EXPECT_EQ(branch.seed(), 9u);
+  EXPECT_EQ(branch.overlaps(), 0);
+  parent.run_period();
+  branch.run_period();
+  const PeriodObservables &p = parent.observables().back(), &b = branch.observables().front();
+  for (auto [x, y] : {std::pair{p.E_Hh, b.E_Hh}, {p.E_Hv, b.E_Hv}, {p.E_Lh, b.E_Lh}, {p.E_Lv, b.E_Lv}, {p.E_rot, b.E_rot},
+                      {p.delta, b.delta}, {p.sigma_Hz, b.sigma_Hz}, {p.impulse_H, b.impulse_H}})
+    EXPECT_NEAR(y, x, 1e-9 * std::abs(x)) << "period 13";
+  EXPECT_EQ(b.plate_collisions, p.plate_collisions);
+  EXPECT_EQ(b.cluster_size, p.cluster_size);
+  for (std::size_t i = 0; i < parent.grains().size(); ++i)
+    EXPECT_LT((branch.grains()[i].position - parent.grains()[i].position).norm(), 1e-9) << "grain " << i;
+}
+
+TEST(Simulation, GrainsThatAreNotAStateOfTheScenesBoxAreRefusedSayingWhy) {
+  const Scene s = s2();
+  Simulation parent(s, 4);
+  parent.run_period();
+  const std::vector<Grain> good = parent.grains();
+  auto refused = [&](std::vector<Grain> gs, const std::string& part) {
+    try {
+      Simulation sim(s, std::move(gs), 1, "state.h5");
+      ADD_FAILURE() << "accepted; expected: " << part;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("state.h5: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  auto fewer = good;
+  fewer.pop_back();
+  refused(fewer, "grains of species");
+  auto overlapping = good;
+  overlapping[1].position = overlapping[0].position + Vec3(0.5, 0, 0);
+  refused(overlapping, "overlapping grains");
+  auto below = good;
+  below[0].position.z() = -0.2;  // through the bottom
+  refused(below, "not between the plates");
+  auto outside = good;
+  outside[0].position.x() = s.box.length_x + 1.0;
+  refused(outside, "outside the box");
+  auto nan = good;
+  nan[0].velocity.y() = std::nan("");
+  refused(nan, "not a finite number");
+  auto unknown = good;
+  unknown[0].species = 5;
+  refused(unknown, "species index 5");
+}

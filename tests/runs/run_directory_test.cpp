@@ -150,3 +150,40 @@ TEST(RunDirectory, AnEnsemblesRunsAreOneSceneWhateverTheirSeedsAndTheOtherTiersS
   EXPECT_FALSE(runs::same_simulated_scene(a, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"box.height=1.75"})));
   EXPECT_FALSE(runs::same_simulated_scene(a, load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"analysis.burst_min_gap=10"})));
 }
+
+// A snapshot read back gives the grains it was taken of; one of another box or species is
+// refused, naming the file and what differs.
+TEST(RunDirectory, ASnapshotsGrainsAreTheScenesOrRefusedNamingWhatDiffers) {
+  const Scene scene = small_s2();
+  edmd::Simulation sim(scene, 3);
+  for (int k = 0; k < 3; ++k) sim.run_period();
+  const fs::path dir = fresh_dir("snapshot_grains");
+  runs::write_snapshot_files(dir, "state", runs::snapshot(scene, sim));
+  const runs::Snapshot snap = runs::read_snapshot(dir / "state.h5");
+  const std::vector<edmd::Grain> gs = runs::grains_from_snapshot(scene, snap, "state.h5");
+  ASSERT_EQ(gs.size(), sim.grains().size());
+  for (std::size_t i = 0; i < gs.size(); ++i) {
+    EXPECT_EQ(gs[i].position, sim.grains()[i].position);
+    EXPECT_EQ(gs[i].velocity, sim.grains()[i].velocity);
+    EXPECT_EQ(gs[i].spin, sim.grains()[i].spin);
+    EXPECT_EQ(gs[i].species, sim.grains()[i].species);
+  }
+  auto refused = [&](const Scene& other, const std::string& part) {
+    try {
+      runs::grains_from_snapshot(other, snap, "state.h5");
+      ADD_FAILURE() << "accepted; expected: " << part;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("state.h5: " + part), std::string::npos) << e.what();
+    }
+  };
+  refused(load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.count=30", "species.light.count=50", "box.height=1.7"}),
+          "taken in a box with box.height = 1.78, the scene has 1.7");
+  refused(load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml", {"species.heavy.count=30", "species.light.count=50", "species.heavy.mass=5"}),
+          "species \"heavy\" has mass 7.8, the scene has species.heavy.mass = 5");
+  refused(load_scene(SHALLOWBOX_MODELS_DIR "/S2_A0.062.toml",
+                     {"species.heavy.count=30", "species.light.count=50", "box.boundaries=periodic", "box.bottom=flat"}),
+          "taken with walled sides");
+  runs::Snapshot renamed = snap;
+  renamed.species_names[0] = "dust";
+  EXPECT_THROW(runs::grains_from_snapshot(scene, renamed, "state.h5"), InputError);
+}

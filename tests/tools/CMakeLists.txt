@@ -152,6 +152,34 @@ add_test(NAME cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones
          COMMAND ${CMAKE_COMMAND} -E compare_files ${sim}/straight/snapshots/snapshot_00000040.xyz ${sim}/resumed/snapshots/snapshot_00000040.xyz)
 set_tests_properties(cli.simulate_resumed_snapshots_equal_the_uninterrupted_ones PROPERTIES LABELS fast
                      DEPENDS "cli.simulate_s2;cli.simulate_s2_resume")
+# Branching (simulate --initial): a run started from another run's snapshot keeps a copy of it
+# and names it in its summary; one of another box, with --resume or --seeds is refused, and a
+# refused run leaves no directory behind.
+set(snap20 ${sim}/straight/snapshots/snapshot_00000020.h5)
+shallowbox_cli_test(simulate_from_a_snapshot 0 ARGS simulate ${m}/S2_A0.062.toml --initial ${snap20} --periods 10
+  --set simulation.snapshot_every=10 --set simulation.checkpoint_every=10 --out ${sim}/branched
+  STDOUT "10 periods, [0-9]+ events, .* 0 overlaps")
+set_tests_properties(cli.simulate_from_a_snapshot PROPERTIES DEPENDS cli.simulate_s2 FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.simulate_from_a_snapshot_keeps_a_copy COMMAND ${CMAKE_COMMAND} -E compare_files ${snap20} ${sim}/branched/initial_state.h5)
+set_tests_properties(cli.simulate_from_a_snapshot_keeps_a_copy PROPERTIES LABELS fast DEPENDS cli.simulate_from_a_snapshot)
+shallowbox_file_test(simulate_from_a_snapshot_names_it ${sim}/branched/summary.json cli.simulate_from_a_snapshot
+  "-DREGEX=\"initial_state\": \"[^\"]*snapshot_00000020.h5\"")
+shallowbox_cli_test(simulate_refuses_a_snapshot_of_another_box 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --set box.height=1.7 --initial ${snap20} --periods 5 --out ${sim}/branched_other
+  STDERR "snapshot_00000020.h5: taken in a box with box.height = 1.78, the scene has 1.7")
+shallowbox_cli_test(simulate_refuses_a_snapshot_with_other_counts 2 NO_STDOUT
+  ARGS simulate ${m}/S2_A0.062.toml --set species.light.count=290 --initial ${snap20} --periods 5 --out ${sim}/branched_counts
+  STDERR "snapshot_00000020.h5: 291 grains of species \"light\", the scene has species.light.count = 290")
+shallowbox_cli_test(simulate_initial_not_with_resume 2 NO_STDOUT ARGS simulate --resume ${sim}/straight --initial ${snap20}
+  --periods 50 STDERR "--initial starts one fresh run: not with --resume")
+shallowbox_cli_test(simulate_initial_not_with_seeds 2 NO_STDOUT ARGS simulate ${m}/S2_A0.062.toml --initial ${snap20}
+  --seeds 1:2 --periods 5 --out ${sim}/branched_seeds STDERR "or --seeds")
+set_tests_properties(cli.simulate_refuses_a_snapshot_of_another_box cli.simulate_refuses_a_snapshot_with_other_counts
+  cli.simulate_initial_not_with_resume cli.simulate_initial_not_with_seeds PROPERTIES DEPENDS cli.simulate_s2 FIXTURES_REQUIRED sim_clean)
+add_test(NAME cli.refused_branches_wrote_nothing
+         COMMAND bash -c "! test -e '${sim}/branched_other' && ! test -e '${sim}/branched_counts' && ! test -e '${sim}/branched_seeds'")
+set_tests_properties(cli.refused_branches_wrote_nothing PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean
+  DEPENDS "cli.simulate_refuses_a_snapshot_of_another_box;cli.simulate_refuses_a_snapshot_with_other_counts;cli.simulate_initial_not_with_seeds")
 shallowbox_cli_test(picture_of_a_snapshot 0 ARGS picture ${sim}/straight/snapshots/snapshot_00000020.h5 --out ${sim}/top.svg
   STDOUT "top.svg: period 20, 461 grains")
 set_tests_properties(cli.picture_of_a_snapshot PROPERTIES DEPENDS cli.simulate_s2)

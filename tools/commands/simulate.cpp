@@ -81,7 +81,7 @@ extern "C" void on_interrupt(int) {
 
 }  // namespace
 
-int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bool json, bool interruptible) {
+int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bool json, bool interruptible, const fs::path& initial) {
   if (!scene.simulation) scene.simulation = SimulationSettings{};
   const long target = scene.simulation->periods;
   const auto start = std::chrono::steady_clock::now();
@@ -121,7 +121,7 @@ int simulate_one(Scene scene, const fs::path& dir, bool resuming, bool quiet, bo
   };
   runs::SimulationOutcome outcome;
   try {
-    outcome = runs::simulate(scene, dir, resuming, hooks);
+    outcome = runs::simulate(scene, dir, resuming, hooks, initial);
   } catch (...) {
     if (interruptible) std::signal(SIGINT, previous);
     throw;
@@ -159,7 +159,7 @@ namespace {
 
 struct SimulateArguments {
   SceneArguments scene;
-  std::string out, resume, seeds;
+  std::string out, resume, seeds, initial;
   bool force = false, json = false;
   long periods = 0;
 };
@@ -249,6 +249,9 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       "models/validation/hard_sphere_gas.toml) runs the fully periodic hard-sphere gas: a\n"
       "period is then one time unit sigma sqrt(m_L/kT) and summary.json has mean_free_time.\n"
       "Progress (period, events/s, ETA) on a terminal.\n"
+      "Branching: --initial SNAPSHOT.h5 starts from a saved state instead of the random\n"
+      "mixture (any run's snapshot, e.g. one edited to test what makes a burst come; the\n"
+      "engine is deterministic, so runs from one state differ only if their states do).\n"
       "Ensembles: --seeds FIRST:LAST runs one simulation per seed into DIR/seed_K (a run already\n"
       "complete is kept, one with a checkpoint is resumed: rerun the same command after a kill;\n"
       "a DIR whose runs are of another scene is refused)\n"
@@ -264,12 +267,20 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
   cmd->add_option("--out", a->out, "Run directory (created; must be empty or absent)");
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--seeds", a->seeds, "An ensemble FIRST:LAST of [simulation] seeds into DIR/seed_K (with --out)");
+  cmd->add_option("--initial", a->initial,
+                  "Start from this snapshot (a run's snapshots/snapshot_P.h5 or initial_state.h5, taken at a period boundary) "
+                  "instead of the seed's random mixture: the same box and species (by name and mass) and no overlaps; copied "
+                  "into DIR as initial_state.h5, named in summary.json; periods count from 0. Not with --resume or --seeds")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", a->json, "Print summary.json (ensemble.json with --seeds) with the run directory on standard output instead of the line");
   cmd->add_flag("--force", a->force, "Run a scene refused as one that would not finish (peak acceleration < g, gap < 0.01 sigma)");
   cmd->callback([&run_command, a] {
     run_command = [a] {
       const bool resuming = !a->resume.empty();
       if (resuming == !a->out.empty()) throw BadInput("give either SCENE --out DIR or --resume DIR");
+      if (!a->initial.empty() && (resuming || !a->seeds.empty()))
+        throw BadInput("--initial starts one fresh run: not with --resume (a run continues from its checkpoint) or --seeds "
+                       "(every seed would start from the same state and run the same)");
       if (!a->seeds.empty()) return run_ensemble(*a);
       if (mpi_ranks().size() > 1) throw BadInput("under mpirun, simulate runs an ensemble: give --seeds FIRST:LAST");
       if (resuming && (!a->scene.path.empty() || !a->scene.overrides.empty()))
@@ -284,7 +295,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
       if (a->periods > 0) scene.simulation->periods = a->periods;
       if (!resuming && fs::exists(dir) && !runs::DirectoryLock::empty_but_the_lock(dir))
         throw BadInput("--out " + dir.string() + ": exists and is not empty");
-      return simulate_one(scene, dir, resuming, false, a->json, true);
+      return simulate_one(scene, dir, resuming, false, a->json, true, a->initial);
     };
   });
 }

@@ -16,8 +16,9 @@ namespace shallowbox::cli {
 // json: the summary (with the run directory) as JSON on standard output instead of the line.
 // interruptible: Ctrl-C stops the run cleanly (a single run; ensembles and sweeps, which run
 // several, keep the default: the process ends, and rerunning resumes).
+// initial: start a fresh run from that snapshot (runs::simulate's `initial`).
 int simulate_one(Scene scene, const std::filesystem::path& dir, bool resuming, bool quiet = false, bool json = false,
-                 bool interruptible = false);
+                 bool interruptible = false, const std::filesystem::path& initial = {});
 
 // Runs that would not finish (runs::check_feasible): BadInput, exit 2 unless the command's --force.
 void check_feasible(const Scene& scene);

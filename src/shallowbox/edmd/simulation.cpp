@@ -112,6 +112,41 @@ Simulation::Simulation(const Scene& scene, std::uint64_t seed, const SimulationO
   attach();
 }
 
+Simulation::Simulation(const Scene& scene, std::vector<Grain> grains, std::uint64_t seed, const std::string& what,
+                       const SimulationOptions& options)
+    : scene_(scene), options_(options), seed_(seed), heavy_(scene.heavy_species()), light_(scene.light_species()) {
+  std::vector<long> count(scene.species.size(), 0);
+  for (const Grain& g : grains) {
+    if (g.species < 0 || g.species >= static_cast<int>(scene.species.size()))
+      throw InputError(what + ": a grain of species index " + std::to_string(g.species) + ", the scene has " +
+                       std::to_string(scene.species.size()) + " species");
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(g.position(d)) || !std::isfinite(g.velocity(d)) || !std::isfinite(g.spin(d)))
+        throw InputError(what + ": a grain with a position, velocity or spin that is not a finite number");
+    // Inside the box seen from above (the cell lists need it; overlaps() below checks the rest).
+    if (g.position.x() < 0 || g.position.x() >= scene.box.length_x || g.position.y() < 0 || g.position.y() >= scene.box.length_y)
+      throw InputError(what + ": a grain at (x, y) = (" + number_text(g.position.x()) + ", " + number_text(g.position.y()) +
+                       ") sigma, outside the box's [0, " + number_text(scene.box.length_x) + ") x [0, " +
+                       number_text(scene.box.length_y) + ")");
+    ++count[static_cast<std::size_t>(g.species)];
+  }
+  for (std::size_t s = 0; s < scene.species.size(); ++s)
+    if (count[s] != scene.species[s].count)
+      throw InputError(what + ": " + std::to_string(count[s]) + " grains of species \"" + scene.species[s].name +
+                       "\", the scene has species." + scene.species[s].name + ".count = " +
+                       std::to_string(scene.species[s].count));
+  try {
+    engine_.emplace(make_engine(scene, std::move(grains), options.general_engine));
+  } catch (const InputError& e) {  // the engine's own checks (overlapping grains, a grain not between the plates)
+    throw InputError(what + ": " + e.what() + ": not a state of this scene's box");
+  }
+  if (const std::int64_t n = overlaps(); n > 0)
+    throw InputError(what + ": " + std::to_string(n) +
+                     " overlaps (grain pairs closer than sigma, or grains closer than sigma/2 to a plate or side wall at "
+                     "the drive's phase 0): not a state of this scene's box");
+  attach();
+}
+
 void Simulation::attach() {
   species_of_.clear();
   role_.clear();

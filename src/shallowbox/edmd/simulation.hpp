@@ -51,6 +51,13 @@ class Simulation {
   // name) give the H and L observables (another species contributes only to counts and E_rot).  Throws InputError if the
   // grains cannot be placed.
   Simulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options = {});
+  // Start from given grains instead (a snapshot's, taken at a period boundary: the drive's phase
+  // 0 and the plates where they are at t = 0), e.g. to branch runs off one state of another run;
+  // `seed` is only recorded (the engine draws no random numbers).  Throws InputError if a grain's
+  // species is not the scene's, the counts per species differ from the scene's, or grains
+  // overlap each other, a plate or a side wall (`what` names the grains' origin in the message).
+  Simulation(const Scene& scene, std::vector<Grain> grains, std::uint64_t seed, const std::string& what,
+             const SimulationOptions& options = {});
   // Resume from a checkpoint written by write_checkpoint.  Throws CheckpointError naming the
   // file and the reason if it is unreadable, corrupt (CRC-32), truncated, or was written for
   // another scene (the first differing line of the resolved physics) or another grain count.

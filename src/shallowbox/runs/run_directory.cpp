@@ -1,6 +1,7 @@
 #include "shallowbox/runs/run_directory.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -153,6 +154,38 @@ Snapshot snapshot(const Scene& scene, edmd::Simulation& sim) {
     s.species.push_back(g.species);
   }
   return s;
+}
+
+std::vector<edmd::Grain> grains_from_snapshot(const Scene& scene, const Snapshot& s, const std::string& file) {
+  auto fail = [&](const std::string& why) { throw InputError(file + ": " + why); };
+  if (!scene.box.has_plates()) fail("an initial state needs a shallow box with plates (the scene's box is periodic in 3-D)");
+  if (s.time_unit != "1/omega") fail("a snapshot of a periodic gas (time unit " + s.time_unit + "), not of a shallow box");
+  const Eigen::Vector3d box(scene.box.length_x, scene.box.length_y, scene.box.height);
+  const char* axis[3] = {"box.length_x", "box.length_y", "box.height"};
+  for (int d = 0; d < 3; ++d)
+    if (std::abs(s.box(d) - box(d)) > 1e-12 * std::max(1.0, box(d)))
+      fail("taken in a box with " + std::string(axis[d]) + " = " + number_text(s.box(d)) + ", the scene has " + number_text(box(d)));
+  if (s.periodic_xy != (scene.box.boundaries == HorizontalBoundary::periodic))
+    fail(std::string("taken with ") + (s.periodic_xy ? "periodic" : "walled") + " sides, the scene has box.boundaries = \"" +
+         (s.periodic_xy ? "walls" : "periodic") + "\"");
+  std::vector<int> to_scene;  // snapshot species -> scene species
+  for (std::size_t k = 0; k < s.species_names.size(); ++k) {
+    int found = -1;
+    for (std::size_t j = 0; j < scene.species.size(); ++j)
+      if (scene.species[j].name == s.species_names[k]) found = static_cast<int>(j);
+    if (found < 0) fail("species \"" + s.species_names[k] + "\" is not one of the scene's");
+    const double m = scene.species[static_cast<std::size_t>(found)].mass;
+    if (std::abs(s.species_masses[k] - m) > 1e-12 * m)
+      fail("species \"" + s.species_names[k] + "\" has mass " + number_text(s.species_masses[k]) + ", the scene has species." +
+           s.species_names[k] + ".mass = " + number_text(m));
+    to_scene.push_back(found);
+  }
+  std::vector<edmd::Grain> grains(s.position.size());
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    grains[i].position = s.position[i], grains[i].velocity = s.velocity[i], grains[i].spin = s.spin[i];
+    grains[i].species = to_scene[static_cast<std::size_t>(s.species[i])];
+  }
+  return grains;
 }
 
 Snapshot snapshot(const Scene& scene, edmd::GasSimulation& sim) {

@@ -7,6 +7,7 @@
 //   checkpoint.bin             the engine's whole state, and checkpoint.previous.bin before it
 //   snapshots/snapshot_NNNNNNNN.{h5,xyz}   the grains every snapshot_every periods
 //   failure_state.{h5,xyz}     the state an engine inconsistency stopped in
+//   initial_state.h5           the snapshot a run started from (simulate --initial), copied
 //   summary.json               written at the end of every invocation
 //   .lock                      held while a process writes (directory_lock.hpp)
 // Every file is written to a temporary and renamed: a directory never holds half a file.
@@ -35,6 +36,7 @@ struct RunDirectory {
   std::filesystem::path previous_checkpoint() const { return dir / "checkpoint.previous.bin"; }
   std::filesystem::path snapshots() const { return dir / "snapshots"; }
   std::filesystem::path trajectory() const { return dir / "trajectory.xyz"; }
+  std::filesystem::path initial_state() const { return dir / "initial_state.h5"; }
   // True when scene.toml and observables.h5 are there: a run to read.
   bool readable() const;
 };
@@ -69,6 +71,10 @@ void write_observables(const RunDirectory& run, const std::vector<lattice::Latti
 // The grains now, with the scene's species names, roles, masses and box.
 Snapshot snapshot(const Scene& scene, edmd::Simulation& sim);
 Snapshot snapshot(const Scene& scene, edmd::GasSimulation& sim);
+// A shallow-box snapshot's grains as the scene's (an initial state for edmd::Simulation): its
+// species matched to the scene's by name, with the same masses, the same box (L_x, L_y, L_z and
+// side boundaries) and drive time unit.  InputError naming `file` and what differs.
+std::vector<edmd::Grain> grains_from_snapshot(const Scene& scene, const Snapshot& s, const std::string& file);
 // "snapshot_00001000": the file stem of the snapshot at a period.
 std::string snapshot_stem(std::int64_t period);
 // DIR/STEM.h5 and DIR/STEM.xyz (DIR created).

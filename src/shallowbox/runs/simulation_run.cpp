@@ -1,6 +1,8 @@
 #include "shallowbox/runs/simulation_run.hpp"
 
 #include <chrono>
+#include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -26,7 +28,7 @@ const char* collapse_name(CollapseModel m) {
 // engine inconsistency it saves the state it stopped in and says where.
 template <class Sim>
 SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long target, bool resuming,
-                      const SimulationHooks& hooks) {
+                      const SimulationHooks& hooks, std::string initial) {
   const SimulationSettings& settings = *scene.simulation;
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t events0 = sim.events();
@@ -42,6 +44,7 @@ SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long ta
       return prev.contains(key) && prev[key].is_number() ? prev[key].get<double>() : fallback;
     };
     wall_before = number("wall_seconds_total", number("wall_seconds", 0.0));
+    if (prev.contains("initial_state") && prev["initial_state"].is_string()) initial = prev["initial_state"].get<std::string>();
     invocations_before = static_cast<long>(number("invocations", prev.empty() ? 0.0 : 1.0));
     uncounted = prev.empty() || (prev.contains("wall_seconds_total_is_lower_bound") && prev["wall_seconds_total_is_lower_bound"] == true) ||
                 number("periods", -1.0) != static_cast<double>(sim.periods());
@@ -99,6 +102,10 @@ SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long ta
                             {"events_per_second", static_cast<double>(sim.events() - events0) / std::max(wall, 1e-9)},
                             {"overlaps", outcome.overlaps}};
   if (outcome.interrupted) summary["interrupted_at_period"] = sim.periods();
+  if (!initial.empty()) {
+    summary["initial_state"] = initial;
+    summary["initial_state_note"] = "the run started from this snapshot's grains (copied as initial_state.h5), not from the seed's mixture";
+  }
   if constexpr (std::is_same_v<Sim, edmd::GasSimulation>) {
     summary["time_unit"] = "sigma sqrt(m_L/kT0)";
     summary["packing_fraction"] = scene.packing_fraction();
@@ -124,7 +131,7 @@ SimulationOutcome run(Sim& sim, const Scene& scene, const fs::path& dir, long ta
 // resumed run, writes the resolved scene and runs.
 template <class Sim, class Make>
 SimulationOutcome start(const Scene& scene, const fs::path& dir, long target, bool resuming, const SimulationHooks& hooks,
-                        Make make) {
+                        Make make, const fs::path& initial = {}) {
   std::optional<Sim> sim;
   try {
     make(sim);
@@ -143,12 +150,25 @@ SimulationOutcome start(const Scene& scene, const fs::path& dir, long target, bo
   }
   fs::create_directories(dir);
   write_resolved_scene(dir, scene);
-  return run(*sim, scene, dir, target, resuming, hooks);
+  if (!initial.empty()) {  // the state it starts from, kept with the run
+    std::ifstream in(initial, std::ios::binary | std::ios::ate);
+    std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+    in.seekg(0);
+    if (!in || !in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+      throw InputError(initial.string() + ": cannot read it to copy it into the run");
+    write_file_atomically(RunDirectory{dir}.initial_state(), bytes);
+  }
+  return run(*sim, scene, dir, target, resuming, hooks, initial.string());
 }
 
 }  // namespace
 
-SimulationOutcome simulate(Scene scene, const fs::path& dir, bool resuming, const SimulationHooks& hooks) {
+namespace {
+SimulationOutcome simulate_locked(Scene scene, const fs::path& dir, bool resuming, const SimulationHooks& hooks,
+                                  const fs::path& initial) {
+  if (!initial.empty() && resuming) throw InputError("an initial state is for a fresh run: a resumed run continues from its checkpoint");
+  if (!initial.empty() && !scene.box.has_plates())
+    throw InputError(initial.string() + ": an initial state needs a shallow box with plates (the scene's box is periodic in 3-D)");
   // The directory is this run's alone while it runs (a second simulate into it is refused),
   // and a fresh run starts in an empty one.
   const DirectoryLock lock(dir, "simulate");
@@ -180,15 +200,32 @@ SimulationOutcome simulate(Scene scene, const fs::path& dir, bool resuming, cons
         if (sim->seed() != seed)
           throw edmd::CheckpointError(checkpoint.string() + ": written by the run of seed " + std::to_string(sim->seed()) +
                                       ", its scene.toml says seed " + std::to_string(seed));
+      } else if (!initial.empty()) {
+        sim.emplace(scene, grains_from_snapshot(scene, read_snapshot(initial), initial.string()), seed, initial.string(), options);
       } else {
         sim.emplace(scene, seed, options);
       }
-    });
+    }, initial);
   }
   return start<edmd::GasSimulation>(scene, dir, target, resuming, hooks, [&](std::optional<edmd::GasSimulation>& sim) {
     if (resuming) sim.emplace(scene, checkpoint, every);
     else sim.emplace(scene, seed, every);
   });
+}
+
+}  // namespace
+
+SimulationOutcome simulate(Scene scene, const fs::path& dir, bool resuming, const SimulationHooks& hooks, const fs::path& initial) {
+  const bool made_here = !fs::exists(dir);
+  try {
+    return simulate_locked(std::move(scene), dir, resuming, hooks, initial);
+  } catch (const InputError&) {
+    // A run refused before it wrote anything (a bad scene, initial state or checkpoint) leaves no
+    // directory behind that it made itself: only the lock's file would be in it.
+    std::error_code ec;
+    if (made_here && fs::exists(dir, ec) && DirectoryLock::empty_but_the_lock(dir)) fs::remove_all(dir, ec);
+    throw;
+  }
 }
 
 std::string slow_period_hint(const Scene& scene) {

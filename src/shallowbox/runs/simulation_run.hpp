@@ -37,7 +37,12 @@ struct SimulationOutcome {
 // it is named), for more periods already done than asked, or a directory in use.  On an engine
 // inconsistency the state it stopped in is saved as dir/failure_state.{h5,xyz} and the error
 // says so.
-SimulationOutcome simulate(Scene scene, const std::filesystem::path& dir, bool resuming, const SimulationHooks& hooks = {});
+// `initial` (a fresh shallow-box run only): start from that snapshot's grains (grains_from_snapshot,
+// edmd::Simulation's constructor from grains) instead of the seed's random mixture; the file is
+// copied into the run as initial_state.h5 and named in summary.json ("initial_state"), so the
+// run can be replayed (`simulate SCENE --initial DIR/initial_state.h5`).
+SimulationOutcome simulate(Scene scene, const std::filesystem::path& dir, bool resuming, const SimulationHooks& hooks = {},
+                           const std::filesystem::path& initial = {});
 
 // Runs that would not finish: InputError for a shallow box whose plates cannot lift a grain
 // (gravity on and the peak plate acceleration below g: grains rest on the bottom and every
