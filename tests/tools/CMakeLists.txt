@@ -702,6 +702,11 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/wait_table_test.py $<TARGET_FILE:shallowbox> ${m}
                    ${PROJECT_SOURCE_DIR}/tools/plots/wait_table.py ${sim}/wait_table)
   set_tests_properties(cli.wait_table_reads_the_runs_quiet_stretches PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
+  # tools/plots/branch_bursts.py's edits and branching, tools/plots/regathering.py on a built cluster.
+  add_test(NAME cli.branch_tools_edit_branch_and_measure_the_regathering
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/branch_tools_test.py $<TARGET_FILE:shallowbox> ${m}
+                   ${PROJECT_SOURCE_DIR}/tools/plots/branch_bursts.py ${PROJECT_SOURCE_DIR}/tools/plots/regathering.py ${sim}/branch_tools)
+  set_tests_properties(cli.branch_tools_edit_branch_and_measure_the_regathering PROPERTIES LABELS fast FIXTURES_REQUIRED sim_clean)
 endif()
 
 # The documentation stands alone: every relative link and every repository path it names exists.
