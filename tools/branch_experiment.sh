@@ -2,10 +2,10 @@
 # What decides when the next burst comes (docs/VALIDATION.md, "What the next burst's time is
 # stored in"): the bundled S2 scene at A = 0.055, 0.062 and 0.066 (seed 7, 20 000 T, a snapshot
 # every 5 T: ~0.6 GB each), then tools/plots/branch_bursts.py branches six copies of the state
-# 150 T after each of the bursts 4-11 (50, 300 and 400 T too at A = 0.055) and edits them.
+# 150 T after each of the bursts 4-19 (50, 300 and 400 T too at A = 0.055) and edits them.
 # Writes docs/validation/branch_bursts.csv (every branch) and branch_bursts.txt (the summary), and
 # docs/validation/regathering.txt (tools/plots/regathering.py on the three parents).
-# ~10 min on 2 cores; rerunning resumes the parents and redoes the branches.
+# ~25 min on 2 cores; rerunning resumes the parents and redoes the branches.
 #   tools/branch_experiment.sh [OUT (runs/branch)] [JOBS (2)]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -21,19 +21,19 @@ printf '%s\n' 0.055 0.062 0.066 | xargs -P "$jobs" -I@ bash -c '
   else rm -rf "$d"; "$sb" simulate models/S2_A0.062.toml --set drive.amplitude=@ --set simulation.seed=7 \
          --set simulation.snapshot_every=5 --set simulation.checkpoint_every=5000 --periods 20000 --out "$d" > /dev/null; fi
   "$sb" analyze "$d" --skip 2000 --no-plots > /dev/null'
-bursts=4,5,6,7,8,9,10,11
+bursts=4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19
 branch() {  # PARENT NAME LAG INTERVENTIONS
   $py tools/plots/branch_bursts.py "$out/$1" "$out/$2" --bursts $bursts --lag "$3" --copies 6 --interventions "$4" \
     --jobs "$jobs" --sb "$sb" > /dev/null
 }
-branch A0.055 edits_055 150 none,spin0,heavy_spin0,light_spin0,heavy_lock,light_cold,positions_only,untrap
+branch A0.055 edits_055 150 none,spin0,heavy_spin0,light_spin0,heavy_lock,light_cold,positions_only,untrap,light_scatter
 for lag in 50 300 400; do branch A0.055 lag${lag}_055 "$lag" none; done
 branch A0.062 control_062 150 none
 branch A0.066 control_066 150 none
 names="edits_055 lag50_055 lag300_055 lag400_055 control_062 control_066"
 mkdir -p docs/validation
 {
-  echo "# tools/branch_experiment.sh: six copies of the state 150 T (or the lag given) after each of the bursts 4-11 of"
+  echo "# tools/branch_experiment.sh: six copies of the state 150 T (or the lag given) after each of the bursts 4-19 of"
   echo "# the bundled S2 at amplitude A (seed 7), each copy's velocities changed by 1e-9, some edited; onset of the next burst."
   for n in $names; do $py tools/plots/branch_bursts.py --summarise "$out/$n" | sed "s|^$out/||"; done
 } > docs/validation/branch_bursts.txt

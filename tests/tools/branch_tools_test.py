@@ -84,6 +84,9 @@ assert len(m) == e
 for i in m:
     assert np.min(np.hypot(pos0[H, 0] - pos[i, 0], pos0[H, 1] - pos[i, 1])) >= 4.0 and (vel[i] == vel0[i]).all()
 
+e, s, pos, vel, spin = edited("light_scatter")
+assert e + s == L.sum() and e >= 0.95 * L.sum() and (pos[H] == pos0[H]).all() and (vel == vel0).all() and (pos[:, 2] == pos0[:, 2]).all()
+
 # A whole branching: the parent's analysis.json with a burst list written by hand (peaks at 10 and
 # 40, the next one starting at 50) and a level the quiet parent crosses at once: every copy's
 # onset is then lag + quiet + the first period above the level.
@@ -110,8 +113,9 @@ assert abs(float(rows[0]["expansion"]) - want) < 1e-4, (rows[0]["expansion"], wa
 # --summarise: the mean over bursts and the spreads, from the rows.
 summary = subprocess.run(["/usr/bin/python3", branch_script, "--summarise", out], check=True, capture_output=True, text=True).stdout
 o = [int(r["onset[T since the peak]"]) for r in rows if r["intervention"] == "none"]
-assert "none (lag 20-20 T, 1 bursts): onset %.0f T after the peak; between bursts sd 0 T, within a burst's copies sd %.0f T" % (
-    np.mean(o), np.std(o)) in summary, summary
+assert ("none (lag 20-20 T, 1 bursts x 2 copies): median onset %.0f T after the peak; between the bursts' medians sd 0 T; "
+        "within a burst's copies %.0f T (IQR/1.349); 0 of 2 copies later than 1.5 x the median") % (
+    np.median(o), (np.percentile(o, 75) - np.percentile(o, 25)) / 1.349) in summary, summary
 # Refusals: an unknown intervention, a parent without analysis.json.
 bad = subprocess.run(["/usr/bin/python3", branch_script, parent, out, "--bursts", "0", "--interventions", "melt"], capture_output=True, text=True)
 assert bad.returncode != 0 and "'melt' is not one of" in bad.stderr, bad.stderr

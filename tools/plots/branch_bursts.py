@@ -30,6 +30,9 @@ neighbour, a plate or a wall are left as they were and counted):
   untrap       every light grain trapped in the heavy cluster (at least 4 heavy grains within
                1.3 sigma, as the simulator's cluster diagnostics count them) moved, with its
                velocity, to a random free place at least 4 sigma from every heavy grain
+  light_scatter every light grain moved, with its velocity, to a random free place anywhere in
+               the box (at its own height): the light gas's arrangement is gone, the heavy
+               grains' is kept
 
 Writes OUT/branches.csv (burst, peak [T], the burst's expansion as analyze's burst_expansion
 defines it: ln of delta's largest value before the next burst over its mean in the 20 periods
@@ -39,9 +42,12 @@ burst.  Runs on --jobs processes.  Reproducible: the perturbations and edits dra
 default_rng(seed + copy).
 
 --summarise DIR... reads those directories' branches.csv and prints, per directory and
-intervention: the mean onset over the bursts, the spread between the bursts' mean onsets, the
-mean spread within a burst's copies, and (with at least 4 bursts) the correlation of a burst's
-mean onset with its expansion and the slope (T per unit of ln area).
+intervention: the median onset over every copy, the spread between the bursts' median onsets,
+the spread within a burst's copies (IQR / 1.349), the copies that skipped a beat (later than 1.5
+x the median), (with at least 4 bursts) the correlation of a burst's median onset with its
+expansion and the slope (T per unit of ln area), and for an edit, its shift against the control
+("none" in the same directory): the mean over the bursts of their median onsets' difference, with
+its standard error.
 
   /usr/bin/python3 tools/plots/branch_bursts.py PARENT OUT --bursts 5,6,7 --lag 150 --copies 8 \\
       --interventions none,spin0 [--periods 1200] [--jobs 2] [--sb build/release/tools/shallowbox]
@@ -59,7 +65,7 @@ from concurrent.futures import ThreadPoolExecutor
 import h5py
 import numpy as np
 
-INTERVENTIONS = ("none", "spin0", "heavy_spin0", "light_spin0", "heavy_lock", "light_cold", "heavy_expand", "heavy_compress", "positions_only", "untrap")
+INTERVENTIONS = ("none", "spin0", "heavy_spin0", "light_spin0", "heavy_lock", "light_cold", "heavy_expand", "heavy_compress", "positions_only", "untrap", "light_scatter")
 
 
 def fail(msg):
@@ -149,6 +155,16 @@ def edit_arrays(pos, vel, spin, sp, h, l, box, bowl_c, intervention, fixed, rng)
                     break
             else:
                 skipped += 1
+    elif intervention == "light_scatter":
+        for i in rng.permutation(np.nonzero(sp == l)[0]):
+            for _ in range(5000):
+                new = np.array([rng.uniform(0.5, box[0] - 0.5), rng.uniform(0.5, box[1] - 0.5), pos[i, 2]])
+                if not overlaps(pos, i, new, box, bowl_c):
+                    pos[i] = new
+                    edited += 1
+                    break
+            else:
+                skipped += 1
     elif intervention == "light_cold":
         m = sp == l
         vel[m, :2] *= 0.5
@@ -171,28 +187,47 @@ def bowl_curvature(scene_toml):
 
 
 def summarise(dirs):
+    """Per directory and intervention: robust, since a copy now and then skips a beat (an attempt
+    that fails, then a long wait): the median onset over every copy, the spread between the
+    bursts' median onsets (sd), the spread within a burst's copies (the interquartile range /
+    1.349, averaged over the bursts: a Gaussian's sd), the copies later than 1.5 x the median
+    (skipped beats), and the correlation of a burst's median onset with its expansion."""
     for d in dirs:
         path = os.path.join(d, "branches.csv")
         if not os.path.exists(path):
             fail("%s missing: run the branches first" % path)
         rows = list(csv.DictReader(open(path)))
         lags = sorted({int(r["lag[T]"]) for r in rows})
+        control = {}
         for inter in dict.fromkeys(r["intervention"] for r in rows):
-            per = []
+            per, pooled, none = [], [], 0
             for b in sorted({int(r["burst"]) for r in rows if r["intervention"] == inter}):
                 rb = [r for r in rows if r["intervention"] == inter and int(r["burst"]) == b]
                 o = [float(r["onset[T since the peak]"]) for r in rb if r["onset[T since the peak]"]]
+                none += len(rb) - len(o)
                 if o:
-                    per.append((float(rb[0]["expansion"]), np.mean(o), np.std(o), len(rb) - len(o)))
+                    q25, q50, q75 = np.percentile(o, [25, 50, 75])
+                    per.append((float(rb[0]["expansion"]), q50, (q75 - q25) / 1.349, b))
+                    pooled += o
             if not per:
                 continue
-            e, m, sd, none = (np.array(x) for x in zip(*per))
-            line = "%s %s (lag %d-%d T, %d bursts): onset %.0f T after the peak; between bursts sd %.0f T, within a burst's copies sd %.0f T" % (
-                d, inter, lags[0], lags[-1], len(per), m.mean(), m.std(), np.sqrt((sd ** 2).mean()))
+            e, m, spread, which = (np.array(x) for x in zip(*per))
+            if inter == "none":
+                control = dict(zip(which, m))
+            med = float(np.median(pooled))
+            late = sum(1 for x in pooled if x > 1.5 * med)
+            line = ("%s %s (lag %d-%d T, %d bursts x %d copies): median onset %.0f T after the peak; between the bursts' medians "
+                    "sd %.0f T; within a burst's copies %.0f T (IQR/1.349); %d of %d copies later than 1.5 x the median") % (
+                d, inter, lags[0], lags[-1], len(per), len(pooled) // len(per), med, m.std(), spread.mean(), late, len(pooled))
             if len(per) >= 4 and e.std() > 0:
-                line += "; r(expansion, onset) %+.2f, slope %.0f T per unit of ln area" % (np.corrcoef(e, m)[0, 1], np.polyfit(e, m, 1)[0])
-            if none.sum():
-                line += "; %d copies without a burst" % none.sum()
+                line += "; r(expansion, median onset) %+.2f, slope %.0f T per unit of ln area" % (
+                    np.corrcoef(e, m)[0, 1], np.polyfit(e, m, 1)[0])
+            paired = [mb - control[b] for b, mb in zip(which, m) if b in control]
+            if inter != "none" and len(paired) >= 2:
+                line += "; against the control, burst by burst: %+.0f +- %.0f T" % (
+                    np.mean(paired), np.std(paired, ddof=1) / np.sqrt(len(paired)))
+            if none:
+                line += "; %d copies without a burst" % none
             print(line)
 
 
