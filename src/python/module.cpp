@@ -432,7 +432,7 @@ PYBIND11_MODULE(_shallowbox, m) {
   m.def(
       "_simulate",
       [](const PyScene& s, const std::string& out, std::optional<long> periods, bool resume, bool force,
-         py::object progress, double progress_every) {
+         py::object progress, double progress_every, const std::string& initial) {
         Scene scene = resume ? load_scene(std::filesystem::path(out) / "scene.toml") : s.scene;
         if (!resume && !force) runs::check_feasible(scene);
         if (!scene.simulation) scene.simulation = SimulationSettings{};
@@ -467,13 +467,13 @@ PYBIND11_MODULE(_shallowbox, m) {
         runs::SimulationOutcome outcome;
         {
           py::gil_scoped_release release;
-          outcome = runs::simulate(scene, out, resume, hooks);
+          outcome = runs::simulate(scene, out, resume, hooks, initial);
         }
         if (raised) throw std::move(*raised);
         return py::module_::import("json").attr("loads")(outcome.summary.dump());
       },
       py::arg("scene"), py::arg("out"), py::arg("periods") = py::none(), py::arg("resume") = false,
-      py::arg("force") = false, py::arg("progress") = py::none(), py::arg("progress_every") = 1.0);
+      py::arg("force") = false, py::arg("progress") = py::none(), py::arg("progress_every") = 1.0, py::arg("initial") = "");
 
   // ---- the cluster probe (docs/simulator.md, "Cluster probe"), as `shallowbox probe --json` ------
   m.def(

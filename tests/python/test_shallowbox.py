@@ -288,6 +288,20 @@ def test_a_simulation_is_the_commands_and_ctrl_c_stops_it_cleanly(tmp_path):
         sb.simulate(s.with_({"drive.amplitude": 0.001}), tmp_path / "slow", periods=10)
 
 
+def test_a_simulation_from_a_snapshot_is_the_commands(tmp_path):
+    cli("simulate", S2, "--periods", "20", "--set", "simulation.snapshot_every=10", "--out", str(tmp_path / "parent"))
+    snap = tmp_path / "parent" / "snapshots" / "snapshot_00000010.h5"
+    cli("simulate", S2, "--initial", str(snap), "--periods", "15", "--out", str(tmp_path / "cli"))
+    run = sb.simulate(sb.Scene.load(S2), tmp_path / "py", periods=15, initial=snap)
+    want = sb.open_run(tmp_path / "cli")
+    for k in want.keys():
+        assert np.array_equal(run[k], want[k]), k
+    assert open(tmp_path / "py" / "initial_state.h5", "rb").read() == open(snap, "rb").read()
+    with pytest.raises(sb.InputError, match="snapshot_00000010.h5: 291 grains of species \"light\""):
+        sb.simulate(sb.Scene.load(S2, set={"species.light.count": 290}), tmp_path / "bad", periods=5, initial=snap)
+    assert not (tmp_path / "bad").exists()
+
+
 def test_a_csv_of_the_toolkit_reads_by_column_name(tmp_path):
     out = tmp_path / "scan.csv"
     cli("scan", S2, "--species", "heavy", "--param", "drive.amplitude=0.03:0.09:3", "--out", str(out))

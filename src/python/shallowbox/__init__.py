@@ -132,15 +132,17 @@ class Run(Table):
         return f"<shallowbox.Run {self.directory}: {len(self)} rows>"
 
 
-def simulate(scene, out, periods=None, progress=None, progress_every=1.0, force=False):
+def simulate(scene, out, periods=None, progress=None, progress_every=1.0, force=False, initial=None):
     """Simulate `scene` into the run directory `out` (created; empty or absent), as
-    `shallowbox simulate SCENE --out OUT` does: the same files, bit for bit. `periods` instead of
+    `shallowbox simulate SCENE --out OUT` does: the same files, bit for bit. `initial`: start from
+    that snapshot file instead of the seed's mixture (as `--initial`). `periods` instead of
     [simulation] periods; progress(periods_done, periods_total, events_per_second) is called
     about every `progress_every` seconds. Ctrl-C stops the run cleanly at the end of a period (a
     checkpoint there; resume() continues it) and then raises KeyboardInterrupt. Scenes that
     would not finish (plates that cannot lift a grain, gap < 0.01 sigma, > 10^4 g) raise
     InputError unless `force`. The GIL is released while the run goes. Returns the Run."""
-    _shallowbox._simulate(scene, os.fspath(out), periods, False, force, progress, progress_every)
+    _shallowbox._simulate(scene, os.fspath(out), periods, False, force, progress, progress_every,
+                          os.fspath(initial) if initial is not None else "")
     return open_run(out)
 
 
@@ -148,7 +150,7 @@ def resume(out, periods=None, progress=None, progress_every=1.0):
     """Continue the run in `out` from its checkpoint to `periods` in total (as `shallowbox
     simulate --resume OUT --periods N`); otherwise as simulate(). Returns the Run."""
     _shallowbox._simulate(Scene.load(os.path.join(os.fspath(out), "scene.toml")), os.fspath(out), periods, True,
-                          True, progress, progress_every)
+                          True, progress, progress_every, "")
     return open_run(out)
 
 
