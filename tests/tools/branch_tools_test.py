@@ -135,10 +135,18 @@ peaks = list(range(200, 6000, 400))
 def f_r(t):
     last = max([p for p in peaks if p <= t], default=None)
     return 1.0 + (0.3 * math.exp(-(t - last) / 40.0) if last is not None else 0.0)
+# And 60 light grains on a circle of radius rho(t) = 12 + 4 exp(-(t - peak)/40), too far from the
+# heavy grains (at most 9.1 sigma out) to touch them.
+psi = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+def rho(t):
+    last = max([p for p in peaks if p <= t], default=None)
+    return 12.0 + (4.0 * math.exp(-(t - last) / 40.0) if last is not None else 0.0)
 for t in range(0, 6000, 5):
     with h5py.File(os.path.join(ring, "snapshots", "snapshot_%08d.h5" % t), "w") as f:
-        f["position"] = np.stack([16.5 + f_r(t) * r0 * np.cos(phi), 16.5 + f_r(t) * r0 * np.sin(phi), np.full(100, 0.8)], 1)
-        f["species"] = np.ones(100, np.int32)
+        heavy = np.stack([16.5 + f_r(t) * r0 * np.cos(phi), 16.5 + f_r(t) * r0 * np.sin(phi), np.full(100, 0.8)], 1)
+        light = np.stack([16.5 + rho(t) * np.cos(psi), 16.5 + rho(t) * np.sin(psi), np.full(60, 0.8)], 1)
+        f["position"] = np.concatenate([heavy, light])
+        f["species"] = np.concatenate([np.ones(100, np.int32), np.zeros(60, np.int32)])
         f.attrs["species_roles"] = "light,heavy"
         f.attrs["length_x"], f.attrs["length_y"], f.attrs["period"] = 33.0, 33.0, float(t)
 json.dump({"burst_list": [{"start": p - 5, "peak": p, "end": p + 20, "size": 0.4} for p in peaks]},
@@ -153,6 +161,10 @@ back = next(d for d in range(0, 400, 5) if f_r(p + d) <= before + 0.1 * (1.3 - b
 assert "onset of the next burst 395 +- 0 T after the peak" in text, text
 for k in ("r25", "r50", "r75", "delta"):
     assert ("  %-5s expansion %.2f +- 0.00; regathered (100%%) %.0f +- 0 T" % (k, expansion, back)) in text, (text, expansion, back)
+# (400 T after a peak the next burst has come in every interval: no value there.)
+want = ", ".join("%d T: %.1f" % (lag, rho(p + lag)) for lag in (-20, 0, 50, 100, 200, 300)) + ", 400 T: -"
+assert "light grains' median distance from the centre [sigma], by the time since a burst's peak (mean over the bursts the next has not come by): %s; 10 T before the next burst %.1f +- 0.0" % (want, rho(p + 385)) in text, text
+assert "light grains with 2 or more heavy grains within 1.3 sigma, by the time since a burst's peak (mean over the bursts the next has not come by): -20 T: 0.0, 0 T: 0.0" in text, text
 bad = subprocess.run(["/usr/bin/python3", regather_script, os.path.join(work, "nowhere")], capture_output=True, text=True)
 assert bad.returncode != 0 and "run shallowbox analyze" in bad.stderr, bad.stderr
 print("ok")

@@ -4,7 +4,8 @@ what about the state decides it?
 
 For each chosen burst of a parent run (a `simulate` run directory analysed by `shallowbox
 analyze`, with snapshots every few periods), the snapshot LAG periods after the burst's peak is
-copied COPIES times, each copy's velocities scaled by 1 + 1e-9 N(0, 1) per component (the
+copied COPIES times (a burst whose next one starts before the lag is left out, said on standard
+error: the branches are conditioned on no burst before the lag), each copy's velocities scaled by 1 + 1e-9 N(0, 1) per component (the
 engine is deterministic and chaotic: the copies decorrelate within ~10 periods, so they sample
 what the state at LAG leaves open), optionally edited by one intervention, and run with
 `shallowbox simulate --initial` for at most --periods periods.  The next burst's onset is the
@@ -290,8 +291,10 @@ def main():
         if not later:
             fail("burst %d: no snapshot within 20 periods after its peak + %d (simulation.snapshot_every)" % (b, a.lag))
         t0 = later[0]
-        if t0 >= bursts[b + 1]["start"]:
-            fail("--lag %d: burst %d's next burst starts before peak + lag" % (a.lag, b))
+        if t0 >= bursts[b + 1]["start"]:  # no such state: the branches are conditioned on no burst before the lag
+            print("burst %d: left out, its next burst starts %d T after its peak, before the lag" % (
+                b, bursts[b + 1]["start"] - bursts[b]["peak"]), file=sys.stderr)
+            continue
         src = os.path.join(a.parent, "snapshots", "snapshot_%08d.h5" % t0)
         for inter in chosen:
             for c in range(a.copies):

@@ -11,6 +11,10 @@ burst's start, from the previous burst's end on), and its regathering time: the 
 peak until r is back within 10 % of its rise (the threshold analyze's recompaction_time uses for
 delta).  Then the next burst's onset (its start, periods after the peak) against them.
 
+With a light species, also the light gas: its grains' median distance from the box centre and
+how many of them touch the cluster (two or more heavy grains within 1.3 sigma), by the time
+since a burst's peak and 10 periods before the next burst.
+
 Prints, per measure: the mean expansion and its spread, the regathering time and its spread, the
 slope of the regathering time on the expansion (the bowl law's 1/(2K) if the cluster regathers
 as one lone grain would), the correlation of the onset with the regathering time and the slope of
@@ -33,20 +37,31 @@ def fail(msg):
 
 
 def radii(run):
+    """Per snapshot: the period, the heavy grains' sorted distances from the box centre, and (with
+    a light species) the light grains' median distance from it and how many light grains have at
+    least two heavy grains within 1.3 sigma (in contact with the cluster; NaN without one)."""
     files = sorted(glob.glob(os.path.join(run, "snapshots", "snapshot_*.h5")))
     if len(files) < 10:
         fail("%s: fewer than 10 snapshots (set simulation.snapshot_every to a few periods)" % run)
-    T, R = [], []
+    T, R, RL, NL = [], [], [], []
     for fn in files:
         with h5py.File(fn) as f:
             roles = f.attrs["species_roles"]
             roles = (roles.decode() if isinstance(roles, bytes) else str(roles)).split(",")
             h = roles.index("heavy")
-            pos = f["position"][:][f["species"][:] == h]
+            sp, p = f["species"][:], f["position"][:]
             c = np.array([f.attrs["length_x"], f.attrs["length_y"]]) / 2
-            R.append(np.sort(np.hypot(pos[:, 0] - c[0], pos[:, 1] - c[1])))
+            H = p[sp == h]
+            R.append(np.sort(np.hypot(H[:, 0] - c[0], H[:, 1] - c[1])))
             T.append(int(f.attrs["period"]))
-    return np.array(T), np.array(R)
+            L = p[sp == roles.index("light")] if "light" in roles else np.zeros((0, 3))
+            if len(L):
+                d = np.hypot(L[:, None, 0] - H[None, :, 0], L[:, None, 1] - H[None, :, 1])
+                RL.append(np.median(np.hypot(L[:, 0] - c[0], L[:, 1] - c[1])))
+                NL.append(float(((d < 1.3).sum(1) >= 2).sum()))
+            else:
+                RL.append(np.nan), NL.append(np.nan)
+    return np.array(T), np.array(R), np.array(RL), np.array(NL)
 
 
 def main():
@@ -58,7 +73,7 @@ def main():
     if not os.path.exists(an):
         fail("%s missing: run shallowbox analyze %s first" % (an, a.run))
     bursts = [b for b in json.load(open(an))["burst_list"] if b["start"] >= a.skip]
-    T, R = radii(a.run)
+    T, R, RL, NL = radii(a.run)
     n = R.shape[1]
     measures = {"r25": R[:, n // 4], "r50": R[:, n // 2], "r75": R[:, (3 * n) // 4], "delta": np.sqrt((R ** 2).mean(1))}
     rows = {k: [] for k in measures}
@@ -94,6 +109,19 @@ def main():
         m = ok & (back >= lo) & (back <= hi)
         cells.append("%.0f-%.0f T: %.0f +- %.0f (%d)" % (lo, hi, onset[m].mean(), onset[m].std(), m.sum()))
     print("  onset by the median radius's regathering time: " + "; ".join(cells))
+    if not np.isnan(RL).all():
+        # The light gas: pushed out by a burst, back in contact with the cluster before the next.
+        lags = (-20, 0, 50, 100, 200, 300, 400)
+        for name, x in (("light grains' median distance from the centre [sigma]", RL),
+                        ("light grains with 2 or more heavy grains within 1.3 sigma", NL)):
+            prof = []
+            for lag in lags:
+                v = [x[min(np.searchsorted(T, b["peak"] + lag), len(T) - 1)] for i, b in enumerate(bursts[1:-1], 1)
+                     if bursts[i - 1]["end"] < b["peak"] + lag < bursts[i + 1]["start"] - 5]
+                prof.append("%d T: %.1f" % (lag, np.mean(v)) if v else "%d T: -" % lag)
+            at = [x[min(np.searchsorted(T, bursts[i + 1]["start"] - 10), len(T) - 1)] for i in range(1, len(bursts) - 1)]
+            print("  %s, by the time since a burst's peak (mean over the bursts the next has not come by): %s; 10 T before "
+                  "the next burst %.1f +- %.1f" % (name, ", ".join(prof), np.mean(at), np.std(at)))
 
 
 if __name__ == "__main__":
