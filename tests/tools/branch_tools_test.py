@@ -116,6 +116,13 @@ o = [int(r["onset[T since the peak]"]) for r in rows if r["intervention"] == "no
 assert ("none (lag 20-20 T, 1 bursts x 2 copies): median onset %.0f T after the peak; between the bursts' medians sd 0 T; "
         "within a burst's copies %.0f T (IQR/1.349); 0 of 2 copies later than 1.5 x the median") % (
     np.median(o), (np.percentile(o, 75) - np.percentile(o, 25)) / 1.349) in summary, summary
+# --describe: the branch point's light gas, unedited (the snapshot's own, as light_contact measures
+# it on the file) and as light_scatter leaves it; nothing run.
+desc = subprocess.run(["/usr/bin/python3", branch_script, parent, out, "--bursts", "0", "--lag", "20", "--interventions",
+                       "none,light_scatter", "--describe"], check=True, capture_output=True, text=True).stdout.splitlines()
+assert desc[0] == "burst,intervention,light median distance [sigma],light grains touching the cluster" and len(desc) == 3, desc
+r, n = bb.light_contact(src)
+assert desc[1] == "0,none,%.2f,%d" % (r, n) and desc[2].startswith("0,light_scatter,"), (desc, r, n)
 # Refusals: an unknown intervention, a parent without analysis.json.
 bad = subprocess.run(["/usr/bin/python3", branch_script, parent, out, "--bursts", "0", "--interventions", "melt"], capture_output=True, text=True)
 assert bad.returncode != 0 and "'melt' is not one of" in bad.stderr, bad.stderr
@@ -165,6 +172,10 @@ for k in ("r25", "r50", "r75", "delta"):
 want = ", ".join("%d T: %.1f" % (lag, rho(p + lag)) for lag in (-20, 0, 50, 100, 200, 300)) + ", 400 T: -"
 assert "light grains' median distance from the centre [sigma], by the time since a burst's peak (mean over the bursts the next has not come by): %s; 10 T before the next burst %.1f +- 0.0" % (want, rho(p + 385)) in text, text
 assert "light grains with 2 or more heavy grains within 1.3 sigma, by the time since a burst's peak (mean over the bursts the next has not come by): -20 T: 0.0, 0 T: 0.0" in text, text
+lb = np.mean([rho(t) for t in range(p - 5 - 150, p - 5, 5)])
+lback = next(d for d in range(0, 400, 5) if rho(p + d) <= lb + 0.1 * (16.0 - lb))
+assert "the light grains' median distance back within 10 %% of its rise (13 bursts): %.0f +- 0 T after the peak" % lback in text, text
+assert "%.0f +- 0 T after it" % (395 - lback) in text, text
 bad = subprocess.run(["/usr/bin/python3", regather_script, os.path.join(work, "nowhere")], capture_output=True, text=True)
 assert bad.returncode != 0 and "run shallowbox analyze" in bad.stderr, bad.stderr
 print("ok")

@@ -53,6 +53,10 @@ its standard error.
   /usr/bin/python3 tools/plots/branch_bursts.py PARENT OUT --bursts 5,6,7 --lag 150 --copies 8 \\
       --interventions none,spin0 [--periods 1200] [--jobs 2] [--sb build/release/tools/shallowbox]
   /usr/bin/python3 tools/plots/branch_bursts.py --summarise OUT1 OUT2 ...
+
+--describe runs nothing and prints (CSV), for copy 0 of every burst and intervention, the branch
+point's light gas as edited: the light grains' median distance from the box centre and how many
+touch the cluster (two or more heavy grains within 1.3 sigma).
 """
 import argparse
 import csv
@@ -240,6 +244,18 @@ def expansion(delta, bursts, b):
     return 2.0 * np.log(float(np.max(delta[start:bursts[b + 1]["start"]])) / before)
 
 
+def light_contact(path):
+    """The light grains' median distance from the box centre (sigma) and how many have two or more
+    heavy grains within 1.3 sigma (touch the cluster), in the snapshot at path."""
+    with h5py.File(path) as f:
+        h, l = heavy_index(f)
+        sp, p = f["species"][:], f["position"][:]
+        c = np.array([f.attrs["length_x"], f.attrs["length_y"]]) / 2
+    H, L = p[sp == h], p[sp == l]
+    d = np.hypot(L[:, None, 0] - H[None, :, 0], L[:, None, 1] - H[None, :, 1])
+    return float(np.median(np.hypot(L[:, 0] - c[0], L[:, 1] - c[1]))), int(((d < 1.3).sum(1) >= 2).sum())
+
+
 def main():
     if len(sys.argv) > 1 and sys.argv[1] == "--summarise":
         return summarise(sys.argv[2:])
@@ -255,6 +271,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--sb", default="build/release/tools/shallowbox")
+    ap.add_argument("--describe", action="store_true",
+                    help="run nothing: print, for copy 0 of every burst and intervention, the branch point's light gas "
+                         "(median distance from the centre, grains touching the cluster) as edited")
     a = ap.parse_args()
     chosen = [i.strip() for i in a.interventions.split(",")]
     for i in chosen:
@@ -299,6 +318,22 @@ def main():
         for inter in chosen:
             for c in range(a.copies):
                 jobs.append((b, t0, inter, c, src))
+
+    if a.describe:
+        print("burst,intervention,light median distance [sigma],light grains touching the cluster")
+        for b, t0, inter, c, src in jobs:
+            if c:
+                continue
+            state = os.path.join(a.out, "describe.h5")
+            shutil.copy(src, state)
+            rng = np.random.default_rng(a.seed + c)
+            perturb(state, rng)
+            if inter != "none":
+                edit(state, inter, fixed, bowl_c, rng)
+            r, n = light_contact(state)
+            print("%d,%s,%.2f,%d" % (b, inter, r, n))
+            os.remove(state)
+        return
 
     def one(job):
         b, t0, inter, c, src = job

@@ -122,6 +122,24 @@ def main():
             at = [x[min(np.searchsorted(T, bursts[i + 1]["start"] - 10), len(T) - 1)] for i in range(1, len(bursts) - 1)]
             print("  %s, by the time since a burst's peak (mean over the bursts the next has not come by): %s; 10 T before "
                   "the next burst %.1f +- %.1f" % (name, ", ".join(prof), np.mean(at), np.std(at)))
+        # The light gas's return: back within 10 % of how far the burst pushed it out, as the radii above.
+        ret, on = [], []
+        for i in range(1, len(bursts) - 1):
+            b, nxt = bursts[i], bursts[i + 1]["start"]
+            after = (T >= b["peak"]) & (T < nxt)
+            before = (T >= max(bursts[i - 1]["end"], b["start"] - 150)) & (T < b["start"])
+            if after.sum() < 5 or before.sum() < 3:
+                continue
+            x0, top = RL[before].mean(), RL[after].max()
+            t_top = T[after][np.argmax(RL[after])]
+            back = after & (T >= t_top) & (RL <= x0 + 0.1 * (top - x0))
+            if back.any():
+                ret.append(T[back][0] - b["peak"]), on.append(nxt - b["peak"])
+        if len(ret) >= 5:
+            ret, on = np.array(ret, float), np.array(on, float)
+            print("  the light grains' median distance back within 10 %% of its rise (%d bursts): %.0f +- %.0f T after the peak; "
+                  "onset: r with it %+.2f, %.0f +- %.0f T after it" % (len(ret), ret.mean(), ret.std(), np.corrcoef(ret, on)[0, 1],
+                                                                     (on - ret).mean(), (on - ret).std()))
 
 
 if __name__ == "__main__":
