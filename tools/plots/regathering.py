@@ -75,7 +75,9 @@ def main():
     bursts = [b for b in json.load(open(an))["burst_list"] if b["start"] >= a.skip]
     T, R, RL, NL = radii(a.run)
     n = R.shape[1]
-    measures = {"r25": R[:, n // 4], "r50": R[:, n // 2], "r75": R[:, (3 * n) // 4], "delta": np.sqrt((R ** 2).mean(1))}
+    heavy = {"r25": R[:, n // 4], "r50": R[:, n // 2], "r75": R[:, (3 * n) // 4], "delta": np.sqrt((R ** 2).mean(1))}
+    light = not np.isnan(RL).all()
+    measures = dict(heavy, **({"light": RL} if light else {}))  # the light gas's median distance regathers too
     rows = {k: [] for k in measures}
     onset = []
     for i in range(1, len(bursts) - 1):
@@ -94,7 +96,7 @@ def main():
     if len(onset) < 10:
         fail("%s: fewer than 10 bursts with snapshots around them" % a.run)
     print("%s: %d bursts; onset of the next burst %.0f +- %.0f T after the peak" % (a.run, len(onset), onset.mean(), onset.std()))
-    for k in measures:
+    for k in heavy:
         e, back = (np.array(x) for x in zip(*rows[k]))
         ok = ~np.isnan(back)
         print("  %-5s expansion %.2f +- %.2f; regathered (%d%%) %.0f +- %.0f T after the peak, %.0f T per unit of ln area; "
@@ -109,7 +111,7 @@ def main():
         m = ok & (back >= lo) & (back <= hi)
         cells.append("%.0f-%.0f T: %.0f +- %.0f (%d)" % (lo, hi, onset[m].mean(), onset[m].std(), m.sum()))
     print("  onset by the median radius's regathering time: " + "; ".join(cells))
-    if not np.isnan(RL).all():
+    if light:
         # The light gas: pushed out by a burst, back in contact with the cluster before the next.
         lags = (-20, 0, 50, 100, 200, 300, 400)
         for name, x in (("light grains' median distance from the centre [sigma]", RL),
@@ -123,23 +125,13 @@ def main():
             print("  %s, by the time since a burst's peak (mean over the bursts the next has not come by): %s; 10 T before "
                   "the next burst %.1f +- %.1f" % (name, ", ".join(prof), np.mean(at), np.std(at)))
         # The light gas's return: back within 10 % of how far the burst pushed it out, as the radii above.
-        ret, on = [], []
-        for i in range(1, len(bursts) - 1):
-            b, nxt = bursts[i], bursts[i + 1]["start"]
-            after = (T >= b["peak"]) & (T < nxt)
-            before = (T >= max(bursts[i - 1]["end"], b["start"] - 150)) & (T < b["start"])
-            if after.sum() < 5 or before.sum() < 3:
-                continue
-            x0, top = RL[before].mean(), RL[after].max()
-            t_top = T[after][np.argmax(RL[after])]
-            back = after & (T >= t_top) & (RL <= x0 + 0.1 * (top - x0))
-            if back.any():
-                ret.append(T[back][0] - b["peak"]), on.append(nxt - b["peak"])
-        if len(ret) >= 5:
-            ret, on = np.array(ret, float), np.array(on, float)
+        back = np.array([x[1] for x in rows["light"]])
+        ok = ~np.isnan(back)
+        if ok.sum() >= 5:
             print("  the light grains' median distance back within 10 %% of its rise (%d bursts): %.0f +- %.0f T after the peak; "
-                  "onset: r with it %+.2f, %.0f +- %.0f T after it" % (len(ret), ret.mean(), ret.std(), np.corrcoef(ret, on)[0, 1],
-                                                                     (on - ret).mean(), (on - ret).std()))
+                  "onset: r with it %+.2f, %.0f +- %.0f T after it" % (
+                      ok.sum(), back[ok].mean(), back[ok].std(), np.corrcoef(back[ok], onset[ok])[0, 1],
+                      (onset[ok] - back[ok]).mean(), (onset[ok] - back[ok]).std()))
 
 
 if __name__ == "__main__":
