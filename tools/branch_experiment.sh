@@ -3,7 +3,8 @@
 # stored in"): the bundled S2 scene at A = 0.055, 0.062 and 0.066 (seed 7, 20 000 T, a snapshot
 # every 5 T: ~0.6 GB each), then tools/plots/branch_bursts.py branches six copies of the state
 # 150 T after each of the bursts 4-19 (50, 300 and 400 T too at A = 0.055) and edits them.
-# Writes docs/validation/branch_bursts.csv (every branch) and branch_bursts.txt (the summary), and
+# Writes docs/validation/branch_bursts.csv (every branch), branch_bursts.txt (the summary) and
+# branch_states.csv (the edited branch points' light gas), and
 # docs/validation/regathering.txt (tools/plots/regathering.py on the three parents).
 # ~25 min on 2 cores; rerunning resumes the parents and redoes the branches.
 #   tools/branch_experiment.sh [OUT (runs/branch)] [JOBS (2)]
@@ -48,6 +49,10 @@ for k, name in enumerate(names):
     for r in rows[1:]:
         w.writerow([name, "0." + name.split("_")[-1]] + r)
 PY
+# The branch points' light gas as each edit at A = 0.055 leaves it (copy 0; nothing run).
+$py tools/plots/branch_bursts.py "$out/A0.055" "$out/edits_055" --bursts $bursts --lag 150 --describe \
+  --interventions none,spin0,heavy_spin0,light_spin0,heavy_lock,light_cold,positions_only,untrap,light_scatter \
+  > docs/validation/branch_states.csv
 # How the parents' clusters regather after each burst, and whether the next burst waits for it.
 for a in 0.055 0.062 0.066; do $py tools/plots/regathering.py "$out/A$a"; done | sed "s|^$out/||" > docs/validation/regathering.txt
 cat docs/validation/branch_bursts.txt docs/validation/regathering.txt
