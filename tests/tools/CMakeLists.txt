@@ -164,6 +164,8 @@ add_test(NAME cli.simulate_from_a_snapshot_keeps_a_copy COMMAND ${CMAKE_COMMAND}
 set_tests_properties(cli.simulate_from_a_snapshot_keeps_a_copy PROPERTIES LABELS fast DEPENDS cli.simulate_from_a_snapshot)
 shallowbox_file_test(simulate_from_a_snapshot_names_it ${sim}/branched/summary.json cli.simulate_from_a_snapshot
   "-DREGEX=\"initial_state\": \"[^\"]*snapshot_00000020.h5\"")
+shallowbox_file_test(simulate_from_a_snapshot_says_how_to_replay_it ${sim}/branched/scene.toml cli.simulate_from_a_snapshot
+  "-DREGEX=^# This run started from initial_state.h5 \\(simulate --initial\\).*\n# shallowbox simulate [^ ]*branched/scene.toml --initial [^ ]*branched/initial_state.h5 --out NEW\n# shallowbox resolved scene")
 shallowbox_cli_test(simulate_refuses_a_snapshot_of_another_box 2 NO_STDOUT
   ARGS simulate ${m}/S2_A0.062.toml --set box.height=1.7 --initial ${snap20} --periods 5 --out ${sim}/branched_other
   STDERR "snapshot_00000020.h5: taken in a box with box.height = 1.78, the scene has 1.7")

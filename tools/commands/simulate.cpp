@@ -268,7 +268,7 @@ void register_simulate(CLI::App& app, CommandRunner& run_command) {
   cmd->add_option("--resume", a->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--seeds", a->seeds, "An ensemble FIRST:LAST of [simulation] seeds into DIR/seed_K (with --out)");
   cmd->add_option("--initial", a->initial,
-                  "Start from this snapshot (a run's snapshots/snapshot_P.h5 or initial_state.h5, taken at a period boundary) "
+                  "Start from this snapshot (a run's snapshots/snapshot_P.h5 or initial_state.h5, taken at a period boundary; not a failure_state.h5) "
                   "instead of the seed's random mixture: the same box and species (by name and mass) and no overlaps; copied "
                   "into DIR as initial_state.h5, named in summary.json; periods count from 0. Not with --resume or --seeds")
       ->check(CLI::ExistingFile);

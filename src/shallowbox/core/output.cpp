@@ -51,10 +51,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (ec) fail("cannot rename into place: " + ec.message());
 }
 
-std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene) {
+std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene,
+                                           const std::string& preface) {
   std::filesystem::create_directories(directory);
   const auto path = directory / "scene.toml";
-  write_file_atomically(path, to_toml(scene));
+  write_file_atomically(path, preface + to_toml(scene));
   return path;
 }
 

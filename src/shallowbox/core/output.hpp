@@ -23,7 +23,9 @@ std::string console_number(double x, int digits = 4);
 // "1 burst", "3 bursts": a count with its noun (the plural by an s).
 std::string counted(long long n, std::string_view noun);
 
-// The resolved scene beside a command's results: DIR/scene.toml.
-std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene);
+// The resolved scene beside a command's results: DIR/scene.toml, after `preface` (comment lines,
+// each starting with "# ", ending in a newline) when given.
+std::filesystem::path write_resolved_scene(const std::filesystem::path& directory, const Scene& scene,
+                                           const std::string& preface = {});
 
 }  // namespace shallowbox

@@ -1,9 +1,9 @@
 #include "shallowbox/runs/simulation_run.hpp"
 
-#include <chrono>
 #include <algorithm>
-#include <fstream>
+#include <chrono>
 #include <cmath>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 
@@ -149,7 +149,13 @@ SimulationOutcome start(const Scene& scene, const fs::path& dir, long target, bo
     return done;
   }
   fs::create_directories(dir);
-  write_resolved_scene(dir, scene);
+  // A branched run is its scene and its initial state: the scene file says so (a resume keeps it).
+  std::string preface;
+  if (!initial.empty() || (resuming && fs::exists(RunDirectory{dir}.initial_state())))
+    preface = "# This run started from initial_state.h5 (simulate --initial), not from the seed's mixture: replay it with\n"
+              "# shallowbox simulate " + (dir / "scene.toml").string() + " --initial " + RunDirectory{dir}.initial_state().string() +
+              " --out NEW\n";
+  write_resolved_scene(dir, scene, preface);
   if (!initial.empty()) {  // the state it starts from, kept with the run
     std::ifstream in(initial, std::ios::binary | std::ios::ate);
     std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
