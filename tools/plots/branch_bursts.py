@@ -223,7 +223,8 @@ def summarise(dirs):
             late = sum(1 for x in pooled if x > 1.5 * med)
             line = ("%s %s (lag %d-%d T, %d bursts x %d copies): median onset %.0f T after the peak; between the bursts' medians "
                     "sd %.0f T; within a burst's copies %.0f T (IQR/1.349); %d of %d copies later than 1.5 x the median") % (
-                d, inter, lags[0], lags[-1], len(per), len(pooled) // len(per), med, m.std(), spread.mean(), late, len(pooled))
+                d, inter, lags[0], lags[-1], len(per), sum(1 for r in rows if r["intervention"] == inter) // len(per), med,
+                m.std(), spread.mean(), late, len(pooled))
             if len(per) >= 4 and e.std() > 0:
                 line += "; r(expansion, median onset) %+.2f, slope %.0f T per unit of ln area" % (
                     np.corrcoef(e, m)[0, 1], np.polyfit(e, m, 1)[0])
