@@ -5,8 +5,9 @@
 # 150 T after each of the bursts 4-19 (50, 300 and 400 T too at A = 0.055) and edits them.
 # Writes docs/validation/branch_bursts.csv (every branch), branch_bursts.txt (the summary) and
 # branch_states.csv (the edited branch points' light gas), and
-# docs/validation/regathering.txt (tools/plots/regathering.py on the three parents).
-# ~25 min on 2 cores; rerunning resumes the parents and redoes the branches.
+# docs/validation/regathering.txt (tools/plots/regathering.py on the three parents and on three more
+# runs: the 40 x 40 box, the 6 % bowl, 200 light grains).
+# ~30 min on 2 cores; rerunning resumes the parents and redoes the branches.
 #   tools/branch_experiment.sh [OUT (runs/branch)] [JOBS (2)]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -20,6 +21,16 @@ printf '%s\n' 0.055 0.062 0.066 | xargs -P "$jobs" -I@ bash -c '
   d=$out/A@
   if [ -f "$d/checkpoint.bin" ]; then "$sb" simulate --resume "$d" --periods 20000 > /dev/null
   else rm -rf "$d"; "$sb" simulate models/S2_A0.062.toml --set drive.amplitude=@ --set simulation.seed=7 \
+         --set simulation.snapshot_every=5 --set simulation.checkpoint_every=5000 --periods 20000 --out "$d" > /dev/null; fi
+  "$sb" analyze "$d" --skip 2000 --no-plots > /dev/null'
+# Three more parents, for how the cluster and the light gas regather where the box, the bowl or the
+# light-grain count differ (regathering only, no branches).
+printf '%s\n' "box40|--set box.length_x=40 --set box.length_y=40 --set species.heavy.count=250 --set species.light.count=427" \
+  "bowl006|--set box.bowl_drop=0.06" "light200|--set species.light.count=200" | xargs -P "$jobs" -I@ bash -c '
+  IFS="|" read -r name sets <<< "@"
+  d=$out/$name
+  if [ -f "$d/checkpoint.bin" ]; then "$sb" simulate --resume "$d" --periods 20000 > /dev/null
+  else rm -rf "$d"; "$sb" simulate models/S2_A0.062.toml $sets --set simulation.seed=7 \
          --set simulation.snapshot_every=5 --set simulation.checkpoint_every=5000 --periods 20000 --out "$d" > /dev/null; fi
   "$sb" analyze "$d" --skip 2000 --no-plots > /dev/null'
 bursts=4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19
@@ -54,5 +65,6 @@ $py tools/plots/branch_bursts.py "$out/A0.055" "$out/edits_055" --bursts $bursts
   --interventions none,spin0,heavy_spin0,light_spin0,heavy_lock,light_cold,positions_only,untrap,light_scatter \
   > docs/validation/branch_states.csv
 # How the parents' clusters regather after each burst, and whether the next burst waits for it.
-for a in 0.055 0.062 0.066; do $py tools/plots/regathering.py "$out/A$a"; done | sed "s|^$out/||" > docs/validation/regathering.txt
+for r in A0.055 A0.062 A0.066 box40 bowl006 light200; do $py tools/plots/regathering.py "$out/$r"; done | sed "s|^$out/||" \
+  > docs/validation/regathering.txt
 cat docs/validation/branch_bursts.txt docs/validation/regathering.txt

@@ -174,6 +174,7 @@ assert "light grains' median distance from the centre [sigma], by the time since
 assert "light grains with 2 or more heavy grains within 1.3 sigma, by the time since a burst's peak (mean over the bursts the next has not come by): -20 T: 0.0, 0 T: 0.0" in text, text
 lb = np.mean([rho(t) for t in range(p - 5 - 150, p - 5, 5)])
 lback = next(d for d in range(0, 400, 5) if rho(p + d) <= lb + 0.1 * (16.0 - lb))
+assert "the light gas pushed out by a burst: its median distance x%.2f +- 0.00" % (16.0 / lb) in text, text
 assert "the light grains' median distance back within 10 %% of its rise (13 bursts): %.0f +- 0 T after the peak" % lback in text, text
 assert "%.0f +- 0 T after it" % (395 - lback) in text, text
 bad = subprocess.run(["/usr/bin/python3", regather_script, os.path.join(work, "nowhere")], capture_output=True, text=True)

@@ -125,7 +125,12 @@ def main():
             print("  %s, by the time since a burst's peak (mean over the bursts the next has not come by): %s; 10 T before "
                   "the next burst %.1f +- %.1f" % (name, ", ".join(prof), np.mean(at), np.std(at)))
         # The light gas's return: back within 10 % of how far the burst pushed it out, as the radii above.
+        push = np.array([x[0] for x in rows["light"]]) / 2  # ln(max / before) of the light grains' median distance
         back = np.array([x[1] for x in rows["light"]])
+        e50 = np.array([x[0] for x in rows["r50"]])
+        print("  the light gas pushed out by a burst: its median distance x%.2f +- %.2f; r with the median radius's expansion "
+              "%+.2f, with the onset %+.2f" % (np.exp(push).mean(), np.exp(push).std(), np.corrcoef(push, e50)[0, 1],
+                                               np.corrcoef(push, onset)[0, 1]))
         ok = ~np.isnan(back)
         if ok.sum() >= 5:
             print("  the light grains' median distance back within 10 %% of its rise (%d bursts): %.0f +- %.0f T after the peak; "
