@@ -4,10 +4,10 @@ what about the state decides it?
 
 For each chosen burst of a parent run (a `simulate` run directory analysed by `shallowbox
 analyze`, with snapshots every few periods), the snapshot LAG periods after the burst's peak is
-copied COPIES times (a burst whose next one starts before the lag is left out, said on standard
-error: the branches are conditioned on no burst before the lag), each copy's velocities scaled by 1 + 1e-9 N(0, 1) per component (the
-engine is deterministic and chaotic: the copies decorrelate within ~10 periods, so they sample
-what the state at LAG leaves open), optionally edited by one intervention, and run with
+copied COPIES times (a burst whose next one starts before the lag is left out, said on
+standard error: the branches are conditioned on no burst before the lag), each copy's velocities
+scaled by 1 + 1e-9 N(0, 1) per component (the engine is deterministic and chaotic: the copies
+decorrelate within ~10 periods, so they sample what the state at LAG leaves open), optionally edited by one intervention, and run with
 `shallowbox simulate --initial` for at most --periods periods.  The next burst's onset is the
 first period after the first --quiet periods where E_Hh exceeds the parent's burst level
 (burst_threshold x the reference of its analysis.json); none within the run: the row's onset is
@@ -36,8 +36,8 @@ neighbour, a plate or a wall are left as they were and counted):
                grains' is kept
 
 Writes OUT/branches.csv (burst, peak [T], the burst's expansion as analyze's burst_expansion
-defines it: ln of delta's largest value before the next burst over its mean in the 20 periods
-before the burst, squared; its size; lag [T]; intervention; copy; onset [T since the peak];
+defines it, 2 ln(delta's largest value before the next burst / its mean in the 20 periods before
+the burst); its size; lag [T]; intervention; copy; onset [T since the peak];
 edited grains; skipped grains) and prints each intervention's mean onset and its spread per
 burst.  Runs on --jobs processes.  Reproducible: the perturbations and edits draw from numpy's
 default_rng(seed + copy).
