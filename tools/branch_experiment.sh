@@ -39,7 +39,7 @@ branch() {  # PARENT NAME LAG INTERVENTIONS
     --jobs "$jobs" --sb "$sb" > /dev/null
 }
 branch A0.055 edits_055 150 none,spin0,heavy_spin0,light_spin0,heavy_lock,light_cold,positions_only,untrap,light_scatter
-for lag in 50 300 400; do branch A0.055 lag${lag}_055 "$lag" none; done
+for lag in 50 300 400; do branch A0.055 lag${lag}_055 "$lag" none,light_scatter; done
 branch A0.062 control_062 150 none,light_scatter
 branch A0.066 control_066 150 none,light_scatter
 names="edits_055 lag50_055 lag300_055 lag400_055 control_062 control_066"
