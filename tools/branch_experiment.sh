@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # What decides when the next burst comes (docs/VALIDATION.md, "What the next burst's time is
 # stored in"): the bundled S2 scene at A = 0.055, 0.062 and 0.066 (seed 7, 20 000 T, a snapshot
-# every 5 T: ~0.6 GB each), then tools/plots/branch_bursts.py branches six copies of the state
-# 150 T after each of the bursts 4-19 (50, 300 and 400 T too at A = 0.055) and edits them.
+# every 5 T; the six runs with the three below take ~4.5 GB), then tools/plots/branch_bursts.py
+# branches six copies of the state 150 T after each of the bursts 4-19 (50, 300 and 400 T too at
+# A = 0.055) and edits them.
 # Writes docs/validation/branch_bursts.csv (every branch), branch_bursts.txt (the summary) and
 # branch_states.csv (the edited branch points' light gas), and
 # docs/validation/regathering.txt (tools/plots/regathering.py on the three parents and on three more
