@@ -3,7 +3,8 @@
 # stored in"): the bundled S2 scene at A = 0.055, 0.062 and 0.066 (seed 7, 20 000 T, a snapshot
 # every 5 T; the six runs with the three below take ~4.5 GB), then tools/plots/branch_bursts.py
 # branches six copies of the state 150 T after each of the bursts 4-19 (50, 300 and 400 T too at
-# A = 0.055) and edits them.
+# A = 0.055; the unedited and the scattered light gas in the 6 % bowl and the 40 x 40 box too) and
+# edits them.
 # Writes docs/validation/branch_bursts.csv (every branch), branch_bursts.txt (the summary) and
 # branch_states.csv (the edited branch points' light gas), and
 # docs/validation/regathering.txt (tools/plots/regathering.py on the three parents and on three more
@@ -43,7 +44,9 @@ branch A0.055 edits_055 150 none,spin0,heavy_spin0,light_spin0,heavy_lock,light_
 for lag in 50 300 400; do branch A0.055 lag${lag}_055 "$lag" none,light_scatter; done
 branch A0.062 control_062 150 none,light_scatter
 branch A0.066 control_066 150 none,light_scatter
-names="edits_055 lag50_055 lag300_055 lag400_055 control_062 control_066"
+branch bowl006 control_bowl006 150 none,light_scatter
+branch box40 control_box40 150 none,light_scatter
+names="edits_055 lag50_055 lag300_055 lag400_055 control_062 control_066 control_bowl006 control_box40"
 mkdir -p docs/validation
 {
   echo "# tools/branch_experiment.sh: six copies of the state 150 T (or the lag given) after each of the bursts 4-19 of"
@@ -59,7 +62,7 @@ for k, name in enumerate(names):
     if k == 0:
         w.writerow(["set", "amplitude"] + rows[0])
     for r in rows[1:]:
-        w.writerow([name, "0." + name.split("_")[-1]] + r)
+        w.writerow([name, "0." + name.split("_")[-1] if name.split("_")[-1].isdigit() else "0.062"] + r)
 PY
 # The branch points' light gas as each edit at A = 0.055 leaves it (copy 0; nothing run).
 $py tools/plots/branch_bursts.py "$out/A0.055" "$out/edits_055" --bursts $bursts --lag 150 --describe \
