@@ -9,7 +9,7 @@
 # branch_states.csv (the edited branch points' light gas), and
 # docs/validation/regathering.txt (tools/plots/regathering.py on the three parents and on three more
 # runs: the 40 x 40 box, the 6 % bowl, 200 light grains).
-# ~30 min on 2 cores; rerunning resumes the parents and redoes the branches.
+# ~35 min on 2 cores; rerunning resumes the parents and redoes the branches.
 #   tools/branch_experiment.sh [OUT (runs/branch)] [JOBS (2)]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
