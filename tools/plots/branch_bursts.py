@@ -6,8 +6,8 @@ For each chosen burst of a parent run (a `simulate` run directory analysed by `s
 analyze`, with snapshots every few periods), the snapshot LAG periods after the burst's peak is
 copied COPIES times (a burst whose next one starts before the lag is left out, said on
 standard error: the branches are conditioned on no burst before the lag), each copy's velocities
-scaled by 1 + 1e-9 N(0, 1) per component (the engine is deterministic and chaotic: the copies
-decorrelate within ~10 periods, so they sample what the state at LAG leaves open), optionally edited by one intervention, and run with
+scaled by 1 + 1e-9 N(0, 1) per component (the engine is deterministic and chaotic, so the copies
+sample what the state at LAG leaves open), optionally edited by one intervention, and run with
 `shallowbox simulate --initial` for at most --periods periods.  The next burst's onset is the
 first period after the first --quiet periods where E_Hh exceeds the parent's burst level
 (burst_threshold x the reference of its analysis.json); none within the run: the row's onset is
